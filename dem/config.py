@@ -1,0 +1,108 @@
+"""Run configuration: defaults, YAML loading and schema validation with named errors.
+
+All values are SI. ``resolve(cfg)`` deep-merges a user mapping over DEFAULTS and
+validates it against ``dem/schemas/run.json``; errors name the field, the value and
+what is allowed.
+"""
+from __future__ import annotations
+
+import copy
+import json
+from importlib import resources
+from pathlib import Path
+
+import jsonschema
+import yaml
+
+DEFAULTS = {
+    "name": "run",
+    "seed": 0,
+    "assembly": {"source": "random", "random": {}},
+    "material": {"density": 2400.0},
+    "bonds": {"cutoff_gap": 2.5e-4, "pairs": None, "alpha": 0.9, "intact_fraction": 0.95,
+              "modulus": 2.0e10, "poisson": 0.18, "surface_energy": 1.0, "fracture": "off",
+              "growth_increment": 0.02},
+    "contacts": {"enabled": True, "normal_stiffness": None, "shear_stiffness": None,
+                 "friction": 0.5, "capacity": 8},
+    "damping": {"type": "none", "ratio": 0.05, "frequency": 2.0e4, "mode": "both",
+                "local": 0.7},
+    "drive": [{"name": "bottom", "select": {"lowest": 20}, "components": ["vx", "vy", "omega"],
+               "history": {"shape": "square", "velocity": [0.0, -10.0], "duration": 1.0e-5}}],
+    "gravity": [0.0, 0.0],
+    "time": {"t_end": 2.0e-4, "dt": None, "safety": 0.5},
+    "output": {"interval": 1.0e-7, "snapshots": [],
+               "regions": {"n": 6, "thickness": 4.0e-3, "bands": None}, "progress": True},
+}
+
+
+class ConfigError(ValueError):
+    """A configuration value is missing, of the wrong type, or out of range."""
+
+
+def _schema():
+    return json.loads(resources.files("dem").joinpath("schemas/run.json").read_text())
+
+
+def merge(base: dict, over: dict) -> dict:
+    out = copy.deepcopy(base)
+    for key, val in (over or {}).items():
+        if isinstance(val, dict) and isinstance(out.get(key), dict):
+            out[key] = merge(out[key], val)
+        else:
+            out[key] = copy.deepcopy(val)
+    return out
+
+
+def _normalise(cfg: dict) -> dict:
+    # YAML 1.1 reads a bare `off` as False; the field means the string "off".
+    bonds = cfg.get("bonds")
+    if isinstance(bonds, dict) and bonds.get("fracture") is False:
+        bonds["fracture"] = "off"
+    return cfg
+
+
+def _describe(err: jsonschema.ValidationError) -> str:
+    field = ".".join(str(p) for p in err.absolute_path) or "<top level>"
+    allowed = err.schema.get("description") if isinstance(err.schema, dict) else None
+    if err.validator == "additionalProperties":
+        extra = sorted(set(err.instance) - set(err.schema.get("properties", {})))
+        known = ", ".join(sorted(err.schema.get("properties", {})))
+        return f"config field {field}: unknown key(s) {extra}; allowed keys: {known}"
+    if err.validator == "enum":
+        return f"config field {field} = {err.instance!r}: allowed values are {err.validator_value}"
+    msg = f"config field {field} = {err.instance!r}: {err.message}"
+    return msg + (f" (expected: {allowed})" if allowed else "")
+
+
+def validate(cfg: dict, schema: dict | None = None) -> dict:
+    schema = schema or _schema()
+    validator = jsonschema.Draft202012Validator(schema)
+    errors = sorted(validator.iter_errors(cfg), key=lambda e: list(e.absolute_path))
+    if errors:
+        raise ConfigError("; ".join(_describe(e) for e in errors))
+    return cfg
+
+
+def resolve(cfg: dict | None = None) -> dict:
+    """Defaults + user values, validated. The result is the full parameter record."""
+    if cfg is not None and not isinstance(cfg, dict):
+        raise ConfigError(f"config must be a mapping, got {type(cfg).__name__}")
+    user = _normalise(copy.deepcopy(cfg or {}))
+    validate(user)                    # catch unknown keys before merging hides them
+    full = merge(DEFAULTS, user)
+    if "drive" in user:
+        full["drive"] = [merge(DEFAULTS["drive"][0], d) for d in user["drive"]]
+    validate(full)
+    return full
+
+
+def load(path) -> dict:
+    """Read a YAML config file and resolve it."""
+    path = Path(path)
+    if not path.is_file():
+        raise ConfigError(f"config file {path} does not exist")
+    try:
+        data = yaml.safe_load(path.read_text())
+    except yaml.YAMLError as exc:
+        raise ConfigError(f"config file {path} is not valid YAML: {exc}") from exc
+    return resolve(data or {})

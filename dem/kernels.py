@@ -1,0 +1,246 @@
+"""Numba kernels for bonded discs: per-bond forces, deterministic gather, fracture.
+
+No I/O and no configuration here. Per-bond results go to per-bond arrays and are
+then gathered per particle through an adjacency list (CSR), in a fixed order, so
+the sums do not depend on thread scheduling.
+
+Bond parameter table ``bp`` (n_bonds, NCOL), columns named below. Generalised
+displacements per bond ``q`` (n_bonds, 4): stretch dL (m), relative rotation
+roll = psi_i - psi_j (rad, unwrapped), and psi_i, psi_j (rad), each disc's rotation
+relative to the line of centres.
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit
+
+from . import bonds as _bonds
+
+# bond parameter columns
+L0, PHI0, THI0, THJ0, KN, KR, A11, A12, A22, R1, R2, GAP, ALPHA, BETA, YT, HT, X1T, X2T = range(18)
+NCOL = 18
+# generalised displacement columns
+Q_DL, Q_ROLL, Q_PSI_I, Q_PSI_J = range(4)
+# energy terms written by bond_forces
+E_TENSION, E_ROLLING, E_SHEARING = range(3)
+# fracture event modes
+MODE_TENSION, MODE_SHEAR, MODE_MIXED = 0, 1, 2
+
+
+@njit(cache=True, inline="always")
+def wrap_angle(x):
+    """Map an angle to (-pi, pi]."""
+    return x - 2.0 * math.pi * math.floor((x + math.pi) / (2.0 * math.pi))
+
+
+@njit(cache=True, inline="always")
+def min_image(dx, width):
+    if width > 0.0:
+        dx -= width * math.floor(dx / width + 0.5)
+    return dx
+
+
+@njit(cache=True)
+def bond_forces(pos, theta, vel, omega, bi, bj, bp, active, width, beta_k,
+                f_el, m_el, f_d, m_d, q, energy):
+    """Forces on disc j (the one on i is minus that) and moments on i and j per bond.
+
+    f_el (nb, 2), m_el (nb, 2) elastic; f_d, m_d the stiffness-proportional damping
+    part (beta_k times the same law applied to the rates). ``energy`` gets the
+    strain energy in tension, rolling and shearing torsion.
+    """
+    energy[:] = 0.0
+    for b in range(bi.size):
+        if not active[b]:
+            f_el[b, 0] = f_el[b, 1] = m_el[b, 0] = m_el[b, 1] = 0.0
+            f_d[b, 0] = f_d[b, 1] = m_d[b, 0] = m_d[b, 1] = 0.0
+            q[b, :] = 0.0
+            continue
+        i = bi[b]
+        j = bj[b]
+        p = bp[b]
+        dx = min_image(pos[j, 0] - pos[i, 0], width)
+        dy = pos[j, 1] - pos[i, 1]
+        L = math.sqrt(dx * dx + dy * dy)
+        nx = dx / L
+        ny = dy / L
+        tx = -ny
+        ty = nx
+        dphi = wrap_angle(math.atan2(dy, dx) - p[PHI0])
+        dL = L - p[L0]
+        # rotations of each disc relative to the line of centres (objective)
+        psi_i = wrap_angle(theta[i] - p[THI0] - dphi)
+        psi_j = wrap_angle(theta[j] - p[THJ0] - dphi)
+        roll = (theta[i] - p[THI0]) - (theta[j] - p[THJ0])
+        q[b, Q_DL] = dL
+        q[b, Q_ROLL] = roll
+        q[b, Q_PSI_I] = psi_i
+        q[b, Q_PSI_J] = psi_j
+
+        fn = p[KN] * dL
+        mr = p[KR] * roll
+        gi = p[A11] * psi_i + p[A12] * psi_j
+        gj = p[A12] * psi_i + p[A22] * psi_j
+        ft = (gi + gj) / L
+        f_el[b, 0] = -fn * nx + ft * tx
+        f_el[b, 1] = -fn * ny + ft * ty
+        m_el[b, 0] = -mr - gi
+        m_el[b, 1] = mr - gj
+        energy[E_TENSION] += 0.5 * fn * dL
+        energy[E_ROLLING] += 0.5 * mr * roll
+        energy[E_SHEARING] += 0.5 * (gi * psi_i + gj * psi_j)
+
+        if beta_k > 0.0:
+            dvx = vel[j, 0] - vel[i, 0]
+            dvy = vel[j, 1] - vel[i, 1]
+            rate_l = dvx * nx + dvy * ny
+            rate_phi = (dvx * tx + dvy * ty) / L
+            rate_i = omega[i] - rate_phi
+            rate_j = omega[j] - rate_phi
+            rate_roll = omega[i] - omega[j]
+            fn = beta_k * p[KN] * rate_l
+            mr = beta_k * p[KR] * rate_roll
+            gi = beta_k * (p[A11] * rate_i + p[A12] * rate_j)
+            gj = beta_k * (p[A12] * rate_i + p[A22] * rate_j)
+            ft = (gi + gj) / L
+            f_d[b, 0] = -fn * nx + ft * tx
+            f_d[b, 1] = -fn * ny + ft * ty
+            m_d[b, 0] = -mr - gi
+            m_d[b, 1] = mr - gj
+        else:
+            f_d[b, 0] = f_d[b, 1] = m_d[b, 0] = m_d[b, 1] = 0.0
+
+
+@njit(cache=True)
+def gather(adj_ptr, adj_bond, adj_role, f_b, m_b, force, moment):
+    """Per-particle sums of per-bond forces, in adjacency order (deterministic)."""
+    for p in range(adj_ptr.size - 1):
+        fx = 0.0
+        fy = 0.0
+        mz = 0.0
+        for k in range(adj_ptr[p], adj_ptr[p + 1]):
+            b = adj_bond[k]
+            if adj_role[k] == 1:   # p is disc j of bond b
+                fx += f_b[b, 0]
+                fy += f_b[b, 1]
+                mz += m_b[b, 1]
+            else:
+                fx -= f_b[b, 0]
+                fy -= f_b[b, 1]
+                mz += m_b[b, 0]
+        force[p, 0] = fx
+        force[p, 1] = fy
+        moment[p] = mz
+
+
+@njit(cache=True, inline="always")
+def criterion(p, q_b, E, nu, T):
+    """Eq. 2 ratio LHS/RHS at the worse crack tip, and the tension share of the LHS.
+
+    Normal stress counts in tension only (a closed crack does not open); sigma_s is
+    the fibre shear stress at the tip. c = beta * R_min is the crack half-length.
+    """
+    if p[BETA] <= 0.0:
+        return 0.0, 1.0
+    G = E / (2.0 * (1.0 + nu))
+    yt = p[YT]
+    ht = p[HT]
+    s_up = E * (q_b[Q_DL] + yt * q_b[Q_ROLL]) / ht
+    s_dn = E * (q_b[Q_DL] - yt * q_b[Q_ROLL]) / ht
+    sn = max(s_up, s_dn, 0.0)
+    ss = G * (q_b[Q_PSI_I] * p[X1T] + q_b[Q_PSI_J] * p[X2T]) / ht
+    lhs_n = sn * sn
+    lhs = lhs_n + ss * ss / (2.0 * (1.0 + nu))
+    c = p[BETA] * min(p[R1], p[R2])
+    rhs = math.pi * T * E / (2.0 * (1.0 - nu * nu) * c)
+    share = lhs_n / lhs if lhs > 0.0 else 1.0
+    return lhs / rhs, share
+
+
+@njit(cache=True, inline="always")
+def bond_energy(p, q_b):
+    gi = p[A11] * q_b[Q_PSI_I] + p[A12] * q_b[Q_PSI_J]
+    gj = p[A12] * q_b[Q_PSI_I] + p[A22] * q_b[Q_PSI_J]
+    return 0.5 * (p[KN] * q_b[Q_DL] ** 2 + p[KR] * q_b[Q_ROLL] ** 2
+                  + gi * q_b[Q_PSI_I] + gj * q_b[Q_PSI_J])
+
+
+@njit(cache=True)
+def set_geometry(p, beta, E, nu, gl_x, gl_w):
+    """Update a bond's stiffness and crack-tip geometry for a new beta, in place."""
+    kn, kr, a11, a12, a22 = _bonds.stiffness(p[R1], p[R2], p[GAP], p[ALPHA], beta, E, nu,
+                                             gl_x, gl_w)
+    yt, ht, x1, x2 = _bonds.tip_geometry(p[R1], p[R2], p[GAP], beta)
+    p[BETA] = beta
+    p[KN] = kn
+    p[KR] = kr
+    p[A11] = a11
+    p[A12] = a12
+    p[A22] = a22
+    p[YT] = yt
+    p[HT] = ht
+    p[X1T] = x1
+    p[X2T] = x2
+
+
+@njit(cache=True)
+def fracture(t, pos, bi, bj, bp, active, q, width, E, nu, T, grow, dbeta, gl_x, gl_w,
+             peak, events, n_events, released):
+    """Evaluate Eq. 2 on every intact bond; in ``grow`` mode extend cracks.
+
+    A crack that meets the criterion grows in steps of ``dbeta`` (fraction of alpha)
+    until the criterion no longer holds at the fixed deformation, or breaks the bond
+    when beta reaches alpha. Each growth or break is logged in ``events``
+    (time, bond, x, y, mode, new beta, broke); ``released`` accumulates the strain
+    energy lost. Returns the number of events that did not fit in the buffer.
+    """
+    dropped = 0
+    for b in range(bi.size):
+        if not active[b]:
+            continue
+        p = bp[b]
+        ratio, share = criterion(p, q[b], E, nu, T)
+        if ratio > peak[b]:
+            peak[b] = ratio
+        if not grow or ratio < 1.0:
+            continue
+        mode = MODE_MIXED
+        if share >= 0.9:
+            mode = MODE_TENSION
+        elif share <= 0.1:
+            mode = MODE_SHEAR
+        u_old = bond_energy(p, q[b])
+        beta = p[BETA]
+        broke = False
+        step = dbeta * p[ALPHA]
+        while ratio >= 1.0:
+            beta = beta + step
+            if beta >= p[ALPHA] * (1.0 - 1e-12):
+                broke = True
+                break
+            set_geometry(p, beta, E, nu, gl_x, gl_w)
+            ratio, share = criterion(p, q[b], E, nu, T)
+        if broke:
+            active[b] = 0
+            p[BETA] = p[ALPHA]
+            released[0] += u_old
+        else:
+            released[0] += u_old - bond_energy(p, q[b])
+        i = bi[b]
+        j = bj[b]
+        k = n_events[0]
+        if k < events.shape[0]:
+            dx = min_image(pos[j, 0] - pos[i, 0], width)
+            events[k, 0] = t
+            events[k, 1] = b
+            events[k, 2] = pos[i, 0] + 0.5 * dx
+            events[k, 3] = 0.5 * (pos[i, 1] + pos[j, 1])
+            events[k, 4] = mode
+            events[k, 5] = p[BETA]
+            events[k, 6] = 1.0 if broke else 0.0
+            n_events[0] = k + 1
+        else:
+            dropped += 1
+    return dropped

@@ -1,0 +1,168 @@
+"""Assembling the arrays a run needs: bond table, adjacency, linear stiffness, dt.
+
+Everything here runs once per run (or per homogenisation), in numpy/scipy.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import scipy.sparse as sp
+from scipy.sparse.linalg import eigsh
+
+from . import bonds as _bonds
+from . import kernels as _k
+
+
+@dataclass
+class BondTable:
+    """Bonds between discs i < j with their parameter table ``bp`` (see dem.kernels)."""
+    i: np.ndarray
+    j: np.ndarray
+    bp: np.ndarray
+    active: np.ndarray
+
+    @property
+    def n(self):
+        return self.i.size
+
+    @property
+    def kn(self):
+        return self.bp[:, _k.KN]
+
+    @property
+    def kr(self):
+        return self.bp[:, _k.KR]
+
+    @property
+    def ks(self):
+        b = self.bp
+        return _bonds.shear_stiffness(b[:, _k.A11], b[:, _k.A12], b[:, _k.A22], b[:, _k.L0])
+
+    def copy(self):
+        return BondTable(self.i.copy(), self.j.copy(), self.bp.copy(), self.active.copy())
+
+
+def branch(pos, width, i, j):
+    """Minimum-image branch vectors x_j - x_i, (nb, 2)."""
+    d = pos[j] - pos[i]
+    if width > 0:
+        d[:, 0] -= width * np.floor(d[:, 0] / width + 0.5)
+    return d
+
+
+def make_bonds(pos, radius, width, i, j, alpha, beta, E, nu, theta=None) -> BondTable:
+    """Stress-free bonds in the current configuration (reference = now)."""
+    i = np.asarray(i, dtype=np.int64)
+    j = np.asarray(j, dtype=np.int64)
+    nb = i.size
+    theta = np.zeros(len(radius)) if theta is None else np.asarray(theta, float)
+    alpha = np.broadcast_to(np.asarray(alpha, float), (nb,))
+    beta = np.broadcast_to(np.asarray(beta, float), (nb,))
+    if nb and (np.any(alpha <= 0) or np.any(alpha > 1)):
+        raise ValueError(f"bonds.alpha = {alpha.min()}..{alpha.max()}: must lie in (0, 1]")
+    if nb and (np.any(beta < 0) or np.any(beta >= alpha)):
+        raise ValueError("bonds: beta must satisfy 0 <= beta < alpha (intact_fraction in (0, 1])")
+    bp = np.zeros((nb, _k.NCOL))
+    if nb:
+        d = branch(pos, width, i, j)
+        L = np.hypot(d[:, 0], d[:, 1])
+        gap = L - radius[i] - radius[j]
+        if np.any(gap <= 0):
+            b = int(np.argmin(gap))
+            raise ValueError(f"bond {b} ({i[b]}, {j[b]}): discs touch or overlap (gap = {gap[b]:.3g} m);"
+                             " Trent's bonds join discs that do not touch")
+        bp[:, _k.L0] = L
+        bp[:, _k.PHI0] = np.arctan2(d[:, 1], d[:, 0])
+        bp[:, _k.THI0] = theta[i]
+        bp[:, _k.THJ0] = theta[j]
+        bp[:, _k.R1] = radius[i]
+        bp[:, _k.R2] = radius[j]
+        bp[:, _k.GAP] = gap
+        bp[:, _k.ALPHA] = alpha
+        for b in range(nb):
+            _k.set_geometry(bp[b], beta[b], E, nu, _bonds._GL_X, _bonds._GL_W)
+    return BondTable(i, j, bp, np.ones(nb, dtype=np.int8))
+
+
+def adjacency(n, i, j):
+    """CSR lists of the bonds at each particle: (ptr, bond, role), role 1 = disc j."""
+    i = np.asarray(i, dtype=np.int64)
+    j = np.asarray(j, dtype=np.int64)
+    owner = np.concatenate([i, j])
+    bond = np.concatenate([np.arange(i.size), np.arange(j.size)])
+    role = np.concatenate([np.zeros(i.size, np.int8), np.ones(j.size, np.int8)])
+    order = np.lexsort((bond, owner))   # by particle, then by bond index: fixed order
+    ptr = np.zeros(n + 1, dtype=np.int64)
+    np.add.at(ptr, owner + 1, 1)
+    return np.cumsum(ptr), bond[order].astype(np.int64), role[order]
+
+
+def linear_stiffness(pos, width, table: BondTable, active_only=True):
+    """Tangent stiffness (3N x 3N, dofs x, y, theta per disc) of the bond network.
+
+    Linearised about the reference configuration (bonds unstressed, so there is no
+    geometric stiffness). Generalised strains per bond: stretch n.(u_j - u_i), roll
+    theta_i - theta_j, and psi = theta - t.(u_j - u_i)/L for each disc.
+    """
+    n = pos.shape[0]
+    mask = table.active.astype(bool) if active_only else np.ones(table.n, bool)
+    i, j, bp = table.i[mask], table.j[mask], table.bp[mask]
+    nb = i.size
+    if nb == 0:
+        return sp.csr_matrix((3 * n, 3 * n))
+    d = branch(pos, width, i, j)
+    L = np.hypot(d[:, 0], d[:, 1])
+    nvec = d / L[:, None]
+    tvec = np.column_stack([-nvec[:, 1], nvec[:, 0]])
+    B = np.zeros((nb, 4, 6))
+    B[:, 0, 0:2] = -nvec
+    B[:, 0, 3:5] = nvec
+    B[:, 1, 2] = 1.0
+    B[:, 1, 5] = -1.0
+    for r, own in ((2, 2), (3, 5)):
+        B[:, r, 0:2] = tvec / L[:, None]
+        B[:, r, 3:5] = -tvec / L[:, None]
+        B[:, r, own] = 1.0
+    D = np.zeros((nb, 4, 4))
+    D[:, 0, 0] = bp[:, _k.KN]
+    D[:, 1, 1] = bp[:, _k.KR]
+    D[:, 2, 2] = bp[:, _k.A11]
+    D[:, 2, 3] = D[:, 3, 2] = bp[:, _k.A12]
+    D[:, 3, 3] = bp[:, _k.A22]
+    Ke = np.einsum("bki,bkl,blj->bij", B, D, B)
+    dofs = np.column_stack([3 * i, 3 * i + 1, 3 * i + 2, 3 * j, 3 * j + 1, 3 * j + 2])
+    rows = np.repeat(dofs, 6, axis=1).ravel()
+    cols = np.tile(dofs, (1, 6)).ravel()
+    return sp.coo_matrix((Ke.ravel(), (rows, cols)), shape=(3 * n, 3 * n)).tocsr()
+
+
+def max_eigenvalue(K, mass, inertia):
+    """Largest eigenvalue of M^-1 K (rad^2/s^2) for diagonal M = (m, m, I) per disc."""
+    minv = 1.0 / np.sqrt(np.column_stack([mass, mass, inertia]).ravel())
+    S = sp.diags(minv) @ K @ sp.diags(minv)
+    if S.nnz == 0:
+        return 0.0
+    if S.shape[0] <= 200:
+        return float(np.linalg.eigvalsh(S.toarray())[-1])
+    return float(eigsh(S, k=1, which="LA", return_eigenvectors=False, tol=1e-8)[0])
+
+
+def contact_eigen_bound(mass, inertia, radius, kn, ks, z_max=6):
+    """Upper bound on the contacts' share of lambda_max (Gershgorin, z_max contacts per disc)."""
+    if kn <= 0 and ks <= 0:
+        return 0.0
+    rot = np.max(radius ** 2 / inertia)
+    return float(2.0 * z_max * max(kn + ks, ks * rot * np.max(mass)) / np.min(mass))
+
+
+def critical_dt(lam_max, beta_k=0.0):
+    """Central-difference stability limit, reduced for stiffness-proportional damping.
+
+    dt_c = (2 / w_max) (sqrt(1 + xi^2) - xi), xi = beta_k w_max / 2 (Belytschko et al.).
+    """
+    if lam_max <= 0:
+        return np.inf
+    w = np.sqrt(lam_max)
+    xi = 0.5 * beta_k * w
+    return float(2.0 / w * (np.sqrt(1.0 + xi * xi) - xi))

@@ -53,7 +53,19 @@ def merge(base: dict, over: dict) -> dict:
     return out
 
 
+def _lists(obj):
+    """Tuples (and numpy arrays) from the Python API become lists, as YAML gives them."""
+    if isinstance(obj, dict):
+        return {k: _lists(v) for k, v in obj.items()}
+    if isinstance(obj, (list, tuple)):
+        return [_lists(v) for v in obj]
+    if hasattr(obj, "tolist") and not isinstance(obj, (str, bytes)):
+        return _lists(obj.tolist())
+    return obj
+
+
 def _normalise(cfg: dict) -> dict:
+    cfg = _lists(cfg)
     # YAML 1.1 reads a bare `off` as False; the field means the string "off".
     bonds = cfg.get("bonds")
     if isinstance(bonds, dict) and bonds.get("fracture") is False:
@@ -79,7 +91,9 @@ def validate(cfg: dict, schema: dict | None = None) -> dict:
     validator = jsonschema.Draft202012Validator(schema)
     errors = sorted(validator.iter_errors(cfg), key=lambda e: list(e.absolute_path))
     if errors:
-        raise ConfigError("; ".join(_describe(e) for e in errors))
+        shown = "; ".join(_describe(e) for e in errors[:5])
+        more = f" (and {len(errors) - 5} more)" if len(errors) > 5 else ""
+        raise ConfigError(shown + more)
     return cfg
 
 

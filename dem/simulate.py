@@ -79,6 +79,7 @@ class State:
     frac_acc: np.ndarray = field(default_factory=lambda: np.zeros(1))
     events: np.ndarray = None
     n_events: np.ndarray = field(default_factory=lambda: np.zeros(1, np.int64))
+    e_scale: float = 0.0     # largest energy put in so far (initial energy + work), J/m
 
 
 # --- building ---------------------------------------------------------------------------
@@ -195,7 +196,7 @@ def build(cfg: dict | None = None, assembly=None):
     K = _sys.linear_stiffness(pos, width, table)
     lam = _sys.max_eigenvalue(K, mass, inertia)
     if c["enabled"]:
-        lam += _sys.contact_eigen_bound(mass, inertia, radius, kn_c, ks_c)
+        lam += _sys.contact_eigen_bound(mass, kn_c, ks_c)
     dt_crit = _sys.critical_dt(lam, beta_k)
     user_dt = cfg["time"]["dt"]
     if user_dt is not None:
@@ -222,7 +223,7 @@ def build(cfg: dict | None = None, assembly=None):
     members = regions.membership(y0, bands)
 
     model = Model(cfg, radius, mass, inertia, width, np.asarray(cfg["gravity"], float), table,
-                  adj, driven, names, hist_t, hist_v, hist_n, np.asarray(masks, dtype=np.bool_),
+                  adj, driven, names, hist_t, hist_v, hist_n, np.asarray(masks, dtype=np.bool_).reshape(-1, 3),
                   alpha_m, beta_k, local_c, bool(c["enabled"]), float(kn_c), float(ks_c),
                   float(c["friction"]), dt, dt_crit, bands, members, pos.copy())
     cap = max(16, c["capacity"] * n)
@@ -274,6 +275,15 @@ def advance(model: Model, state: State, n_steps: int):
                               "raise contacts.capacity")
     if dropped:
         raise SimulationError(f"{dropped} fracture events did not fit the event log at t = {t:.4g} s")
+    # an instability shows up as kinetic energy far above all the energy put in
+    kin = out_e[_int.KE_TRANS] + out_e[_int.KE_ROT]
+    if state.e_scale == 0.0:
+        state.e_scale = kin + out_e[_int.U_TENSION:_int.U_CONTACT + 1].sum()
+    state.e_scale = max(state.e_scale, abs(out_e[_int.W_BOUNDARY]) + abs(out_e[_int.W_BODY]))
+    if state.e_scale > 0 and kin > 1e3 * state.e_scale:
+        raise SimulationError(f"the run blew up at t = {t:.4g} s: kinetic energy {kin:.3g} J/m is "
+                              f"far above the {state.e_scale:.3g} J/m put in; dt = {model.dt:.4g} s, "
+                              f"critical {model.dt_critical:.4g} s")
     return out_v, out_w, out_e
 
 
@@ -320,7 +330,6 @@ def run(model: Model, state: State) -> xr.Dataset:
     for k, s in enumerate(snap_steps):
         snap_index.setdefault(int(s), []).append(k)
     progress = _Progress(int(ends[-1]) + 1, cfg["output"]["progress"])
-    scale = 0.0
     for end in ends:
         v, w, e = advance(model, state, int(end) + 1 - state.step)
         end = int(end)
@@ -329,13 +338,6 @@ def run(model: Model, state: State) -> xr.Dataset:
             with np.errstate(invalid="ignore"):
                 hist_v[k] = (model.members.astype(float) @ v) / counts[:, None]
             energies[k] = e
-            # an instability shows up as kinetic energy far above what was put in
-            scale = max(scale, abs(e[_int.W_BOUNDARY]) + abs(e[_int.W_BODY]),
-                        e[_int.KE_TRANS] * 1e-3)
-            kin = e[_int.KE_TRANS] + e[_int.KE_ROT]
-            if scale > 0 and kin > 1e3 * scale:
-                raise SimulationError(f"the run blew up at t = {end * model.dt:.4g} s: kinetic energy "
-                                      f"{kin:.3g} J/m far exceeds the work put in")
         for k in snap_index.get(end, []):
             snaps[k, :, 0:2] = state.pos  # positions at step end+1 differ by dt*v: negligible
             snaps[k, :, 2:4] = v

@@ -148,12 +148,15 @@ def max_eigenvalue(K, mass, inertia):
     return float(eigsh(S, k=1, which="LA", return_eigenvectors=False, tol=1e-8)[0])
 
 
-def contact_eigen_bound(mass, inertia, radius, kn, ks, z_max=6):
-    """Upper bound on the contacts' share of lambda_max (Gershgorin, z_max contacts per disc)."""
+def contact_eigen_bound(mass, kn, ks, z_max=6):
+    """Upper bound on the contacts' share of lambda_max of M^-1 K (Gershgorin).
+
+    A disc of mass m with z contacts has row sums at most 2 z (k_n + k_s) / m in
+    translation and 2 z k_s R^2 / I = 4 z k_s / m in rotation (I = m R^2 / 2).
+    """
     if kn <= 0 and ks <= 0:
         return 0.0
-    rot = np.max(radius ** 2 / inertia)
-    return float(2.0 * z_max * max(kn + ks, ks * rot * np.max(mass)) / np.min(mass))
+    return float(2.0 * z_max * (kn + 3.0 * ks) / np.min(mass))
 
 
 def critical_dt(lam_max, beta_k=0.0):

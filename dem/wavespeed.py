@@ -198,29 +198,27 @@ def dalembert_fixed_free(t, y, c, length, history, component=1):
 
 # ----------------------------------------------------------------------------- resonance
 
-def resonance(t, v, length, *, pad=8, rel_height=0.2, min_snr=15.0, f_min=None, f_max=None) -> Estimate:
+def resonance(t, v, length, *, pad=8, rel_height=0.2, min_snr=15.0, f_min=None, f_max=None,
+              max_asymmetry=1.5) -> Estimate:
     """Wave speed c = 4 L f from the fundamental f (Hz) of the free-surface velocity.
 
     t: (n,) s, uniform step dt; v: (n,) m/s; length: acoustic length L in m.
-    Spectrum: subtract the Hann-weighted mean, apply a Hann window, zero-pad to
-    ``pad`` x n and take |rfft|. Peak rule: among local maxima of |X| at f > 0 (and
-    within [f_min, f_max] if given) keep those with |X| >= ``rel_height`` x the band
-    maximum and peak/background >= ``min_snr`` (background = noise-floor rms per bin,
-    median|X| / sqrt(ln 2)); take the LOWEST. Without ``f_min`` a lowest peak below
-    2/T_record (T_record = n dt; fewer than 2 periods, main lobe merged with DC) is
-    refused rather than silently replaced by a harmonic. The peak is refined by a
-    parabola through ln|X| at the three padded bins around it (Gaussian interpolation).
+    Spectrum |X|: Hann-weighted mean removed, Hann window, zero-padded to ``pad`` x n.
+    Peak rule: the LOWEST local maximum at f > 0 (within [f_min, f_max] if given) with
+    |X| >= ``rel_height`` x band maximum and >= ``min_snr`` x noise floor (median|X| /
+    sqrt(ln 2)); refined by a parabola through ln|X| at its 3 bins. Refused (ValueError)
+    rather than silently taking a harmonic: a peak below 2/T_record (T_record = n dt)
+    unless f_min is given; content >= rel_height x peak below its main lobe; -6 dB
+    half-widths differing by more than ``max_asymmetry`` (a clean line has both 1/T).
 
-    Uncertainty (1 sigma, u_c = 4 L u_f)::
+    Uncertainty (1 sigma; u_c = 4 L u_f)::
 
-        u_f = sqrt( (0.005 W)^2 + (0.5 / (T_record rho))^2 )
+        u_f = sqrt((0.005 W)^2 + (0.5 / (T_record rho))^2)
 
-    W = -6 dB full width of the peak (>= 2/T_record, the Hann value for a steady tone,
-    so W carries the Rayleigh resolution 1/T_record and any broadening); 0.005 W bounds
-    the window-leakage bias of the interpolated peak (from the negative-frequency image
-    and neighbouring harmonics; <= 0.0075/T_record found by simulation for >= 2 periods).
-    rho = peak/background amplitude ratio; 0.5/(T rho) is the scatter of this estimator
-    in white noise (calibrated by Monte Carlo).
+    W = -6 dB full width of the peak (>= 2/T_record, the Hann width: the Rayleigh
+    resolution); 0.005 W bounds the leakage bias of the interpolated peak (simulated:
+    <= 0.0075/T for >= 2 periods); rho = peak / noise floor, and 0.5/(T rho) is the
+    Monte-Carlo scatter of this estimator in white noise.
     """
     t, v, dt = _series(t, v, what="resonance: v", min_samples=16)
     _not_flat(v, "resonance: v")
@@ -257,6 +255,13 @@ def resonance(t, v, length, *, pad=8, rel_height=0.2, min_snr=15.0, f_min=None, 
         raise ValueError(f"resonance: record too short: lowest spectral peak at {freqs[k]:.4g} Hz is "
                          f"below 2/T_record = {2.0 / T:.4g} Hz (record {T:.4g} s holds fewer than 2 "
                          "periods of it); lengthen the record or pass f_min")
+    below = band & (freqs < freqs[k] - 2.0 / T)
+    if np.any(below) and X[below].max() >= rel_height * X[k]:
+        fb = freqs[below][np.argmax(X[below])]
+        raise ValueError(f"resonance: unresolved low-frequency content: |X| at {fb:.4g} Hz, below the "
+                         f"main lobe of the lowest peak ({freqs[k]:.4g} Hz), reaches "
+                         f"{X[below].max() / X[k]:.2f} x that peak (fundamental merged with DC: "
+                         f"record {T:.4g} s too short, or a drift); lengthen the record or pass f_min")
     lx = np.log(np.maximum(X[k - 1:k + 2], np.finfo(float).tiny))
     f = (k + _parabolic(*lx)) * df
 
@@ -271,7 +276,14 @@ def resonance(t, v, length, *, pad=8, rel_height=0.2, min_snr=15.0, f_min=None, 
     def _cross(i, j):  # crossing of `half` between padded bins i and j
         return freqs[i] + (half - X[i]) * (freqs[j] - freqs[i]) / (X[j] - X[i]) if X[j] != X[i] else freqs[i]
 
-    width = _cross(right - 1, right) - _cross(left, left + 1) if left > 0 else 2.0 * (_cross(right - 1, right) - f)
+    f_hi = _cross(right - 1, right)
+    f_lo = _cross(left, left + 1) if left > 0 else 0.0
+    width = f_hi - f_lo
+    hw = (f - f_lo, f_hi - f)
+    if not min(hw) > 0 or max(hw) / min(hw) > max_asymmetry:
+        raise ValueError(f"resonance: distorted peak at {f:.4g} Hz: half-widths {hw[0]:.4g} / {hw[1]:.4g} Hz "
+                         f"(a clean line has both ~1/T_record = {1.0 / T:.4g} Hz); unresolved neighbouring "
+                         "components, e.g. a fundamental hidden by a too-short record")
     width = max(width, 2.0 / T)
     rho = float(X[k] / background) if background > 0 else math.inf
     u_sys = LEAKAGE_FRACTION * width
@@ -279,7 +291,7 @@ def resonance(t, v, length, *, pad=8, rel_height=0.2, min_snr=15.0, f_min=None, 
     u_f = math.hypot(u_sys, u_noise)
     info = {
         "f": f, "u_f": u_f, "u_f_leakage": u_sys, "u_f_noise": u_noise, "peak_width": width,
-        "rayleigh": 1.0 / T, "t_record": T, "n_periods": f * T, "snr": rho,
+        "rayleigh": 1.0 / T, "half_widths": hw, "t_record": T, "n_periods": f * T, "snr": rho,
         "candidate_peaks": freqs[good].tolist(), "length": length,
     }
     return Estimate(4.0 * length * f, 4.0 * length * u_f, "resonance", info)
@@ -406,7 +418,7 @@ def _first_pulse(v, min_fraction):
     return sg, a, ip, b
 
 
-def arrival_times_threshold(t, V, fraction=0.5, *, min_fraction=0.2) -> np.ndarray:
+def arrival_times_threshold(t, V, fraction=0.5, *, min_fraction=0.5) -> np.ndarray:
     """Arrival time (s) of the first pulse in each region by amplitude threshold.
 
     t: (n_time,) s; V: (n_time, n_regions) m/s. For region k the first pulse is the
@@ -434,7 +446,7 @@ def arrival_times_threshold(t, V, fraction=0.5, *, min_fraction=0.2) -> np.ndarr
     return out
 
 
-def arrival_times_xcorr(t, V, reference=0, *, min_fraction=0.2) -> np.ndarray:
+def arrival_times_xcorr(t, V, reference=0, *, min_fraction=0.5) -> np.ndarray:
     """Lag (s) of each region's first pulse relative to region ``reference`` by cross-correlation.
 
     Window (per region): the first pulse, from the last sample with sign*v <= 0 before
@@ -496,7 +508,7 @@ def time_of_flight(heights, arrivals, *, time_resolution=0.0, method="time_of_fl
     return Estimate(c, c * c * se, method, info)
 
 
-def tof_threshold(t, V, heights, fraction=0.5, *, min_fraction=0.2, use=None) -> Estimate:
+def tof_threshold(t, V, heights, fraction=0.5, *, min_fraction=0.5, use=None) -> Estimate:
     """Time-of-flight speed from threshold arrivals (arrival_times_threshold + time_of_flight).
 
     heights: (n_regions,) m above the driven layer; ``use``: indices or boolean mask of
@@ -511,7 +523,7 @@ def tof_threshold(t, V, heights, fraction=0.5, *, min_fraction=0.2, use=None) ->
     return est
 
 
-def tof_xcorr(t, V, heights, reference=0, *, min_fraction=0.2, use=None) -> Estimate:
+def tof_xcorr(t, V, heights, reference=0, *, min_fraction=0.5, use=None) -> Estimate:
     """Time-of-flight speed from cross-correlation lags (arrival_times_xcorr + time_of_flight).
 
     ``reference`` indexes V's columns (it need not be among ``use``); other arguments as

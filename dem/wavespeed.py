@@ -121,8 +121,11 @@ def _use_mask(use, n):
         if use.shape != (n,):
             raise ValueError(f"use: boolean mask of shape {use.shape}; need ({n},)")
         return use.copy()
+    idx = use.astype(int).ravel()
+    if np.any((idx < -n) | (idx >= n)):
+        raise ValueError(f"use: region indices {idx.tolist()} out of range for {n} regions")
     mask = np.zeros(n, dtype=bool)
-    mask[use.astype(int)] = True
+    mask[idx] = True
     return mask
 
 

@@ -237,3 +237,14 @@ def test_safe_wraps_value_errors_only():
     assert est.method == "resonance" and not est.ok and "flat" in est.info["error"]
     with pytest.raises(TypeError):
         ws.safe(ws.resonance, T)
+
+
+def test_region_selection_and_bad_indices():
+    c = 1460.0
+    V = ws.dalembert_fixed_free(T, HEIGHTS, c, L, half_sine())
+    est = ws.tof_xcorr(T, V, HEIGHTS, use=[1, 2, 4])
+    assert est.info["regions_used"] == [1, 2, 4] and est.value == pytest.approx(c, rel=1e-3)
+    with pytest.raises(ValueError, match="out of range"):
+        ws.tof_threshold(T, V, HEIGHTS, use=[0, 1, 9])
+    out = ws.all_estimates(T, V, HEIGHTS, L, free_surface_index=9)
+    assert "free_surface_index" in out["resonance"].info["error"]

@@ -1,0 +1,214 @@
+"""Quasi-static effective moduli of a bonded assembly (2D plane strain, per unit depth).
+
+Method (direct linear solve of the bond network, no dynamics):
+
+1. Impose a small homogeneous macroscopic strain E on the cell. Every bond's
+   relative displacement is E . d_b + (u~_j - u~_i), with d_b the minimum-image
+   branch vector (so bonds across the periodic sides see the cell's strain) and u~
+   the non-affine fluctuation, periodic in x.
+2. Particles in the bottom and top boundary layers (within ``layer`` of the sample's
+   ends) follow the affine field exactly (u~ = 0); all other translations and every
+   rotation relax: K_ff u~_f = -f_f(E). Rotations are pure fluctuations.
+3. The Love-Weber average stress over the cell area A = W x H:
+   sigma = (1/A) sum_b f_b (x) d_b, with f_b the force on disc j of bond b.
+
+Three strain states (exx, eyy, and shear exy = eyx) give the 2D stiffness matrix in
+Voigt form [sxx, syy, sxy] = C [exx, eyy, 2 exy]. Its isotropic fit gives the Lame
+constants lambda = C12 and mu = C33 (or (C11 - C12)/2), the P-wave modulus along the
+column M = C22, and c_static = sqrt(M / rho_eff) with rho_eff = particle mass / A.
+For plane strain these lambda, mu are the 3D Lame constants, so E = mu (3 lambda +
+2 mu) / (lambda + mu), nu = lambda / (2 (lambda + mu)) and Eq. 3 with them gives
+sqrt(M / rho) exactly (see docs/homogenisation.md).
+"""
+from __future__ import annotations
+
+import numpy as np
+import scipy.sparse as sp
+import scipy.sparse.linalg as spla
+import xarray as xr
+
+from . import kernels as _k
+from . import provenance
+from . import system as _sys
+
+STRAINS = ("exx", "eyy", "exy")
+
+
+def _bond_matrices(pos, width, table):
+    """Per-bond B (4x6, dofs x, y, theta of i then j) and D (4x4) at the reference state."""
+    mask = table.active.astype(bool)
+    i, j, bp = table.i[mask], table.j[mask], table.bp[mask]
+    d = _sys.branch(pos, width, i, j)
+    L = np.hypot(d[:, 0], d[:, 1])
+    n = d / L[:, None]
+    t = np.column_stack([-n[:, 1], n[:, 0]])
+    nb = i.size
+    B = np.zeros((nb, 4, 6))
+    B[:, 0, 0:2], B[:, 0, 3:5] = -n, n
+    B[:, 1, 2], B[:, 1, 5] = 1.0, -1.0
+    for r, own in ((2, 2), (3, 5)):
+        B[:, r, 0:2] = t / L[:, None]
+        B[:, r, 3:5] = -t / L[:, None]
+        B[:, r, own] = 1.0
+    D = np.zeros((nb, 4, 4))
+    D[:, 0, 0] = bp[:, _k.KN]
+    D[:, 1, 1] = bp[:, _k.KR]
+    D[:, 2, 2] = bp[:, _k.A11]
+    D[:, 2, 3] = D[:, 3, 2] = bp[:, _k.A12]
+    D[:, 3, 3] = bp[:, _k.A22]
+    return i, j, d, B, D
+
+
+def solve_strain(pos, radius, width, table, strain, layer=None, boundary=None, window=None,
+                 hold_rotation=True):
+    """Relax the network under macroscopic ``strain`` (2x2); returns (stress 2x2, u~, theta).
+
+    ``boundary``: boolean mask of particles held affine; default: the bottom and top
+    layers of thickness ``layer`` (default 2 radii) — the sample's free ends.
+    ``window``: (y_lo, y_hi) of the averaging window; the stress is the sum over bonds
+    whose midpoint lies in it, divided by W (y_hi - y_lo). Default: the sample minus
+    the boundary layers, so the affine ends and the free surfaces do not bias it;
+    ``"all"``: every bond over W x H (``cell_area``).
+    ``hold_rotation``: boundary discs also take the macroscopic rotation (default);
+    if False their rotations relax, every disc is then in moment equilibrium and the
+    all-bond average stress is exactly symmetric.
+    """
+    n = pos.shape[0]
+    strain = np.asarray(strain, dtype=float)
+    i, j, d, B, D = _bond_matrices(pos, width, table)
+    layer = 2.0 * radius.max() if layer is None else layer
+    y = pos[:, 1]
+    if boundary is None:
+        boundary = (y < y.min() + layer) | (y > y.max() - layer)
+    if window is None:
+        window = (y.min() + layer, y.max() - layer)
+    elif isinstance(window, str) and window == "all":
+        h = (y + radius).max() - (y - radius).min()
+        window = ((y - radius).min(), (y - radius).min() + h)
+    # affine relative displacement of each bond, as generalised strains q_aff = B_du . (E d)
+    du_aff = d @ strain.T
+    q_aff = np.einsum("bkl,bl->bk", B[:, :, 3:5], du_aff)
+    dofs = np.column_stack([3 * i, 3 * i + 1, 3 * i + 2, 3 * j, 3 * j + 1, 3 * j + 2])
+    Ke = np.einsum("bki,bkl,blj->bij", B, D, B)
+    K = sp.coo_matrix((Ke.ravel(), (np.repeat(dofs, 6, 1).ravel(), np.tile(dofs, (1, 6)).ravel())),
+                      shape=(3 * n, 3 * n)).tocsr()
+    fe = np.einsum("bki,bkl,bl->bi", B, D, q_aff)       # generalised force of the affine field
+    f = np.zeros(3 * n)
+    np.add.at(f, dofs.ravel(), fe.ravel())
+    # boundary discs are fully affine: no fluctuation, rotation = the macroscopic rotation
+    b_idx = np.flatnonzero(boundary)
+    fixed = np.zeros(3 * n, bool)
+    fixed[3 * b_idx] = fixed[3 * b_idx + 1] = True
+    u = np.zeros(3 * n)
+    if hold_rotation:
+        fixed[3 * b_idx + 2] = True
+        u[3 * b_idx + 2] = 0.5 * (strain[1, 0] - strain[0, 1])
+    # a disc with no bonds has no stiffness: hold it (it carries no stress either)
+    fixed |= K.diagonal() <= 0
+    free = ~fixed
+    if free.any():
+        Kff = K[free][:, free]
+        rhs = -f[free] - K[free][:, fixed] @ u[fixed]
+        # Detached clusters and mechanisms make K singular; a relative 1e-10 on the diagonal
+        # (per dof, so rotations and translations are treated alike) fixes their zero modes
+        # without touching the stiff part of the answer.
+        reg = sp.diags(1e-10 * Kff.diagonal())
+        u[free] = spla.spsolve((Kff + reg).tocsc(), rhs)
+    uu = u.reshape(n, 3)
+    # bond forces from total generalised strains q = q_aff + B u~
+    ue = uu[np.column_stack([i, i, i, j, j, j]), np.tile([0, 1, 2], (1, 2))]
+    q = q_aff + np.einsum("bki,bi->bk", B, ue)
+    g = np.einsum("bkl,bl->bk", D, q)                    # (F_n, M_r, g_i, g_j)
+    L = np.hypot(d[:, 0], d[:, 1])
+    nvec = d / L[:, None]
+    tvec = np.column_stack([-nvec[:, 1], nvec[:, 0]])
+    f_j = -g[:, 0:1] * nvec + ((g[:, 2] + g[:, 3]) / L)[:, None] * tvec   # force on disc j
+    # Love-Weber: the force the bond transmits is -f_j on j (tension positive); sigma = sum t (x) d / A
+    traction = -f_j
+    mid = pos[i, 1] + 0.5 * d[:, 1]
+    inside = (mid >= window[0]) & (mid < window[1])
+    area = width * (window[1] - window[0])
+    stress = np.einsum("ka,kb->ab", traction[inside], d[inside]) / area
+    return stress, uu[:, :2], uu[:, 2]
+
+
+def cell_area(pos, radius, width):
+    """W x H with H from the lowest disc's bottom to the highest disc's top."""
+    h = (pos[:, 1] + radius).max() - (pos[:, 1] - radius).min()
+    return float(width * h)
+
+
+def stiffness_matrix(pos, radius, width, table, eps=1e-6, **kw):
+    """2D Voigt stiffness C (3x3) from three strain states; also the raw stresses."""
+    cases = {"exx": [[eps, 0], [0, 0]], "eyy": [[0, 0], [0, eps]],
+             "exy": [[0, eps / 2], [eps / 2, 0]]}
+    C = np.zeros((3, 3))
+    stresses = {}
+    for col, (name, e) in enumerate(cases.items()):
+        s, _, _ = solve_strain(pos, radius, width, table, e, **kw)
+        stresses[name] = s
+        C[:, col] = [s[0, 0] / eps, s[1, 1] / eps, 0.5 * (s[0, 1] + s[1, 0]) / eps]
+    return C, stresses
+
+
+def isotropic_fit(C):
+    """(lambda, mu, anisotropy): least-squares isotropic fit to the Voigt matrix.
+
+    Rows: C11 = C22 = lambda + 2 mu, C12 = C21 = lambda, C33 = mu; anisotropy is
+    |C - C_iso| / |C| (0 for an isotropic network).
+    """
+    A = np.array([[1, 2], [1, 2], [1, 0], [1, 0], [0, 1]], dtype=float)
+    b = np.array([C[0, 0], C[1, 1], C[0, 1], C[1, 0], C[2, 2]])
+    lam, mu = np.linalg.lstsq(A, b, rcond=None)[0]
+    iso = np.array([[lam + 2 * mu, lam, 0], [lam, lam + 2 * mu, 0], [0, 0, mu]])
+    aniso = float(np.linalg.norm(C - iso) / np.linalg.norm(C))
+    return float(lam), float(mu), aniso
+
+
+def effective_moduli(pos, radius, width, table, mass, **kw) -> dict:
+    C, stresses = stiffness_matrix(pos, radius, width, table, **kw)
+    lam, mu, aniso = isotropic_fit(C)
+    area = cell_area(pos, radius, width)
+    rho_eff = float(mass.sum() / area)
+    M = float(C[1, 1])
+    E = mu * (3 * lam + 2 * mu) / (lam + mu) if lam + mu != 0 else np.nan
+    nu = lam / (2 * (lam + mu)) if lam + mu != 0 else np.nan
+    asym = max(abs(s[0, 1] - s[1, 0]) / max(np.abs(s).max(), 1e-300) for s in stresses.values())
+    return {"C": C, "lambda": lam, "mu": mu, "M": M, "M_iso": lam + 2 * mu, "E": E, "nu": nu,
+            "rho_eff": rho_eff, "area": area, "anisotropy": aniso, "stress_asymmetry": asym,
+            "c_static": float(np.sqrt(M / rho_eff)) if M > 0 else np.nan}
+
+
+def dynamic_modulus(c, rho_eff):
+    """M = rho_eff c^2 from a measured wave speed."""
+    return rho_eff * c ** 2
+
+
+def to_dataset(res: dict, cfg: dict | None = None) -> xr.Dataset:
+    v = lambda x, u, ln: ((), float(x), {"units": u, "long_name": ln})
+    ds = xr.Dataset({
+        "C": (("voigt_row", "voigt_col"), res["C"],
+              {"units": "Pa", "long_name": "2D plane-strain stiffness [sxx, syy, sxy] = C [exx, eyy, 2exy]"}),
+        "lambda_": v(res["lambda"], "Pa", "isotropic fit: Lame lambda (plane strain)"),
+        "mu": v(res["mu"], "Pa", "isotropic fit: shear modulus mu"),
+        "M": v(res["M"], "Pa", "P-wave modulus along the column, C22"),
+        "M_iso": v(res["M_iso"], "Pa", "isotropic-fit P-wave modulus lambda + 2 mu"),
+        "E": v(res["E"], "Pa", "Young's modulus from (lambda, mu), 3D relations (plane strain)"),
+        "nu": v(res["nu"], "1", "Poisson's ratio from (lambda, mu)"),
+        "rho_eff": v(res["rho_eff"], "kg m-3", "particle mass per sample area (per unit depth)"),
+        "area": v(res["area"], "m2", "cell area W x H used for averaging"),
+        "anisotropy": v(res["anisotropy"], "1", "|C - C_iso| / |C|"),
+        "stress_asymmetry": v(res["stress_asymmetry"], "1", "max |s_xy - s_yx| / max |s|"),
+        "c_static": v(res["c_static"], "m s-1", "quasi-static P-wave speed sqrt(M / rho_eff)"),
+    }, coords={"voigt_row": ("voigt_row", ["xx", "yy", "xy"], {"units": "1", "long_name": "stress component"}),
+               "voigt_col": ("voigt_col", ["xx", "yy", "2xy"], {"units": "1", "long_name": "strain component"})})
+    ds.attrs.update(provenance.attrs(cfg or {}, method="direct linear solve, affine boundary layers, Love-Weber"))
+    return ds
+
+
+def homogenise_config(cfg: dict) -> xr.Dataset:
+    """Build the assembly and bonds of a run config and return its effective moduli."""
+    from .simulate import build
+    model, state = build(cfg)
+    res = effective_moduli(state.pos, model.radius, model.width, model.bonds, model.mass)
+    return to_dataset(res, model.cfg)

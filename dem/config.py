@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import copy
 import json
+import re
 from importlib import resources
 from pathlib import Path
 
@@ -33,6 +34,20 @@ DEFAULTS = {
     "output": {"interval": 1.0e-7, "snapshots": [],
                "regions": {"n": 6, "thickness": 4.0e-3, "bands": None}, "progress": True},
 }
+
+
+class _Loader(yaml.SafeLoader):
+    """PyYAML follows YAML 1.1, where 1e-5 and 5.5e10 are strings; read them as numbers."""
+
+
+_Loader.add_implicit_resolver(
+    "tag:yaml.org,2002:float",
+    re.compile(r"""^(?:[-+]?(?:[0-9][0-9_]*)\.[0-9_]*(?:[eE][-+]?[0-9]+)?
+                  |[-+]?(?:[0-9][0-9_]*)(?:[eE][-+]?[0-9]+)
+                  |\.[0-9_]+(?:[eE][-+]?[0-9]+)?
+                  |[-+]?\.(?:inf|Inf|INF)
+                  |\.(?:nan|NaN|NAN))$""", re.X),
+    list("-+0123456789."))
 
 
 class ConfigError(ValueError):
@@ -110,13 +125,28 @@ def resolve(cfg: dict | None = None) -> dict:
     return full
 
 
-def load(path) -> dict:
-    """Read a YAML config file and resolve it."""
+def load_raw(path, _seen=()) -> dict:
+    """Read a YAML config; an ``include: other.yaml`` key (relative to this file) is read
+    first and this file's values are merged over it."""
     path = Path(path)
     if not path.is_file():
         raise ConfigError(f"config file {path} does not exist")
+    if path.resolve() in _seen:
+        raise ConfigError(f"config file {path}: include loop")
     try:
-        data = yaml.safe_load(path.read_text())
+        data = yaml.load(path.read_text(), Loader=_Loader) or {}
     except yaml.YAMLError as exc:
         raise ConfigError(f"config file {path} is not valid YAML: {exc}") from exc
-    return resolve(data or {})
+    if not isinstance(data, dict):
+        raise ConfigError(f"config file {path}: top level must be a mapping")
+    inc = data.pop("include", None)
+    if inc is not None:
+        if not isinstance(inc, str):
+            raise ConfigError(f"config field include = {inc!r} in {path}: must be a file name")
+        data = merge(load_raw(path.parent / inc, _seen + (path.resolve(),)), data)
+    return data
+
+
+def load(path) -> dict:
+    """Read a YAML config file (following ``include``) and resolve it."""
+    return resolve(load_raw(path))

@@ -1,0 +1,14 @@
+# The default study: Trent (1989) reproduced and linked to the continuum.
+# Validated against workflow/schemas/config.schema.yaml. SI units.
+results: results                 # output folder
+seeds: [0, 1, 2, 3, 4]           # assemblies (one random packing per seed)
+estimator: resonance             # the paper's method, used for calibration
+figures: [4, 6, 8, 10, 11, 12]   # paper experiments to run (config/paper/figNN.yaml)
+calibrations: [two_parameter, one_parameter]
+calibration:
+  alpha_bounds: [0.05, 1.0]      # search interval for the bond half-width
+paper_configs: config/paper      # where figNN.yaml live
+snapshot_seed: 0                 # the seed drawn in the figures
+continuum:
+  enabled: true
+  mesh_size: 5.0e-4              # m, P1 triangles

@@ -1,0 +1,24 @@
+# Shared choices of the paper study (SI units). Each figNN.yaml adds its own settings.
+# Values the paper does not give are chosen here and justified in docs/calibration.md.
+assembly:
+  source: random          # dem.assembly.random_assembly: 270 discs, R = 1 mm, 32 mm long
+  random: {n: 270, radius: 1.0e-3, length: 32.0e-3}
+material:
+  density: 2400.0         # kg/m^3; replaced by the calibrated value in the workflow
+bonds:
+  alpha: 0.9              # bond half-width; replaced by the calibrated value in the workflow
+  poisson: 0.18
+  fracture: "off"         # the paper's runs: initial damage only, no growth
+contacts:
+  enabled: true
+drive:
+  - name: bottom
+    select: {lowest: 20}  # "the lowermost 20 particles"
+    components: [vx, vy, omega]
+    history: {shape: square, velocity: [0.0, -10.0], duration: 5.0e-5}   # 10 m/s down, 50 us
+time:
+  t_end: 6.0e-4
+  safety: 0.5
+output:
+  interval: 2.0e-7
+  regions: {n: 6, thickness: 4.0e-3}

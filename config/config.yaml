@@ -2,7 +2,7 @@
 # Validated against workflow/schemas/config.schema.yaml. SI units.
 results: results                 # output folder
 seeds: [0, 1, 2, 3, 4]           # assemblies (one random packing per seed)
-estimator: resonance             # the paper's method, used for calibration
+estimator: cycle_count           # the paper's method (3 complete cycles), used for calibration
 figures: [4, 6, 8, 10, 11, 12]   # paper experiments to run (config/paper/figNN.yaml)
 calibrations: [two_parameter, one_parameter]
 calibration:

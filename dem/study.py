@@ -71,15 +71,21 @@ def acoustic_length(ds) -> float:
     return float((y + r).max() - y[driven].mean())
 
 
-def measure(ds, estimators=wavespeed.ESTIMATORS) -> dict:
+# The paper's reading of Fig. 8: three complete cycles from the first extremum.
+ESTIMATOR_OPTIONS = {"cycle_count": {"n_cycles": 3}}
+
+
+def measure(ds, estimators=wavespeed.ESTIMATORS, options=None) -> dict:
     """All wave-speed estimates of one run: {name: Estimate}. Heights are measured from the
-    driven layer's centre line; the free-surface band is the last region."""
+    driven layer's centre line; the free-surface band is the last region. ``options``
+    default to ESTIMATOR_OPTIONS (cycle count over 3 cycles, as the paper)."""
     t = ds["time"].values
     V = ds["vy"].values
     driven = ds["driven_set"].values >= 0
     y_drive = float(ds["y0"].values[driven].mean()) if driven.any() else 0.0
     heights = ds["region_height"].values - y_drive
-    est = wavespeed.all_estimates(t, V, heights, sample_length(ds))
+    est = wavespeed.all_estimates(t, V, heights, sample_length(ds),
+                                  options=ESTIMATOR_OPTIONS if options is None else options)
     return {k: est[k] for k in estimators}
 
 
@@ -101,43 +107,196 @@ def _root(fn, lo, hi):
     return brentq(fn, lo, hi, xtol=1e-3), True
 
 
-def calibrate(figs: dict, seeds, estimator="resonance", assemblies=None,
-              alpha_bounds=(0.05, 1.0), log=print) -> dict:
+def calibrate(figs: dict, seeds, estimator="cycle_count", assemblies=None,
+              alpha_bounds=(0.05, 1.0), alpha0=0.9, log=print) -> dict:
     """Both calibrations of the paper's missing parameters; ``figs`` = {8, 11, 12: raw config}.
 
-    two_parameter: alpha from c(Fig 12)/c(Fig 11) = 1150/1440 (independent of rho and E),
-    then rho so that Fig 8 averages 1460 m/s. one_parameter: rho = 2400 kg/m^3 and alpha so
-    that Fig 8 averages 1460 m/s. Seed-averaged, with the paper's estimator (resonance).
+    two_parameter: alpha from c(Fig 12)/c(Fig 11) = 1150/1440, then rho so that Fig 8
+    averages 1460 m/s. The ratio does not depend on rho for a linear model, but the
+    pulse length and record are fixed in seconds, so the ratio is evaluated at a density
+    that already gives paper-like speeds (one Fig 8 pass at ``alpha0``).
+    one_parameter: rho = 2400 kg/m^3 and alpha so that Fig 8 averages 1460 m/s.
+    Seed averages skip estimates that failed (NaN); c ~ rho^-1/2 exactly, so each rho
+    step is one evaluation.
     """
     table = paper_table()
     target_ratio = table[12]["paper_m_s"] / table[11]["paper_m_s"]
     target8 = table[8]["paper_m_s"]
     history = []
 
+    def mean_speed(fig, alpha, rho):
+        c = _speeds(figs[fig], alpha, rho, seeds, estimator, assemblies)
+        if not np.isfinite(c).any():
+            raise RuntimeError(f"calibration: every seed's {estimator} estimate failed for "
+                               f"Fig. {fig} at alpha = {alpha}, rho = {rho}")
+        return float(np.nanmean(c)), c
+
+    c8, _ = mean_speed(8, alpha0, RHO_EQ3)
+    rho_ref = RHO_EQ3 * (c8 / target8) ** 2
+    history.append({"what": "fig8_speed", "alpha": alpha0, "density": RHO_EQ3, "value": c8})
+    log(f"  alpha0 = {alpha0}: c(Fig 8, rho = 2400) = {c8:.1f} m/s -> reference rho {rho_ref:.0f}")
+
     def ratio(alpha):
-        c11 = _speeds(figs[11], alpha, RHO_EQ3, seeds, estimator, assemblies)
-        c12 = _speeds(figs[12], alpha, RHO_EQ3, seeds, estimator, assemblies)
-        r = float(np.mean(c12 / c11))
-        history.append({"what": "ratio_12_11", "alpha": alpha, "value": r})
+        _, c11 = mean_speed(11, alpha, rho_ref)
+        _, c12 = mean_speed(12, alpha, rho_ref)
+        r = float(np.nanmean(c12 / c11))
+        history.append({"what": "ratio_12_11", "alpha": alpha, "density": rho_ref, "value": r})
         log(f"  alpha = {alpha:.4f}: c12/c11 = {r:.4f} (target {target_ratio:.4f})")
         return r - target_ratio
 
     def speed8(alpha):
-        c = float(np.mean(_speeds(figs[8], alpha, RHO_EQ3, seeds, estimator, assemblies)))
-        history.append({"what": "fig8_speed_rho2400", "alpha": alpha, "value": c})
+        c, _ = mean_speed(8, alpha, RHO_EQ3)
+        history.append({"what": "fig8_speed", "alpha": alpha, "density": RHO_EQ3, "value": c})
         log(f"  alpha = {alpha:.4f}: c(Fig 8, rho = 2400) = {c:.1f} m/s (target {target8:.0f})")
         return c - target8
 
     lo, hi = alpha_bounds
     alpha2, matched2 = _root(ratio, lo, hi)
-    c8 = float(np.mean(_speeds(figs[8], alpha2, RHO_EQ3, seeds, estimator, assemblies)))
-    rho2 = RHO_EQ3 * (c8 / target8) ** 2       # c ~ rho^-1/2 exactly for the linear model
+    c8b, _ = mean_speed(8, alpha2, rho_ref)
+    rho2 = rho_ref * (c8b / target8) ** 2
+    log(f"  two_parameter: alpha = {alpha2:.4f}, rho = {rho2:.0f} kg/m^3")
     alpha1, matched1 = _root(speed8, lo, hi)
+    log(f"  one_parameter: alpha = {alpha1:.4f}, rho = 2400 kg/m^3")
     return {
         "estimator": estimator, "seeds": [int(s) for s in seeds],
         "two_parameter": {"alpha": float(alpha2), "density": float(rho2),
                           "ratio_target": target_ratio, "matched": matched2,
-                          "fig8_speed_at_2400": c8},
+                          "reference_density": float(rho_ref)},
         "one_parameter": {"alpha": float(alpha1), "density": RHO_EQ3, "matched": matched1},
         "history": history,
     }
+
+
+# --- per-run speeds and the collected dataset -------------------------------------------
+def speed_dataset(run) -> "xr.Dataset":
+    """Wave speeds (every estimator) and topology of one run, as a small Dataset."""
+    import xarray as xr
+
+    from . import topology
+    est = measure(run)
+    names = list(est)
+    n = run.sizes["particle"]
+    i, j = run["bond_i"].values, run["bond_j"].values
+    topo = topology.report(n, i, j)
+    length = sample_length(run)
+    width = float(run.attrs["width"])
+    rho_eff = float(run["mass"].values.sum() / (width * length)) if width > 0 else math.nan
+    scalar = lambda v, u, ln: ((), float(v), {"units": u, "long_name": ln})
+    ds = xr.Dataset(
+        {"wave_speed": ("estimator", [est[k].value for k in names],
+                        {"units": "m s-1", "long_name": "macroscopic longitudinal wave speed"}),
+         "wave_speed_uncertainty": ("estimator", [est[k].uncertainty for k in names],
+                                    {"units": "m s-1", "long_name": "one-sigma uncertainty of the wave speed"}),
+         "bond_count": scalar(len(i), "1", "number of bonds"),
+         "coordination": scalar(2.0 * len(i) / n, "1", "mean coordination number 2 B / N"),
+         "detached": scalar(len(topo["detached"]), "1", "particles with no bond"),
+         "small_clusters": scalar(len(topo["cluster_sizes"]), "1",
+                                  "bonded clusters not connected to the largest one"),
+         "sample_length": scalar(length, "m", "sample length L used by the estimators"),
+         "acoustic_length": scalar(acoustic_length(run), "m",
+                                   "free surface to driven-layer centre line"),
+         "rho_eff": scalar(rho_eff, "kg m-3", "particle mass per sample area"),
+         "density": scalar(run.attrs["param.material.density"], "kg m-3", "disc density"),
+         "alpha": scalar(run.attrs["param.bonds.alpha"], "1", "bond half-width alpha")},
+        coords={"estimator": ("estimator", names, {"units": "1", "long_name": "wave-speed estimator"})},
+        attrs={k: run.attrs[k] for k in ("code_version", "calibration", "figure", "seed")
+               if k in run.attrs})
+    ds.attrs["estimator_errors"] = "; ".join(f"{k}: {est[k].info['error']}" for k in names
+                                             if "error" in est[k].info)
+    return ds
+
+
+def collect(files: dict, cals, figs, seeds) -> "xr.Dataset":
+    """Stack per-run speed datasets {(cal, fig, seed): path} into calibration x figure x seed x estimator."""
+    import xarray as xr
+
+    from continuum.elastic import eq3_speed
+    from .io import read_netcdf
+    figs = [int(f) for f in figs]
+    per = {key: read_netcdf(p) for key, p in files.items()}
+    first = next(iter(per.values()))
+    est = list(first["estimator"].values)
+    shape4 = (len(cals), len(figs), len(seeds), len(est))
+    speed = np.full(shape4, np.nan)
+    unc = np.full(shape4, np.nan)
+    scalars = ("bond_count", "coordination", "detached", "small_clusters", "rho_eff", "alpha",
+               "density", "sample_length", "acoustic_length")
+    sc = {k: np.full(shape4[:3], np.nan) for k in scalars}
+    for (c, f, s), d in per.items():
+        idx = (cals.index(c), figs.index(int(f)), list(seeds).index(int(s)))
+        speed[idx] = d["wave_speed"].values
+        unc[idx] = d["wave_speed_uncertainty"].values
+        for k in scalars:
+            sc[k][idx] = float(d[k])
+    table = paper_table()
+    paper = np.array([table[f]["paper_m_s"] for f in figs])
+    E = np.array([table[f]["modulus"] for f in figs])
+    eq3 = np.array([eq3_speed(e, NU_EQ3, RHO_EQ3) for e in E])
+    dims4 = ("calibration", "figure", "seed", "estimator")
+    dims3 = dims4[:3]
+    ds = xr.Dataset(
+        {"wave_speed": (dims4, speed, {"units": "m s-1", "long_name": "macroscopic longitudinal wave speed"}),
+         "wave_speed_uncertainty": (dims4, unc, {"units": "m s-1", "long_name": "one-sigma estimator uncertainty"}),
+         **{k: (dims3, sc[k], dict(first[k].attrs)) for k in scalars},
+         "paper_speed": ("figure", paper, {"units": "m s-1", "long_name": "wave speed reported by Trent (1989)"}),
+         "bond_modulus": ("figure", E, {"units": "Pa", "long_name": "bond material Young's modulus"}),
+         "eq3_speed": ("figure", eq3, {"units": "m s-1",
+                                       "long_name": "Eq. 3 speed of the bond material (nu 0.18, rho 2400 kg/m3)"})},
+        coords={"calibration": ("calibration", list(cals), {"units": "1", "long_name": "calibration route"}),
+                "figure": ("figure", figs, {"units": "1", "long_name": "figure number in Trent (1989)"}),
+                "seed": ("seed", [int(s) for s in seeds], {"units": "1", "long_name": "assembly seed"}),
+                "estimator": ("estimator", est, {"units": "1", "long_name": "wave-speed estimator"})},
+        attrs={"code_version": first.attrs.get("code_version", "unknown"),
+               "length_convention": "L = sample length (32 mm), as the paper"})
+    return ds
+
+
+TABLE_COLUMNS = ("figure", "calibration", "estimator", "paper_m_s", "mean_m_s", "std_m_s",
+                 "n_seeds", "rel_error", "bond_count", "coordination", "detached",
+                 "eq3_bond_m_s", "eq3_over_mean", "alpha", "density_kg_m3")
+
+
+def table_rows(ds) -> list:
+    """One row per figure x calibration x estimator, as in wave_speeds.csv."""
+    rows = []
+    for c in ds["calibration"].values:
+        for f in ds["figure"].values:
+            for e in ds["estimator"].values:
+                v = ds["wave_speed"].sel(calibration=c, figure=f, estimator=e).values
+                ok = v[np.isfinite(v)]
+                sub = ds.sel(calibration=c, figure=f)
+                mean = float(ok.mean()) if ok.size else math.nan
+                paper = float(sub["paper_speed"])
+                eq3 = float(sub["eq3_speed"])
+                rows.append({
+                    "figure": int(f), "calibration": str(c), "estimator": str(e),
+                    "paper_m_s": paper, "mean_m_s": mean,
+                    "std_m_s": float(ok.std(ddof=1)) if ok.size > 1 else math.nan,
+                    "n_seeds": int(ok.size),
+                    "rel_error": mean / paper - 1 if np.isfinite(paper) else math.nan,
+                    "bond_count": float(sub["bond_count"].mean()),
+                    "coordination": float(sub["coordination"].mean()),
+                    "detached": float(sub["detached"].mean()),
+                    "eq3_bond_m_s": eq3, "eq3_over_mean": eq3 / mean if mean else math.nan,
+                    "alpha": float(sub["alpha"].mean()), "density_kg_m3": float(sub["density"].mean())})
+    return rows
+
+
+def write_table(rows, csv_path, md_path):
+    """CSV and a Markdown twin; written to temporary files and renamed."""
+    import os
+    fmt = lambda v: ("" if isinstance(v, float) and math.isnan(v) else
+                     f"{v:.4g}" if isinstance(v, float) else str(v))
+    tmp = str(csv_path) + ".tmp"
+    with open(tmp, "w", newline="") as fh:
+        w = csv.DictWriter(fh, TABLE_COLUMNS)
+        w.writeheader()
+        for r in rows:
+            w.writerow({k: fmt(r[k]) for k in TABLE_COLUMNS})
+    os.replace(tmp, csv_path)
+    lines = ["| " + " | ".join(TABLE_COLUMNS) + " |", "|" + "---|" * len(TABLE_COLUMNS)]
+    lines += ["| " + " | ".join(fmt(r[k]) for k in TABLE_COLUMNS) + " |" for r in rows]
+    tmp = str(md_path) + ".tmp"
+    with open(tmp, "w") as fh:
+        fh.write("\n".join(lines) + "\n")
+    os.replace(tmp, md_path)

@@ -1,0 +1,23 @@
+# bondwave: Trent (1989) reproduced, then linked to the continuum.
+# Data flow: assembly -> calibration -> DEM run -> wave speed -> collected dataset ->
+#            tables, figures and report; DEM -> effective moduli -> FEM run -> comparison.
+from snakemake.utils import min_version, validate
+
+min_version("8.0")
+
+configfile: "config/config.yaml"
+validate(config, "workflow/schemas/config.schema.yaml")
+
+include: "workflow/rules/common.smk"
+include: "workflow/rules/assembly.smk"
+include: "workflow/rules/dem.smk"
+include: "workflow/rules/paper.smk"
+include: "workflow/rules/continuum.smk"
+
+
+rule all:
+    input:
+        paper_outputs(),
+        continuum_outputs(),
+        f"{RES}/report.md",
+    default_target: True

@@ -1,0 +1,22 @@
+# Shared names and helpers for the rules.
+RES = config["results"]
+SEEDS = [int(s) for s in config["seeds"]]
+FIGS = [f"{int(f):02d}" for f in config["figures"]]
+CALS = list(config["calibrations"])
+PAPER_CFG = config["paper_configs"]
+SNAP_SEED = int(config.get("snapshot_seed", SEEDS[0]))
+if SNAP_SEED not in SEEDS:
+    raise ValueError(f"config field snapshot_seed = {SNAP_SEED}: must be one of seeds {SEEDS}")
+CONTINUUM = bool(config.get("continuum", {}).get("enabled", True))
+DAMPED = [f for f in FIGS if f in ("04", "06")]
+UNDAMPED = [f for f in FIGS if f not in ("04", "06")]
+
+wildcard_constraints:
+    fig=r"\d\d",
+    seed=r"\d+",
+    cal="two_parameter|one_parameter",
+
+
+def runs(cal="{cal}", figs=None, seeds=None, kind="runs", ext="nc"):
+    return expand(f"{RES}/{kind}/{{cal}}/fig{{fig}}/seed{{seed}}.{ext}", cal=cal,
+                  fig=figs or FIGS, seed=seeds or SEEDS)

@@ -1,0 +1,2 @@
+def continuum_outputs():
+    return []

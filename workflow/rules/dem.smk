@@ -1,0 +1,42 @@
+rule calibrate:
+    """Identify alpha and rho from the paper's own speeds (docs/calibration.md)."""
+    input:
+        assemblies=expand(f"{RES}/assemblies/seed{{seed}}.csv", seed=SEEDS),
+        configs=expand(f"{PAPER_CFG}/fig{{fig}}.yaml", fig=["08", "11", "12"]),
+    output:
+        f"{RES}/paper/calibration.json",
+    params:
+        seeds=SEEDS,
+        estimator=config["estimator"],
+        bounds=config.get("calibration", {}).get("alpha_bounds", [0.05, 1.0]),
+        folder=PAPER_CFG,
+    log:
+        f"{RES}/logs/calibrate.log",
+    script:
+        "../scripts/calibrate.py"
+
+
+rule dem_run:
+    """One DEM run: a paper figure, a calibration, a seed."""
+    input:
+        cal=f"{RES}/paper/calibration.json",
+        assembly=f"{RES}/assemblies/seed{{seed}}.csv",
+        config=f"{PAPER_CFG}/fig{{fig}}.yaml",
+    output:
+        f"{RES}/runs/{{cal}}/fig{{fig}}/seed{{seed}}.nc",
+    log:
+        f"{RES}/logs/runs/{{cal}}_fig{{fig}}_seed{{seed}}.log",
+    script:
+        "../scripts/dem_run.py"
+
+
+rule wave_speed:
+    """Every estimator on one run's region histories."""
+    input:
+        f"{RES}/runs/{{cal}}/fig{{fig}}/seed{{seed}}.nc",
+    output:
+        f"{RES}/speeds/{{cal}}/fig{{fig}}/seed{{seed}}.nc",
+    log:
+        f"{RES}/logs/speeds/{{cal}}_fig{{fig}}_seed{{seed}}.log",
+    script:
+        "../scripts/wave_speed.py"

@@ -1,0 +1,97 @@
+def paper_outputs():
+    out = [f"{RES}/paper/paper.nc", f"{RES}/paper/wave_speeds.csv", f"{RES}/paper/wave_speeds.md",
+           f"{RES}/paper/figures/fig02_assembly.png"]
+    out += expand(f"{RES}/paper/figures/fig{{fig}}_histories.png", fig=FIGS)
+    if "04" in FIGS:
+        out.append(f"{RES}/paper/figures/fig05_snapshots.png")
+    if "06" in FIGS:
+        out.append(f"{RES}/paper/figures/fig07_snapshots.png")
+    if "08" in FIGS:
+        out.append(f"{RES}/paper/figures/fig09_energy.png")
+    return out
+
+
+rule collect:
+    """Every run's speeds and topology in one Dataset: calibration x figure x seed x estimator."""
+    input:
+        speeds=runs(cal=CALS, kind="speeds"),
+        cal=f"{RES}/paper/calibration.json",
+    output:
+        f"{RES}/paper/paper.nc",
+    params:
+        cals=CALS,
+        figs=FIGS,
+        seeds=SEEDS,
+    log:
+        f"{RES}/logs/collect.log",
+    script:
+        "../scripts/collect.py"
+
+
+rule table:
+    """wave_speeds.csv and its Markdown twin, made from paper.nc."""
+    input:
+        f"{RES}/paper/paper.nc",
+    output:
+        csv=f"{RES}/paper/wave_speeds.csv",
+        md=f"{RES}/paper/wave_speeds.md",
+    log:
+        f"{RES}/logs/table.log",
+    script:
+        "../scripts/table.py"
+
+
+rule history_figure:
+    """Six-region velocity histories in the style of Figs. 4, 6, 8, 10, 11, 12."""
+    input:
+        f"{RES}/runs/two_parameter/fig{{fig}}/seed{SNAP_SEED}.nc",
+    output:
+        f"{RES}/paper/figures/fig{{fig}}_histories.png",
+    log:
+        f"{RES}/logs/figures/fig{{fig}}_histories.log",
+    script:
+        "../scripts/history_figure.py"
+
+
+rule snapshot_figure:
+    """Figs. 5a-f and 7a-f: vertical velocity of every particle at six times (+ VTU series)."""
+    input:
+        lambda w: f"{RES}/runs/two_parameter/fig{'04' if w.num == '05' else '06'}/seed{SNAP_SEED}.nc",
+    output:
+        f"{RES}/paper/figures/fig{{num}}_snapshots.png",
+    wildcard_constraints:
+        num="05|07",
+    log:
+        f"{RES}/logs/figures/fig{{num}}_snapshots.log",
+    script:
+        "../scripts/snapshot_figure.py"
+
+
+rule energy_figure:
+    """Fig. 9: energy terms of the undamped 20 GPa run, with the boundary work."""
+    input:
+        f"{RES}/runs/two_parameter/fig08/seed{SNAP_SEED}.nc",
+    output:
+        f"{RES}/paper/figures/fig09_energy.png",
+    log:
+        f"{RES}/logs/figures/fig09_energy.log",
+    script:
+        "../scripts/energy_figure.py"
+
+
+rule report:
+    """results/report.md: the tables, the calibration and the figures in one page."""
+    input:
+        paper_outputs(),
+        continuum_outputs(),
+        cal=f"{RES}/paper/calibration.json",
+        table=f"{RES}/paper/wave_speeds.md",
+        topology=f"{RES}/paper/topology.json",
+    output:
+        f"{RES}/report.md",
+    params:
+        continuum=CONTINUUM,
+    log:
+        f"{RES}/logs/report.log",
+    script:
+        "../scripts/report.py"

@@ -1,0 +1,14 @@
+"""Snakemake: all per-run speeds -> results/paper/paper.nc."""
+import itertools
+import sys
+
+from dem import study
+from dem.io import write_netcdf
+
+sys.stdout = sys.stderr = open(snakemake.log[0], "w")
+p = snakemake.params
+keys = list(itertools.product(p.cals, p.figs, p.seeds))
+files = dict(zip(keys, snakemake.input.speeds))
+ds = study.collect(files, list(p.cals), p.figs, p.seeds)
+write_netcdf(ds, snakemake.output[0], overwrite=True)
+print(ds)

@@ -11,8 +11,8 @@ validate(config, "workflow/schemas/config.schema.yaml")
 include: "workflow/rules/common.smk"
 include: "workflow/rules/assembly.smk"
 include: "workflow/rules/dem.smk"
-include: "workflow/rules/paper.smk"
 include: "workflow/rules/continuum.smk"
+include: "workflow/rules/paper.smk"
 
 
 rule all:

@@ -2,11 +2,11 @@
 # Validated against workflow/schemas/config.schema.yaml. SI units.
 results: results                 # output folder
 seeds: [0, 1, 2, 3, 4]           # assemblies (one random packing per seed)
-estimator: cycle_count           # the paper's method (3 complete cycles), used for calibration
+estimator: modal                 # resonance 4 L f of the linearised column, used for calibration (docs/calibration.md)
 figures: [4, 6, 8, 10, 11, 12]   # paper experiments to run (config/paper/figNN.yaml)
 calibrations: [two_parameter, one_parameter]
 calibration:
-  alpha_bounds: [0.05, 1.0]      # search interval for the bond half-width
+  alpha_bounds: [0.02, 1.0]      # search interval for the bond half-width
 paper_configs: config/paper      # where figNN.yaml live
 snapshot_seed: 0                 # the seed drawn in the figures
 continuum:

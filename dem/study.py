@@ -89,13 +89,39 @@ def measure(ds, estimators=wavespeed.ESTIMATORS, options=None) -> dict:
     return {k: est[k] for k in estimators}
 
 
+def run_case(cfg: dict):
+    """Build, take the modal resonance of the linearised column, run; one Dataset."""
+    from . import modal
+    from .simulate import build, run
+    model, state = build(cfg)
+    y, r = state.pos[:, 1], model.radius
+    length = float((y + r).max() - (y - r).min())
+    m = modal.column_speed(model, state, length)
+    ds = run(model, state)
+    scalar = lambda v, u, ln: ((), float(v), {"units": u, "long_name": ln})
+    ds["modal_speed"] = scalar(m["speed"], "m s-1", "modal resonance speed 4 L f of the fixed-free column")
+    ds["modal_speed_uncertainty"] = scalar(m["uncertainty"], "m s-1",
+                                           "effective-mass-weighted spread of the fundamental band, times 4 L")
+    ds["modal_frequency"] = scalar(m["frequency"], "Hz", "fundamental frequency (effective-mass-weighted band)")
+    ds["modal_mass_fraction"] = scalar(m["mass_fraction"], "1",
+                                       "share of the vertical mass in the fundamental band")
+    return ds
+
+
 def _speeds(raw, alpha, rho, seeds, estimator, assemblies):
-    from .simulate import simulate
+    """Seed speeds of one case. ``modal`` needs no time integration (linear model)."""
+    from . import modal
+    from .simulate import build, simulate
     out = []
     for s in seeds:
         cfg = case_config(raw, alpha, rho, s, assemblies.get(s) if assemblies else None)
         cfg["output"]["progress"] = False
-        out.append(measure(simulate(cfg), (estimator,))[estimator].value)
+        if estimator == "modal":
+            model, state = build(cfg)
+            y, r = state.pos[:, 1], model.radius
+            out.append(modal.column_speed(model, state, float((y + r).max() - (y - r).min()))["speed"])
+        else:
+            out.append(measure(simulate(cfg), (estimator,))[estimator].value)
     return np.array(out)
 
 
@@ -107,7 +133,7 @@ def _root(fn, lo, hi):
     return brentq(fn, lo, hi, xtol=1e-3), True
 
 
-def calibrate(figs: dict, seeds, estimator="cycle_count", assemblies=None,
+def calibrate(figs: dict, seeds, estimator="modal", assemblies=None,
               alpha_bounds=(0.05, 1.0), alpha0=0.9, log=print) -> dict:
     """Both calibrations of the paper's missing parameters; ``figs`` = {8, 11, 12: raw config}.
 
@@ -174,6 +200,9 @@ def speed_dataset(run) -> "xr.Dataset":
 
     from . import topology
     est = measure(run)
+    if "modal_speed" in run:
+        est["modal"] = wavespeed.Estimate(float(run["modal_speed"]), float(run["modal_speed_uncertainty"]),
+                                          "modal", {"mass_fraction": float(run["modal_mass_fraction"])})
     names = list(est)
     n = run.sizes["particle"]
     i, j = run["bond_i"].values, run["bond_j"].values
@@ -207,47 +236,29 @@ def speed_dataset(run) -> "xr.Dataset":
 
 
 def collect(files: dict, cals, figs, seeds) -> "xr.Dataset":
-    """Stack per-run speed datasets {(cal, fig, seed): path} into calibration x figure x seed x estimator."""
+    """Stack per-figure speed datasets {(cal, fig): path} (dims seed x estimator) into one
+    Dataset with dims calibration x figure x seed x estimator, plus the paper's values."""
     import xarray as xr
 
     from continuum.elastic import eq3_speed
     from .io import read_netcdf
     figs = [int(f) for f in figs]
-    per = {key: read_netcdf(p) for key, p in files.items()}
-    first = next(iter(per.values()))
-    est = list(first["estimator"].values)
-    shape4 = (len(cals), len(figs), len(seeds), len(est))
-    speed = np.full(shape4, np.nan)
-    unc = np.full(shape4, np.nan)
-    scalars = ("bond_count", "coordination", "detached", "small_clusters", "rho_eff", "alpha",
-               "density", "sample_length", "acoustic_length")
-    sc = {k: np.full(shape4[:3], np.nan) for k in scalars}
-    for (c, f, s), d in per.items():
-        idx = (cals.index(c), figs.index(int(f)), list(seeds).index(int(s)))
-        speed[idx] = d["wave_speed"].values
-        unc[idx] = d["wave_speed_uncertainty"].values
-        for k in scalars:
-            sc[k][idx] = float(d[k])
+    parts = {(c, int(f)): read_netcdf(p).sel(seed=list(seeds)) for (c, f), p in files.items()}
+    rows = [xr.concat([parts[(c, f)] for f in figs], dim="figure") for c in cals]
+    ds = xr.concat(rows, dim="calibration").drop_vars("estimator_errors", errors="ignore")
+    ds = ds.assign_coords(
+        calibration=("calibration", list(cals), {"units": "1", "long_name": "calibration route"}),
+        figure=("figure", figs, {"units": "1", "long_name": "figure number in Trent (1989)"}))
     table = paper_table()
-    paper = np.array([table[f]["paper_m_s"] for f in figs])
     E = np.array([table[f]["modulus"] for f in figs])
-    eq3 = np.array([eq3_speed(e, NU_EQ3, RHO_EQ3) for e in E])
-    dims4 = ("calibration", "figure", "seed", "estimator")
-    dims3 = dims4[:3]
-    ds = xr.Dataset(
-        {"wave_speed": (dims4, speed, {"units": "m s-1", "long_name": "macroscopic longitudinal wave speed"}),
-         "wave_speed_uncertainty": (dims4, unc, {"units": "m s-1", "long_name": "one-sigma estimator uncertainty"}),
-         **{k: (dims3, sc[k], dict(first[k].attrs)) for k in scalars},
-         "paper_speed": ("figure", paper, {"units": "m s-1", "long_name": "wave speed reported by Trent (1989)"}),
-         "bond_modulus": ("figure", E, {"units": "Pa", "long_name": "bond material Young's modulus"}),
-         "eq3_speed": ("figure", eq3, {"units": "m s-1",
-                                       "long_name": "Eq. 3 speed of the bond material (nu 0.18, rho 2400 kg/m3)"})},
-        coords={"calibration": ("calibration", list(cals), {"units": "1", "long_name": "calibration route"}),
-                "figure": ("figure", figs, {"units": "1", "long_name": "figure number in Trent (1989)"}),
-                "seed": ("seed", [int(s) for s in seeds], {"units": "1", "long_name": "assembly seed"}),
-                "estimator": ("estimator", est, {"units": "1", "long_name": "wave-speed estimator"})},
-        attrs={"code_version": first.attrs.get("code_version", "unknown"),
-               "length_convention": "L = sample length (32 mm), as the paper"})
+    ds["paper_speed"] = ("figure", [table[f]["paper_m_s"] for f in figs],
+                         {"units": "m s-1", "long_name": "wave speed reported by Trent (1989)"})
+    ds["bond_modulus"] = ("figure", E, {"units": "Pa", "long_name": "bond material Young's modulus"})
+    ds["eq3_speed"] = ("figure", [eq3_speed(e, NU_EQ3, RHO_EQ3) for e in E],
+                       {"units": "m s-1",
+                        "long_name": "Eq. 3 speed of the bond material (nu 0.18, rho 2400 kg/m3)"})
+    ds.attrs = {"code_version": next(iter(parts.values())).attrs.get("code_version", "unknown"),
+                "length_convention": "L = sample length (32 mm), as the paper"}
     return ds
 
 
@@ -300,3 +311,39 @@ def write_table(rows, csv_path, md_path):
     with open(tmp, "w") as fh:
         fh.write("\n".join(lines) + "\n")
     os.replace(tmp, md_path)
+
+
+# --- targets and report -----------------------------------------------------------------
+def targets(ds, estimator="modal", calibration="two_parameter") -> list:
+    """The study's acceptance checks as (name, value, goal, passed) rows."""
+    sub = ds.sel(calibration=calibration, estimator=estimator)
+    figs = [int(f) for f in ds["figure"].values]
+    mean = {f: float(np.nanmean(sub["wave_speed"].sel(figure=f))) for f in figs}
+    paper = {f: float(sub["paper_speed"].sel(figure=f)) for f in figs}
+    rows = []
+    for f, tol, kind in ((8, 0.03, "calibrated"), (12, 0.03, "calibrated"),
+                         (10, 0.10, "predicted"), (11, 0.10, "predicted")):
+        if f in figs:
+            err = mean[f] / paper[f] - 1
+            rows.append((f"Fig. {f} ({kind}) vs paper", f"{mean[f]:.0f} m/s ({100 * err:+.1f} %)",
+                         f"within ±{100 * tol:.0f} % of {paper[f]:.0f}", abs(err) <= tol))
+    if 8 in figs and 10 in figs:
+        r = sub["wave_speed"].sel(figure=8) / sub["wave_speed"].sel(figure=10)
+        rm = float(np.nanmean(r))
+        rows.append(("c(20 GPa) / c(10 GPa), Figs. 8/10", f"{rm:.4f} (paper 1.39)",
+                     "sqrt(2) = 1.4142 within 1 %", abs(rm / math.sqrt(2) - 1) <= 0.01))
+    if 10 in figs and 11 in figs:
+        d = (sub["wave_speed"].sel(figure=11) - sub["wave_speed"].sel(figure=10)).values
+        rows.append(("more bonds -> faster (Fig. 11 > Fig. 10), every seed",
+                     f"{int(np.sum(d > 0))}/{d.size} seeds", "all seeds", bool(np.all(d > 0))))
+    if 11 in figs and 12 in figs:
+        d = (sub["wave_speed"].sel(figure=12) - sub["wave_speed"].sel(figure=11)).values
+        rows.append(("more damage -> slower (Fig. 12 < Fig. 11), every seed",
+                     f"{int(np.sum(d < 0))}/{d.size} seeds", "all seeds", bool(np.all(d < 0))))
+    return rows
+
+
+def targets_markdown(rows) -> str:
+    lines = ["| check | ours | goal | met |", "|---|---|---|---|"]
+    lines += [f"| {n} | {v} | {g} | {'yes' if ok else '**no**'} |" for n, v, g, ok in rows]
+    return "\n".join(lines)

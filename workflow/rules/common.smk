@@ -17,6 +17,12 @@ wildcard_constraints:
     cal="two_parameter|one_parameter",
 
 
-def runs(cal="{cal}", figs=None, seeds=None, kind="runs", ext="nc"):
-    return expand(f"{RES}/{kind}/{{cal}}/fig{{fig}}/seed{{seed}}.{ext}", cal=cal,
+def runs(cal="{cal}", figs=None, seeds=None):
+    """DEM run files, in calibration x figure x seed order."""
+    return expand(f"{RES}/runs/{{cal}}/fig{{fig}}/seed{{seed}}.nc", cal=cal,
                   fig=figs or FIGS, seed=seeds or SEEDS)
+
+
+def speeds(cals=None):
+    """Per-figure wave-speed files, in calibration x figure order."""
+    return expand(f"{RES}/speeds/{{cal}}/fig{{fig}}.nc", cal=cals or CALS, fig=FIGS)

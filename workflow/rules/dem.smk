@@ -31,12 +31,14 @@ rule dem_run:
 
 
 rule wave_speed:
-    """Every estimator on one run's region histories."""
+    """Every estimator on the region histories of each seed's run of one figure."""
     input:
-        f"{RES}/runs/{{cal}}/fig{{fig}}/seed{{seed}}.nc",
+        runs(cal="{cal}", figs=["{fig}"]),
     output:
-        f"{RES}/speeds/{{cal}}/fig{{fig}}/seed{{seed}}.nc",
+        f"{RES}/speeds/{{cal}}/fig{{fig}}.nc",
+    params:
+        seeds=SEEDS,
     log:
-        f"{RES}/logs/speeds/{{cal}}_fig{{fig}}_seed{{seed}}.log",
+        f"{RES}/logs/speeds/{{cal}}_fig{{fig}}.log",
     script:
         "../scripts/wave_speed.py"

@@ -14,7 +14,7 @@ def paper_outputs():
 rule collect:
     """Every run's speeds and topology in one Dataset: calibration x figure x seed x estimator."""
     input:
-        speeds=runs(cal=CALS, kind="speeds"),
+        speeds=speeds(),
         cal=f"{RES}/paper/calibration.json",
     output:
         f"{RES}/paper/paper.nc",

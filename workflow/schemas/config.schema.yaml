@@ -10,7 +10,7 @@ properties:
     minItems: 1
     uniqueItems: true
     description: assembly seeds (at least one)
-  estimator: {enum: [resonance, cycle_count, tof_threshold, tof_xcorr]}
+  estimator: {enum: [modal, resonance, cycle_count, tof_threshold, tof_xcorr]}
   figures:
     type: array
     items: {enum: [4, 6, 8, 10, 11, 12]}

@@ -1,4 +1,4 @@
-"""Snakemake: all per-run speeds -> results/paper/paper.nc."""
+"""Snakemake: all per-figure speeds -> results/paper/paper.nc."""
 import itertools
 import sys
 
@@ -7,8 +7,7 @@ from dem.io import write_netcdf
 
 sys.stdout = sys.stderr = open(snakemake.log[0], "w")
 p = snakemake.params
-keys = list(itertools.product(p.cals, p.figs, p.seeds))
-files = dict(zip(keys, snakemake.input.speeds))
+files = dict(zip(itertools.product(p.cals, p.figs), snakemake.input.speeds))
 ds = study.collect(files, list(p.cals), p.figs, p.seeds)
 write_netcdf(ds, snakemake.output[0], overwrite=True)
 print(ds)

@@ -1,11 +1,17 @@
-"""Snakemake: every wave-speed estimator on one run."""
+"""Snakemake: every wave-speed estimator on each seed's run of one figure."""
 import sys
+
+import xarray as xr
 
 from dem import study
 from dem.io import read_netcdf, write_netcdf
 
 sys.stdout = sys.stderr = open(snakemake.log[0], "w")
-run = read_netcdf(snakemake.input[0])
-ds = study.speed_dataset(run)
+per_seed = [study.speed_dataset(read_netcdf(p)) for p in snakemake.input]
+seed = xr.DataArray([int(s) for s in snakemake.params.seeds], dims="seed",
+                    attrs={"units": "1", "long_name": "assembly seed"})
+ds = xr.concat(per_seed, dim=seed, combine_attrs="drop_conflicts")
+ds["estimator_errors"] = ("seed", [d.attrs.get("estimator_errors", "") for d in per_seed],
+                          {"units": "1", "long_name": "why an estimator returned NaN"})
 write_netcdf(ds, snakemake.output[0], overwrite=True)
-print(ds["wave_speed"].to_series())
+print(ds["wave_speed"].to_pandas())

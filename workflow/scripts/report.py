@@ -1,0 +1,44 @@
+"""Snakemake: results/report.md from the collected results."""
+import json
+import sys
+from pathlib import Path
+
+from dem import study
+from dem.io import read_netcdf
+
+sys.stdout = sys.stderr = open(snakemake.log[0], "w")
+res = Path(snakemake.output[0]).parent
+cal = json.load(open(snakemake.input.cal))
+topo = json.load(open(snakemake.input.topology))
+paper = read_netcdf(res / "paper" / "paper.nc")
+est = cal["estimator"]
+parts = [
+    "# bondwave study report",
+    f"Code version: `{paper.attrs.get('code_version', 'unknown')}`. Seeds: {cal['seeds']}. "
+    f"Calibration estimator: `{est}` (the paper's three-cycle reading of Fig. 8).",
+    "## Calibration of the parameters the paper does not give",
+    "| route | alpha | density (kg/m^3) | matched |", "|---|---|---|---|",
+    *[f"| {r} | {cal[r]['alpha']:.4f} | {cal[r]['density']:.0f} | {cal[r]['matched']} |"
+      for r in study.CALIBRATIONS if r in cal],
+    "",
+    "The Eq. 3 density of the paper is 2400 kg/m^3; see docs/calibration.md for the discussion.",
+    "## Targets (two-parameter calibration)",
+    study.targets_markdown(study.targets(paper, est, "two_parameter")),
+    "## Targets (one-parameter calibration, rho = 2400 kg/m^3)",
+    study.targets_markdown(study.targets(paper, est, "one_parameter")),
+    "## Wave speeds (mean and spread over seeds)",
+    "Eq. 3 speeds use the bond material (nu = 0.18, rho = 2400 kg/m^3): 3008 m/s at 20 GPa, "
+    "2.06 times the paper's 1460 m/s.",
+    Path(snakemake.input.table).read_text(),
+    "## Assemblies",
+    "| figure | cutoff (m) | bonds | coordination | detached | small clusters |", "|---|---|---|---|---|---|",
+    *[f"| {k} | {v['cutoff_gap_m']:g} | {v['n_bonds']} | {v['coordination']:.3f} | "
+      f"{len(v['detached'])} | {v['cluster_sizes']} |" for k, v in topo.items()],
+    "## Figures",
+    *[f"![{p.stem}](paper/figures/{p.name})" for p in sorted((res / "paper" / "figures").glob("*.png"))],
+]
+if snakemake.params.continuum and (res / "continuum" / "comparison.md").exists():
+    parts += ["## Continuum comparison", (res / "continuum" / "comparison.md").read_text()]
+tmp = Path(str(snakemake.output[0]) + ".tmp")
+tmp.write_text("\n\n".join(parts) + "\n")
+tmp.replace(snakemake.output[0])

@@ -165,3 +165,14 @@ def snapshot_series(stem, assembly: Assembly, i, j, times, velocities, positions
                      omega=None if omegas is None else omegas[k])
         files.append(f)
     return write_pvd(stem.parent / (stem.name + ".pvd"), files, times)
+
+
+def run_snapshots(stem, ds) -> Path:
+    """VTU series (+ .pvd) of a run Dataset's snapshots: positions and velocities per disc."""
+    from .plots import run_assembly
+    a = run_assembly(ds)
+    vel = np.stack([ds["snapshot_vx"].values, ds["snapshot_vy"].values], axis=-1)
+    pos = np.stack([ds["snapshot_x"].values, ds["snapshot_y"].values], axis=-1)
+    return snapshot_series(stem, a, ds["bond_i"].values, ds["bond_j"].values,
+                           ds["snapshot_time"].values, vel, positions=pos,
+                           omegas=ds["snapshot_omega"].values)

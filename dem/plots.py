@@ -38,7 +38,8 @@ def header(assembly: Assembly, n_bonds: int) -> str:
 
 def plot_assembly(assembly: Assembly, i, j, bands=None, ax=None, title=None,
                   periodic_bonds: str = "split", values=None, cmap="coolwarm",
-                  values_label=None, region_labels: bool = True):
+                  values_label=None, region_labels: bool = True, vmin=None, vmax=None,
+                  colorbar: bool = True):
     """Draw discs, bonds (i, j) and shaded probe regions; returns (fig, ax).
 
     bands   (n, 2) [y_lo, y_hi] in m; None: regions.default_bands(y_bottom, y_top);
@@ -47,7 +48,8 @@ def plot_assembly(assembly: Assembly, i, j, bands=None, ax=None, title=None,
     title   optional line above the header
     periodic_bonds  "split" (two half-bonds at the frame's sides) or "omit"
     values  optional (N,) numbers to colour the discs by (e.g. vertical velocity, m/s),
-            with a colour bar labelled ``values_label``
+            with a colour bar labelled ``values_label`` (``colorbar=False``: none), on the
+            scale [vmin, vmax] when given (so several panels share one scale)
     """
     if periodic_bonds not in ("split", "omit"):
         raise ValueError(f"plot_assembly.periodic_bonds = {periodic_bonds!r}: use 'split' or 'omit'")
@@ -102,6 +104,7 @@ def plot_assembly(assembly: Assembly, i, j, bands=None, ax=None, title=None,
     else:
         discs.set_array(np.concatenate([np.asarray(v, float) for v in vals]))
         discs.set_cmap(cmap)
+        discs.set_clim(vmin, vmax)
         discs.set_alpha(0.9)
     ax.add_collection(discs)
     discs.set_clip_path(frame)
@@ -120,7 +123,7 @@ def plot_assembly(assembly: Assembly, i, j, bands=None, ax=None, title=None,
     ax.add_collection(lines)
     lines.set_clip_path(frame)
 
-    if values is not None:
+    if values is not None and colorbar:
         cb = fig.colorbar(discs, ax=ax, shrink=0.8, pad=0.08)
         cb.ax.tick_params(labelsize=fs)
         if values_label:
@@ -153,3 +156,96 @@ def save(fig, stem) -> list[Path]:
         fig.savefig(p, **kw)
         out.append(p)
     return out
+
+
+# --- run figures (Figs. 4-12 style) ------------------------------------------------------
+US = 1e6          # plotted time unit: microseconds
+
+
+def run_assembly(ds) -> Assembly:
+    """The initial assembly of a run Dataset."""
+    return Assembly(np.column_stack([ds["x0"].values, ds["y0"].values]), ds["radius"].values,
+                    float(ds.attrs["width"]))
+
+
+def _drive_history(ds, t):
+    """The first driven set's prescribed vertical velocity at times t (from the run record)."""
+    import json
+
+    from . import drive
+    cfg = json.loads(ds.attrs["config_json"])
+    if not cfg.get("drive"):
+        return None
+    return drive.from_config(cfg["drive"][0]["history"])(t)[:, 1]
+
+
+def plot_histories(ds, title=None, ax=None):
+    """Region-averaged vertical velocity vs time, region 1 (driven bottom) to 6 (free top)."""
+    if ax is None:
+        fig = Figure(figsize=(COLUMN_WIDTH, 2.6), layout="constrained")
+        ax = fig.add_subplot()
+    else:
+        fig = ax.figure
+    t = ds["time"].values
+    colors = [f"C{k}" for k in range(ds.sizes["region"])]
+    g = _drive_history(ds, t)
+    if g is not None:
+        ax.plot(t * US, g, color="k", lw=0.8, ls="--", label="input")
+    for k, r in enumerate(ds["region"].values):
+        ax.plot(t * US, ds["vy"].sel(region=r), color=colors[k], lw=0.7, label=f"region {r}")
+    ax.set_xlabel("time (µs)", fontsize=7)
+    ax.set_ylabel("vertical velocity (m/s)", fontsize=7)
+    ax.tick_params(labelsize=6)
+    ax.legend(fontsize=5, ncol=4, loc="lower right", frameon=False)
+    if title:
+        ax.set_title(title, fontsize=7)
+    return fig
+
+
+def plot_snapshots(ds, title=None, ncols=3):
+    """Vertical velocity of every disc at each snapshot time (Figs. 5a-f, 7a-f)."""
+    from matplotlib.cm import ScalarMappable
+    from matplotlib.colors import Normalize
+    a = run_assembly(ds)
+    i, j = ds["bond_i"].values, ds["bond_j"].values
+    ns = ds.sizes["snapshot"]
+    nrows = int(np.ceil(ns / ncols))
+    fig = Figure(figsize=(2 * COLUMN_WIDTH, 1.35 * nrows * COLUMN_WIDTH / ncols * 2),
+                 layout="constrained")
+    vy = ds["snapshot_vy"].values
+    lim = float(np.nanmax(np.abs(vy))) or 1.0
+    norm = Normalize(-lim, lim)
+    for k in range(ns):
+        ax = fig.add_subplot(nrows, ncols, k + 1)
+        plot_assembly(a, i, j, bands=np.zeros((0, 2)), ax=ax, values=vy[k], vmin=-lim, vmax=lim,
+                      colorbar=False,
+                      title=f"({chr(97 + k)}) t = {float(ds['snapshot_time'][k]) * US:.0f} µs")
+    fig.colorbar(ScalarMappable(norm=norm, cmap="coolwarm"), ax=fig.axes, shrink=0.6,
+                 label="vertical velocity (m/s)")
+    if title:
+        fig.suptitle(title, fontsize=8)
+    return fig
+
+
+ENERGY_TERMS = (("kinetic_translational", "translational KE"), ("strain_tension", "tension"),
+                ("strain_rolling", "rolling torsion"), ("strain_shearing", "shearing torsion"),
+                ("kinetic_rotational", "rotational KE"), ("work_boundary", "work by driven base"))
+
+
+def plot_energy(ds, title=None):
+    """Energy terms per unit depth vs time (Fig. 9), with the boundary work and the balance."""
+    fig = Figure(figsize=(COLUMN_WIDTH, 2.6), layout="constrained")
+    ax = fig.add_subplot()
+    t = ds["time"].values * US
+    for k, (name, label) in enumerate(ENERGY_TERMS):
+        ax.plot(t, ds[f"energy_{name}"] * 1e3, lw=0.8, label=label, color=f"C{k}")
+    stored = sum(ds[f"energy_{n}"] for n, _ in ENERGY_TERMS[:5])
+    ax.plot(t, stored * 1e3, color="k", lw=1.0, label="total stored")
+    ax.plot(t, ds["energy_total"] * 1e3, color="k", lw=0.8, ls=":", label="balance (stored - work)")
+    ax.set_xlabel("time (µs)", fontsize=7)
+    ax.set_ylabel("energy per unit depth (mJ/m)", fontsize=7)
+    ax.tick_params(labelsize=6)
+    ax.legend(fontsize=5, ncol=2, frameon=False)
+    if title:
+        ax.set_title(title, fontsize=7)
+    return fig

@@ -19,7 +19,7 @@ for num, cfg_path, png, vtu in ((2, snakemake.input.fig2, out.png2, out.vtu2),
         "n_particles", "n_bonds", "n_components", "detached", "cluster_sizes", "coordination",
         "coordination_bonded")}}
     print(f"Fig. {num}: {topology.summary(rep)}")
-    fig = plots.plot_assembly(a, i, j, title=f"Fig. {num}: bonds for gaps < {cutoff * 1e3:g} mm")
+    fig, _ = plots.plot_assembly(a, i, j, title=f"Fig. {num}: bonds for gaps < {cutoff * 1e3:g} mm")
     plots.save(fig, str(Path(png).with_suffix("")))
     export.assembly_vtu(vtu, a, i, j)
 tmp = out.topology + ".tmp"

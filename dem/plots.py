@@ -39,7 +39,7 @@ def header(assembly: Assembly, n_bonds: int) -> str:
 def plot_assembly(assembly: Assembly, i, j, bands=None, ax=None, title=None,
                   periodic_bonds: str = "split", values=None, cmap="coolwarm",
                   values_label=None, region_labels: bool = True, vmin=None, vmax=None,
-                  colorbar: bool = True):
+                  colorbar: bool = True, show_header: bool = True):
     """Draw discs, bonds (i, j) and shaded probe regions; returns (fig, ax).
 
     bands   (n, 2) [y_lo, y_hi] in m; None: regions.default_bands(y_bottom, y_top);
@@ -129,8 +129,8 @@ def plot_assembly(assembly: Assembly, i, j, bands=None, ax=None, title=None,
         if values_label:
             cb.set_label(values_label, fontsize=fs)
 
-    text = header(assembly, i.size)
-    ax.set_title(text if title is None else f"{title}\n{text}", fontsize=fs + 1)
+    text = header(assembly, i.size) if show_header else None
+    ax.set_title("\n".join(t for t in (title, text) if t), fontsize=fs + 1)
     if n_split and periodic_bonds == "omit":
         ax.text(0.0, -0.22, f"{n_split} bonds across the periodic sides not drawn",
                 transform=ax.transAxes, fontsize=fs - 1, ha="left", va="top")
@@ -210,7 +210,8 @@ def plot_snapshots(ds, title=None, ncols=3):
     i, j = ds["bond_i"].values, ds["bond_j"].values
     ns = ds.sizes["snapshot"]
     nrows = int(np.ceil(ns / ncols))
-    fig = Figure(figsize=(2 * COLUMN_WIDTH, 1.35 * nrows * COLUMN_WIDTH / ncols * 2),
+    aspect = a.height / a.width if a.width > 0 else 1.0
+    fig = Figure(figsize=(2 * COLUMN_WIDTH, nrows * (2 * COLUMN_WIDTH / ncols) * aspect + 0.9),
                  layout="constrained")
     vy = ds["snapshot_vy"].values
     lim = float(np.nanmax(np.abs(vy))) or 1.0
@@ -218,12 +219,11 @@ def plot_snapshots(ds, title=None, ncols=3):
     for k in range(ns):
         ax = fig.add_subplot(nrows, ncols, k + 1)
         plot_assembly(a, i, j, bands=np.zeros((0, 2)), ax=ax, values=vy[k], vmin=-lim, vmax=lim,
-                      colorbar=False,
+                      colorbar=False, show_header=False,
                       title=f"({chr(97 + k)}) t = {float(ds['snapshot_time'][k]) * US:.0f} µs")
     fig.colorbar(ScalarMappable(norm=norm, cmap="coolwarm"), ax=fig.axes, shrink=0.6,
                  label="vertical velocity (m/s)")
-    if title:
-        fig.suptitle(title, fontsize=8)
+    fig.suptitle((title + "\n" if title else "") + header(a, i.size), fontsize=8)
     return fig
 
 

@@ -257,7 +257,9 @@ def collect(files: dict, cals, figs, seeds) -> "xr.Dataset":
     ds["eq3_speed"] = ("figure", [eq3_speed(e, NU_EQ3, RHO_EQ3) for e in E],
                        {"units": "m s-1",
                         "long_name": "Eq. 3 speed of the bond material (nu 0.18, rho 2400 kg/m3)"})
-    ds.attrs = {"code_version": next(iter(parts.values())).attrs.get("code_version", "unknown"),
+    versions = sorted({v.strip() for d in parts.values()
+                       for v in d.attrs.get("code_version", "unknown").split(",")})
+    ds.attrs = {"code_version": ", ".join(versions),
                 "length_convention": "L = sample length (32 mm), as the paper"}
     return ds
 

@@ -15,12 +15,12 @@ est = cal["estimator"]
 parts = [
     "# bondwave study report",
     f"Code version: `{paper.attrs.get('code_version', 'unknown')}`. Seeds: {cal['seeds']}. "
-    f"Calibration estimator: `{est}` (the paper's three-cycle reading of Fig. 8).",
+    f"Calibration estimator: `{est}` (docs/calibration.md).",
     "## Calibration of the parameters the paper does not give",
-    "| route | alpha | density (kg/m^3) | matched |", "|---|---|---|---|",
-    *[f"| {r} | {cal[r]['alpha']:.4f} | {cal[r]['density']:.0f} | {cal[r]['matched']} |"
-      for r in study.CALIBRATIONS if r in cal],
-    "",
+    "\n".join(["| route | alpha | density (kg/m^3) | target matched inside the bounds |",
+               "|---|---|---|---|"]
+              + [f"| {r} | {cal[r]['alpha']:.4f} | {cal[r]['density']:.0f} | {cal[r]['matched']} |"
+                 for r in study.CALIBRATIONS if r in cal]),
     "The Eq. 3 density of the paper is 2400 kg/m^3; see docs/calibration.md for the discussion.",
     "## Targets (two-parameter calibration)",
     study.targets_markdown(study.targets(paper, est, "two_parameter")),
@@ -30,10 +30,11 @@ parts = [
     "Eq. 3 speeds use the bond material (nu = 0.18, rho = 2400 kg/m^3): 3008 m/s at 20 GPa, "
     "2.06 times the paper's 1460 m/s.",
     Path(snakemake.input.table).read_text(),
-    "## Assemblies",
-    "| figure | cutoff (m) | bonds | coordination | detached | small clusters |", "|---|---|---|---|---|---|",
-    *[f"| {k} | {v['cutoff_gap_m']:g} | {v['n_bonds']} | {v['coordination']:.3f} | "
-      f"{len(v['detached'])} | {v['cluster_sizes']} |" for k, v in topo.items()],
+    "## Assembly of the figure seed",
+    "\n".join(["| figure | cutoff (m) | bonds | coordination | detached | small clusters |",
+               "|---|---|---|---|---|---|"]
+              + [f"| {k} | {v['cutoff_gap_m']:g} | {v['n_bonds']} | {v['coordination']:.3f} | "
+                 f"{len(v['detached'])} | {v['cluster_sizes']} |" for k, v in topo.items()]),
     "## Figures",
     *[f"![{p.stem}](paper/figures/{p.name})" for p in sorted((res / "paper" / "figures").glob("*.png"))],
 ]

@@ -11,6 +11,8 @@ per_seed = [study.speed_dataset(read_netcdf(p)) for p in snakemake.input]
 seed = xr.DataArray([int(s) for s in snakemake.params.seeds], dims="seed",
                     attrs={"units": "1", "long_name": "assembly seed"})
 ds = xr.concat(per_seed, dim=seed, combine_attrs="drop_conflicts")
+# runs made by different code versions are flagged, not hidden
+ds.attrs["code_version"] = ", ".join(sorted({d.attrs.get("code_version", "unknown") for d in per_seed}))
 ds["estimator_errors"] = ("seed", [d.attrs.get("estimator_errors", "") for d in per_seed],
                           {"units": "1", "long_name": "why an estimator returned NaN"})
 write_netcdf(ds, snakemake.output[0], overwrite=True)

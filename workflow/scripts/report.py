@@ -22,10 +22,8 @@ parts = [
               + [f"| {r} | {cal[r]['alpha']:.4f} | {cal[r]['density']:.0f} | {cal[r]['matched']} |"
                  for r in study.CALIBRATIONS if r in cal]),
     "The Eq. 3 density of the paper is 2400 kg/m^3; see docs/calibration.md for the discussion.",
-    "## Targets (two-parameter calibration)",
-    study.targets_markdown(study.targets(paper, est, "two_parameter")),
-    "## Targets (one-parameter calibration, rho = 2400 kg/m^3)",
-    study.targets_markdown(study.targets(paper, est, "one_parameter")),
+    *[part for c in paper["calibration"].values
+      for part in (f"## Targets ({c} calibration)", study.targets_markdown(study.targets(paper, est, c)))],
     "## Wave speeds (mean and spread over seeds)",
     "Eq. 3 speeds use the bond material (nu = 0.18, rho = 2400 kg/m^3): 3008 m/s at 20 GPa, "
     "2.06 times the paper's 1460 m/s.",

@@ -1,0 +1,10 @@
+# A tiny study for the end-to-end workflow test: 40 discs, one seed, one calibration.
+results: RESULTS              # replaced by the test with a temporary folder
+seeds: [0]
+estimator: modal
+figures: [8, 11, 12]
+calibrations: [two_parameter]
+calibration: {alpha_bounds: [0.2, 1.0]}
+paper_configs: tests/data/tiny/paper
+snapshot_seed: 0
+continuum: {enabled: false}

@@ -1,0 +1,59 @@
+"""The Snakemake workflow: a dry run of the whole default DAG, and a tiny study end to end."""
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+import yaml
+
+ROOT = Path(__file__).resolve().parent.parent
+SNAKEMAKE = Path(sys.executable).parent / "snakemake"
+
+
+def _snakemake(*args, cwd=ROOT):
+    return subprocess.run([str(SNAKEMAKE), "--cores", "2", *args], cwd=cwd, capture_output=True,
+                          text=True, timeout=600)
+
+
+def test_dry_run_of_the_default_study(tmp_path):
+    r = _snakemake("-n", "--quiet", "rules", "--config", f"results={tmp_path / 'results'}")
+    assert r.returncode == 0, r.stderr[-3000:]
+    text = r.stdout + r.stderr
+    for rule in ("assembly", "calibrate", "dem_run", "wave_speed", "collect", "table", "report"):
+        assert rule in text
+
+
+def test_bad_study_config_names_the_field(tmp_path):
+    cfg = yaml.safe_load((ROOT / "config" / "config.yaml").read_text())
+    cfg["seeds"] = []
+    p = tmp_path / "bad.yaml"
+    p.write_text(yaml.safe_dump(cfg))
+    r = _snakemake("-n", "--configfile", str(p))
+    assert r.returncode != 0
+    assert "seeds" in r.stdout + r.stderr
+
+
+def test_tiny_study_end_to_end(tmp_path):
+    cfg = yaml.safe_load((ROOT / "tests" / "data" / "tiny" / "config.yaml").read_text())
+    cfg["results"] = str(tmp_path / "results")
+    p = tmp_path / "tiny.yaml"
+    p.write_text(yaml.safe_dump(cfg))
+    r = _snakemake("--configfile", str(p))
+    assert r.returncode == 0, r.stderr[-4000:]
+    res = tmp_path / "results"
+    from dem.io import read_netcdf
+    paper = read_netcdf(res / "paper" / "paper.nc")
+    assert set(paper.dims) >= {"calibration", "figure", "seed", "estimator"}
+    for v in list(paper.data_vars) + list(paper.coords):
+        assert "units" in paper[v].attrs and "long_name" in paper[v].attrs, v
+    speeds = paper["wave_speed"].sel(estimator="modal").values
+    assert (speeds > 0).all()
+    table = (res / "paper" / "wave_speeds.csv").read_text().splitlines()
+    assert table[0].startswith("figure,calibration,estimator,paper_m_s,mean_m_s,std_m_s,n_seeds")
+    assert len(table) == 1 + 3 * 1 * paper.sizes["estimator"]
+    assert (res / "report.md").read_text().startswith("# bondwave study report")
+    assert (res / "paper" / "figures" / "fig08_histories.svg").exists()
+    # a rerun has nothing to do
+    r = _snakemake("--configfile", str(p), "-n")
+    assert "Nothing to be done" in r.stdout + r.stderr

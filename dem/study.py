@@ -296,23 +296,8 @@ def table_rows(ds) -> list:
 
 
 def write_table(rows, csv_path, md_path):
-    """CSV and a Markdown twin; written to temporary files and renamed."""
-    import os
-    fmt = lambda v: ("" if isinstance(v, float) and math.isnan(v) else
-                     f"{v:.4g}" if isinstance(v, float) else str(v))
-    tmp = str(csv_path) + ".tmp"
-    with open(tmp, "w", newline="") as fh:
-        w = csv.DictWriter(fh, TABLE_COLUMNS)
-        w.writeheader()
-        for r in rows:
-            w.writerow({k: fmt(r[k]) for k in TABLE_COLUMNS})
-    os.replace(tmp, csv_path)
-    lines = ["| " + " | ".join(TABLE_COLUMNS) + " |", "|" + "---|" * len(TABLE_COLUMNS)]
-    lines += ["| " + " | ".join(fmt(r[k]) for k in TABLE_COLUMNS) + " |" for r in rows]
-    tmp = str(md_path) + ".tmp"
-    with open(tmp, "w") as fh:
-        fh.write("\n".join(lines) + "\n")
-    os.replace(tmp, md_path)
+    """wave_speeds.csv and its Markdown twin; written to temporary files and renamed."""
+    write_rows(rows, csv_path, md_path, TABLE_COLUMNS)
 
 
 # --- targets and report -----------------------------------------------------------------
@@ -349,3 +334,80 @@ def targets_markdown(rows) -> str:
     lines = ["| check | ours | goal | met |", "|---|---|---|---|"]
     lines += [f"| {n} | {v} | {g} | {'yes' if ok else '**no**'} |" for n, v, g, ok in rows]
     return "\n".join(lines)
+
+
+# --- sensitivity of the unstated choices ------------------------------------------------
+def _dissipated_fraction(ds):
+    """Share of the work put in by the driven base that damping has dissipated by t_end."""
+    w = float(ds["energy_work_boundary"].values[-1])
+    return float(ds["energy_dissipated_damping"].values[-1]) / w if w > 0 else math.nan
+
+
+def sensitivity(folder, cal: dict, seeds, assemblies=None, log=print) -> list:
+    """Effect of the choices the paper does not state, one row per (choice, value, quantity).
+
+    pulse length (Fig. 8), probe band thickness (Fig. 8, time of flight), damping ratio
+    (Figs. 4 and 6: share of the input work dissipated by t_end), each over ``seeds``.
+    """
+    from .simulate import simulate
+    rows = []
+    alpha, rho = cal["alpha"], cal["density"]
+
+    def runs(fig, over):
+        out = []
+        for s in seeds:
+            cfg = case_config(merge(figure_config(fig, folder), over), alpha, rho, s,
+                              assemblies.get(s) if assemblies else None)
+            cfg["output"]["progress"] = False
+            out.append(simulate(cfg))
+        return out
+
+    def add(choice, value, unit, quantity, vals, qunit):
+        vals = np.asarray(vals, float)
+        ok = vals[np.isfinite(vals)]
+        rows.append({"choice": choice, "value": value, "unit": unit, "quantity": quantity,
+                     "mean": float(ok.mean()) if ok.size else math.nan,
+                     "std": float(ok.std(ddof=1)) if ok.size > 1 else math.nan,
+                     "n": int(ok.size), "quantity_unit": qunit})
+        log(f"  {choice} = {value} {unit}: {quantity} = {rows[-1]['mean']:.4g} {qunit}")
+
+    for tau in (1e-5, 2.5e-5, 5e-5, 1e-4):
+        dss = runs(8, {"drive": [{"name": "bottom", "select": {"lowest": 20},
+                                  "history": {"shape": "square", "velocity": [0.0, -10.0],
+                                              "duration": tau}}]})
+        for est in ("resonance", "cycle_count", "tof_threshold"):
+            add("pulse_duration", tau, "s", f"c_{est}", [measure(d, (est,))[est].value for d in dss],
+                "m/s")
+    for h in (2e-3, 4e-3, 5e-3):
+        dss = runs(8, {"output": {"regions": {"n": 6, "thickness": h}}})
+        for est in ("tof_threshold", "tof_xcorr"):
+            add("region_thickness", h, "m", f"c_{est}", [measure(d, (est,))[est].value for d in dss],
+                "m/s")
+    for fig in (4, 6):
+        for xi in (0.05, 0.1, 0.2):
+            dss = runs(fig, {"damping": {"type": "rayleigh", "mode": "both", "ratio": xi,
+                                         "frequency": 2.0e4}, "output": {"snapshots": []}})
+            add(f"damping_ratio_fig{fig:02d}", xi, "1", "dissipated_fraction",
+                [_dissipated_fraction(d) for d in dss], "1")
+    return rows
+
+
+def write_rows(rows, csv_path, md_path, columns=None):
+    """Any list of flat dicts as CSV and Markdown (atomic)."""
+    import os
+    columns = columns or list(rows[0])
+    fmt = lambda v: ("" if isinstance(v, float) and math.isnan(v) else
+                     f"{v:.4g}" if isinstance(v, float) else str(v))
+    tmp = str(csv_path) + ".tmp"
+    with open(tmp, "w", newline="") as fh:
+        w = csv.DictWriter(fh, columns)
+        w.writeheader()
+        for r in rows:
+            w.writerow({k: fmt(r[k]) for k in columns})
+    os.replace(tmp, csv_path)
+    lines = ["| " + " | ".join(columns) + " |", "|" + "---|" * len(columns)]
+    lines += ["| " + " | ".join(fmt(r[k]) for k in columns) + " |" for r in rows]
+    tmp = str(md_path) + ".tmp"
+    with open(tmp, "w") as fh:
+        fh.write("\n".join(lines) + "\n")
+    os.replace(tmp, md_path)

@@ -2,6 +2,7 @@ rule assembly:
     """One random packing per seed (dem.assembly.random_assembly), as CSV."""
     input:
         base=f"{PAPER_CFG}/base.yaml",
+        code=DEM_CODE,
     output:
         f"{RES}/assemblies/seed{{seed}}.csv",
     log:
@@ -16,6 +17,7 @@ rule assembly_figures:
         csv=f"{RES}/assemblies/seed{SNAP_SEED}.csv",
         fig2=f"{PAPER_CFG}/fig08.yaml",
         fig3=f"{PAPER_CFG}/fig11.yaml",
+        code=DEM_CODE,
     output:
         png2=f"{RES}/paper/figures/fig02_assembly.png",
         png3=f"{RES}/paper/figures/fig03_assembly.png",

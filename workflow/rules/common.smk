@@ -11,6 +11,12 @@ CONTINUUM = bool(config.get("continuum", {}).get("enabled", True))
 DAMPED = [f for f in FIGS if f in ("04", "06")]
 UNDAMPED = [f for f in FIGS if f not in ("04", "06")]
 
+# The package code is an input of every rule that runs it, so a change to the engine
+# reruns what depends on it (Snakemake itself only tracks the scripts).
+DEM_CODE = sorted(glob_wildcards("dem/{name}.py").name)
+DEM_CODE = [f"dem/{n}.py" for n in DEM_CODE] + ["dem/schemas/run.json"]
+FEM_CODE = [f"continuum/{n}.py" for n in sorted(glob_wildcards("continuum/{name}.py").name)]
+
 wildcard_constraints:
     fig=r"\d\d",
     seed=r"\d+",

@@ -3,6 +3,7 @@ rule calibrate:
     input:
         assemblies=expand(f"{RES}/assemblies/seed{{seed}}.csv", seed=SEEDS),
         configs=expand(f"{PAPER_CFG}/fig{{fig}}.yaml", fig=["08", "11", "12"]),
+        code=DEM_CODE,
     output:
         f"{RES}/paper/calibration.json",
     params:
@@ -22,6 +23,7 @@ rule dem_run:
         cal=f"{RES}/paper/calibration.json",
         assembly=f"{RES}/assemblies/seed{{seed}}.csv",
         config=f"{PAPER_CFG}/fig{{fig}}.yaml",
+        code=DEM_CODE,
     output:
         f"{RES}/runs/{{cal}}/fig{{fig}}/seed{{seed}}.nc",
     log:
@@ -33,7 +35,8 @@ rule dem_run:
 rule wave_speed:
     """Every estimator on the region histories of each seed's run of one figure."""
     input:
-        runs(cal="{cal}", figs=["{fig}"]),
+        runs=runs(cal="{cal}", figs=["{fig}"]),
+        code=DEM_CODE,
     output:
         f"{RES}/speeds/{{cal}}/fig{{fig}}.nc",
     params:

@@ -8,6 +8,8 @@ def paper_outputs():
         out.append(f"{RES}/paper/figures/fig07_snapshots.png")
     if "08" in FIGS:
         out.append(f"{RES}/paper/figures/fig09_energy.png")
+    if {"04", "06", "08"} <= set(FIGS):
+        out.append(f"{RES}/paper/sensitivity.md")
     return out
 
 
@@ -16,6 +18,7 @@ rule collect:
     input:
         speeds=speeds(),
         cal=f"{RES}/paper/calibration.json",
+        code=DEM_CODE,
     output:
         f"{RES}/paper/paper.nc",
     params:
@@ -32,6 +35,7 @@ rule table:
     """wave_speeds.csv and its Markdown twin, made from paper.nc."""
     input:
         f"{RES}/paper/paper.nc",
+        code=DEM_CODE,
     output:
         csv=f"{RES}/paper/wave_speeds.csv",
         md=f"{RES}/paper/wave_speeds.md",
@@ -45,6 +49,7 @@ rule history_figure:
     """Six-region velocity histories in the style of Figs. 4, 6, 8, 10, 11, 12."""
     input:
         f"{RES}/runs/two_parameter/fig{{fig}}/seed{SNAP_SEED}.nc",
+        code=DEM_CODE,
     output:
         f"{RES}/paper/figures/fig{{fig}}_histories.png",
     log:
@@ -57,6 +62,7 @@ rule snapshot_figure:
     """Figs. 5a-f and 7a-f: vertical velocity of every particle at six times (+ VTU series)."""
     input:
         lambda w: f"{RES}/runs/two_parameter/fig{'04' if w.num == '05' else '06'}/seed{SNAP_SEED}.nc",
+        code=DEM_CODE,
     output:
         f"{RES}/paper/figures/fig{{num}}_snapshots.png",
     wildcard_constraints:
@@ -71,6 +77,7 @@ rule energy_figure:
     """Fig. 9: energy terms of the undamped 20 GPa run, with the boundary work."""
     input:
         f"{RES}/runs/two_parameter/fig08/seed{SNAP_SEED}.nc",
+        code=DEM_CODE,
     output:
         f"{RES}/paper/figures/fig09_energy.png",
     log:
@@ -87,6 +94,7 @@ rule report:
         cal=f"{RES}/paper/calibration.json",
         table=f"{RES}/paper/wave_speeds.md",
         topology=f"{RES}/paper/topology.json",
+        code=DEM_CODE,
     output:
         f"{RES}/report.md",
     params:
@@ -95,3 +103,22 @@ rule report:
         f"{RES}/logs/report.log",
     script:
         "../scripts/report.py"
+
+
+rule sensitivity:
+    """Effect of the unstated choices: pulse length, probe bands, damping level."""
+    input:
+        cal=f"{RES}/paper/calibration.json",
+        assemblies=expand(f"{RES}/assemblies/seed{{seed}}.csv", seed=SEEDS),
+        configs=expand(f"{PAPER_CFG}/fig{{fig}}.yaml", fig=["04", "06", "08"]),
+        code=DEM_CODE,
+    output:
+        csv=f"{RES}/paper/sensitivity.csv",
+        md=f"{RES}/paper/sensitivity.md",
+    params:
+        seeds=SEEDS,
+        folder=PAPER_CFG,
+    log:
+        f"{RES}/logs/sensitivity.log",
+    script:
+        "../scripts/sensitivity.py"

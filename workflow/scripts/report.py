@@ -28,6 +28,8 @@ parts = [
     "Eq. 3 speeds use the bond material (nu = 0.18, rho = 2400 kg/m^3): 3008 m/s at 20 GPa, "
     "2.06 times the paper's 1460 m/s.",
     Path(snakemake.input.table).read_text(),
+    *([("## Sensitivity to the unstated choices (two-parameter calibration)"),
+       (res / "paper" / "sensitivity.md").read_text()] if (res / "paper" / "sensitivity.md").exists() else []),
     "## Assembly of the figure seed",
     "\n".join(["| figure | cutoff (m) | bonds | coordination | detached | small clusters |",
                "|---|---|---|---|---|---|"]

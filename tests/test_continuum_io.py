@@ -192,7 +192,7 @@ def test_failed_run_leaves_no_output(tmp_path, monkeypatch):
 
     monkeypatch.setattr(xr.Dataset, "to_netcdf", broken_write)
     with pytest.raises(OSError, match="disk full"):
-        run(SMALL, out=out)
+        run(_with(snapshots={"times": [5e-6]}), out=out)     # also no orphaned VTU series
     assert list(tmp_path.iterdir()) == []
 
 

@@ -122,3 +122,22 @@ def test_work_input_matches_impedance_and_converges():
         errs.append(ds["work_boundary"].values[-1] / w0 - 1)
     assert abs(errs[0]) < 0.015
     assert 1.7 < errs[0] / errs[1] < 2.3
+
+
+def test_periodic_sides_carry_a_shear_wave_at_sqrt_mu_over_rho():
+    cfg = {"material": MATERIAL, "geometry": {"W": 2e-3}, "boundary": {"lateral": "periodic"},
+           "drive": {"shape": "half_sine", "velocity": [1.0, 0.0], "duration": 10e-6},
+           "time": {"t_end": 60e-6}}
+    s = setup(cfg)
+    ds = to_dataset(s, simulate(s))
+    cs = ds.attrs["numerics.c_s"]
+    assert cs == pytest.approx(np.sqrt(8474576271.186441 / 2400.0), rel=1e-12)
+    L = s.cfg["geometry"]["L"]
+    nodes = np.unique(s.weights[[-1]].nonzero()[1])
+    ys, idx = np.unique(s.mesh.p[1][nodes], return_inverse=True)
+    t = ds["time"].values
+    V = verify.dalembert_fixed_free(lambda tt: s.history(tt)[..., 0], ys[None, :], t[:, None], L, cs)
+    ex = (s.weights[[-1]][:, nodes] @ V[:, idx].T).T[:, 0]
+    top = ds["region_vx"].values[:, -1]
+    assert np.linalg.norm(top - ex) / np.linalg.norm(ex) < 0.02
+    assert np.abs(ds["region_vy"]).max() < 1e-9 * np.abs(top).max()

@@ -1,2 +1,84 @@
+# Homogenisation half: effective moduli from the DEM, the FEM twin, the comparison.
+CMP_CAL = "two_parameter"
+
+
 def continuum_outputs():
-    return []
+    if not CONTINUUM:
+        return []
+    return [f"{RES}/continuum/comparison.csv", f"{RES}/continuum/comparison.md",
+            f"{RES}/continuum/convergence.png"]
+
+
+rule homogenise:
+    """Quasi-static effective moduli of every seed's assembly of one paper case."""
+    input:
+        runs=runs(cal=CMP_CAL, figs=["{fig}"]),
+        code=DEM_CODE,
+    output:
+        f"{RES}/continuum/moduli/fig{{fig}}.nc",
+    params:
+        seeds=SEEDS,
+    log:
+        f"{RES}/logs/continuum/moduli_fig{{fig}}.log",
+    script:
+        "../scripts/homogenise.py"
+
+
+rule fem_run:
+    """The homogeneous continuum column with the fitted moduli (scikit-fem)."""
+    input:
+        moduli=f"{RES}/continuum/moduli/fig{{fig}}.nc",
+        runs=runs(cal=CMP_CAL, figs=["{fig}"]),
+        code=DEM_CODE + FEM_CODE,
+    output:
+        f"{RES}/continuum/fem/fig{{fig}}.nc",
+    params:
+        mesh_h=config.get("continuum", {}).get("mesh_size", 5e-4),
+    log:
+        f"{RES}/logs/continuum/fem_fig{{fig}}.log",
+    script:
+        "../scripts/fem_run.py"
+
+
+rule compare:
+    """DEM vs FEM vs Eq. 3 for one case: speeds, misfit, arrival times, overlay figure."""
+    input:
+        moduli=f"{RES}/continuum/moduli/fig{{fig}}.nc",
+        fem=f"{RES}/continuum/fem/fig{{fig}}.nc",
+        speeds=f"{RES}/speeds/{CMP_CAL}/fig{{fig}}.nc",
+        runs=runs(cal=CMP_CAL, figs=["{fig}"]),
+        code=DEM_CODE + FEM_CODE,
+    output:
+        json=f"{RES}/continuum/compare/fig{{fig}}.json",
+        png=f"{RES}/continuum/figures/fig{{fig}}_dem_vs_fem.png",
+    log:
+        f"{RES}/logs/continuum/compare_fig{{fig}}.log",
+    script:
+        "../scripts/compare.py"
+
+
+rule comparison_table:
+    """comparison.csv and its Markdown twin: one row per paper case."""
+    input:
+        rows=expand(f"{RES}/continuum/compare/fig{{fig}}.json", fig=FIGS),
+        code=DEM_CODE + FEM_CODE,
+    output:
+        csv=f"{RES}/continuum/comparison.csv",
+        md=f"{RES}/continuum/comparison.md",
+    log:
+        f"{RES}/logs/continuum/comparison.log",
+    script:
+        "../scripts/comparison_table.py"
+
+
+rule fem_convergence:
+    """Mesh convergence of the FEM's dispersion error (expected second order)."""
+    input:
+        code=FEM_CODE,
+    output:
+        png=f"{RES}/continuum/convergence.png",
+        csv=f"{RES}/continuum/convergence.csv",
+    log:
+        f"{RES}/logs/continuum/convergence.log",
+    script:
+        "../scripts/fem_convergence.py"

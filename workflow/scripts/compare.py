@@ -1,0 +1,21 @@
+"""Snakemake: DEM vs FEM vs Eq. 3 for one case."""
+import json
+import os
+import sys
+from pathlib import Path
+
+from continuum.compare import compare, plot_overlay
+from dem import plots
+from dem.io import read_netcdf
+
+sys.stdout = sys.stderr = open(snakemake.log[0], "w")
+fig = int(snakemake.wildcards.fig)
+runs = [read_netcdf(p) for p in snakemake.input.runs]
+row, curves = compare(fig, runs, read_netcdf(snakemake.input.speeds),
+                      read_netcdf(snakemake.input.moduli), read_netcdf(snakemake.input.fem))
+plots.save(plot_overlay(fig, curves), str(Path(snakemake.output.png).with_suffix("")))
+tmp = snakemake.output.json + ".tmp"
+with open(tmp, "w") as fh:
+    json.dump(row, fh, indent=2)
+os.replace(tmp, snakemake.output.json)
+print(json.dumps(row, indent=2))

@@ -1,0 +1,12 @@
+"""Snakemake: the FEM twin of one case, with the seed-averaged fitted moduli."""
+import sys
+
+from continuum.compare import fem_config
+from continuum.run import run
+from dem.io import read_netcdf
+
+sys.stdout = sys.stderr = open(snakemake.log[0], "w")
+runs = [read_netcdf(p) for p in snakemake.input.runs]
+cfg = fem_config(runs, read_netcdf(snakemake.input.moduli), snakemake.params.mesh_h)
+ds = run(cfg, out=snakemake.output[0], overwrite=True)
+print(cfg)

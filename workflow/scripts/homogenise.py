@@ -1,0 +1,17 @@
+"""Snakemake: quasi-static effective moduli of each seed's assembly of one case."""
+import json
+import sys
+
+import xarray as xr
+
+from dem.homogenise import homogenise_config
+from dem.io import read_netcdf, write_netcdf
+
+sys.stdout = sys.stderr = open(snakemake.log[0], "w")
+per_seed = [homogenise_config(json.loads(read_netcdf(p).attrs["config_json"]))
+            for p in snakemake.input.runs]
+seed = xr.DataArray([int(s) for s in snakemake.params.seeds], dims="seed",
+                    attrs={"units": "1", "long_name": "assembly seed"})
+ds = xr.concat(per_seed, dim=seed, combine_attrs="drop_conflicts")
+write_netcdf(ds, snakemake.output[0], overwrite=True)
+print(ds[["M", "lambda_", "mu", "rho_eff", "c_static", "anisotropy"]].to_dataframe())

@@ -183,13 +183,21 @@ def calibrate(figs: dict, seeds, estimator="modal", assemblies=None,
     log(f"  two_parameter: alpha = {alpha2:.4f}, rho = {rho2:.0f} kg/m^3")
     alpha1, matched1 = _root(speed8, lo, hi)
     log(f"  one_parameter: alpha = {alpha1:.4f}, rho = 2400 kg/m^3")
+    # the sensitivity of both targets to alpha, for the record (docs/calibration.md)
+    scan = []
+    for a in np.linspace(lo, hi, 8):
+        _, c11 = mean_speed(11, a, rho2)
+        _, c12 = mean_speed(12, a, rho2)
+        c8a, _ = mean_speed(8, a, RHO_EQ3)
+        scan.append({"alpha": float(a), "ratio_12_11": float(np.nanmean(c12 / c11)),
+                     "fig8_speed_rho2400": c8a})
     return {
         "estimator": estimator, "seeds": [int(s) for s in seeds],
         "two_parameter": {"alpha": float(alpha2), "density": float(rho2),
                           "ratio_target": target_ratio, "matched": matched2,
                           "reference_density": float(rho_ref)},
         "one_parameter": {"alpha": float(alpha1), "density": RHO_EQ3, "matched": matched1},
-        "history": history,
+        "history": history, "alpha_scan": scan,
     }
 
 

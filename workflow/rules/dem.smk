@@ -18,16 +18,19 @@ rule calibrate:
 
 
 rule dem_run:
-    """One DEM run: a paper figure, a calibration, a seed."""
+    """The DEM runs of one paper figure and calibration, one file per seed (one process for
+    all seeds, so the interpreter and compiled kernels load once)."""
     input:
         cal=f"{RES}/paper/calibration.json",
-        assembly=f"{RES}/assemblies/seed{{seed}}.csv",
+        assemblies=expand(f"{RES}/assemblies/seed{{seed}}.csv", seed=SEEDS),
         config=f"{PAPER_CFG}/fig{{fig}}.yaml",
         code=DEM_CODE,
     output:
-        f"{RES}/runs/{{cal}}/fig{{fig}}/seed{{seed}}.nc",
+        runs(cal="{cal}", figs=["{fig}"]),
+    params:
+        seeds=SEEDS,
     log:
-        f"{RES}/logs/runs/{{cal}}_fig{{fig}}_seed{{seed}}.log",
+        f"{RES}/logs/runs/{{cal}}_fig{{fig}}.log",
     script:
         "../scripts/dem_run.py"
 

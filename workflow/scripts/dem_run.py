@@ -1,4 +1,4 @@
-"""Snakemake: one DEM run of a paper figure with a calibration and a seed."""
+"""Snakemake: the DEM runs of one paper figure with a calibration, one file per seed."""
 import json
 import sys
 
@@ -9,10 +9,12 @@ from dem.io import write_netcdf
 sys.stdout = sys.stderr = open(snakemake.log[0], "w")
 w = snakemake.wildcards
 cal = json.load(open(snakemake.input.cal))[w.cal]
-cfg = study.case_config(load_raw(snakemake.input.config), cal["alpha"], cal["density"],
-                        int(w.seed), snakemake.input.assembly)
-cfg["output"]["progress"] = False
-ds = study.run_case(cfg)
-ds.attrs.update(calibration=w.cal, figure=int(w.fig), seed=int(w.seed))
-write_netcdf(ds, snakemake.output[0], overwrite=True)
-print(f"{w.cal} fig{w.fig} seed{w.seed}: {ds.attrs['n_bonds']} bonds, dt {ds.attrs['dt']:.3g} s")
+raw = load_raw(snakemake.input.config)
+for seed, asm, out in zip(snakemake.params.seeds, snakemake.input.assemblies, snakemake.output):
+    cfg = study.case_config(raw, cal["alpha"], cal["density"], int(seed), asm)
+    cfg["output"]["progress"] = False
+    ds = study.run_case(cfg)
+    ds.attrs.update(calibration=w.cal, figure=int(w.fig), seed=int(seed))
+    write_netcdf(ds, out, overwrite=True)
+    print(f"{w.cal} fig{w.fig} seed{seed}: {ds.attrs['n_bonds']} bonds, dt {ds.attrs['dt']:.3g} s,"
+          f" modal speed {float(ds['modal_speed']):.1f} m/s", flush=True)

@@ -97,6 +97,8 @@ def compare(fig: int, runs, speeds, moduli, fem, dem_estimator="modal") -> dict:
         "anisotropy": float(moduli["anisotropy"].mean()),
         "arrival_dt_s": [float(x) for x in dt_arr],
     }
+    for k, x in enumerate(dt_arr):   # FEM minus DEM first-arrival time per band, microseconds
+        row[f"arrival_dt_r{k + 1}_us"] = float(x) * 1e6
     row["ratio_dem_static"] = row["c_dem_acoustic"] / c_static
     row["ratio_fem_static"] = row["c_fem"] / c_static
     row["ratio_eq3_bond_dem"] = row["c_eq3_bond"] / c_dem
@@ -105,7 +107,8 @@ def compare(fig: int, runs, speeds, moduli, fem, dem_estimator="modal") -> dict:
 
 COLUMNS = ("figure", "c_dem", "c_dem_acoustic", "c_static", "c_fem", "c_eq3_bond", "c_eq3_fitted",
            "misfit", "misfit_first_transit", "ratio_dem_static", "ratio_fem_static", "ratio_eq3_bond_dem", "M_static",
-           "M_dynamic", "E_fit", "nu_fit", "rho_eff", "anisotropy")
+           "M_dynamic", "E_fit", "nu_fit", "rho_eff", "anisotropy",
+           *(f"arrival_dt_r{k}_us" for k in range(1, 7)))
 
 
 def plot_overlay(fig_no, curves, title=None):

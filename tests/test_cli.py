@@ -95,3 +95,13 @@ def test_python_api_config_errors():
         resolve({"bonds": {"poisson": 0.5}})
     with pytest.raises(ConfigError, match="drive.0.select"):
         resolve({"drive": [{"select": {"lowest": 0}}]})
+
+
+def test_homogenise_cli(tmp_path):
+    cfg = _write(tmp_path, HEX)
+    out = tmp_path / "moduli.nc"
+    r = _cli("homogenise", str(cfg), "-o", str(out))
+    assert r.returncode == 0, r.stderr
+    ds = dio.read_netcdf(out)
+    assert float(ds["M"]) > 0 and float(ds["c_static"]) > 0
+    assert json.loads(ds.attrs["config_json"])["assembly"]["source"] == "hex"

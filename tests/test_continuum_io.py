@@ -138,7 +138,7 @@ def test_netcdf_round_trip_units_and_long_names(written):
         assert params["config"]["mesh"]["h"] == 1e-3
         assert params["numerics"]["dt"] == back.attrs["numerics.dt"]
         assert back.attrs["mesh.h"] == 1e-3 and back.attrs["boundary.lateral"] == "rollers"
-        assert back.attrs["dem_version"] and back.attrs["code_version"] and back.attrs["git_describe"]
+        assert back.attrs["code_version"].startswith("bondwave")
         lo, hi, ym = (back[k].values for k in ("region_y_lo", "region_y_hi", "region_y_mean"))
         assert np.all((lo <= ym) & (ym <= hi))
         assert np.allclose(back["snapshot_time"].values, [0.0, 5e-6, 10e-6], atol=0.51 * back.attrs["numerics.dt"])

@@ -5,6 +5,7 @@ from scipy.optimize import minimize_scalar
 
 from continuum import verify
 from continuum.run import run, setup, simulate, to_dataset
+from dem.wavespeed import dalembert_fixed_free
 
 MATERIAL = {"rho": 2400.0, "E": 20e9, "nu": 0.18}     # Eq. 3 speed 3008 m/s
 
@@ -13,15 +14,15 @@ def test_dalembert_reference_satisfies_boundary_conditions():
     g = lambda t: np.where(t < 3e-6, np.sin(np.pi * t / 3e-6), 0.0)
     L, c = 0.01, 2000.0
     t = np.linspace(0, 60e-6, 3001)
-    assert np.allclose(verify.dalembert_fixed_free(g, 0.0, t, L, c), g(t), atol=1e-12)  # base
+    assert np.allclose(dalembert_fixed_free(t, 0.0, c, L, g)[:, 0], g(t), atol=1e-12)  # base
     # free top: velocity doubles on arrival, and the incident pulse arrives at L / c
-    top = verify.dalembert_fixed_free(g, L, t, L, c)
+    top = dalembert_fixed_free(t, L, c, L, g)[:, 0]
     assert top.max() == pytest.approx(2.0, rel=1e-3)
     assert t[np.argmax(top)] == pytest.approx(L / c + 1.5e-6, abs=2e-8)
     # once the base is at rest the column vibrates freely with period 4 L / c
     late = t[t > 3e-6]
-    a = verify.dalembert_fixed_free(g, 0.4 * L, late, L, c)
-    b = verify.dalembert_fixed_free(g, 0.4 * L, late + 4 * L / c, L, c)
+    a = dalembert_fixed_free(late, 0.4 * L, c, L, g)[:, 0]
+    b = dalembert_fixed_free(late + 4 * L / c, 0.4 * L, c, L, g)[:, 0]
     assert np.allclose(a, b, atol=1e-12) and np.abs(a).max() > 0.5
 
 
@@ -40,7 +41,7 @@ def _exact_regions(s, t, c, regions=slice(None)):
     w = s.weights[regions]
     nodes = np.unique(w.nonzero()[1])
     ys, idx = np.unique(s.mesh.p[1][nodes], return_inverse=True)
-    V = verify.dalembert_fixed_free(lambda tt: s.history(tt)[..., 1], ys[None, :], t[:, None], L, c)
+    V = dalembert_fixed_free(t, ys, c, L, lambda tt: s.history(tt)[..., 1])
     return (w[:, nodes] @ V[:, idx].T).T
 
 
@@ -136,7 +137,7 @@ def test_periodic_sides_carry_a_shear_wave_at_sqrt_mu_over_rho():
     nodes = np.unique(s.weights[[-1]].nonzero()[1])
     ys, idx = np.unique(s.mesh.p[1][nodes], return_inverse=True)
     t = ds["time"].values
-    V = verify.dalembert_fixed_free(lambda tt: s.history(tt)[..., 0], ys[None, :], t[:, None], L, cs)
+    V = dalembert_fixed_free(t, ys, cs, L, lambda tt: s.history(tt)[..., 0])
     ex = (s.weights[[-1]][:, nodes] @ V[:, idx].T).T[:, 0]
     top = ds["region_vx"].values[:, -1]
     assert np.linalg.norm(top - ex) / np.linalg.norm(ex) < 0.02

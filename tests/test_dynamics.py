@@ -184,3 +184,25 @@ def test_same_config_same_numbers():
     b = simulate.simulate(cfg, _pair())
     np.testing.assert_array_equal(a.energy_total.values, b.energy_total.values)
     np.testing.assert_array_equal(a.final_x.values, b.final_x.values)
+
+
+def test_local_damping_settles_to_static_equilibrium():
+    """Cundall's local damping: a bonded pair under a constant pull (gravity on the free
+    disc, the other held) comes to rest at the static stretch m g / k_n."""
+    g = -1.0e6      # m/s^2, large enough for a measurable stretch
+    cfg = free_config([(0, 1)], t_end=1.0, gravity=[0.0, g],
+                      damping={"type": "local", "local": 0.7},
+                      drive=[{"select": {"ids": [0]},
+                              "history": {"shape": "table", "t": [0.0], "values": [[0, 0, 0]]}}])
+    pair = asm([[0, L], [0, 0]])              # disc 1 hangs below the held disc 0
+    model, state = simulate.build(cfg, pair)
+    kn = model.bonds.kn[0]
+    for _ in range(40):
+        v, w, e = simulate.advance(model, state, 500)
+    extension = (state.pos[0, 1] - state.pos[1, 1]) - L
+    assert extension == pytest.approx(M * abs(g) / kn, rel=1e-6)
+    assert np.abs(v).max() < 1e-9 * abs(g) * model.dt * 1e3
+    # the work gravity did went into strain energy and local-damping dissipation
+    assert e[integrate.D_DAMPING] > 0
+    total = e[integrate.U_TENSION] + e[integrate.D_DAMPING] - e[integrate.W_BODY]
+    assert abs(total) < 1e-6 * abs(e[integrate.W_BODY])

@@ -10,8 +10,9 @@ import json
 import sys
 import time
 
+from dem.io import OutputExistsError
+
 from .errors import ConfigError
-from .output import OutputExistsError
 
 
 def _parser() -> argparse.ArgumentParser:

@@ -10,7 +10,6 @@ from __future__ import annotations
 import copy
 import json
 import math
-import re
 from functools import lru_cache
 from importlib import resources
 from pathlib import Path
@@ -18,6 +17,9 @@ from pathlib import Path
 import jsonschema
 import numpy as np
 import yaml
+
+from dem.config import YamlLoader
+from dem.provenance import flatten  # noqa: F401  (re-exported: one flatten for dem and continuum)
 
 from . import elastic
 from .errors import ConfigError
@@ -113,10 +115,6 @@ def _validate(cfg, sch):
         raise _describe(best, sch) from None
 
 
-def _number(x) -> bool:
-    return isinstance(x, (int, float)) and not isinstance(x, bool)
-
-
 def _material(mat: dict) -> dict:
     keys = set(mat) - {"rho"}
     match = [p for p in PARAMETRISATIONS if keys == set(p)]
@@ -196,23 +194,9 @@ def resolve(cfg: dict | None) -> dict:
 
 # ------------------------------------------------------------------ YAML
 
-class _Loader(yaml.SafeLoader):
-    """SafeLoader that also reads ``35e-3`` / ``1e5`` as floats (YAML 1.2 style)."""
-
-
-_Loader.add_implicit_resolver(
-    "tag:yaml.org,2002:float",
-    re.compile(r"""^(?:[-+]?(?:[0-9][0-9_]*)(?:\.[0-9_]*)?(?:[eE][-+]?[0-9]+)
-                 |[-+]?(?:[0-9][0-9_]*)\.[0-9_]*
-                 |[-+]?\.[0-9_]+(?:[eE][-+]?[0-9]+)?
-                 |[-+]?\.(?:inf|Inf|INF)
-                 |\.(?:nan|NaN|NAN))$""", re.X),
-    list("-+0123456789."))
-
-
 def load_yaml(text: str) -> dict:
     try:
-        data = yaml.load(text, Loader=_Loader)
+        data = yaml.load(text, Loader=YamlLoader)
     except yaml.YAMLError as exc:
         raise ConfigError("<config>", "unparsable YAML", f"valid YAML ({exc})") from None
     return {} if data is None else data
@@ -226,24 +210,3 @@ def load(path) -> dict:
     except OSError as exc:
         raise ConfigError("<config file>", str(path), f"a readable file ({exc.strerror})") from None
     return load_yaml(text)
-
-
-def flatten(cfg: dict, prefix: str = "") -> dict:
-    """``{"mesh.h": 0.0005, ...}`` with netCDF-storable values (lists of lists as JSON)."""
-    out = {}
-    for k, v in cfg.items():
-        key = f"{prefix}{k}"
-        if isinstance(v, dict):
-            out.update(flatten(v, key + "."))
-        elif v is None:
-            out[key] = "null"
-        elif isinstance(v, bool):
-            out[key] = int(v)
-        elif isinstance(v, (list, tuple)):
-            if len(v) and all(_number(x) for x in v):
-                out[key] = np.asarray(v, dtype=float)
-            else:
-                out[key] = json.dumps(v)
-        else:
-            out[key] = v
-    return out

@@ -1,82 +1,20 @@
-"""Writing results: one netCDF per run (atomic), a ParaView VTU series, code version."""
+"""Continuum outputs: the ParaView VTU series of the snapshots.
+
+The netCDF itself is written with :func:`dem.io.write_netcdf` (atomic, no-clobber),
+the code version comes from :func:`dem.provenance.code_version`.
+"""
 from __future__ import annotations
 
 import os
 import shutil
-import subprocess
 import tempfile
-from functools import lru_cache
 from pathlib import Path
 
 import numpy as np
 
+from dem.io import OutputExistsError
 
-class OutputExistsError(FileExistsError):
-    """The output exists and overwriting was not requested."""
-
-    def __init__(self, path):
-        super().__init__(f"output {str(path)!r} exists; pass overwrite=True (CLI: --force) to replace it")
-        self.path = path
-
-
-@lru_cache(maxsize=1)
-def code_version() -> dict:
-    """``{"dem_version", "git_describe", "code_version"}``; "unknown" where unavailable."""
-    try:
-        import dem
-        dem_version = str(getattr(dem, "__version__", "unknown"))
-    except Exception:  # pragma: no cover - dem is part of the project
-        dem_version = "unknown"
-    git = "unknown"
-    try:
-        env = dict(os.environ, GIT_OPTIONAL_LOCKS="0")  # read-only: do not refresh the index
-        res = subprocess.run(["git", "describe", "--always", "--dirty"], cwd=Path(__file__).parent,
-                             capture_output=True, text=True, timeout=5, env=env)
-        if res.returncode == 0 and res.stdout.strip():
-            git = res.stdout.strip()
-    except (OSError, subprocess.SubprocessError):
-        pass
-    code = dem_version if git == "unknown" else f"{dem_version}+git.{git}"
-    return {"dem_version": dem_version, "git_describe": git, "code_version": code}
-
-
-def check_target(path, overwrite: bool) -> Path:
-    """Fail early (before a run) if ``path`` exists and may not be replaced."""
-    path = Path(path)
-    if path.exists() and not overwrite:
-        raise OutputExistsError(path)
-    if not path.parent.is_dir():
-        raise FileNotFoundError(f"output directory {str(path.parent)!r} does not exist")
-    return path
-
-
-def write_netcdf(ds, path, overwrite: bool = False) -> Path:
-    """Write ``ds`` to ``path`` via a temporary file in the same directory.
-
-    The file appears under its final name only when complete (``os.link`` for a
-    no-clobber publish, ``os.replace`` when overwriting); on any failure or
-    interrupt the temporary file is removed.
-    """
-    path = check_target(path, overwrite)
-    fd, tmp = tempfile.mkstemp(prefix=path.name + ".tmp", dir=path.parent)
-    os.close(fd)
-    try:
-        ds.to_netcdf(tmp, engine="h5netcdf")
-        if overwrite:
-            os.replace(tmp, path)
-        else:
-            try:
-                os.link(tmp, path)          # atomic, fails if path appeared meanwhile
-            except FileExistsError:
-                raise OutputExistsError(path) from None
-            except OSError:                 # pragma: no cover - filesystems without hard links
-                if path.exists():
-                    raise OutputExistsError(path) from None
-                os.replace(tmp, path)
-    finally:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-    return path
+__all__ = ["OutputExistsError", "fields_dir_for", "write_vtu_series"]
 
 
 def fields_dir_for(path) -> Path:

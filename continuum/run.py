@@ -20,6 +20,8 @@ import scipy.sparse as sp
 import xarray as xr
 
 from dem import drive as dem_drive
+from dem import io as dem_io
+from dem import provenance
 from dem import regions as dem_regions
 
 from . import config as _config
@@ -198,7 +200,6 @@ def to_dataset(s: Setup, tr: solver.Trajectory) -> xr.Dataset:
     ds = xr.Dataset(data, coords=coords)
     params = {k: v for k, v in s.cfg.items()}
     num = numerics(s)
-    ver = output.code_version()
     ds.attrs.update({
         "title": "bondwave continuum twin: plane-strain P1 FEM column",
         "model": "plane-strain isotropic elasticity; P1 triangles, row-sum lumped mass, explicit "
@@ -208,9 +209,9 @@ def to_dataset(s: Setup, tr: solver.Trajectory) -> xr.Dataset:
         "parameters": json.dumps({"config": params, "numerics": num}, sort_keys=True),
         "created": _dt.datetime.now(_dt.timezone.utc).isoformat(timespec="seconds"),
         "wall_time_loop_s": float(tr.wall),
-        **ver,
+        "code_version": provenance.code_version(),
     })
-    for k, v in _config.flatten(params).items():
+    for k, v in provenance.flatten(params).items():
         ds.attrs[k] = v
     for k, v in num.items():
         ds.attrs[f"numerics.{k}"] = v
@@ -238,9 +239,9 @@ def run(config: dict, out=None, overwrite: bool = False, progress: Callable | No
     s = setup(config)
     fields = bool(s.cfg["snapshots"]["fields"] and s.snap_steps.size)
     if out is not None:
-        output.check_target(out, overwrite)
+        dem_io.check_target(out, overwrite)
         if fields:
-            output.check_target(output.fields_dir_for(out), overwrite)
+            dem_io.check_target(output.fields_dir_for(out), overwrite)
     tr = simulate(s, progress)
     ds = to_dataset(s, tr)
     if out is not None:
@@ -249,7 +250,7 @@ def run(config: dict, out=None, overwrite: bool = False, progress: Callable | No
             ds.attrs["fields_file"] = f"{fdir.name}/{Path(out).stem}.pvd"
             write_fields(s, tr, out)
         try:
-            output.write_netcdf(ds, out, overwrite)
+            dem_io.write_netcdf(ds, out, overwrite)
         except BaseException:
             if fields:  # the netCDF marks a complete run: do not leave its fields alone
                 shutil.rmtree(fdir, ignore_errors=True)

@@ -1,7 +1,9 @@
 """Reference solutions and numerical-verification studies for the continuum twin.
 
 * :func:`dalembert_fixed_free` - exact 1D velocity in a column whose base
-  velocity is prescribed and whose top is free (method of images).
+  velocity is prescribed and whose top is free (method of images); this is
+  :func:`dem.wavespeed.dalembert_fixed_free` ``(t, y, c, length, history)``,
+  re-exported here, returning an (n_time, n_y) array.
 * :func:`discrete_phase_speed` - the phase speed of P1 + lumped mass + central
   differences on a uniform 1D grid (what the plane-wave column reduces to).
 * :func:`measure_phase_speed` - the phase speed measured in a run, from the
@@ -20,33 +22,9 @@ from __future__ import annotations
 
 import numpy as np
 
+from dem.wavespeed import dalembert_fixed_free  # noqa: F401  (the one exact solution, shared with dem)
+
 from . import elastic
-
-
-def dalembert_fixed_free(g, y, t, L: float, c: float) -> np.ndarray:
-    """Exact particle velocity v(y, t) in m/s for 0 <= y <= L.
-
-    ``g(t)`` is the prescribed base velocity (zero for t < 0 is enforced here),
-    the top y = L is traction free. Images: the free end reflects velocity with
-    sign +1, the driven ("fixed") base with sign -1::
-
-        v = sum_k (-1)^k [ g(t - (2kL + y)/c) + g(t - (2(k+1)L - y)/c) ].
-    """
-    t = np.asarray(t, dtype=float)
-    y = np.asarray(y, dtype=float)
-    t, y = np.broadcast_arrays(t, y)
-
-    def gz(s):
-        s = np.asarray(s, dtype=float)
-        out = np.asarray(g(np.maximum(s, 0.0)), dtype=float)
-        return np.where(s >= 0.0, out, 0.0)
-
-    v = np.zeros(t.shape)
-    k_max = int(np.ceil(np.max(t) * c / (2 * L))) + 1
-    for k in range(k_max + 1):
-        sign = -1.0 if k % 2 else 1.0
-        v += sign * (gz(t - (2 * k * L + y) / c) + gz(t - (2 * (k + 1) * L - y) / c))
-    return v
 
 
 def discrete_phase_speed(omega, c: float, h: float, dt: float) -> np.ndarray:

@@ -36,17 +36,21 @@ DEFAULTS = {
 }
 
 
-class _Loader(yaml.SafeLoader):
-    """PyYAML follows YAML 1.1, where 1e-5 and 5.5e10 are strings; read them as numbers."""
+class YamlLoader(yaml.SafeLoader):
+    """SafeLoader that reads ``35e-3``, ``1e5`` and ``-.5`` as floats (YAML 1.2 style).
+
+    PyYAML follows YAML 1.1, where a float needs a dot (``1e-5`` and ``5.5e10`` would
+    be strings). Shared by the ``dem`` and ``continuum`` config readers.
+    """
 
 
-_Loader.add_implicit_resolver(
+YamlLoader.add_implicit_resolver(
     "tag:yaml.org,2002:float",
-    re.compile(r"""^(?:[-+]?(?:[0-9][0-9_]*)\.[0-9_]*(?:[eE][-+]?[0-9]+)?
-                  |[-+]?(?:[0-9][0-9_]*)(?:[eE][-+]?[0-9]+)
-                  |\.[0-9_]+(?:[eE][-+]?[0-9]+)?
-                  |[-+]?\.(?:inf|Inf|INF)
-                  |\.(?:nan|NaN|NAN))$""", re.X),
+    re.compile(r"""^(?:[-+]?(?:[0-9][0-9_]*)(?:\.[0-9_]*)?(?:[eE][-+]?[0-9]+)
+                 |[-+]?(?:[0-9][0-9_]*)\.[0-9_]*
+                 |[-+]?\.[0-9_]+(?:[eE][-+]?[0-9]+)?
+                 |[-+]?\.(?:inf|Inf|INF)
+                 |\.(?:nan|NaN|NAN))$""", re.X),
     list("-+0123456789."))
 
 
@@ -134,7 +138,7 @@ def load_raw(path, _seen=()) -> dict:
     if path.resolve() in _seen:
         raise ConfigError(f"config file {path}: include loop")
     try:
-        data = yaml.load(path.read_text(), Loader=_Loader) or {}
+        data = yaml.load(path.read_text(), Loader=YamlLoader) or {}
     except yaml.YAMLError as exc:
         raise ConfigError(f"config file {path} is not valid YAML: {exc}") from exc
     if not isinstance(data, dict):

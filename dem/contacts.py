@@ -13,10 +13,24 @@ import math
 import numpy as np
 from numba import njit
 
-from .kernels import min_image
+from .kernels import pair_branch, pair_frame
 
 # contact energy / dissipation slots
 C_ENERGY, C_SLIP = 0, 1
+
+
+@njit(cache=True, inline="always")
+def _add_if_touching(pos, radius, width, i, j, out_i, out_j, count):
+    """Append (i, j) to out_i/out_j if the discs overlap; the new count, -1 on overflow."""
+    dx, dy = pair_branch(pos, i, j, width)
+    rs = radius[i] + radius[j]
+    if dx * dx + dy * dy < rs * rs:
+        if count >= out_i.size:
+            return -1
+        out_i[count] = i
+        out_j[count] = j
+        return count + 1
+    return count
 
 
 @njit(cache=True)
@@ -33,20 +47,13 @@ def _touching_pairs(pos, radius, width, out_i, out_j):
     cs = 2.0 * rmax
     nyc = int((ymax - ymin) / cs) + 1
     nxc = int(width / cs) if width > 0.0 else 1
-    cap = out_i.size
     count = 0
     if nxc < 3 or n < 32:
         for i in range(n):
             for j in range(i + 1, n):
-                dx = min_image(pos[j, 0] - pos[i, 0], width)
-                dy = pos[j, 1] - pos[i, 1]
-                rs = radius[i] + radius[j]
-                if dx * dx + dy * dy < rs * rs:
-                    if count >= cap:
-                        return -1
-                    out_i[count] = i
-                    out_j[count] = j
-                    count += 1
+                count = _add_if_touching(pos, radius, width, i, j, out_i, out_j, count)
+                if count < 0:
+                    return -1
         return count
     csx = width / nxc
     head = -np.ones(nxc * nyc, dtype=np.int64)
@@ -70,15 +77,9 @@ def _touching_pairs(pos, radius, width, out_i, out_j):
                 j = head[yy * nxc + xx]
                 while j >= 0:
                     if j > i:
-                        dx = min_image(pos[j, 0] - pos[i, 0], width)
-                        dy = pos[j, 1] - pos[i, 1]
-                        rs = radius[i] + radius[j]
-                        if dx * dx + dy * dy < rs * rs:
-                            if count >= cap:
-                                return -1
-                            out_i[count] = i
-                            out_j[count] = j
-                            count += 1
+                        count = _add_if_touching(pos, radius, width, i, j, out_i, out_j, count)
+                        if count < 0:
+                            return -1
                     j = nxt[j]
     return count
 
@@ -114,11 +115,7 @@ def update(pos, vel, omega, radius, width, dt, kn, ks, mu, c_i, c_j, c_fs, n_c, 
         fs = old_fs[k_old] if (k_old < old_n and old_keys[k_old] == key) else 0.0
         i = new_i[idx]
         j = new_j[idx]
-        dx = min_image(pos[j, 0] - pos[i, 0], width)
-        dy = pos[j, 1] - pos[i, 1]
-        L = math.sqrt(dx * dx + dy * dy)
-        nx = dx / L
-        ny = dy / L
+        _, _, L, nx, ny = pair_frame(pos, i, j, width)
         tx = -ny
         ty = nx
         overlap = radius[i] + radius[j] - L

@@ -27,36 +27,10 @@ import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 import xarray as xr
 
-from . import kernels as _k
 from . import provenance
 from . import system as _sys
 
 STRAINS = ("exx", "eyy", "exy")
-
-
-def _bond_matrices(pos, width, table):
-    """Per-bond B (4x6, dofs x, y, theta of i then j) and D (4x4) at the reference state."""
-    mask = table.active.astype(bool)
-    i, j, bp = table.i[mask], table.j[mask], table.bp[mask]
-    d = _sys.branch(pos, width, i, j)
-    L = np.hypot(d[:, 0], d[:, 1])
-    n = d / L[:, None]
-    t = np.column_stack([-n[:, 1], n[:, 0]])
-    nb = i.size
-    B = np.zeros((nb, 4, 6))
-    B[:, 0, 0:2], B[:, 0, 3:5] = -n, n
-    B[:, 1, 2], B[:, 1, 5] = 1.0, -1.0
-    for r, own in ((2, 2), (3, 5)):
-        B[:, r, 0:2] = t / L[:, None]
-        B[:, r, 3:5] = -t / L[:, None]
-        B[:, r, own] = 1.0
-    D = np.zeros((nb, 4, 4))
-    D[:, 0, 0] = bp[:, _k.KN]
-    D[:, 1, 1] = bp[:, _k.KR]
-    D[:, 2, 2] = bp[:, _k.A11]
-    D[:, 2, 3] = D[:, 3, 2] = bp[:, _k.A12]
-    D[:, 3, 3] = bp[:, _k.A22]
-    return i, j, d, B, D
 
 
 def solve_strain(pos, radius, width, table, strain, layer=None, boundary=None, window=None,
@@ -75,7 +49,7 @@ def solve_strain(pos, radius, width, table, strain, layer=None, boundary=None, w
     """
     n = pos.shape[0]
     strain = np.asarray(strain, dtype=float)
-    i, j, d, B, D = _bond_matrices(pos, width, table)
+    i, j, d, B, D = _sys.bond_matrices(pos, width, table)
     layer = 2.0 * radius.max() if layer is None else layer
     y = pos[:, 1]
     if boundary is None:
@@ -88,10 +62,8 @@ def solve_strain(pos, radius, width, table, strain, layer=None, boundary=None, w
     # affine relative displacement of each bond, as generalised strains q_aff = B_du . (E d)
     du_aff = d @ strain.T
     q_aff = np.einsum("bkl,bl->bk", B[:, :, 3:5], du_aff)
-    dofs = np.column_stack([3 * i, 3 * i + 1, 3 * i + 2, 3 * j, 3 * j + 1, 3 * j + 2])
-    Ke = np.einsum("bki,bkl,blj->bij", B, D, B)
-    K = sp.coo_matrix((Ke.ravel(), (np.repeat(dofs, 6, 1).ravel(), np.tile(dofs, (1, 6)).ravel())),
-                      shape=(3 * n, 3 * n)).tocsr()
+    dofs = _sys.bond_dofs(i, j)
+    K = _sys.assemble_stiffness(n, i, j, B, D)
     fe = np.einsum("bki,bkl,bl->bi", B, D, q_aff)       # generalised force of the affine field
     f = np.zeros(3 * n)
     np.add.at(f, dofs.ravel(), fe.ravel())

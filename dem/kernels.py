@@ -42,6 +42,23 @@ def min_image(dx, width):
     return dx
 
 
+@njit(cache=True, inline="always")
+def pair_branch(pos, i, j, width):
+    """Minimum-image branch vector x_j - x_i as scalars (dx, dy)."""
+    return min_image(pos[j, 0] - pos[i, 0], width), pos[j, 1] - pos[i, 1]
+
+
+@njit(cache=True, inline="always")
+def pair_frame(pos, i, j, width):
+    """(dx, dy, L, nx, ny): branch vector i -> j, its length and unit normal.
+
+    The tangent is t = (-ny, nx). Scalars only (no allocation): for the hot loops.
+    """
+    dx, dy = pair_branch(pos, i, j, width)
+    L = math.sqrt(dx * dx + dy * dy)
+    return dx, dy, L, dx / L, dy / L
+
+
 @njit(cache=True)
 def bond_forces(pos, theta, vel, omega, bi, bj, bp, active, width, beta_k,
                 f_el, m_el, f_d, m_d, q, energy):
@@ -61,11 +78,7 @@ def bond_forces(pos, theta, vel, omega, bi, bj, bp, active, width, beta_k,
         i = bi[b]
         j = bj[b]
         p = bp[b]
-        dx = min_image(pos[j, 0] - pos[i, 0], width)
-        dy = pos[j, 1] - pos[i, 1]
-        L = math.sqrt(dx * dx + dy * dy)
-        nx = dx / L
-        ny = dy / L
+        dx, dy, L, nx, ny = pair_frame(pos, i, j, width)
         tx = -ny
         ty = nx
         dphi = wrap_angle(math.atan2(dy, dx) - p[PHI0])

@@ -3,6 +3,7 @@ from __future__ import annotations
 
 import functools
 import json
+import os
 import subprocess
 from pathlib import Path
 
@@ -11,11 +12,17 @@ from . import __version__
 
 @functools.lru_cache(maxsize=1)
 def code_version() -> str:
-    """Package version plus ``git describe --always --dirty`` when run from a checkout."""
+    """Package version plus ``git describe --always --dirty`` when run from a checkout.
+
+    Read-only (``GIT_OPTIONAL_LOCKS=0``: git does not refresh the index, so concurrent
+    runs do not contend for its lock), with a timeout, and computed once per process.
+    Used for the ``code_version`` attribute of both the DEM and the continuum outputs.
+    """
     root = Path(__file__).resolve().parent.parent
+    env = dict(os.environ, GIT_OPTIONAL_LOCKS="0")
     try:
         out = subprocess.run(["git", "describe", "--always", "--dirty", "--tags"], cwd=root,
-                             capture_output=True, text=True, timeout=5)
+                             capture_output=True, text=True, timeout=5, env=env)
         rev = out.stdout.strip() if out.returncode == 0 else ""
     except (OSError, subprocess.SubprocessError):
         rev = ""
@@ -23,13 +30,18 @@ def code_version() -> str:
 
 
 def flatten(cfg: dict, prefix: str = "") -> dict:
-    """Nested config -> flat {"a.b": scalar-or-json} suitable for netCDF attributes."""
+    """Nested config -> flat {"a.b": scalar-or-json} suitable for netCDF attributes.
+
+    Nested mappings become dotted names; numbers and strings are kept; ``None``,
+    booleans and lists/tuples are stored as JSON text (``"null"``, ``"true"``,
+    ``"[0.0, -10.0]"``). Used by both the DEM (as ``param.*``) and the continuum.
+    """
     flat = {}
     for key, val in cfg.items():
         name = f"{prefix}{key}"
         if isinstance(val, dict):
             flat.update(flatten(val, name + "."))
-        elif isinstance(val, (bool, type(None))) or isinstance(val, (list, tuple)):
+        elif isinstance(val, (bool, type(None), list, tuple)):
             flat[name] = json.dumps(val)
         else:
             flat[name] = val

@@ -411,10 +411,10 @@ def write_rows(rows, csv_path, md_path, columns=None):
         w = csv.DictWriter(fh, columns)
         w.writeheader()
         for r in rows:
-            w.writerow({k: fmt(r[k]) for k in columns})
+            w.writerow({k: fmt(r.get(k, math.nan)) for k in columns})
     os.replace(tmp, csv_path)
     lines = ["| " + " | ".join(columns) + " |", "|" + "---|" * len(columns)]
-    lines += ["| " + " | ".join(fmt(r[k]) for k in columns) + " |" for r in rows]
+    lines += ["| " + " | ".join(fmt(r.get(k, math.nan)) for k in columns) + " |" for r in rows]
     tmp = str(md_path) + ".tmp"
     with open(tmp, "w") as fh:
         fh.write("\n".join(lines) + "\n")

@@ -98,19 +98,18 @@ def adjacency(n, i, j):
     return np.cumsum(ptr), bond[order].astype(np.int64), role[order]
 
 
-def linear_stiffness(pos, width, table: BondTable, active_only=True):
-    """Tangent stiffness (3N x 3N, dofs x, y, theta per disc) of the bond network.
+def bond_matrices(pos, width, table: BondTable, active_only=True):
+    """Per-bond kinematic and constitutive matrices at the reference state.
 
-    Linearised about the reference configuration (bonds unstressed, so there is no
-    geometric stiffness). Generalised strains per bond: stretch n.(u_j - u_i), roll
-    theta_i - theta_j, and psi = theta - t.(u_j - u_i)/L for each disc.
+    Returns ``(i, j, d, B, D)`` for the active bonds (all bonds if not
+    ``active_only``): disc indices, minimum-image branch vectors d (nb, 2), B (nb, 4, 6)
+    mapping the dofs (x, y, theta of disc i, then of disc j) to the generalised strains
+    (stretch n.(u_j - u_i), roll theta_i - theta_j, psi_i, psi_j with
+    psi = theta - t.(u_j - u_i)/L), and D (nb, 4, 4) the bond stiffness in those strains.
     """
-    n = pos.shape[0]
     mask = table.active.astype(bool) if active_only else np.ones(table.n, bool)
     i, j, bp = table.i[mask], table.j[mask], table.bp[mask]
     nb = i.size
-    if nb == 0:
-        return sp.csr_matrix((3 * n, 3 * n))
     d = branch(pos, width, i, j)
     L = np.hypot(d[:, 0], d[:, 1])
     nvec = d / L[:, None]
@@ -130,11 +129,33 @@ def linear_stiffness(pos, width, table: BondTable, active_only=True):
     D[:, 2, 2] = bp[:, _k.A11]
     D[:, 2, 3] = D[:, 3, 2] = bp[:, _k.A12]
     D[:, 3, 3] = bp[:, _k.A22]
+    return i, j, d, B, D
+
+
+def bond_dofs(i, j):
+    """(nb, 6) global dof numbers (x, y, theta of disc i, then of disc j) per bond."""
+    return np.column_stack([3 * i, 3 * i + 1, 3 * i + 2, 3 * j, 3 * j + 1, 3 * j + 2])
+
+
+def assemble_stiffness(n, i, j, B, D):
+    """Sum of the bond stiffnesses B^T D B into a (3n x 3n) CSR matrix."""
     Ke = np.einsum("bki,bkl,blj->bij", B, D, B)
-    dofs = np.column_stack([3 * i, 3 * i + 1, 3 * i + 2, 3 * j, 3 * j + 1, 3 * j + 2])
+    dofs = bond_dofs(i, j)
     rows = np.repeat(dofs, 6, axis=1).ravel()
     cols = np.tile(dofs, (1, 6)).ravel()
     return sp.coo_matrix((Ke.ravel(), (rows, cols)), shape=(3 * n, 3 * n)).tocsr()
+
+
+def linear_stiffness(pos, width, table: BondTable, active_only=True):
+    """Tangent stiffness (3N x 3N, dofs x, y, theta per disc) of the bond network.
+
+    Linearised about the reference configuration (bonds unstressed, so there is no
+    geometric stiffness). Generalised strains per bond: stretch n.(u_j - u_i), roll
+    theta_i - theta_j, and psi = theta - t.(u_j - u_i)/L for each disc (see
+    :func:`bond_matrices`).
+    """
+    i, j, _, B, D = bond_matrices(pos, width, table, active_only)
+    return assemble_stiffness(pos.shape[0], i, j, B, D)
 
 
 def max_eigenvalue(K, mass, inertia):

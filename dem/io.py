@@ -22,6 +22,12 @@ class OutputExistsError(FileExistsError):
         self.path = path
 
 
+def _umask() -> int:
+    mask = os.umask(0)
+    os.umask(mask)
+    return mask
+
+
 def check_target(path, overwrite=False) -> Path:
     """Fail early (before a run) if ``path`` exists and may not be replaced."""
     path = Path(path)
@@ -48,6 +54,7 @@ def write_netcdf(ds: xr.Dataset, path, overwrite=False) -> Path:
         raise ValueError(f"variables without units/long_name: {missing}")
     fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
     os.close(fd)
+    os.chmod(tmp, 0o666 & ~_umask())     # mkstemp makes 0600; a result file is an ordinary file
     try:
         ds.to_netcdf(tmp, engine="h5netcdf", invalid_netcdf=False)
         if overwrite:

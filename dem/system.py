@@ -166,7 +166,9 @@ def max_eigenvalue(K, mass, inertia):
         return 0.0
     if S.shape[0] <= 200:
         return float(np.linalg.eigvalsh(S.toarray())[-1])
-    return float(eigsh(S, k=1, which="LA", return_eigenvectors=False, tol=1e-8)[0])
+    # a fixed start vector: Lanczos then gives the same dt in every process (reproducibility)
+    v0 = np.ones(S.shape[0])
+    return float(eigsh(S, k=1, which="LA", return_eigenvectors=False, tol=1e-8, v0=v0)[0])
 
 
 def contact_eigen_bound(mass, kn, ks, z_max=6):

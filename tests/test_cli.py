@@ -105,3 +105,20 @@ def test_homogenise_cli(tmp_path):
     ds = dio.read_netcdf(out)
     assert float(ds["M"]) > 0 and float(ds["c_static"]) > 0
     assert json.loads(ds.attrs["config_json"])["assembly"]["source"] == "hex"
+
+
+def test_same_config_same_numbers_across_processes(tmp_path):
+    """A random 90-disc packing (large enough for the Lanczos dt path) run twice in two
+    processes gives identical files' numbers."""
+    cfg = {"assembly": {"source": "random", "random": {"n": 90, "length": 1.2e-2}}, "seed": 3,
+           "drive": [{"select": {"lowest": 6}}],
+           "time": {"t_end": 2.0e-5}, "output": {"interval": 1.0e-6, "progress": False}}
+    p = _write(tmp_path, cfg)
+    outs = [tmp_path / "a.nc", tmp_path / "b.nc"]
+    for o in outs:
+        r = _cli("run", str(p), "-o", str(o))
+        assert r.returncode == 0, r.stderr
+    a, b = (dio.read_netcdf(o) for o in outs)
+    assert a.attrs["dt"] == b.attrs["dt"]
+    for v in ("vy", "energy_total", "final_x", "bond_kn"):
+        np.testing.assert_array_equal(a[v].values, b[v].values)

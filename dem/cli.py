@@ -10,7 +10,7 @@ from .io import OutputExistsError, check_target, write_netcdf
 
 
 def _run(args) -> int:
-    from .simulate import SimulationError, simulate
+    from .simulate import simulate
     cfg = load(args.config)
     if args.quiet:
         cfg["output"]["progress"] = False

@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 import xarray as xr
 
-from continuum import config, output
+from continuum import config
 from continuum.errors import ConfigError
 from continuum.run import run, setup
 

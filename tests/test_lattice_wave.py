@@ -8,7 +8,6 @@ is a fixed-free column of acoustic length (ny - 1/2) * row spacing.
 """
 import math
 
-import numpy as np
 import pytest
 
 from dem import assembly, modal, study, wavespeed

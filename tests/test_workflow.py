@@ -1,10 +1,8 @@
 """The Snakemake workflow: a dry run of the whole default DAG, and a tiny study end to end."""
-import shutil
 import subprocess
 import sys
 from pathlib import Path
 
-import pytest
 import yaml
 
 ROOT = Path(__file__).resolve().parent.parent

@@ -30,7 +30,7 @@ from numba import njit
 from scipy.spatial import cKDTree
 
 # --- calibrated defaults of the random generator (see docs/assembly.md) -------------------
-G_MIN_R = 0.02            # smallest surface gap between any two discs, g_min / R
+G_MIN_R = 0.005           # smallest surface gap between any two discs, g_min / R (docs/calibration.md)
 G_MAX_R = 0.267           # largest gap at which a falling disc comes to rest on another, / R
 P_STICK = 0.35            # probability that a new contact arrests the falling disc at once
 FLOOR_ROUGHNESS_R = 0.05  # spread of the rest height of discs on the floor, / R
@@ -377,7 +377,7 @@ def random_assembly(n: int = 270, radius: float = 1e-3, length=32e-3, width=None
     width      lateral period, m (None: :func:`default_width`, 47e-3 for the defaults)
     seed       integer seed; trial t of the height fit uses np.random.default_rng([seed, t]),
                so the same arguments always give the same assembly
-    g_min      minimum surface gap between any two discs, m (None: 0.02 R); min_gap >= g_min
+    g_min      minimum surface gap between any two discs, m (None: 0.005 R); min_gap >= g_min
     g_max      largest rest gap of a falling disc on another, m (None: 0.267 R)
     p_stick    probability that a new contact arrests the falling disc (0.35)
     floor_roughness  spread of the rest height of discs on the floor, m (None: 0.05 R)

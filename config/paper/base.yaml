@@ -4,9 +4,9 @@ assembly:
   source: random          # dem.assembly.random_assembly: 270 discs, R = 1 mm, 32 mm long
   random: {n: 270, radius: 1.0e-3, length: 32.0e-3}
 material:
-  density: 2400.0         # kg/m^3; replaced by the calibrated value in the workflow
+  density: 27400.0        # kg/m^3, two-parameter calibration (make run: results/paper/calibration.json); the workflow sets its own
 bonds:
-  alpha: 0.9              # bond half-width; replaced by the calibrated value in the workflow
+  alpha: 0.98             # bond half-width, two-parameter calibration; the workflow sets its own
   poisson: 0.18
   fracture: "off"         # the paper's runs: initial damage only, no growth
 contacts:

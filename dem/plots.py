@@ -227,23 +227,29 @@ def plot_snapshots(ds, title=None, ncols=3):
     return fig
 
 
-ENERGY_TERMS = (("kinetic_translational", "translational KE"), ("strain_tension", "tension"),
+STORED_TERMS = (("kinetic_translational", "translational KE"), ("strain_tension", "tension"),
                 ("strain_rolling", "rolling torsion"), ("strain_shearing", "shearing torsion"),
-                ("kinetic_rotational", "rotational KE"), ("work_boundary", "work by driven base"))
+                ("kinetic_rotational", "rotational KE"), ("strain_contact", "contact springs"))
+SPENT_TERMS = (("work_boundary", "work by driven base"), ("dissipated_friction", "friction (contacts)"),
+               ("dissipated_damping", "damping"), ("released_fracture", "fracture"))
 
 
 def plot_energy(ds, title=None):
-    """Energy terms per unit depth vs time (Fig. 9), with the boundary work and the balance."""
-    fig = Figure(figsize=(COLUMN_WIDTH, 2.6), layout="constrained")
+    """Energy terms per unit depth vs time (Fig. 9): stored terms, the work put in by the
+    driven base, what contacts, damping and fracture took out, and the balance."""
+    fig = Figure(figsize=(COLUMN_WIDTH, 2.8), layout="constrained")
     ax = fig.add_subplot()
     t = ds["time"].values * US
-    for k, (name, label) in enumerate(ENERGY_TERMS):
-        ax.plot(t, ds[f"energy_{name}"] * 1e3, lw=0.8, label=label, color=f"C{k}")
-    stored = sum(ds[f"energy_{n}"] for n, _ in ENERGY_TERMS[:5])
-    ax.plot(t, stored * 1e3, color="k", lw=1.0, label="total stored")
-    ax.plot(t, ds["energy_total"] * 1e3, color="k", lw=0.8, ls=":", label="balance (stored - work)")
+    for k, (name, label) in enumerate(STORED_TERMS):
+        ax.plot(t, ds[f"energy_{name}"], lw=0.8, label=label, color=f"C{k}")
+    for k, (name, label) in enumerate(SPENT_TERMS):
+        if np.abs(ds[f"energy_{name}"].values).max() > 0:
+            ax.plot(t, ds[f"energy_{name}"], lw=0.8, ls="--", label=label, color=f"C{k + 6}")
+    stored = sum(ds[f"energy_{n}"] for n, _ in STORED_TERMS)
+    ax.plot(t, stored, color="k", lw=1.0, label="total stored")
+    ax.plot(t, ds["energy_total"], color="k", lw=0.8, ls=":", label="balance: stored − work + lost")
     ax.set_xlabel("time (µs)", fontsize=7)
-    ax.set_ylabel("energy per unit depth (mJ/m)", fontsize=7)
+    ax.set_ylabel("energy per unit depth (J/m)", fontsize=7)
     ax.tick_params(labelsize=6)
     ax.legend(fontsize=5, ncol=2, frameon=False)
     if title:

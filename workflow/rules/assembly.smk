@@ -17,7 +17,7 @@ rule assembly_figures:
         csv=f"{RES}/assemblies/seed{SNAP_SEED}.csv",
         fig2=f"{PAPER_CFG}/fig08.yaml",
         fig3=f"{PAPER_CFG}/fig11.yaml",
-        code=DEM_CODE,
+        code=DEM_CODE + PLOT_CODE,
     output:
         png2=f"{RES}/paper/figures/fig02_assembly.png",
         png3=f"{RES}/paper/figures/fig03_assembly.png",

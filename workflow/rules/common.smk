@@ -13,8 +13,9 @@ UNDAMPED = [f for f in FIGS if f not in ("04", "06")]
 
 # The package code is an input of every rule that runs it, so a change to the engine
 # reruns what depends on it (Snakemake itself only tracks the scripts).
-DEM_CODE = sorted(glob_wildcards("dem/{name}.py").name)
-DEM_CODE = [f"dem/{n}.py" for n in DEM_CODE] + ["dem/schemas/run.json"]
+PLOT_CODE = ["dem/plots.py", "dem/export.py"]
+DEM_CODE = [f"dem/{n}.py" for n in sorted(glob_wildcards("dem/{name}.py").name)
+            if f"dem/{n}.py" not in PLOT_CODE] + ["dem/schemas/run.json"]
 FEM_CODE = [f"continuum/{n}.py" for n in sorted(glob_wildcards("continuum/{name}.py").name)]
 
 wildcard_constraints:

@@ -47,7 +47,7 @@ rule compare:
         fem=f"{RES}/continuum/fem/fig{{fig}}.nc",
         speeds=f"{RES}/speeds/{CMP_CAL}/fig{{fig}}.nc",
         runs=runs(cal=CMP_CAL, figs=["{fig}"]),
-        code=DEM_CODE + FEM_CODE,
+        code=DEM_CODE + FEM_CODE + PLOT_CODE,
     output:
         json=f"{RES}/continuum/compare/fig{{fig}}.json",
         png=f"{RES}/continuum/figures/fig{{fig}}_dem_vs_fem.png",

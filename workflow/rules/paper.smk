@@ -49,7 +49,7 @@ rule history_figure:
     """Six-region velocity histories in the style of Figs. 4, 6, 8, 10, 11, 12."""
     input:
         f"{RES}/runs/two_parameter/fig{{fig}}/seed{SNAP_SEED}.nc",
-        code=DEM_CODE,
+        code=PLOT_CODE,
     output:
         f"{RES}/paper/figures/fig{{fig}}_histories.png",
     log:
@@ -62,7 +62,7 @@ rule snapshot_figure:
     """Figs. 5a-f and 7a-f: vertical velocity of every particle at six times (+ VTU series)."""
     input:
         lambda w: f"{RES}/runs/two_parameter/fig{'04' if w.num == '05' else '06'}/seed{SNAP_SEED}.nc",
-        code=DEM_CODE,
+        code=PLOT_CODE,
     output:
         f"{RES}/paper/figures/fig{{num}}_snapshots.png",
     wildcard_constraints:
@@ -77,7 +77,7 @@ rule energy_figure:
     """Fig. 9: energy terms of the undamped 20 GPa run, with the boundary work."""
     input:
         f"{RES}/runs/two_parameter/fig08/seed{SNAP_SEED}.nc",
-        code=DEM_CODE,
+        code=PLOT_CODE,
     output:
         f"{RES}/paper/figures/fig09_energy.png",
     log:
@@ -94,7 +94,7 @@ rule report:
         cal=f"{RES}/paper/calibration.json",
         table=f"{RES}/paper/wave_speeds.md",
         topology=f"{RES}/paper/topology.json",
-        code=DEM_CODE,
+        code=DEM_CODE + PLOT_CODE,
     output:
         f"{RES}/report.md",
     params:

@@ -82,7 +82,8 @@ def advance(n_steps, step0, dt,
         _k.bond_forces(pos, theta, vel, omega, bi, bj, bp, active, width, beta_k,
                        f_el, m_el, f_db, m_db, q, e_bond)
         _k.gather(adj_ptr, adj_bond, adj_role, f_el, m_el, force, moment)
-        _k.gather(adj_ptr, adj_bond, adj_role, f_db, m_db, fdamp, mdamp)
+        if beta_k > 0.0:      # fdamp, mdamp stay zero otherwise (allocated so)
+            _k.gather(adj_ptr, adj_bond, adj_role, f_db, m_db, fdamp, mdamp)
         if contact_on:
             if _contacts.update(pos, vel, omega, radius, width, dt, kn_c, ks_c, mu_c,
                                 c_i, c_j, c_fs, n_c, force, moment, c_acc) < 0:

@@ -57,8 +57,7 @@ def solve_strain(pos, radius, width, table, strain, layer=None, boundary=None, w
     if window is None:
         window = (y.min() + layer, y.max() - layer)
     elif isinstance(window, str) and window == "all":
-        h = (y + radius).max() - (y - radius).min()
-        window = ((y - radius).min(), (y - radius).min() + h)
+        window = ((y - radius).min(), (y + radius).max())
     # affine relative displacement of each bond, as generalised strains q_aff = B_du . (E d)
     du_aff = d @ strain.T
     q_aff = np.einsum("bkl,bl->bk", B[:, :, 3:5], du_aff)
@@ -106,8 +105,7 @@ def solve_strain(pos, radius, width, table, strain, layer=None, boundary=None, w
 
 def cell_area(pos, radius, width):
     """W x H with H from the lowest disc's bottom to the highest disc's top."""
-    h = (pos[:, 1] + radius).max() - (pos[:, 1] - radius).min()
-    return float(width * h)
+    return float(width * _sys.span(pos[:, 1], radius))
 
 
 def stiffness_matrix(pos, radius, width, table, eps=1e-6, **kw):

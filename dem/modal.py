@@ -43,8 +43,13 @@ def fundamental(pos, width, table, mass, inertia, fixed, band=1.5):
     return fbar, sigma, float(meff[sel].sum() / total), float(f[k])
 
 
-def column_speed(model, state, length):
-    """Modal resonance speed c = 4 L f (m/s) of a built model, with its uncertainty."""
+def column_speed(model, state, length=None):
+    """Modal resonance speed c = 4 L f (m/s) of a built model, with its uncertainty.
+
+    ``length`` defaults to the sample length (the paper's convention, ``system.span``).
+    """
+    if length is None:
+        length = _sys.span(state.pos[:, 1], model.radius)
     fixed = model.driven >= 0
     f, sf, frac, fdom = fundamental(state.pos, model.width, model.bonds, model.mass,
                                     model.inertia, fixed)

@@ -306,8 +306,6 @@ class _Progress:
         eta = now / max(frac, 1e-9) - now
         sys.stderr.write(f"\r[{bar:<30}] {100 * frac:5.1f}%  {now:6.1f} s elapsed, ~{eta:5.1f} s left")
         self.shown = True
-        if done >= self.total:
-            sys.stderr.write("\n")
 
     def close(self):
         if self.shown and self.enabled:
@@ -339,7 +337,11 @@ def run(model: Model, state: State) -> xr.Dataset:
                 hist_v[k] = (model.members.astype(float) @ v) / counts[:, None]
             energies[k] = e
         for k in snap_index.get(end, []):
-            snaps[k, :, 0:2] = state.pos  # positions at step end+1 differ by dt*v: negligible
+            # the state is now at step end + 1; step the positions back to the snapshot's step
+            xy = state.pos - model.dt * state.vel
+            if model.width > 0:
+                xy[:, 0] %= model.width
+            snaps[k, :, 0:2] = xy
             snaps[k, :, 2:4] = v
             snaps[k, :, 4] = w
         progress(end + 1)

@@ -61,8 +61,8 @@ def case_config(raw: dict, alpha: float, rho: float, seed: int,
 
 
 def sample_length(ds) -> float:
-    y, r = ds["y0"].values, ds["radius"].values
-    return float((y + r).max() - (y - r).min())
+    from .system import span
+    return span(ds["y0"].values, ds["radius"].values)
 
 
 def acoustic_length(ds) -> float:
@@ -94,9 +94,7 @@ def run_case(cfg: dict):
     from . import modal
     from .simulate import build, run
     model, state = build(cfg)
-    y, r = state.pos[:, 1], model.radius
-    length = float((y + r).max() - (y - r).min())
-    m = modal.column_speed(model, state, length)
+    m = modal.column_speed(model, state)
     ds = run(model, state)
     scalar = lambda v, u, ln: ((), float(v), {"units": u, "long_name": ln})
     ds["modal_speed"] = scalar(m["speed"], "m s-1", "modal resonance speed 4 L f of the fixed-free column")
@@ -117,9 +115,7 @@ def _speeds(raw, alpha, rho, seeds, estimator, assemblies):
         cfg = case_config(raw, alpha, rho, s, assemblies.get(s) if assemblies else None)
         cfg["output"]["progress"] = False
         if estimator == "modal":
-            model, state = build(cfg)
-            y, r = state.pos[:, 1], model.radius
-            out.append(modal.column_speed(model, state, float((y + r).max() - (y - r).min()))["speed"])
+            out.append(modal.column_speed(*build(cfg))["speed"])
         else:
             out.append(measure(simulate(cfg), (estimator,))[estimator].value)
     return np.array(out)

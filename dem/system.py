@@ -43,6 +43,12 @@ class BondTable:
         return BondTable(self.i.copy(), self.j.copy(), self.bp.copy(), self.active.copy())
 
 
+def span(y, radius) -> float:
+    """Sample length along y: the lowest disc's bottom to the highest disc's top (m)."""
+    y = np.asarray(y)
+    return float((y + radius).max() - (y - radius).min())
+
+
 def branch(pos, width, i, j):
     """Minimum-image branch vectors x_j - x_i, (nb, 2)."""
     d = pos[j] - pos[i]

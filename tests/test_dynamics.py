@@ -206,3 +206,15 @@ def test_local_damping_settles_to_static_equilibrium():
     assert e[integrate.D_DAMPING] > 0
     total = e[integrate.U_TENSION] + e[integrate.D_DAMPING] - e[integrate.W_BODY]
     assert abs(total) < 1e-6 * abs(e[integrate.W_BODY])
+
+
+def test_snapshots_are_taken_at_their_own_step():
+    """A snapshot at t = 0 shows the initial positions (not those one step later), and its
+    velocities are the integer-step ones (half the first half-step velocity of a jump)."""
+    cfg = free_config([(0, 1)], t_end=1e-5)
+    cfg["drive"] = [{"select": {"ids": [0]}, "history": {"velocity": [0.0, -1.0], "duration": 1e-6}}]
+    cfg["output"]["snapshots"] = [0.0]
+    ds = simulate.simulate(cfg, _pair())
+    np.testing.assert_allclose(ds.snapshot_x[0], ds.x0, rtol=0, atol=1e-15)
+    np.testing.assert_allclose(ds.snapshot_y[0], ds.y0, rtol=0, atol=1e-15)
+    assert float(ds.snapshot_vy[0, 0]) == pytest.approx(-0.5)

@@ -237,14 +237,18 @@ def build(cfg: dict | None = None, assembly=None):
 
 # --- running ----------------------------------------------------------------------------
 def schedule(t_end, dt, interval, snapshots):
-    """Output steps (history) and snapshot steps; the union gives the chunk ends."""
+    """Output steps (history) and snapshot steps; chunk ends = their union and the last step.
+
+    The run always reaches step ceil(t_end / dt), even when the output interval does not
+    divide t_end (it used to stop at the last output sample).
+    """
     n_total = int(math.ceil(t_end / dt - 1e-9))
     every = max(1, int(round(interval / dt)))
     out = np.arange(0, n_total + 1, every)
     snaps = np.array([int(round(t / dt)) for t in snapshots], dtype=np.int64)
     if snaps.size and snaps.max() > n_total:
         raise ConfigError(f"config field output.snapshots: {max(snapshots)} s is after time.t_end")
-    ends = np.union1d(out, snaps)
+    ends = np.union1d(np.union1d(out, snaps), [n_total])
     return out, snaps, ends
 
 

@@ -29,6 +29,8 @@ import numpy as np
 from numba import njit
 from scipy.spatial import cKDTree
 
+from .geometry import branch, min_image
+
 # --- calibrated defaults of the random generator (see docs/assembly.md) -------------------
 G_MIN_R = 0.005           # smallest surface gap between any two discs, g_min / R (docs/calibration.md)
 G_MAX_R = 0.267           # largest gap at which a falling disc comes to rest on another, / R
@@ -153,9 +155,7 @@ class Assembly:
 
 
 # --- random generator ------------------------------------------------------------------
-@njit(cache=True)
-def _mi(dx, w):
-    return dx - w * np.round(dx / w)
+_mi = min_image   # the deposition box is always periodic (w > 0)
 
 
 @njit(cache=True)
@@ -468,12 +468,7 @@ def hex_lattice(nx: int, ny: int, radius: float, gap: float) -> Assembly:
 # --- neighbours ------------------------------------------------------------------------
 def branch_vector(assembly: Assembly, i, j) -> np.ndarray:
     """x_j - x_i, minimum image in x when periodic; (..., 2) for index arrays."""
-    d = assembly.pos[np.asarray(j)] - assembly.pos[np.asarray(i)]
-    w = assembly.width
-    if w > 0:
-        d = np.array(d, dtype=float)
-        d[..., 0] -= w * np.round(d[..., 0] / w)
-    return d
+    return branch(assembly.pos, assembly.width, i, j)
 
 
 def crosses_boundary(assembly: Assembly, i, j) -> np.ndarray:

@@ -1,29 +1,64 @@
 """Particle-particle contacts as in TRUBAL (Cundall 1987): linear springs + Coulomb.
 
-Normal force F_n = k_n * overlap (repulsive only); shear force updated incrementally
-from the relative tangential velocity of the contact points, F_s <- F_s - k_s v_t dt,
-capped at mu F_n (sliding). All per unit depth (k in N/m per m). Contacts are found
-with a cell list (periodic in x) every step; a contact's shear force is carried over
-while the pair stays in contact, matched by the sorted pair key.
+Three parts, each its own function:
+
+* neighbour search: a Verlet list of candidate pairs closer than R_i + R_j + skin, from
+  a cell list (periodic in x); rebuilt only when some disc has moved more than half
+  the skin since the last build, so no touching pair is ever missed;
+* shear-history carry-over: a candidate keeps its shear force while it stays in
+  contact; on a rebuild the forces move to the new list by the sorted pair key;
+* the Cundall-Strack law: F_n = k_n * overlap (repulsive only), F_s <- F_s - k_s v_t dt
+  capped at mu F_n (sliding).
+
+All per unit depth (k in N/m per m). Per-candidate loads are gathered per disc through
+a CSR list in pair-key order, so force sums do not depend on the thread count (and
+equal the serial scatter in key order).
 """
 from __future__ import annotations
 
 import math
+from collections import namedtuple
 
 import numpy as np
-from numba import njit
+from numba import njit, prange
 
-from .kernels import pair_branch, pair_frame
+from .geometry import min_image, pair_branch, pair_frame
 
 # contact energy / dissipation slots
 C_ENERGY, C_SLIP = 0, 1
+# Verlet skin / largest radius. An algorithm setting, not physics: it changes the
+# rebuild frequency and the list length, never a result.
+SKIN_FRACTION = 0.1
+
+ContactList = namedtuple("ContactList", [
+    "nb_i", "nb_j",     # (cap,) int64: candidate pairs i < j, sorted by key i * N + j
+    "nb_fs",            # (cap,) float64: shear force of each candidate, N/m (0 if not touching)
+    "n_nb",             # (1,) int64: number of candidates
+    "x_ref",            # (N, 2) float64: positions at the last rebuild, m
+    "ptr", "idx", "role",  # CSR per disc of its candidates (N+1,), (2 cap,), (2 cap,) int8 (1 = disc j)
+    "load",             # (cap, 3) float64: fx, fy on disc j (N/m) and shear force fs this step
+    "energy",           # (cap,) float64: stored energy of each candidate, J/m
+    "slip",             # (cap,) float64: work dissipated by sliding this step, J/m
+    "tmp_i", "tmp_j", "tmp_fs",  # (cap,) scratch for the rebuild
+    "flags",            # (2,) int64: [0] 1 = rebuild before the next step, [1] rebuilds so far
+])
 
 
+def make_list(n: int, capacity: int) -> ContactList:
+    """An empty candidate list for n discs with room for ``capacity`` pairs."""
+    i64 = lambda k: np.zeros(k, np.int64)
+    return ContactList(i64(capacity), i64(capacity), np.zeros(capacity), i64(1), np.zeros((n, 2)),
+                       i64(n + 1), i64(2 * capacity), np.zeros(2 * capacity, np.int8),
+                       np.zeros((capacity, 3)), np.zeros(capacity), np.zeros(capacity),
+                       i64(capacity), i64(capacity), np.zeros(capacity), np.array([1, 0], np.int64))
+
+
+# --- neighbour search -------------------------------------------------------------------
 @njit(cache=True, inline="always")
-def _add_if_touching(pos, radius, width, i, j, out_i, out_j, count):
-    """Append (i, j) to out_i/out_j if the discs overlap; the new count, -1 on overflow."""
+def _add_if_near(pos, radius, width, skin, i, j, out_i, out_j, count):
+    """Append (i, j) if their surfaces are closer than ``skin``; new count, -1 on overflow."""
     dx, dy = pair_branch(pos, i, j, width)
-    rs = radius[i] + radius[j]
+    rs = radius[i] + radius[j] + skin
     if dx * dx + dy * dy < rs * rs:
         if count >= out_i.size:
             return -1
@@ -34,34 +69,37 @@ def _add_if_touching(pos, radius, width, i, j, out_i, out_j, count):
 
 
 @njit(cache=True)
-def _touching_pairs(pos, radius, width, out_i, out_j):
-    """Fill out_i/out_j with touching pairs (i < j); returns the count (-1 on overflow)."""
+def search(pos, radius, width, skin, out_i, out_j):
+    """Fill out_i/out_j with pairs (i < j) whose surfaces are within ``skin``; count (-1: overflow)."""
     n = pos.shape[0]
     rmax = 0.0
-    ymin = np.inf
-    ymax = -np.inf
+    xmin = ymin = np.inf
+    xmax = ymax = -np.inf
     for p in range(n):
         rmax = max(rmax, radius[p])
+        xmin = min(xmin, pos[p, 0])
+        xmax = max(xmax, pos[p, 0])
         ymin = min(ymin, pos[p, 1])
         ymax = max(ymax, pos[p, 1])
-    cs = 2.0 * rmax
+    cs = 2.0 * rmax + skin
+    periodic = width > 0.0
     nyc = int((ymax - ymin) / cs) + 1
-    nxc = int(width / cs) if width > 0.0 else 1
+    nxc = int(width / cs) if periodic else int((xmax - xmin) / cs) + 1
     count = 0
-    if nxc < 3 or n < 32:
+    if (periodic and nxc < 3) or n < 32:
         for i in range(n):
             for j in range(i + 1, n):
-                count = _add_if_touching(pos, radius, width, i, j, out_i, out_j, count)
+                count = _add_if_near(pos, radius, width, skin, i, j, out_i, out_j, count)
                 if count < 0:
                     return -1
         return count
-    csx = width / nxc
+    csx = width / nxc if periodic else cs
     head = -np.ones(nxc * nyc, dtype=np.int64)
     nxt = -np.ones(n, dtype=np.int64)
     cx = np.empty(n, dtype=np.int64)
     cy = np.empty(n, dtype=np.int64)
     for p in range(n):
-        x = pos[p, 0] - width * math.floor(pos[p, 0] / width)
+        x = pos[p, 0] - width * math.floor(pos[p, 0] / width) if periodic else pos[p, 0] - xmin
         cx[p] = min(int(x / csx), nxc - 1)
         cy[p] = min(int((pos[p, 1] - ymin) / cs), nyc - 1)
         c = cy[p] * nxc + cx[p]
@@ -73,11 +111,15 @@ def _touching_pairs(pos, radius, width, out_i, out_j):
             if yy < 0 or yy >= nyc:
                 continue
             for ddx in range(-1, 2):
-                xx = (cx[i] + ddx) % nxc
+                xx = cx[i] + ddx
+                if periodic:
+                    xx = xx % nxc
+                elif xx < 0 or xx >= nxc:
+                    continue
                 j = head[yy * nxc + xx]
                 while j >= 0:
                     if j > i:
-                        count = _add_if_touching(pos, radius, width, i, j, out_i, out_j, count)
+                        count = _add_if_near(pos, radius, width, skin, i, j, out_i, out_j, count)
                         if count < 0:
                             return -1
                     j = nxt[j]
@@ -85,60 +127,166 @@ def _touching_pairs(pos, radius, width, out_i, out_j):
 
 
 @njit(cache=True)
-def update(pos, vel, omega, radius, width, dt, kn, ks, mu, c_i, c_j, c_fs, n_c, force,
-           moment, acc):
-    """Find contacts, carry over shear forces, add contact forces to force/moment.
+def moved_too_far(pos, x_ref, width, skin):
+    """True if some disc moved more than skin / 2 since the last rebuild."""
+    lim = 0.25 * skin * skin
+    for p in range(pos.shape[0]):
+        dx = min_image(pos[p, 0] - x_ref[p, 0], width)
+        dy = pos[p, 1] - x_ref[p, 1]
+        if dx * dx + dy * dy > lim:
+            return True
+    return False
 
-    c_i, c_j, c_fs, n_c[0]: the contact list (sorted by pair key), updated in place.
-    acc[C_ENERGY] is set to the stored contact energy; acc[C_SLIP] accumulates the
-    work dissipated by sliding. Returns -1 if the contact buffer overflowed.
-    """
+
+@njit(cache=True)
+def rebuild(pos, radius, width, skin, cl):
+    """New candidate list, shear forces carried over by pair key, per-disc CSR. -1 on overflow."""
     n = pos.shape[0]
-    cap = c_i.size
-    new_i = np.empty(cap, dtype=np.int64)
-    new_j = np.empty(cap, dtype=np.int64)
-    m = _touching_pairs(pos, radius, width, new_i, new_j)
+    m = search(pos, radius, width, skin, cl.tmp_i, cl.tmp_j)
     if m < 0:
         return -1
-    keys = new_i[:m] * n + new_j[:m]
+    keys = cl.tmp_i[:m] * n + cl.tmp_j[:m]
     order = np.argsort(keys)
-    old_n = n_c[0]
-    old_keys = c_i[:old_n] * n + c_j[:old_n]
-    old_fs = c_fs[:old_n].copy()
-    acc[C_ENERGY] = 0.0
+    # shear-history carry-over: the old list is sorted by key too, so one merge pass
+    old_n = cl.n_nb[0]
     k_old = 0
     for k in range(m):
         idx = order[k]
         key = keys[idx]
-        while k_old < old_n and old_keys[k_old] < key:
+        while k_old < old_n and cl.nb_i[k_old] * n + cl.nb_j[k_old] < key:
             k_old += 1
-        fs = old_fs[k_old] if (k_old < old_n and old_keys[k_old] == key) else 0.0
-        i = new_i[idx]
-        j = new_j[idx]
-        _, _, L, nx, ny = pair_frame(pos, i, j, width)
-        tx = -ny
-        ty = nx
-        overlap = radius[i] + radius[j] - L
-        fn = kn * overlap
-        vt = ((vel[j, 0] - vel[i, 0]) * tx + (vel[j, 1] - vel[i, 1]) * ty
-              - (omega[i] * radius[i] + omega[j] * radius[j]))
-        fs = fs - ks * vt * dt if ks > 0.0 else 0.0
-        cap_f = mu * fn
-        if abs(fs) > cap_f:
-            trial = abs(fs)
-            fs = math.copysign(cap_f, fs)
-            acc[C_SLIP] += cap_f * (trial - cap_f) / ks
-        fx = fn * nx + fs * tx
-        fy = fn * ny + fs * ty
-        force[j, 0] += fx
-        force[j, 1] += fy
-        force[i, 0] -= fx
-        force[i, 1] -= fy
-        moment[i] -= radius[i] * fs
-        moment[j] -= radius[j] * fs
-        acc[C_ENERGY] += 0.5 * fn * overlap + (0.5 * fs * fs / ks if ks > 0.0 else 0.0)
-        c_i[k] = i
-        c_j[k] = j
-        c_fs[k] = fs
-    n_c[0] = m
+        hit = k_old < old_n and cl.nb_i[k_old] * n + cl.nb_j[k_old] == key
+        cl.tmp_fs[k] = cl.nb_fs[k_old] if hit else 0.0
+    for k in range(m):
+        idx = order[k]
+        cl.nb_i[k] = keys[idx] // n
+        cl.nb_j[k] = keys[idx] % n
+        cl.nb_fs[k] = cl.tmp_fs[k]
+    cl.n_nb[0] = m
+    # CSR per disc, in key order
+    cl.ptr[:] = 0
+    for k in range(m):
+        cl.ptr[cl.nb_i[k] + 1] += 1
+        cl.ptr[cl.nb_j[k] + 1] += 1
+    for p in range(n):
+        cl.ptr[p + 1] += cl.ptr[p]
+    fill = cl.ptr[:n].copy()
+    for k in range(m):
+        i = cl.nb_i[k]
+        j = cl.nb_j[k]
+        cl.idx[fill[i]] = k
+        cl.role[fill[i]] = 0
+        fill[i] += 1
+        cl.idx[fill[j]] = k
+        cl.role[fill[j]] = 1
+        fill[j] += 1
+    cl.x_ref[:] = pos
+    cl.flags[0] = 0
+    cl.flags[1] += 1
+    return m
+
+
+# --- the Cundall-Strack law -------------------------------------------------------------
+@njit(cache=True, inline="always")
+def cundall_strack(fs, overlap, vt, dt, kn, ks, mu):
+    """(F_n, F_s, slip work) of a touching pair: linear normal spring, incremental shear, Coulomb cap."""
+    fn = kn * overlap
+    fs = fs - ks * vt * dt if ks > 0.0 else 0.0
+    cap_f = mu * fn
+    slip = 0.0
+    if abs(fs) > cap_f:
+        trial = abs(fs)
+        fs = math.copysign(cap_f, fs)
+        slip = cap_f * (trial - cap_f) / ks
+    return fn, fs, slip
+
+
+@njit(cache=True, inline="always")
+def _pair_one(k, pos, vel, omega, radius, width, dt, kn, ks, mu, cl):
+    i = cl.nb_i[k]
+    j = cl.nb_j[k]
+    dx, dy = pair_branch(pos, i, j, width)
+    rs = radius[i] + radius[j]
+    if not dx * dx + dy * dy < rs * rs:
+        cl.nb_fs[k] = 0.0          # separated: the shear history ends
+        cl.load[k, 0] = cl.load[k, 1] = cl.load[k, 2] = 0.0
+        cl.energy[k] = 0.0
+        cl.slip[k] = 0.0
+        return
+    _, _, L, nx, ny = pair_frame(pos, i, j, width)
+    tx = -ny
+    ty = nx
+    overlap = rs - L
+    vt = ((vel[j, 0] - vel[i, 0]) * tx + (vel[j, 1] - vel[i, 1]) * ty
+          - (omega[i] * radius[i] + omega[j] * radius[j]))
+    fn, fs, slip = cundall_strack(cl.nb_fs[k], overlap, vt, dt, kn, ks, mu)
+    cl.load[k, 0] = fn * nx + fs * tx
+    cl.load[k, 1] = fn * ny + fs * ty
+    cl.load[k, 2] = fs
+    cl.energy[k] = 0.5 * fn * overlap + (0.5 * fs * fs / ks if ks > 0.0 else 0.0)
+    cl.slip[k] = slip
+    cl.nb_fs[k] = fs
+
+
+@njit(cache=True, inline="always")
+def _gather_one(p, radius, cl, force, moment):
+    fx = force[p, 0]
+    fy = force[p, 1]
+    mz = moment[p]
+    for a in range(cl.ptr[p], cl.ptr[p + 1]):
+        k = cl.idx[a]
+        if cl.role[a] == 1:
+            fx += cl.load[k, 0]
+            fy += cl.load[k, 1]
+        else:
+            fx -= cl.load[k, 0]
+            fy -= cl.load[k, 1]
+        mz -= radius[p] * cl.load[k, 2]
+    force[p, 0] = fx
+    force[p, 1] = fy
+    moment[p] = mz
+
+
+@njit(cache=True)
+def _loads_serial(pos, vel, omega, radius, width, dt, kn, ks, mu, cl, force, moment):
+    for k in range(cl.n_nb[0]):
+        _pair_one(k, pos, vel, omega, radius, width, dt, kn, ks, mu, cl)
+    for p in range(radius.size):
+        _gather_one(p, radius, cl, force, moment)
+
+
+@njit(cache=True, parallel=True)
+def _loads_parallel(pos, vel, omega, radius, width, dt, kn, ks, mu, cl, force, moment):
+    # the law per candidate, then the per-disc sums in key order: the same numbers as serial
+    for k in prange(cl.n_nb[0]):
+        _pair_one(k, pos, vel, omega, radius, width, dt, kn, ks, mu, cl)
+    for p in prange(radius.size):
+        _gather_one(p, radius, cl, force, moment)
+
+
+@njit(cache=True)
+def update(pos, vel, omega, radius, width, dt, kn, ks, mu, skin, cl, force, moment, acc, energy,
+           parallel):
+    """One step of contacts: rebuild the list if needed, apply the law, add the loads.
+
+    acc[C_SLIP] accumulates the sliding work; if ``energy``, acc[C_ENERGY] is set to the
+    stored contact energy. Returns -1 if the candidate list overflowed.
+    """
+    if cl.flags[0] or moved_too_far(pos, cl.x_ref, width, skin):
+        if rebuild(pos, radius, width, skin, cl) < 0:
+            return -1
+    if parallel:
+        _loads_parallel(pos, vel, omega, radius, width, dt, kn, ks, mu, cl, force, moment)
+    else:
+        _loads_serial(pos, vel, omega, radius, width, dt, kn, ks, mu, cl, force, moment)
+    m = cl.n_nb[0]
+    for k in range(m):
+        if cl.slip[k] != 0.0:
+            acc[C_SLIP] += cl.slip[k]
+    if energy:
+        e = 0.0
+        for k in range(m):
+            if cl.energy[k] != 0.0:
+                e += cl.energy[k]
+        acc[C_ENERGY] = e
     return 0

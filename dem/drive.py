@@ -74,16 +74,28 @@ def from_config(cfg: dict) -> History:
 
 
 @njit(cache=True)
-def evaluate(t, values, time):
-    """Value of a history table at ``time``; later value wins at a repeated time."""
+def evaluate_into(t, values, time, out):
+    """Write the value of a history table at ``time`` into out (3,); later value wins at a repeated time."""
     k = np.searchsorted(t, time, side="right")  # first breakpoint strictly after time
     if k == 0:
-        return values[0].copy()
+        out[:] = values[0]
+        return
     if k >= t.size:
-        return values[t.size - 1].copy()
+        out[:] = values[t.size - 1]
+        return
     t0 = t[k - 1]
     t1 = t[k]
     if t1 <= t0:
-        return values[k - 1].copy()
+        out[:] = values[k - 1]
+        return
     s = (time - t0) / (t1 - t0)
-    return (1.0 - s) * values[k - 1] + s * values[k]
+    for c in range(out.size):
+        out[c] = (1.0 - s) * values[k - 1, c] + s * values[k, c]
+
+
+@njit(cache=True)
+def evaluate(t, values, time):
+    """Value of a history table at ``time`` as a new (3,) array (Python-side use)."""
+    out = np.empty(values.shape[1])
+    evaluate_into(t, values, time, out)
+    return out

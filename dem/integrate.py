@@ -14,19 +14,24 @@ accumulate W += dt f_n . (v_{n-1/2} + v_{n+1/2}) / 2 and report W at step n as t
 sum through n-1 plus dt/2 f_n . v_{n-1/2}. Then KE + U - W_boundary - W_body +
 D_damping is constant to round-off (see tests/test_energy.py).
 
-The driving loop is ``advance``: it runs ``n_steps`` steps in compiled code and
-returns the output quantities at the last step, so Python only touches output steps.
+The driving loop is ``run_steps``: it runs ``n_steps`` steps in compiled code on the
+typed model (dem.model) and records the output schedule (region averages, energies,
+snapshots) into preallocated buffers, so a run of any output interval is one call.
+Reductions over particles are taken block by block (dem.model.BLOCK) and over bonds
+and contacts through fixed-order gathers, so the serial and the parallel variants of
+each kernel give the same numbers for any thread count.
 """
 from __future__ import annotations
 
 import math
 
 import numpy as np
-from numba import njit
+from numba import njit, prange
 
 from . import contacts as _contacts
 from . import drive as _drive
 from . import kernels as _k
+from .model import BLOCK
 
 # output energy slots (J per m depth)
 (KE_TRANS, KE_ROT, U_TENSION, U_ROLLING, U_SHEARING, U_CONTACT, W_BOUNDARY, W_BODY,
@@ -36,148 +41,239 @@ ENERGY_NAMES = ("kinetic_translational", "kinetic_rotational", "strain_tension",
                 "strain_rolling", "strain_shearing", "strain_contact", "work_boundary",
                 "work_body", "dissipated_damping", "dissipated_friction",
                 "released_fracture")
-# cumulative accumulators
+# cumulative accumulators (Accumulators.work)
 A_BOUNDARY, A_BODY, A_DAMPING = range(3)
 
 # status codes
-OK, NONFINITE, CONTACT_OVERFLOW = 0, 1, 2
+OK, NONFINITE, CONTACT_OVERFLOW, BLOWUP = 0, 1, 2, 3
+A_SCALE = 3   # slot of the blow-up guard's energy scale in Accumulators.work
+
+
+@njit(cache=True, inline="always")
+def _move_block(blk, dt, width, P, drv, damp, W, record):
+    """Leapfrog update of the discs of one block; partial sums of the power/KE terms into W.block."""
+    n = P.pos.shape[0]
+    lo = blk * BLOCK
+    hi = min(n, lo + BLOCK)
+    pos, vel, theta, omega = P.pos, P.vel, P.theta, P.omega
+    gravity = drv.gravity
+    alpha_m, local_c = damp.alpha_m, damp.local_c
+    force, moment, fdamp, mdamp = W.force, W.moment, W.fdamp, W.mdamp
+    p_bound = p_body = p_damp = 0.0
+    p_bound_old = p_body_old = p_damp_old = 0.0
+    ke_t = ke_r = 0.0
+    for p in range(lo, hi):
+        m = P.mass[p]
+        I = P.inertia[p]
+        fbx = m * gravity[0]
+        fby = m * gravity[1]
+        # damping force on translation and rotation
+        fdx = fdamp[p, 0] - alpha_m * m * vel[p, 0]
+        fdy = fdamp[p, 1] - alpha_m * m * vel[p, 1]
+        mdz = mdamp[p] - alpha_m * I * omega[p]
+        if local_c > 0.0:
+            ux = force[p, 0] + fbx + fdx
+            uy = force[p, 1] + fby + fdy
+            uz = moment[p] + mdz
+            fdx -= local_c * abs(ux) * np.sign(vel[p, 0])
+            fdy -= local_c * abs(uy) * np.sign(vel[p, 1])
+            mdz -= local_c * abs(uz) * np.sign(omega[p])
+        ftx = force[p, 0] + fbx + fdx
+        fty = force[p, 1] + fby + fdy
+        mtz = moment[p] + mdz
+        vx = vel[p, 0] + dt * ftx / m
+        vy = vel[p, 1] + dt * fty / m
+        wz = omega[p] + dt * mtz / I
+        rx = ry = rz = 0.0
+        k = P.driven[p]
+        if k >= 0:
+            val = W.set_vals[k]
+            if drv.mask[k, 0]:
+                vx = val[0]
+                rx = m * (vx - vel[p, 0]) / dt - ftx
+            if drv.mask[k, 1]:
+                vy = val[1]
+                ry = m * (vy - vel[p, 1]) / dt - fty
+            if drv.mask[k, 2]:
+                wz = val[2]
+                rz = I * (wz - omega[p]) / dt - mtz
+        # discrete work terms dt/2 f . v_old and dt/2 f . v_new
+        p_bound_old += 0.5 * dt * (rx * vel[p, 0] + ry * vel[p, 1] + rz * omega[p])
+        p_bound += 0.5 * dt * (rx * vx + ry * vy + rz * wz)
+        p_body_old += 0.5 * dt * (fbx * vel[p, 0] + fby * vel[p, 1])
+        p_body += 0.5 * dt * (fbx * vx + fby * vy)
+        p_damp_old -= 0.5 * dt * (fdx * vel[p, 0] + fdy * vel[p, 1] + mdz * omega[p])
+        p_damp -= 0.5 * dt * (fdx * vx + fdy * vy + mdz * wz)
+        if record:
+            ke_t += 0.5 * m * (vel[p, 0] * vx + vel[p, 1] * vy)
+            ke_r += 0.5 * I * omega[p] * wz
+            W.out_v[p, 0] = 0.5 * (vel[p, 0] + vx)
+            W.out_v[p, 1] = 0.5 * (vel[p, 1] + vy)
+            W.out_w[p] = 0.5 * (omega[p] + wz)
+            W.out_x[p, 0] = pos[p, 0]
+            W.out_x[p, 1] = pos[p, 1]
+        vel[p, 0] = vx
+        vel[p, 1] = vy
+        omega[p] = wz
+        pos[p, 0] += dt * vx
+        pos[p, 1] += dt * vy
+        theta[p] += dt * wz
+        if width > 0.0:
+            pos[p, 0] -= width * math.floor(pos[p, 0] / width)
+    b = W.block[blk]
+    b[0] = p_bound_old
+    b[1] = p_bound
+    b[2] = p_body_old
+    b[3] = p_body
+    b[4] = p_damp_old
+    b[5] = p_damp
+    b[6] = ke_t
+    b[7] = ke_r
 
 
 @njit(cache=True)
-def advance(n_steps, step0, dt,
-            pos, vel, theta, omega, mass, inertia, radius, width, gravity,
-            driven, hist_t, hist_v, hist_n, hist_mask,
-            bi, bj, bp, active, adj_ptr, adj_bond, adj_role,
-            alpha_m, beta_k, local_c,
-            contact_on, kn_c, ks_c, mu_c, c_i, c_j, c_fs, n_c,
-            grow, E, nu, T, dbeta, gl_x, gl_w, peak, events, n_events,
-            acc, c_acc, frac_acc, out_v, out_w, out_e):
-    """Advance the state by n_steps; write velocities and energies at the last step.
+def move(dt, width, P, drv, damp, W, record):
+    for blk in range(W.block.shape[0]):
+        _move_block(blk, dt, width, P, drv, damp, W, record)
 
-    State arrays (pos, vel, theta, omega, bp, active, contact list, accumulators) are
-    updated in place. out_v (N, 2) and out_w (N,) get the integer-step velocities
-    (v_{n-1/2} + v_{n+1/2}) / 2 at the last step n; out_e the energies at step n.
-    Returns (status, dropped_events).
+
+@njit(cache=True, parallel=True)
+def move_par(dt, width, P, drv, damp, W, record):
+    for blk in prange(W.block.shape[0]):
+        _move_block(blk, dt, width, P, drv, damp, W, record)
+
+
+@njit(cache=True)
+def _record(step, dt, width, W, rec):
+    """Write the region averages, energies and snapshots due at ``step``."""
+    k = rec.cursor[0]
+    if k < rec.hist_steps.size and rec.hist_steps[k] == step:
+        for r in range(rec.reg_count.size):
+            sx = 0.0
+            sy = 0.0
+            for a in range(rec.reg_ptr[r], rec.reg_ptr[r + 1]):
+                sx += W.out_v[rec.reg_idx[a], 0]
+                sy += W.out_v[rec.reg_idx[a], 1]
+            c = rec.reg_count[r]
+            rec.hist_v[k, r, 0] = sx / c if c > 0 else np.nan
+            rec.hist_v[k, r, 1] = sy / c if c > 0 else np.nan
+        rec.energy[k, :] = W.out_e
+        rec.cursor[0] = k + 1
+    while rec.cursor[1] < rec.snap_steps.size and rec.snap_steps[rec.cursor[1]] == step:
+        sn = rec.snaps[rec.cursor[1]]
+        for p in range(W.out_x.shape[0]):
+            x = W.out_x[p, 0]
+            if width > 0.0:
+                x -= width * math.floor(x / width)
+            sn[p, 0] = x
+            sn[p, 1] = W.out_x[p, 1]
+            sn[p, 2] = W.out_v[p, 0]
+            sn[p, 3] = W.out_v[p, 1]
+            sn[p, 4] = W.out_w[p]
+        rec.cursor[1] += 1
+
+
+@njit(cache=True)
+def run_steps(n_steps, step0, dt, width, parallel, P, B, mat, law, cl, drv, damp, A, W, rec):
+    """Advance the model by n_steps from step0, recording the schedule in ``rec``.
+
+    Every array argument is updated in place. W.out_v / out_w / out_x / out_e hold the
+    integer-step velocities (v_{n-1/2} + v_{n+1/2}) / 2, positions and energies at the
+    last recorded step (a history or snapshot step, or the last step of the call).
+    Returns (status, dropped fracture events, step at which the run stopped).
     """
-    n = pos.shape[0]
-    nb = bi.size
-    f_el = np.zeros((nb, 2))
-    m_el = np.zeros((nb, 2))
-    f_db = np.zeros((nb, 2))
-    m_db = np.zeros((nb, 2))
-    q = np.zeros((nb, 4))
-    e_bond = np.zeros(3)
-    force = np.zeros((n, 2))
-    moment = np.zeros(n)
-    fdamp = np.zeros((n, 2))
-    mdamp = np.zeros(n)
-    set_vals = np.zeros((hist_n.size, 3))
+    n = P.pos.shape[0]
+    nb = B.i.size
     dropped = 0
-    status = OK
+    e = W.out_e
     for s in range(n_steps):
         step = step0 + s
         t = step * dt
-        last = s == n_steps - 1
+        kh = rec.cursor[0]
+        ks = rec.cursor[1]
+        record = (s == n_steps - 1 or (kh < rec.hist_steps.size and rec.hist_steps[kh] == step)
+                  or (ks < rec.snap_steps.size and rec.snap_steps[ks] == step))
         # --- forces at x_n (damping from v_{n-1/2}) ---
-        _k.bond_forces(pos, theta, vel, omega, bi, bj, bp, active, width, beta_k,
-                       f_el, m_el, f_db, m_db, q, e_bond)
-        _k.gather(adj_ptr, adj_bond, adj_role, f_el, m_el, force, moment)
-        if beta_k > 0.0:      # fdamp, mdamp stay zero otherwise (allocated so)
-            _k.gather(adj_ptr, adj_bond, adj_role, f_db, m_db, fdamp, mdamp)
-        if contact_on:
-            if _contacts.update(pos, vel, omega, radius, width, dt, kn_c, ks_c, mu_c,
-                                c_i, c_j, c_fs, n_c, force, moment, c_acc) < 0:
-                return CONTACT_OVERFLOW, dropped
+        if parallel:
+            _k.bond_loads_par(P.pos, P.theta, P.vel, P.omega, B.i, B.j, B.bp, B.active, width,
+                              damp.beta_k, W.f_el, W.m_el, W.f_db, W.m_db, W.q)
+            _k.gather_par(B.adj_ptr, B.adj_bond, B.adj_role, W.f_el, W.m_el, W.force, W.moment)
+            if damp.beta_k > 0.0:      # fdamp, mdamp stay zero otherwise
+                _k.gather_par(B.adj_ptr, B.adj_bond, B.adj_role, W.f_db, W.m_db, W.fdamp, W.mdamp)
+        else:
+            _k.bond_loads(P.pos, P.theta, P.vel, P.omega, B.i, B.j, B.bp, B.active, width,
+                          damp.beta_k, W.f_el, W.m_el, W.f_db, W.m_db, W.q)
+            _k.gather(B.adj_ptr, B.adj_bond, B.adj_role, W.f_el, W.m_el, W.force, W.moment)
+            if damp.beta_k > 0.0:
+                _k.gather(B.adj_ptr, B.adj_bond, B.adj_role, W.f_db, W.m_db, W.fdamp, W.mdamp)
+        if record:
+            _k.strain_energies(B.bp, B.active, W.q, W.e_bond)
+        if law.on:
+            if _contacts.update(P.pos, P.vel, P.omega, P.radius, width, dt, law.kn, law.ks, law.mu,
+                                law.skin, cl, W.force, W.moment, A.contact, record, parallel) < 0:
+                return CONTACT_OVERFLOW, dropped, step
         if nb > 0:
-            dropped += _k.fracture(t, pos, bi, bj, bp, active, q, width, E, nu, T, grow,
-                                   dbeta, gl_x, gl_w, peak, events, n_events, frac_acc)
-        if last:
-            out_e[:] = 0.0
-            out_e[U_TENSION] = e_bond[_k.E_TENSION]
-            out_e[U_ROLLING] = e_bond[_k.E_ROLLING]
-            out_e[U_SHEARING] = e_bond[_k.E_SHEARING]
-            out_e[U_CONTACT] = c_acc[_contacts.C_ENERGY] if contact_on else 0.0
-            out_e[D_FRICTION] = c_acc[_contacts.C_SLIP]
-            out_e[D_FRACTURE] = frac_acc[0]
-        p_bound = 0.0
-        p_body = 0.0
-        p_damp = 0.0
-        p_bound_old = 0.0
-        p_body_old = 0.0
-        p_damp_old = 0.0
+            if mat.grow:
+                dropped += _k.fracture(t, P.pos, B.i, B.j, B.bp, B.active, W.q, width, mat.E,
+                                       mat.nu, mat.T, True, mat.dbeta, mat.gl_x, mat.gl_w,
+                                       B.peak, A.events, A.n_events, A.fracture)
+            elif parallel:
+                _k.peak_ratios_par(B.bp, B.active, W.q, mat.E, mat.nu, mat.T, B.peak)
+            else:
+                _k.peak_ratios(B.bp, B.active, W.q, mat.E, mat.nu, mat.T, B.peak)
+        if record:
+            e[:] = 0.0
+            e[U_TENSION] = W.e_bond[_k.E_TENSION]
+            e[U_ROLLING] = W.e_bond[_k.E_ROLLING]
+            e[U_SHEARING] = W.e_bond[_k.E_SHEARING]
+            e[U_CONTACT] = A.contact[_contacts.C_ENERGY] if law.on else 0.0
+            e[D_FRICTION] = A.contact[_contacts.C_SLIP]
+            e[D_FRACTURE] = A.fracture[0]
         th = t + 0.5 * dt
-        for k in range(hist_n.size):
-            nk = hist_n[k]
-            set_vals[k] = _drive.evaluate(hist_t[k, :nk], hist_v[k, :nk], th)
-        for p in range(n):
-            m = mass[p]
-            I = inertia[p]
-            fbx = m * gravity[0]
-            fby = m * gravity[1]
-            # damping force on translation and rotation
-            fdx = fdamp[p, 0] - alpha_m * m * vel[p, 0]
-            fdy = fdamp[p, 1] - alpha_m * m * vel[p, 1]
-            mdz = mdamp[p] - alpha_m * I * omega[p]
-            if local_c > 0.0:
-                ux = force[p, 0] + fbx + fdx
-                uy = force[p, 1] + fby + fdy
-                uz = moment[p] + mdz
-                fdx -= local_c * abs(ux) * np.sign(vel[p, 0])
-                fdy -= local_c * abs(uy) * np.sign(vel[p, 1])
-                mdz -= local_c * abs(uz) * np.sign(omega[p])
-            ftx = force[p, 0] + fbx + fdx
-            fty = force[p, 1] + fby + fdy
-            mtz = moment[p] + mdz
-            vx = vel[p, 0] + dt * ftx / m
-            vy = vel[p, 1] + dt * fty / m
-            wz = omega[p] + dt * mtz / I
-            rx = ry = rz = 0.0
-            k = driven[p]
-            if k >= 0:
-                val = set_vals[k]
-                if hist_mask[k, 0]:
-                    vx = val[0]
-                    rx = m * (vx - vel[p, 0]) / dt - ftx
-                if hist_mask[k, 1]:
-                    vy = val[1]
-                    ry = m * (vy - vel[p, 1]) / dt - fty
-                if hist_mask[k, 2]:
-                    wz = val[2]
-                    rz = I * (wz - omega[p]) / dt - mtz
-            # discrete work terms dt/2 f . v_old and dt/2 f . v_new
-            p_bound_old += 0.5 * dt * (rx * vel[p, 0] + ry * vel[p, 1] + rz * omega[p])
-            p_bound += 0.5 * dt * (rx * vx + ry * vy + rz * wz)
-            p_body_old += 0.5 * dt * (fbx * vel[p, 0] + fby * vel[p, 1])
-            p_body += 0.5 * dt * (fbx * vx + fby * vy)
-            p_damp_old -= 0.5 * dt * (fdx * vel[p, 0] + fdy * vel[p, 1] + mdz * omega[p])
-            p_damp -= 0.5 * dt * (fdx * vx + fdy * vy + mdz * wz)
-            if last:
-                out_e[KE_TRANS] += 0.5 * m * (vel[p, 0] * vx + vel[p, 1] * vy)
-                out_e[KE_ROT] += 0.5 * I * omega[p] * wz
-                out_v[p, 0] = 0.5 * (vel[p, 0] + vx)
-                out_v[p, 1] = 0.5 * (vel[p, 1] + vy)
-                out_w[p] = 0.5 * (omega[p] + wz)
-            vel[p, 0] = vx
-            vel[p, 1] = vy
-            omega[p] = wz
-            pos[p, 0] += dt * vx
-            pos[p, 1] += dt * vy
-            theta[p] += dt * wz
-            if width > 0.0:
-                pos[p, 0] -= width * math.floor(pos[p, 0] / width)
-        if last:
-            out_e[W_BOUNDARY] = acc[A_BOUNDARY] + p_bound_old
-            out_e[W_BODY] = acc[A_BODY] + p_body_old
-            out_e[D_DAMPING] = acc[A_DAMPING] + p_damp_old
-        acc[A_BOUNDARY] += p_bound_old + p_bound
-        acc[A_BODY] += p_body_old + p_body
-        acc[A_DAMPING] += p_damp_old + p_damp
+        for k in range(drv.n.size):
+            nk = drv.n[k]
+            _drive.evaluate_into(drv.t[k, :nk], drv.v[k, :nk], th, W.set_vals[k])
+        if parallel:
+            move_par(dt, width, P, drv, damp, W, record)
+        else:
+            move(dt, width, P, drv, damp, W, record)
+        # fixed-order sums of the blocks' partial sums
+        p_bound_old = p_bound = p_body_old = p_body = p_damp_old = p_damp = 0.0
+        ke_t = ke_r = 0.0
+        for blk in range(W.block.shape[0]):
+            bl = W.block[blk]
+            p_bound_old += bl[0]
+            p_bound += bl[1]
+            p_body_old += bl[2]
+            p_body += bl[3]
+            p_damp_old += bl[4]
+            p_damp += bl[5]
+            ke_t += bl[6]
+            ke_r += bl[7]
+        work = A.work
+        if record:
+            e[KE_TRANS] = ke_t
+            e[KE_ROT] = ke_r
+            e[W_BOUNDARY] = work[A_BOUNDARY] + p_bound_old
+            e[W_BODY] = work[A_BODY] + p_body_old
+            e[D_DAMPING] = work[A_DAMPING] + p_damp_old
+        work[A_BOUNDARY] += p_bound_old + p_bound
+        work[A_BODY] += p_body_old + p_body
+        work[A_DAMPING] += p_damp_old + p_damp
+        if record:
+            _record(step, dt, width, W, rec)
+            # an instability shows up as kinetic energy far above all the energy put in
+            kin = e[KE_TRANS] + e[KE_ROT]
+            if work[A_SCALE] == 0.0:
+                work[A_SCALE] = kin + (e[U_TENSION] + e[U_ROLLING] + e[U_SHEARING] + e[U_CONTACT])
+            work[A_SCALE] = max(work[A_SCALE], abs(e[W_BOUNDARY]) + abs(e[W_BODY]))
+            if work[A_SCALE] > 0 and kin > 1e3 * work[A_SCALE]:
+                return BLOWUP, dropped, step
     for p in range(n):
-        if not (math.isfinite(vel[p, 0]) and math.isfinite(vel[p, 1])
-                and math.isfinite(omega[p]) and math.isfinite(pos[p, 1])):
-            status = NONFINITE
-            break
-    return status, dropped
+        if not (math.isfinite(P.vel[p, 0]) and math.isfinite(P.vel[p, 1])
+                and math.isfinite(P.omega[p]) and math.isfinite(P.pos[p, 1])):
+            return NONFINITE, dropped, step0 + n_steps - 1
+    return OK, dropped, step0 + n_steps - 1
 
 
 def total_energy(e):

@@ -13,9 +13,11 @@ from __future__ import annotations
 
 import math
 
-from numba import njit
+import numpy as np
+from numba import njit, prange
 
 from . import bonds as _bonds
+from . import geometry as _geo
 
 # bond parameter columns
 L0, PHI0, THI0, THJ0, KN, KR, A11, A12, A22, R1, R2, GAP, ALPHA, BETA, YT, HT, X1T, X2T = range(18)
@@ -28,34 +30,110 @@ E_TENSION, E_ROLLING, E_SHEARING = range(3)
 MODE_TENSION, MODE_SHEAR, MODE_MIXED = 0, 1, 2
 
 
+# the one minimum-image rule lives in dem.geometry; re-exported for the kernels' callers
+wrap_angle = _geo.wrap_angle
+min_image = _geo.min_image
+pair_branch = _geo.pair_branch
+pair_frame = _geo.pair_frame
+
+
+# --- the bond law -----------------------------------------------------------------------
 @njit(cache=True, inline="always")
-def wrap_angle(x):
-    """Map an angle to (-pi, pi]."""
-    return x - 2.0 * math.pi * math.floor((x + math.pi) / (2.0 * math.pi))
+def bond_law(p, scale, dl, roll, psi_i, psi_j):
+    """Generalised forces of one bond from its generalised displacements (the one bond law).
 
-
-@njit(cache=True, inline="always")
-def min_image(dx, width):
-    if width > 0.0:
-        dx -= width * math.floor(dx / width + 0.5)
-    return dx
-
-
-@njit(cache=True, inline="always")
-def pair_branch(pos, i, j, width):
-    """Minimum-image branch vector x_j - x_i as scalars (dx, dy)."""
-    return min_image(pos[j, 0] - pos[i, 0], width), pos[j, 1] - pos[i, 1]
-
-
-@njit(cache=True, inline="always")
-def pair_frame(pos, i, j, width):
-    """(dx, dy, L, nx, ny): branch vector i -> j, its length and unit normal.
-
-    The tangent is t = (-ny, nx). Scalars only (no allocation): for the hot loops.
+    p: the bond's row of ``bp``. In: stretch dl (m), roll = psi_i - psi_j (rad), and the
+    rotations psi_i, psi_j of each disc relative to the line of centres (rad). Out:
+    (F_n tension force N/m, M_r rolling moment N, g_i, g_j shearing moments N), the
+    derivatives of U = (k_n dl^2 + k_r roll^2 + [psi_i psi_j] A [psi_i psi_j]^T) / 2,
+    times ``scale``: 1 for the elastic law; beta_k, with the rates of the displacements,
+    for the stiffness-proportional damping.
     """
-    dx, dy = pair_branch(pos, i, j, width)
-    L = math.sqrt(dx * dx + dy * dy)
-    return dx, dy, L, dx / L, dy / L
+    return (scale * p[KN] * dl, scale * p[KR] * roll, scale * (p[A11] * psi_i + p[A12] * psi_j),
+            scale * (p[A12] * psi_i + p[A22] * psi_j))
+
+
+@njit(cache=True, inline="always")
+def disc_loads(fn, mr, gi, gj, L, nx, ny):
+    """(fx, fy, m_i, m_j): force on disc j (minus it on i) and moments from generalised forces."""
+    ft = (gi + gj) / L
+    return -fn * nx + ft * -ny, -fn * ny + ft * nx, -mr - gi, mr - gj
+
+
+@njit(cache=True, inline="always")
+def bond_energy(p, q_b):
+    """Strain energy of one bond (J/m) from its generalised displacements q_b (4,)."""
+    fn, mr, gi, gj = bond_law(p, 1.0, q_b[Q_DL], q_b[Q_ROLL], q_b[Q_PSI_I], q_b[Q_PSI_J])
+    return 0.5 * (fn * q_b[Q_DL] + mr * q_b[Q_ROLL] + gi * q_b[Q_PSI_I] + gj * q_b[Q_PSI_J])
+
+
+@njit(cache=True, inline="always")
+def _one_bond(b, pos, theta, vel, omega, bi, bj, bp, active, width, beta_k, f_el, m_el, f_d, m_d, q):
+    """Elastic (and damping, if beta_k > 0) loads of bond b into row b of the per-bond arrays."""
+    if not active[b]:
+        f_el[b, 0] = f_el[b, 1] = m_el[b, 0] = m_el[b, 1] = 0.0
+        if beta_k > 0.0:
+            f_d[b, 0] = f_d[b, 1] = m_d[b, 0] = m_d[b, 1] = 0.0
+        q[b, 0] = q[b, 1] = q[b, 2] = q[b, 3] = 0.0
+        return
+    i = bi[b]
+    j = bj[b]
+    p = bp[b]
+    dx, dy, L, nx, ny = pair_frame(pos, i, j, width)
+    dphi = wrap_angle(math.atan2(dy, dx) - p[PHI0])
+    dl = L - p[L0]
+    # rotations of each disc relative to the line of centres (objective)
+    psi_i = wrap_angle(theta[i] - p[THI0] - dphi)
+    psi_j = wrap_angle(theta[j] - p[THJ0] - dphi)
+    roll = (theta[i] - p[THI0]) - (theta[j] - p[THJ0])
+    q[b, Q_DL] = dl
+    q[b, Q_ROLL] = roll
+    q[b, Q_PSI_I] = psi_i
+    q[b, Q_PSI_J] = psi_j
+    fn, mr, gi, gj = bond_law(p, 1.0, dl, roll, psi_i, psi_j)
+    f_el[b, 0], f_el[b, 1], m_el[b, 0], m_el[b, 1] = disc_loads(fn, mr, gi, gj, L, nx, ny)
+    if beta_k > 0.0:
+        # the same law on the rates of the generalised displacements
+        dvx = vel[j, 0] - vel[i, 0]
+        dvy = vel[j, 1] - vel[i, 1]
+        rate_l = dvx * nx + dvy * ny
+        rate_phi = (dvx * -ny + dvy * nx) / L
+        fn, mr, gi, gj = bond_law(p, beta_k, rate_l, omega[i] - omega[j], omega[i] - rate_phi,
+                                  omega[j] - rate_phi)
+        f_d[b, 0], f_d[b, 1], m_d[b, 0], m_d[b, 1] = disc_loads(fn, mr, gi, gj, L, nx, ny)
+
+
+@njit(cache=True)
+def bond_loads(pos, theta, vel, omega, bi, bj, bp, active, width, beta_k, f_el, m_el, f_d, m_d, q):
+    """Per-bond loads of every bond into the per-bond arrays (serial)."""
+    for b in range(bi.size):
+        _one_bond(b, pos, theta, vel, omega, bi, bj, bp, active, width, beta_k,
+                  f_el, m_el, f_d, m_d, q)
+
+
+@njit(cache=True, parallel=True)
+def bond_loads_par(pos, theta, vel, omega, bi, bj, bp, active, width, beta_k, f_el, m_el, f_d, m_d, q):
+    """bond_loads in parallel over bonds: each bond writes only its own row, so the result is the same."""
+    for b in prange(bi.size):
+        _one_bond(b, pos, theta, vel, omega, bi, bj, bp, active, width, beta_k,
+                  f_el, m_el, f_d, m_d, q)
+
+
+@njit(cache=True)
+def strain_energies(bp, active, q, energy):
+    """energy[E_TENSION, E_ROLLING, E_SHEARING] = sums over intact bonds, in bond order."""
+    energy[:] = 0.0
+    for b in range(q.shape[0]):
+        if not active[b]:
+            continue
+        dl = q[b, Q_DL]
+        roll = q[b, Q_ROLL]
+        psi_i = q[b, Q_PSI_I]
+        psi_j = q[b, Q_PSI_J]
+        fn, mr, gi, gj = bond_law(bp[b], 1.0, dl, roll, psi_i, psi_j)
+        energy[E_TENSION] += 0.5 * fn * dl
+        energy[E_ROLLING] += 0.5 * mr * roll
+        energy[E_SHEARING] += 0.5 * (gi * psi_i + gj * psi_j)
 
 
 @njit(cache=True)
@@ -67,84 +145,67 @@ def bond_forces(pos, theta, vel, omega, bi, bj, bp, active, width, beta_k,
     part (beta_k times the same law applied to the rates). ``energy`` gets the
     strain energy in tension, rolling and shearing torsion.
     """
-    energy[:] = 0.0
+    if beta_k <= 0.0:
+        f_d[:] = 0.0
+        m_d[:] = 0.0
     for b in range(bi.size):
-        if not active[b]:
-            f_el[b, 0] = f_el[b, 1] = m_el[b, 0] = m_el[b, 1] = 0.0
-            f_d[b, 0] = f_d[b, 1] = m_d[b, 0] = m_d[b, 1] = 0.0
-            q[b, :] = 0.0
-            continue
-        i = bi[b]
-        j = bj[b]
-        p = bp[b]
-        dx, dy, L, nx, ny = pair_frame(pos, i, j, width)
-        tx = -ny
-        ty = nx
-        dphi = wrap_angle(math.atan2(dy, dx) - p[PHI0])
-        dL = L - p[L0]
-        # rotations of each disc relative to the line of centres (objective)
-        psi_i = wrap_angle(theta[i] - p[THI0] - dphi)
-        psi_j = wrap_angle(theta[j] - p[THJ0] - dphi)
-        roll = (theta[i] - p[THI0]) - (theta[j] - p[THJ0])
-        q[b, Q_DL] = dL
-        q[b, Q_ROLL] = roll
-        q[b, Q_PSI_I] = psi_i
-        q[b, Q_PSI_J] = psi_j
+        _one_bond(b, pos, theta, vel, omega, bi, bj, bp, active, width, beta_k,
+                  f_el, m_el, f_d, m_d, q)
+    strain_energies(bp, active, q, energy)
 
-        fn = p[KN] * dL
-        mr = p[KR] * roll
-        gi = p[A11] * psi_i + p[A12] * psi_j
-        gj = p[A12] * psi_i + p[A22] * psi_j
-        ft = (gi + gj) / L
-        f_el[b, 0] = -fn * nx + ft * tx
-        f_el[b, 1] = -fn * ny + ft * ty
-        m_el[b, 0] = -mr - gi
-        m_el[b, 1] = mr - gj
-        energy[E_TENSION] += 0.5 * fn * dL
-        energy[E_ROLLING] += 0.5 * mr * roll
-        energy[E_SHEARING] += 0.5 * (gi * psi_i + gj * psi_j)
 
-        if beta_k > 0.0:
-            dvx = vel[j, 0] - vel[i, 0]
-            dvy = vel[j, 1] - vel[i, 1]
-            rate_l = dvx * nx + dvy * ny
-            rate_phi = (dvx * tx + dvy * ty) / L
-            rate_i = omega[i] - rate_phi
-            rate_j = omega[j] - rate_phi
-            rate_roll = omega[i] - omega[j]
-            fn = beta_k * p[KN] * rate_l
-            mr = beta_k * p[KR] * rate_roll
-            gi = beta_k * (p[A11] * rate_i + p[A12] * rate_j)
-            gj = beta_k * (p[A12] * rate_i + p[A22] * rate_j)
-            ft = (gi + gj) / L
-            f_d[b, 0] = -fn * nx + ft * tx
-            f_d[b, 1] = -fn * ny + ft * ty
-            m_d[b, 0] = -mr - gi
-            m_d[b, 1] = mr - gj
+@njit(cache=True)
+def generalised_forces(bp, q, out):
+    """out (nb, 4) = the bond law applied row by row to q (nb, 4) (homogenisation, stiffness)."""
+    for b in range(q.shape[0]):
+        out[b, 0], out[b, 1], out[b, 2], out[b, 3] = bond_law(bp[b], 1.0, q[b, 0], q[b, 1], q[b, 2],
+                                                              q[b, 3])
+    return out
+
+
+def law_matrices(bp):
+    """(nb, 4, 4) bond stiffness in the generalised displacements: the law applied to unit vectors."""
+    nb = bp.shape[0]
+    D = np.empty((nb, 4, 4))
+    for k in range(4):
+        e = np.zeros((nb, 4))
+        e[:, k] = 1.0
+        D[:, :, k] = generalised_forces(np.ascontiguousarray(bp), e, np.empty((nb, 4)))
+    return D
+
+
+@njit(cache=True, inline="always")
+def _gather_one(p, adj_ptr, adj_bond, adj_role, f_b, m_b, force, moment):
+    fx = 0.0
+    fy = 0.0
+    mz = 0.0
+    for k in range(adj_ptr[p], adj_ptr[p + 1]):
+        b = adj_bond[k]
+        if adj_role[k] == 1:   # p is disc j of bond b
+            fx += f_b[b, 0]
+            fy += f_b[b, 1]
+            mz += m_b[b, 1]
         else:
-            f_d[b, 0] = f_d[b, 1] = m_d[b, 0] = m_d[b, 1] = 0.0
+            fx -= f_b[b, 0]
+            fy -= f_b[b, 1]
+            mz += m_b[b, 0]
+    force[p, 0] = fx
+    force[p, 1] = fy
+    moment[p] = mz
 
 
 @njit(cache=True)
 def gather(adj_ptr, adj_bond, adj_role, f_b, m_b, force, moment):
     """Per-particle sums of per-bond forces, in adjacency order (deterministic)."""
     for p in range(adj_ptr.size - 1):
-        fx = 0.0
-        fy = 0.0
-        mz = 0.0
-        for k in range(adj_ptr[p], adj_ptr[p + 1]):
-            b = adj_bond[k]
-            if adj_role[k] == 1:   # p is disc j of bond b
-                fx += f_b[b, 0]
-                fy += f_b[b, 1]
-                mz += m_b[b, 1]
-            else:
-                fx -= f_b[b, 0]
-                fy -= f_b[b, 1]
-                mz += m_b[b, 0]
-        force[p, 0] = fx
-        force[p, 1] = fy
-        moment[p] = mz
+        _gather_one(p, adj_ptr, adj_bond, adj_role, f_b, m_b, force, moment)
+
+
+@njit(cache=True, parallel=True)
+def gather_par(adj_ptr, adj_bond, adj_role, f_b, m_b, force, moment):
+    """gather in parallel over particles (each sums its own bonds in the same fixed order)."""
+    for p in prange(adj_ptr.size - 1):
+        _gather_one(p, adj_ptr, adj_bond, adj_role, f_b, m_b, force, moment)
 
 
 @njit(cache=True, inline="always")
@@ -169,14 +230,6 @@ def criterion(p, q_b, E, nu, T):
     rhs = math.pi * T * E / (2.0 * (1.0 - nu * nu) * c)
     share = lhs_n / lhs if lhs > 0.0 else 1.0
     return lhs / rhs, share
-
-
-@njit(cache=True, inline="always")
-def bond_energy(p, q_b):
-    gi = p[A11] * q_b[Q_PSI_I] + p[A12] * q_b[Q_PSI_J]
-    gj = p[A12] * q_b[Q_PSI_I] + p[A22] * q_b[Q_PSI_J]
-    return 0.5 * (p[KN] * q_b[Q_DL] ** 2 + p[KR] * q_b[Q_ROLL] ** 2
-                  + gi * q_b[Q_PSI_I] + gj * q_b[Q_PSI_J])
 
 
 @njit(cache=True)
@@ -256,3 +309,30 @@ def fracture(t, pos, bi, bj, bp, active, q, width, E, nu, T, grow, dbeta, gl_x, 
         else:
             dropped += 1
     return dropped
+
+
+@njit(cache=True)
+def peak_ratios(bp, active, q, E, nu, T, peak):
+    """Fracture off: only track each intact bond's peak Eq. 2 ratio."""
+    for b in range(q.shape[0]):
+        if active[b]:
+            ratio, _ = criterion(bp[b], q[b], E, nu, T)
+            if ratio > peak[b]:
+                peak[b] = ratio
+
+
+@njit(cache=True, parallel=True)
+def peak_ratios_par(bp, active, q, E, nu, T, peak):
+    """peak_ratios in parallel over bonds."""
+    for b in prange(q.shape[0]):
+        if active[b]:
+            ratio, _ = criterion(bp[b], q[b], E, nu, T)
+            if ratio > peak[b]:
+                peak[b] = ratio
+
+
+@njit(cache=True)
+def set_geometry_all(bp, beta, E, nu, gl_x, gl_w):
+    """set_geometry on every row of bp (the bond table's build, compiled)."""
+    for b in range(bp.shape[0]):
+        set_geometry(bp[b], beta[b], E, nu, gl_x, gl_w)

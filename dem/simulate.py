@@ -10,15 +10,17 @@ from __future__ import annotations
 import math
 import sys
 import time as _time
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import numpy as np
 import xarray as xr
 
 from . import bonds as _bonds
+from . import contacts as _contacts
 from . import drive as _drive
 from . import integrate as _int
 from . import kernels as _k
+from . import model as _m
 from . import provenance, regions
 from . import system as _sys
 from .config import ConfigError, resolve
@@ -32,6 +34,16 @@ class SimulationError(RuntimeError):
 
 @dataclass
 class Model:
+    """The static side of one run. Kernels see only the typed structs (dem.model), never ``cfg``.
+
+    cfg: the resolved config, for provenance and the output schedule only. Arrays per disc
+    (N,): radius (m), mass (kg/m), inertia (kg m), driven (set index, -1 free); width (m,
+    0 = not periodic); gravity (2,) m/s^2; bonds: the bond table at the reference state;
+    alpha_m (1/s), beta_k (s), local_c (1): damping; kn_c, ks_c (N/m per m), mu_c:
+    contacts; dt, dt_critical (s); bands (R, 2) m and members (R, N) bool: probe regions;
+    pos0 (N, 2) m: initial centres. threads: numba threads (None = NUMBA_NUM_THREADS);
+    parallel_min: smallest N that uses the parallel kernels (results do not depend on it).
+    """
     cfg: dict
     radius: np.ndarray
     mass: np.ndarray
@@ -42,10 +54,6 @@ class Model:
     adj: tuple
     driven: np.ndarray
     set_names: list
-    hist_t: np.ndarray
-    hist_v: np.ndarray
-    hist_n: np.ndarray
-    hist_mask: np.ndarray
     alpha_m: float
     beta_k: float
     local_c: float
@@ -58,28 +66,31 @@ class Model:
     bands: np.ndarray
     members: np.ndarray
     pos0: np.ndarray
+    material: _m.BondMaterial
+    law: _m.ContactLaw
+    drive: _m.Drive
+    damping: _m.Damping
+    threads: int | None = None
+    parallel_min: int = 4096
 
 
 @dataclass
 class State:
-    pos: np.ndarray
-    vel: np.ndarray
-    theta: np.ndarray
-    omega: np.ndarray
-    bp: np.ndarray
-    active: np.ndarray
+    """The evolving side: typed structs whose arrays the kernels update in place; ``step`` = steps done."""
+    particles: _m.Particles
+    bonds: _m.Bonds
+    contacts: _contacts.ContactList
+    acc: _m.Accumulators
+    work: _m.Workspace
     step: int = 0
-    peak: np.ndarray = None
-    c_i: np.ndarray = None
-    c_j: np.ndarray = None
-    c_fs: np.ndarray = None
-    n_c: np.ndarray = field(default_factory=lambda: np.zeros(1, np.int64))
-    acc: np.ndarray = field(default_factory=lambda: np.zeros(3))
-    c_acc: np.ndarray = field(default_factory=lambda: np.zeros(2))
-    frac_acc: np.ndarray = field(default_factory=lambda: np.zeros(1))
-    events: np.ndarray = None
-    n_events: np.ndarray = field(default_factory=lambda: np.zeros(1, np.int64))
-    e_scale: float = 0.0     # largest energy put in so far (initial energy + work), J/m
+
+    pos = property(lambda self: self.particles.pos)
+    vel = property(lambda self: self.particles.vel)
+    theta = property(lambda self: self.particles.theta)
+    omega = property(lambda self: self.particles.omega)
+    bp = property(lambda self: self.bonds.bp)
+    active = property(lambda self: self.bonds.active)
+    peak = property(lambda self: self.bonds.peak)
 
 
 # --- building ---------------------------------------------------------------------------
@@ -222,17 +233,36 @@ def build(cfg: dict | None = None, assembly=None):
                                       r["n"], r["thickness"])
     members = regions.membership(y0, bands)
 
-    model = Model(cfg, radius, mass, inertia, width, np.asarray(cfg["gravity"], float), table,
-                  adj, driven, names, hist_t, hist_v, hist_n, np.asarray(masks, dtype=np.bool_).reshape(-1, 3),
-                  alpha_m, beta_k, local_c, bool(c["enabled"]), float(kn_c), float(ks_c),
-                  float(c["friction"]), dt, dt_crit, bands, members, pos.copy())
-    cap = max(16, c["capacity"] * n)
-    state = State(pos=pos.copy(), vel=np.array(asm.vel, float).reshape(n, 2).copy(),
-                  theta=np.zeros(n), omega=np.array(asm.omega, float).reshape(n).copy(),
-                  bp=table.bp.copy(), active=table.active.copy(), peak=np.zeros(table.n),
-                  c_i=np.zeros(cap, np.int64), c_j=np.zeros(cap, np.int64), c_fs=np.zeros(cap),
-                  events=np.zeros((max(1024, 64 * table.n), 7)))
-    return model, state
+    law = _m.ContactLaw(bool(c["enabled"]), float(kn_c), float(ks_c), float(c["friction"]),
+                        _contacts.SKIN_FRACTION * float(radius.max()) if n else 0.0)
+    material = _m.BondMaterial(float(b["modulus"]), float(b["poisson"]), float(b["surface_energy"]),
+                               b["fracture"] == "grow", float(b["growth_increment"]),
+                               _bonds._GL_X, _bonds._GL_W)
+    drive = _m.Drive(hist_t, hist_v, hist_n, np.asarray(masks, dtype=np.bool_).reshape(-1, 3),
+                     np.asarray(cfg["gravity"], float))
+    damping = _m.Damping(float(alpha_m), float(beta_k), float(local_c))
+    model = Model(cfg, radius, mass, inertia, width, drive.gravity, table, adj, driven, names,
+                  alpha_m, beta_k, local_c, law.on, law.kn, law.ks, law.mu, dt, dt_crit, bands,
+                  members, pos.copy(), material, law, drive, damping, threads=cfg.get("threads"))
+    return model, new_state(model, asm)
+
+
+def new_state(model: Model, asm) -> State:
+    """The initial state of a model: the assembly's positions and velocities, bonds intact."""
+    n = model.radius.size
+    tb = model.bonds
+    particles = _m.Particles(np.array(asm.pos, float).reshape(n, 2).copy(),
+                             np.array(asm.vel, float).reshape(n, 2).copy(), np.zeros(n),
+                             np.array(asm.omega, float).reshape(n).copy(), model.mass, model.inertia,
+                             model.radius, model.driven)
+    bonds = _m.Bonds(tb.i, tb.j, tb.bp.copy(), tb.active.copy(), np.zeros(tb.n), *model.adj)
+    cap = max(16, model.cfg["contacts"]["capacity"] * n) if model.contact_on else 1
+    # events happen only under crack growth: room for a growth step per bond and increment
+    n_ev = max(1024, 64 * tb.n) if model.material.grow else 1
+    acc = _m.Accumulators(np.zeros(4), np.zeros(2), np.zeros(1), np.zeros((n_ev, 7)),
+                          np.zeros(1, np.int64))
+    work = _m.workspace(n, tb.n, model.drive.n.size, model.beta_k > 0, _int.N_ENERGY)
+    return State(particles, bonds, _contacts.make_list(n, cap), acc, work)
 
 
 # --- running ----------------------------------------------------------------------------
@@ -252,63 +282,83 @@ def schedule(t_end, dt, interval, snapshots):
     return out, snaps, ends
 
 
-def advance(model: Model, state: State, n_steps: int):
-    """Advance ``state`` in place by n_steps; returns (v, omega, energies) at the last step."""
-    n = model.radius.size
-    out_v = np.zeros((n, 2))
-    out_w = np.zeros(n)
-    out_e = np.zeros(_int.N_ENERGY)
-    b = model.cfg["bonds"]
-    status, dropped = _int.advance(
-        n_steps, state.step, model.dt, state.pos, state.vel, state.theta, state.omega,
-        model.mass, model.inertia, model.radius, model.width, model.gravity,
-        model.driven, model.hist_t, model.hist_v, model.hist_n, model.hist_mask,
-        model.bonds.i, model.bonds.j, state.bp, state.active, *model.adj,
-        model.alpha_m, model.beta_k, model.local_c,
-        model.contact_on, model.kn_c, model.ks_c, model.mu_c, state.c_i, state.c_j, state.c_fs,
-        state.n_c, b["fracture"] == "grow", b["modulus"], b["poisson"], b["surface_energy"],
-        b["growth_increment"], _bonds._GL_X, _bonds._GL_W, state.peak, state.events,
-        state.n_events, state.acc, state.c_acc, state.frac_acc, out_v, out_w, out_e)
+def _threads(model: Model):
+    """Set numba's thread count from the model (None: leave NUMBA_NUM_THREADS); True if parallel."""
+    import numba
+    k = model.threads
+    if k is not None:
+        if k > numba.config.NUMBA_NUM_THREADS:
+            raise ConfigError(f"config field threads = {k}: more than the {numba.config.NUMBA_NUM_THREADS} "
+                              "threads numba was started with (set NUMBA_NUM_THREADS)")
+        numba.set_num_threads(k)
+    return numba.get_num_threads() > 1 and model.radius.size >= model.parallel_min
+
+
+def _steps(model: Model, state: State, n_steps: int, rec: _m.Recorder, parallel: bool):
+    """n_steps compiled steps from state.step, recording into ``rec``; raises on failure."""
+    status, dropped, at = _int.run_steps(
+        n_steps, state.step, model.dt, model.width, parallel, state.particles, state.bonds,
+        model.material, model.law, state.contacts, model.drive, model.damping, state.acc,
+        state.work, rec)
+    t = at * model.dt
+    if status == _int.BLOWUP:
+        e = state.work.out_e
+        kin = e[_int.KE_TRANS] + e[_int.KE_ROT]
+        state.step = at + 1
+        raise SimulationError(f"the run blew up at t = {t:.4g} s: kinetic energy {kin:.3g} J/m is "
+                              f"far above the {state.acc.work[_int.A_SCALE]:.3g} J/m put in; "
+                              f"dt = {model.dt:.4g} s, critical {model.dt_critical:.4g} s")
     state.step += n_steps
-    t = (state.step - 1) * model.dt
     if status == _int.NONFINITE:
         raise SimulationError(f"the run blew up before t = {t:.4g} s (non-finite velocities); "
                               f"dt = {model.dt:.4g} s, critical {model.dt_critical:.4g} s")
     if status == _int.CONTACT_OVERFLOW:
-        raise SimulationError(f"more contacts than contacts.capacity x N at t = {t:.4g} s; "
-                              "raise contacts.capacity")
+        raise SimulationError(f"more contact candidates than contacts.capacity x N = "
+                              f"{state.contacts.nb_i.size} at t = {t:.4g} s (pairs closer than the "
+                              f"Verlet skin {model.law.skin:.3g} m); raise contacts.capacity")
     if dropped:
         raise SimulationError(f"{dropped} fracture events did not fit the event log at t = {t:.4g} s")
-    # an instability shows up as kinetic energy far above all the energy put in
-    kin = out_e[_int.KE_TRANS] + out_e[_int.KE_ROT]
-    if state.e_scale == 0.0:
-        state.e_scale = kin + out_e[_int.U_TENSION:_int.U_CONTACT + 1].sum()
-    state.e_scale = max(state.e_scale, abs(out_e[_int.W_BOUNDARY]) + abs(out_e[_int.W_BODY]))
-    if state.e_scale > 0 and kin > 1e3 * state.e_scale:
-        raise SimulationError(f"the run blew up at t = {t:.4g} s: kinetic energy {kin:.3g} J/m is "
-                              f"far above the {state.e_scale:.3g} J/m put in; dt = {model.dt:.4g} s, "
-                              f"critical {model.dt_critical:.4g} s")
-    return out_v, out_w, out_e
+
+
+def advance(model: Model, state: State, n_steps: int):
+    """Advance ``state`` in place by n_steps; returns (v, omega, energies) at the last step."""
+    n = model.radius.size
+    rec = _m.recorder([], [], np.zeros((0, n), bool), n, _int.N_ENERGY)
+    _steps(model, state, n_steps, rec, _threads(model))
+    w = state.work
+    return w.out_v.copy(), w.out_w.copy(), w.out_e.copy()
 
 
 class _Progress:
+    """Progress on stderr: says "compiling" until the first chunk is done, then an honest ETA."""
+
     def __init__(self, total, enabled):
         self.total, self.enabled = total, enabled
         self.t0 = _time.perf_counter()
+        self.t_first = None         # wall time when the first (compiling) chunk finished
+        self.done_first = 0
         self.shown = False
         self.last = 0.0
+
+    def compiling(self):
+        if self.enabled:
+            sys.stderr.write("\rcompiling the engine kernels (first run; cached afterwards) ...")
+            self.shown = True
 
     def __call__(self, done):
         if not self.enabled:
             return
         now = _time.perf_counter() - self.t0
+        if self.t_first is None:
+            self.t_first, self.done_first = now, done
         if now < 2.0 or (now - self.last < 0.5 and done < self.total):
             return
         self.last = now
         frac = done / self.total
         bar = "#" * int(30 * frac)
-        eta = now / max(frac, 1e-9) - now
-        sys.stderr.write(f"\r[{bar:<30}] {100 * frac:5.1f}%  {now:6.1f} s elapsed, ~{eta:5.1f} s left")
+        rate = (done - self.done_first) / max(now - self.t_first, 1e-9)
+        eta = f"~{(self.total - done) / rate:5.1f} s left" if rate > 0 else "estimating"
+        sys.stderr.write(f"\r[{bar:<30}] {100 * frac:5.1f}%  {now:6.1f} s elapsed, {eta}" + " " * 8)
         self.shown = True
 
     def close(self):
@@ -317,40 +367,28 @@ class _Progress:
 
 
 def run(model: Model, state: State) -> xr.Dataset:
-    """Advance through the output schedule; return the results Dataset."""
+    """Advance through the whole output schedule in a few large compiled chunks; the results Dataset."""
     cfg = model.cfg
     out_steps, snap_steps, ends = schedule(cfg["time"]["t_end"], model.dt,
                                            cfg["output"]["interval"], cfg["output"]["snapshots"])
     n = model.radius.size
-    nr = model.members.shape[0]
-    counts = model.members.sum(axis=1)
-    hist_v = np.full((out_steps.size, nr, 2), np.nan)
-    energies = np.zeros((out_steps.size, _int.N_ENERGY))
-    snaps = np.zeros((snap_steps.size, n, 5))
-    out_index = {s: k for k, s in enumerate(out_steps)}
-    snap_index = {}
-    for k, s in enumerate(snap_steps):
-        snap_index.setdefault(int(s), []).append(k)
-    progress = _Progress(int(ends[-1]) + 1, cfg["output"]["progress"])
-    for end in ends:
-        v, w, e = advance(model, state, int(end) + 1 - state.step)
-        end = int(end)
-        if end in out_index:
-            k = out_index[end]
-            with np.errstate(invalid="ignore"):
-                hist_v[k] = (model.members.astype(float) @ v) / counts[:, None]
-            energies[k] = e
-        for k in snap_index.get(end, []):
-            # the state is now at step end + 1; step the positions back to the snapshot's step
-            xy = state.pos - model.dt * state.vel
-            if model.width > 0:
-                xy[:, 0] %= model.width
-            snaps[k, :, 0:2] = xy
-            snaps[k, :, 2:4] = v
-            snaps[k, :, 4] = w
-        progress(end + 1)
+    rec = _m.recorder(out_steps, snap_steps, model.members, n, _int.N_ENERGY)
+    parallel = _threads(model)
+    last = int(ends[-1])
+    progress = _Progress(last + 1, cfg["output"]["progress"])
+    if not _int.run_steps.signatures:
+        progress.compiling()
+    # chunks only for the progress bar: the state lives in arrays, so chunking changes nothing
+    chunk = 1
+    while state.step <= last:
+        k = min(chunk, last + 1 - state.step)
+        t0 = _time.perf_counter()
+        _steps(model, state, k, rec, parallel)
+        progress(state.step)
+        took = _time.perf_counter() - t0
+        chunk = max(1, int(k * min(4.0, 0.5 / max(took, 1e-6))))
     progress.close()
-    return _dataset(model, state, out_steps, hist_v, energies, snap_steps, snaps)
+    return _dataset(model, state, out_steps, rec.hist_v, rec.energy, snap_steps, rec.snaps)
 
 
 def simulate(cfg: dict | None = None, assembly=None) -> xr.Dataset:
@@ -368,8 +406,8 @@ def _dataset(model: Model, state: State, out_steps, hist_v, energies, snap_steps
     cfg = model.cfg
     tb = model.bonds
     bp0, bp = tb.bp, state.bp
-    ne = int(state.n_events[0])
-    ev = state.events[:ne]
+    ne = int(state.acc.n_events[0])
+    ev = state.acc.events[:ne]
     members = model.members
     pos0 = model.pos0
     with np.errstate(invalid="ignore"):

@@ -11,6 +11,7 @@ import scipy.sparse as sp
 from scipy.sparse.linalg import eigsh
 
 from . import bonds as _bonds
+from . import geometry as _geo
 from . import kernels as _k
 
 
@@ -49,12 +50,7 @@ def span(y, radius) -> float:
     return float((y + radius).max() - (y - radius).min())
 
 
-def branch(pos, width, i, j):
-    """Minimum-image branch vectors x_j - x_i, (nb, 2)."""
-    d = pos[j] - pos[i]
-    if width > 0:
-        d[:, 0] -= width * np.floor(d[:, 0] / width + 0.5)
-    return d
+branch = _geo.branch     # minimum-image branch vectors x_j - x_i, (nb, 2)
 
 
 def make_bonds(pos, radius, width, i, j, alpha, beta, E, nu, theta=None) -> BondTable:
@@ -86,8 +82,8 @@ def make_bonds(pos, radius, width, i, j, alpha, beta, E, nu, theta=None) -> Bond
         bp[:, _k.R2] = radius[j]
         bp[:, _k.GAP] = gap
         bp[:, _k.ALPHA] = alpha
-        for b in range(nb):
-            _k.set_geometry(bp[b], beta[b], E, nu, _bonds._GL_X, _bonds._GL_W)
+        _k.set_geometry_all(bp, np.ascontiguousarray(beta), float(E), float(nu),
+                            _bonds._GL_X, _bonds._GL_W)
     return BondTable(i, j, bp, np.ones(nb, dtype=np.int8))
 
 
@@ -129,12 +125,7 @@ def bond_matrices(pos, width, table: BondTable, active_only=True):
         B[:, r, 0:2] = tvec / L[:, None]
         B[:, r, 3:5] = -tvec / L[:, None]
         B[:, r, own] = 1.0
-    D = np.zeros((nb, 4, 4))
-    D[:, 0, 0] = bp[:, _k.KN]
-    D[:, 1, 1] = bp[:, _k.KR]
-    D[:, 2, 2] = bp[:, _k.A11]
-    D[:, 2, 3] = D[:, 3, 2] = bp[:, _k.A12]
-    D[:, 3, 3] = bp[:, _k.A22]
+    D = _k.law_matrices(bp)       # the bond law itself, applied to unit displacements
     return i, j, d, B, D
 
 

@@ -1,0 +1,127 @@
+"""The typed model the compiled engine runs on: numba-compatible namedtuples of arrays.
+
+Built once from the resolved config by ``dem.simulate.build``; the config dict itself
+never reaches a kernel. Arrays are updated in place by the kernels (state, bond
+table under crack growth, accumulators, workspace). Shapes: N discs, nb bonds,
+S driven sets of at most K breakpoints, cap contact candidates, R regions, H history
+samples, P snapshots. SI units, per unit depth (2D discs).
+"""
+from __future__ import annotations
+
+from collections import namedtuple
+
+import numpy as np
+
+Particles = namedtuple("Particles", [
+    "pos",       # (N, 2) m: centres at the current integer step (x wrapped into [0, width))
+    "vel",       # (N, 2) m/s: velocities at the last half step
+    "theta",     # (N,) rad: rotations at the current integer step (unwrapped)
+    "omega",     # (N,) rad/s: angular velocities at the last half step
+    "mass",      # (N,) kg/m
+    "inertia",   # (N,) kg m: polar moment per unit depth, m R^2 / 2
+    "radius",    # (N,) m
+    "driven",    # (N,) int64: driven set of the disc, -1 if free
+])
+
+Bonds = namedtuple("Bonds", [
+    "i", "j",     # (nb,) int64: the bond's discs, i < j
+    "bp",         # (nb, NCOL) float64: bond parameter table, columns in dem.kernels (m, rad, N/m, N)
+    "active",     # (nb,) int8: 1 while intact
+    "peak",       # (nb,) float64: largest Griffith ratio (Eq. 2 LHS/RHS) seen, 1
+    "adj_ptr",    # (N + 1,) int64: CSR row pointers, bonds of disc p at adj_ptr[p]:adj_ptr[p+1]
+    "adj_bond",   # (2 nb,) int64: bond index, ordered by disc then bond (fixed sum order)
+    "adj_role",   # (2 nb,) int8: 1 if the disc is disc j of that bond
+])
+
+BondMaterial = namedtuple("BondMaterial", [
+    "E",       # Pa: bond Young's modulus
+    "nu",      # 1: bond Poisson's ratio
+    "T",       # J/m^2: Griffith surface energy
+    "grow",    # bool: fracture "grow" (crack growth and breaks) instead of "off" (peak ratio only)
+    "dbeta",   # 1: crack growth step as a fraction of alpha
+    "gl_x",    # (Q,) Gauss-Legendre nodes for unequal-radius stiffness
+    "gl_w",    # (Q,) Gauss-Legendre weights
+])
+
+ContactLaw = namedtuple("ContactLaw", [
+    "on",     # bool: contacts enabled
+    "kn",     # N/m per m: normal stiffness
+    "ks",     # N/m per m: shear stiffness
+    "mu",     # 1: Coulomb friction coefficient
+    "skin",   # m: Verlet skin of the candidate list
+])
+
+Drive = namedtuple("Drive", [
+    "t",        # (S, K) s: breakpoint times of each set's history
+    "v",        # (S, K, 3): vx, vy (m/s), omega (rad/s) at the breakpoints
+    "n",        # (S,) int64: breakpoints used per set
+    "mask",     # (S, 3) bool: which of vx, vy, omega each set prescribes
+    "gravity",  # (2,) m/s^2
+])
+
+Damping = namedtuple("Damping", [
+    "alpha_m",  # 1/s: mass-proportional Rayleigh coefficient
+    "beta_k",   # s: stiffness-proportional Rayleigh coefficient
+    "local_c",  # 1: Cundall's local (non-viscous) damping coefficient
+])
+
+Accumulators = namedtuple("Accumulators", [
+    "work",      # (4,) J/m: boundary work, body-force work, damping dissipation; [3] energy scale of the blow-up guard
+    "contact",   # (2,) J/m: stored contact energy (last recorded step), friction dissipation
+    "fracture",  # (1,) J/m: strain energy released by crack growth
+    "events",    # (E, 7): time, bond, x, y, mode, beta, broke per fracture event
+    "n_events",  # (1,) int64: events logged
+])
+
+Workspace = namedtuple("Workspace", [
+    "f_el", "m_el",  # (nb, 2): elastic force on disc j (N/m) and moments on i, j (N) per bond
+    "f_db", "m_db",  # (nb, 2) or (0, 2) without stiffness damping: the same for the damping law
+    "q",             # (nb, 4): generalised displacements dl (m), roll, psi_i, psi_j (rad)
+    "e_bond",        # (3,) J/m: strain energy in tension, rolling, shearing
+    "force", "moment",    # (N, 2) N/m, (N,) N: summed loads per disc
+    "fdamp", "mdamp",     # (N, 2), (N,): summed stiffness-damping loads per disc
+    "set_vals",      # (S, 3): driven values of each set at the half step
+    "block",         # (B, 8): per-block partial sums of the power and kinetic-energy terms
+    "out_v", "out_w",  # (N, 2) m/s, (N,) rad/s: integer-step velocities at the last recorded step
+    "out_x",         # (N, 2) m: positions at the last recorded step
+    "out_e",         # (N_ENERGY,) J/m: energies at the last recorded step
+])
+
+Recorder = namedtuple("Recorder", [
+    "hist_steps",  # (H,) int64: steps of the history samples, increasing
+    "snap_steps",  # (P,) int64: steps of the snapshots, non-decreasing
+    "cursor",      # (2,) int64: next history sample, next snapshot
+    "reg_ptr",     # (R + 1,) int64: CSR of the regions' discs
+    "reg_idx",     # (sum of counts,) int64
+    "reg_count",   # (R,) float64: discs per region
+    "hist_v",      # (H, R, 2) m/s: region-averaged velocities
+    "energy",      # (H, N_ENERGY) J/m
+    "snaps",       # (P, N, 5): x, y (m), vx, vy (m/s), omega (rad/s)
+])
+
+# particles per block of the deterministic reductions: sums are taken block by block
+# in a fixed order, so they do not depend on the number of threads
+BLOCK = 4096
+
+
+def workspace(n, nb, n_sets, stiffness_damping, n_energy) -> Workspace:
+    """Work arrays, allocated once per model."""
+    nd = nb if stiffness_damping else 0
+    n_blocks = max(1, -(-n // BLOCK))
+    return Workspace(np.zeros((nb, 2)), np.zeros((nb, 2)), np.zeros((nd, 2)), np.zeros((nd, 2)),
+                     np.zeros((nb, 4)), np.zeros(3), np.zeros((n, 2)), np.zeros(n),
+                     np.zeros((n, 2)), np.zeros(n), np.zeros((n_sets, 3)),
+                     np.zeros((n_blocks, 8)), np.zeros((n, 2)), np.zeros(n), np.zeros((n, 2)),
+                     np.zeros(n_energy))
+
+
+def recorder(hist_steps, snap_steps, members, n, n_energy) -> Recorder:
+    """Output buffers for a schedule; ``members`` is the (R, N) region mask."""
+    members = np.asarray(members, dtype=bool)
+    counts = members.sum(axis=1)
+    ptr = np.concatenate([[0], np.cumsum(counts)]).astype(np.int64)
+    idx = np.concatenate([np.flatnonzero(m) for m in members] or [np.zeros(0)]).astype(np.int64)
+    return Recorder(np.asarray(hist_steps, np.int64), np.asarray(snap_steps, np.int64),
+                    np.zeros(2, np.int64), ptr, idx, counts.astype(float),
+                    np.full((len(hist_steps), members.shape[0], 2), np.nan),
+                    np.zeros((len(hist_steps), n_energy)), np.zeros((len(snap_steps), n, 5)))

@@ -202,16 +202,17 @@ def cundall_strack(fs, overlap, vt, dt, kn, ks, mu):
 
 
 @njit(cache=True, inline="always")
-def _pair_one(k, pos, vel, omega, radius, width, dt, kn, ks, mu, cl):
-    i = cl.nb_i[k]
-    j = cl.nb_j[k]
+def _pair_one(k, pos, vel, omega, radius, width, dt, kn, ks, mu, nb_i, nb_j, nb_fs, load, energy,
+              slip):
+    i = nb_i[k]
+    j = nb_j[k]
     dx, dy = pair_branch(pos, i, j, width)
     rs = radius[i] + radius[j]
     if not dx * dx + dy * dy < rs * rs:
-        cl.nb_fs[k] = 0.0          # separated: the shear history ends
-        cl.load[k, 0] = cl.load[k, 1] = cl.load[k, 2] = 0.0
-        cl.energy[k] = 0.0
-        cl.slip[k] = 0.0
+        nb_fs[k] = 0.0          # separated: the shear history ends
+        load[k, 0] = load[k, 1] = load[k, 2] = 0.0
+        energy[k] = 0.0
+        slip[k] = 0.0
         return
     _, _, L, nx, ny = pair_frame(pos, i, j, width)
     tx = -ny
@@ -219,49 +220,54 @@ def _pair_one(k, pos, vel, omega, radius, width, dt, kn, ks, mu, cl):
     overlap = rs - L
     vt = ((vel[j, 0] - vel[i, 0]) * tx + (vel[j, 1] - vel[i, 1]) * ty
           - (omega[i] * radius[i] + omega[j] * radius[j]))
-    fn, fs, slip = cundall_strack(cl.nb_fs[k], overlap, vt, dt, kn, ks, mu)
-    cl.load[k, 0] = fn * nx + fs * tx
-    cl.load[k, 1] = fn * ny + fs * ty
-    cl.load[k, 2] = fs
-    cl.energy[k] = 0.5 * fn * overlap + (0.5 * fs * fs / ks if ks > 0.0 else 0.0)
-    cl.slip[k] = slip
-    cl.nb_fs[k] = fs
+    fn, fs, sl = cundall_strack(nb_fs[k], overlap, vt, dt, kn, ks, mu)
+    load[k, 0] = fn * nx + fs * tx
+    load[k, 1] = fn * ny + fs * ty
+    load[k, 2] = fs
+    energy[k] = 0.5 * fn * overlap + (0.5 * fs * fs / ks if ks > 0.0 else 0.0)
+    slip[k] = sl
+    nb_fs[k] = fs
 
 
 @njit(cache=True, inline="always")
-def _gather_one(p, radius, cl, force, moment):
+def _gather_one(p, radius, ptr, idx, role, load, force, moment):
     fx = force[p, 0]
     fy = force[p, 1]
     mz = moment[p]
-    for a in range(cl.ptr[p], cl.ptr[p + 1]):
-        k = cl.idx[a]
-        if cl.role[a] == 1:
-            fx += cl.load[k, 0]
-            fy += cl.load[k, 1]
+    for a in range(ptr[p], ptr[p + 1]):
+        k = idx[a]
+        if role[a] == 1:
+            fx += load[k, 0]
+            fy += load[k, 1]
         else:
-            fx -= cl.load[k, 0]
-            fy -= cl.load[k, 1]
-        mz -= radius[p] * cl.load[k, 2]
+            fx -= load[k, 0]
+            fy -= load[k, 1]
+        mz -= radius[p] * load[k, 2]
     force[p, 0] = fx
     force[p, 1] = fy
     moment[p] = mz
 
 
+# plain arrays in the loops, not the struct (see integrate._move_block)
 @njit(cache=True)
-def _loads_serial(pos, vel, omega, radius, width, dt, kn, ks, mu, cl, force, moment):
-    for k in range(cl.n_nb[0]):
-        _pair_one(k, pos, vel, omega, radius, width, dt, kn, ks, mu, cl)
+def _loads_serial(pos, vel, omega, radius, width, dt, kn, ks, mu, m, nb_i, nb_j, nb_fs, load,
+                  energy, slip, ptr, idx, role, force, moment):
+    for k in range(m):
+        _pair_one(k, pos, vel, omega, radius, width, dt, kn, ks, mu, nb_i, nb_j, nb_fs, load,
+                  energy, slip)
     for p in range(radius.size):
-        _gather_one(p, radius, cl, force, moment)
+        _gather_one(p, radius, ptr, idx, role, load, force, moment)
 
 
 @njit(cache=True, parallel=True)
-def _loads_parallel(pos, vel, omega, radius, width, dt, kn, ks, mu, cl, force, moment):
+def _loads_parallel(pos, vel, omega, radius, width, dt, kn, ks, mu, m, nb_i, nb_j, nb_fs, load,
+                    energy, slip, ptr, idx, role, force, moment):
     # the law per candidate, then the per-disc sums in key order: the same numbers as serial
-    for k in prange(cl.n_nb[0]):
-        _pair_one(k, pos, vel, omega, radius, width, dt, kn, ks, mu, cl)
+    for k in prange(m):
+        _pair_one(k, pos, vel, omega, radius, width, dt, kn, ks, mu, nb_i, nb_j, nb_fs, load,
+                  energy, slip)
     for p in prange(radius.size):
-        _gather_one(p, radius, cl, force, moment)
+        _gather_one(p, radius, ptr, idx, role, load, force, moment)
 
 
 @njit(cache=True)
@@ -275,11 +281,13 @@ def update(pos, vel, omega, radius, width, dt, kn, ks, mu, skin, cl, force, mome
     if cl.flags[0] or moved_too_far(pos, cl.x_ref, width, skin):
         if rebuild(pos, radius, width, skin, cl) < 0:
             return -1
-    if parallel:
-        _loads_parallel(pos, vel, omega, radius, width, dt, kn, ks, mu, cl, force, moment)
-    else:
-        _loads_serial(pos, vel, omega, radius, width, dt, kn, ks, mu, cl, force, moment)
     m = cl.n_nb[0]
+    if parallel:
+        _loads_parallel(pos, vel, omega, radius, width, dt, kn, ks, mu, m, cl.nb_i, cl.nb_j,
+                        cl.nb_fs, cl.load, cl.energy, cl.slip, cl.ptr, cl.idx, cl.role, force, moment)
+    else:
+        _loads_serial(pos, vel, omega, radius, width, dt, kn, ks, mu, m, cl.nb_i, cl.nb_j,
+                      cl.nb_fs, cl.load, cl.energy, cl.slip, cl.ptr, cl.idx, cl.role, force, moment)
     for k in range(m):
         if cl.slip[k] != 0.0:
             acc[C_SLIP] += cl.slip[k]

@@ -50,21 +50,23 @@ A_SCALE = 3   # slot of the blow-up guard's energy scale in Accumulators.work
 
 
 @njit(cache=True, inline="always")
-def _move_block(blk, dt, width, P, drv, damp, W, record):
-    """Leapfrog update of the discs of one block; partial sums of the power/KE terms into W.block."""
-    n = P.pos.shape[0]
+def _move_block(blk, dt, width, pos, vel, theta, omega, mass, inertia, driven, gravity, mask,
+                set_vals, alpha_m, local_c, force, moment, fdamp, mdamp, block, out_v, out_w,
+                out_x, record):
+    """Leapfrog update of the discs of one block; partial sums of the power/KE terms into block.
+
+    Plain arrays, not the structs: numba's parfor lowering lost writes made through
+    namedtuple fields inside prange (out_v stayed zero), so the parallel callers unpack.
+    """
+    n = pos.shape[0]
     lo = blk * BLOCK
     hi = min(n, lo + BLOCK)
-    pos, vel, theta, omega = P.pos, P.vel, P.theta, P.omega
-    gravity = drv.gravity
-    alpha_m, local_c = damp.alpha_m, damp.local_c
-    force, moment, fdamp, mdamp = W.force, W.moment, W.fdamp, W.mdamp
     p_bound = p_body = p_damp = 0.0
     p_bound_old = p_body_old = p_damp_old = 0.0
     ke_t = ke_r = 0.0
     for p in range(lo, hi):
-        m = P.mass[p]
-        I = P.inertia[p]
+        m = mass[p]
+        I = inertia[p]
         fbx = m * gravity[0]
         fby = m * gravity[1]
         # damping force on translation and rotation
@@ -85,16 +87,16 @@ def _move_block(blk, dt, width, P, drv, damp, W, record):
         vy = vel[p, 1] + dt * fty / m
         wz = omega[p] + dt * mtz / I
         rx = ry = rz = 0.0
-        k = P.driven[p]
+        k = driven[p]
         if k >= 0:
-            val = W.set_vals[k]
-            if drv.mask[k, 0]:
+            val = set_vals[k]
+            if mask[k, 0]:
                 vx = val[0]
                 rx = m * (vx - vel[p, 0]) / dt - ftx
-            if drv.mask[k, 1]:
+            if mask[k, 1]:
                 vy = val[1]
                 ry = m * (vy - vel[p, 1]) / dt - fty
-            if drv.mask[k, 2]:
+            if mask[k, 2]:
                 wz = val[2]
                 rz = I * (wz - omega[p]) / dt - mtz
         # discrete work terms dt/2 f . v_old and dt/2 f . v_new
@@ -107,11 +109,11 @@ def _move_block(blk, dt, width, P, drv, damp, W, record):
         if record:
             ke_t += 0.5 * m * (vel[p, 0] * vx + vel[p, 1] * vy)
             ke_r += 0.5 * I * omega[p] * wz
-            W.out_v[p, 0] = 0.5 * (vel[p, 0] + vx)
-            W.out_v[p, 1] = 0.5 * (vel[p, 1] + vy)
-            W.out_w[p] = 0.5 * (omega[p] + wz)
-            W.out_x[p, 0] = pos[p, 0]
-            W.out_x[p, 1] = pos[p, 1]
+            out_v[p, 0] = 0.5 * (vel[p, 0] + vx)
+            out_v[p, 1] = 0.5 * (vel[p, 1] + vy)
+            out_w[p] = 0.5 * (omega[p] + wz)
+            out_x[p, 0] = pos[p, 0]
+            out_x[p, 1] = pos[p, 1]
         vel[p, 0] = vx
         vel[p, 1] = vy
         omega[p] = wz
@@ -120,7 +122,7 @@ def _move_block(blk, dt, width, P, drv, damp, W, record):
         theta[p] += dt * wz
         if width > 0.0:
             pos[p, 0] -= width * math.floor(pos[p, 0] / width)
-    b = W.block[blk]
+    b = block[blk]
     b[0] = p_bound_old
     b[1] = p_bound
     b[2] = p_body_old
@@ -132,15 +134,23 @@ def _move_block(blk, dt, width, P, drv, damp, W, record):
 
 
 @njit(cache=True)
-def move(dt, width, P, drv, damp, W, record):
-    for blk in range(W.block.shape[0]):
-        _move_block(blk, dt, width, P, drv, damp, W, record)
+def move(dt, width, pos, vel, theta, omega, mass, inertia, driven, gravity, mask, set_vals,
+         alpha_m, local_c, force, moment, fdamp, mdamp, block, out_v, out_w, out_x, record):
+    """Leapfrog update of every disc, block by block (serial)."""
+    for blk in range(block.shape[0]):
+        _move_block(blk, dt, width, pos, vel, theta, omega, mass, inertia, driven, gravity, mask,
+                    set_vals, alpha_m, local_c, force, moment, fdamp, mdamp, block, out_v, out_w,
+                    out_x, record)
 
 
 @njit(cache=True, parallel=True)
-def move_par(dt, width, P, drv, damp, W, record):
-    for blk in prange(W.block.shape[0]):
-        _move_block(blk, dt, width, P, drv, damp, W, record)
+def move_par(dt, width, pos, vel, theta, omega, mass, inertia, driven, gravity, mask, set_vals,
+             alpha_m, local_c, force, moment, fdamp, mdamp, block, out_v, out_w, out_x, record):
+    """move in parallel over blocks: the same per-block sums, so the same numbers."""
+    for blk in prange(block.shape[0]):
+        _move_block(blk, dt, width, pos, vel, theta, omega, mass, inertia, driven, gravity, mask,
+                    set_vals, alpha_m, local_c, force, moment, fdamp, mdamp, block, out_v, out_w,
+                    out_x, record)
 
 
 @njit(cache=True)
@@ -234,9 +244,13 @@ def run_steps(n_steps, step0, dt, width, parallel, P, B, mat, law, cl, drv, damp
             nk = drv.n[k]
             _drive.evaluate_into(drv.t[k, :nk], drv.v[k, :nk], th, W.set_vals[k])
         if parallel:
-            move_par(dt, width, P, drv, damp, W, record)
+            move_par(dt, width, P.pos, P.vel, P.theta, P.omega, P.mass, P.inertia, P.driven,
+                     drv.gravity, drv.mask, W.set_vals, damp.alpha_m, damp.local_c, W.force,
+                     W.moment, W.fdamp, W.mdamp, W.block, W.out_v, W.out_w, W.out_x, record)
         else:
-            move(dt, width, P, drv, damp, W, record)
+            move(dt, width, P.pos, P.vel, P.theta, P.omega, P.mass, P.inertia, P.driven,
+                 drv.gravity, drv.mask, W.set_vals, damp.alpha_m, damp.local_c, W.force,
+                 W.moment, W.fdamp, W.mdamp, W.block, W.out_v, W.out_w, W.out_x, record)
         # fixed-order sums of the blocks' partial sums
         p_bound_old = p_bound = p_body_old = p_body = p_damp_old = p_damp = 0.0
         ke_t = ke_r = 0.0

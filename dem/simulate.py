@@ -72,6 +72,7 @@ class Model:
     damping: _m.Damping
     threads: int | None = None
     parallel_min: int = 4096
+    dt_method: str = "exact"     # how dt_critical was found: "exact" eigenvalue or "gershgorin" bound
 
 
 @dataclass
@@ -204,8 +205,7 @@ def build(cfg: dict | None = None, assembly=None):
     ks_c = c["shear_stiffness"] if c["shear_stiffness"] is not None else 0.5 * kn_c
 
     # critical step from the actual bond (and possible contact) stiffnesses
-    K = _sys.linear_stiffness(pos, width, table)
-    lam = _sys.max_eigenvalue(K, mass, inertia)
+    lam, dt_method = _sys.critical_eigenvalue(pos, width, table, mass, inertia)
     if c["enabled"]:
         lam += _sys.contact_eigen_bound(mass, kn_c, ks_c)
     dt_crit = _sys.critical_dt(lam, beta_k)
@@ -243,7 +243,8 @@ def build(cfg: dict | None = None, assembly=None):
     damping = _m.Damping(float(alpha_m), float(beta_k), float(local_c))
     model = Model(cfg, radius, mass, inertia, width, drive.gravity, table, adj, driven, names,
                   alpha_m, beta_k, local_c, law.on, law.kn, law.ks, law.mu, dt, dt_crit, bands,
-                  members, pos.copy(), material, law, drive, damping, threads=cfg.get("threads"))
+                  members, pos.copy(), material, law, drive, damping, threads=cfg.get("threads"),
+                  dt_method=dt_method)
     return model, new_state(model, asm)
 
 
@@ -474,6 +475,7 @@ def _dataset(model: Model, state: State, out_steps, hist_v, energies, snap_steps
                                n_steps=int(state.step), n_particles=int(model.radius.size),
                                n_bonds=int(tb.n), width=model.width,
                                alpha_m=model.alpha_m, beta_k=model.beta_k,
+                               dt_critical_method=model.dt_method,
                                drive_sets=", ".join(model.set_names)),
     )
     for k, name in enumerate(_int.ENERGY_NAMES):

@@ -8,6 +8,7 @@ from dataclasses import dataclass
 
 import numpy as np
 import scipy.sparse as sp
+from numba import njit
 from scipy.sparse.linalg import eigsh
 
 from . import bonds as _bonds
@@ -189,3 +190,73 @@ def critical_dt(lam_max, beta_k=0.0):
     w = np.sqrt(lam_max)
     xi = 0.5 * beta_k * w
     return float(2.0 / w * (np.sqrt(1.0 + xi * xi) - xi))
+
+
+@njit(cache=True)
+def _gershgorin_rows(pos, width, bi, bj, bp, active, minv, rows):
+    """rows[a] += sum_c |S_ac| over each bond's 6x6 block of S = M^-1/2 K M^-1/2."""
+    B = np.zeros((4, 6))
+    D = np.zeros((4, 4))
+    dofs = np.zeros(6, np.int64)
+    for b in range(bi.size):
+        if not active[b]:
+            continue
+        i = bi[b]
+        j = bj[b]
+        _, _, L, nx, ny = _geo.pair_frame(pos, i, j, width)
+        tx = -ny / L
+        ty = nx / L
+        B[:] = 0.0
+        B[0, 0] = -nx
+        B[0, 1] = -ny
+        B[0, 3] = nx
+        B[0, 4] = ny
+        B[1, 2] = 1.0
+        B[1, 5] = -1.0
+        for r in range(2, 4):
+            B[r, 0] = tx
+            B[r, 1] = ty
+            B[r, 3] = -tx
+            B[r, 4] = -ty
+        B[2, 2] = 1.0
+        B[3, 5] = 1.0
+        for k in range(4):
+            D[:, k] = _k.bond_law(bp[b], 1.0, 1.0 if k == 0 else 0.0, 1.0 if k == 1 else 0.0,
+                                  1.0 if k == 2 else 0.0, 1.0 if k == 3 else 0.0)
+        Ke = B.T @ (D @ B)
+        for c in range(3):
+            dofs[c] = 3 * i + c
+            dofs[3 + c] = 3 * j + c
+        for a in range(6):
+            s = 0.0
+            for c in range(6):
+                s += abs(Ke[a, c]) * minv[dofs[c]]
+            rows[dofs[a]] += s * minv[dofs[a]]
+    return rows
+
+
+def eigen_bound(pos, width, table: BondTable, mass, inertia) -> float:
+    """Gershgorin upper bound on lambda_max of M^-1 K (rad^2/s^2): O(bonds), no matrix.
+
+    lambda_max(S) <= max_a sum_c |S_ac| for S = M^-1/2 K M^-1/2, and each row sum is at
+    most the sum over the disc's bonds of their blocks' row sums. Never below the exact
+    value, so a step from it is never above the critical step.
+    """
+    n = len(mass)
+    if table.n == 0:
+        return 0.0
+    minv = 1.0 / np.sqrt(np.column_stack([mass, mass, inertia]).ravel())
+    rows = _gershgorin_rows(np.ascontiguousarray(pos, dtype=float), float(width), table.i, table.j,
+                            table.bp, table.active, minv, np.zeros(3 * n))
+    return float(rows.max())
+
+
+# above this many discs the critical step comes from eigen_bound instead of Lanczos
+EXACT_EIGEN_MAX_DISCS = 20000
+
+
+def critical_eigenvalue(pos, width, table: BondTable, mass, inertia):
+    """(lambda, method): exact lambda_max of M^-1 K for up to EXACT_EIGEN_MAX_DISCS discs, else its bound."""
+    if len(mass) <= EXACT_EIGEN_MAX_DISCS:
+        return max_eigenvalue(linear_stiffness(pos, width, table), mass, inertia), "exact"
+    return eigen_bound(pos, width, table, mass, inertia), "gershgorin"

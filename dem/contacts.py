@@ -23,6 +23,7 @@ import numpy as np
 from numba import njit, prange
 
 from .geometry import min_image, pair_branch, pair_frame
+from .twin import parallel_pair
 
 # contact energy / dissipation slots
 C_ENERGY, C_SLIP = 0, 1
@@ -201,73 +202,55 @@ def cundall_strack(fs, overlap, vt, dt, kn, ks, mu):
     return fn, fs, slip
 
 
-@njit(cache=True, inline="always")
-def _pair_one(k, pos, vel, omega, radius, width, dt, kn, ks, mu, nb_i, nb_j, nb_fs, load, energy,
-              slip):
-    i = nb_i[k]
-    j = nb_j[k]
-    dx, dy = pair_branch(pos, i, j, width)
-    rs = radius[i] + radius[j]
-    if not dx * dx + dy * dy < rs * rs:
-        nb_fs[k] = 0.0          # separated: the shear history ends
-        load[k, 0] = load[k, 1] = load[k, 2] = 0.0
-        energy[k] = 0.0
-        slip[k] = 0.0
-        return
-    _, _, L, nx, ny = pair_frame(pos, i, j, width)
-    tx = -ny
-    ty = nx
-    overlap = rs - L
-    vt = ((vel[j, 0] - vel[i, 0]) * tx + (vel[j, 1] - vel[i, 1]) * ty
-          - (omega[i] * radius[i] + omega[j] * radius[j]))
-    fn, fs, sl = cundall_strack(nb_fs[k], overlap, vt, dt, kn, ks, mu)
-    load[k, 0] = fn * nx + fs * tx
-    load[k, 1] = fn * ny + fs * ty
-    load[k, 2] = fs
-    energy[k] = 0.5 * fn * overlap + (0.5 * fs * fs / ks if ks > 0.0 else 0.0)
-    slip[k] = sl
-    nb_fs[k] = fs
-
-
-@njit(cache=True, inline="always")
-def _gather_one(p, radius, ptr, idx, role, load, force, moment):
-    fx = force[p, 0]
-    fy = force[p, 1]
-    mz = moment[p]
-    for a in range(ptr[p], ptr[p + 1]):
-        k = idx[a]
-        if role[a] == 1:
-            fx += load[k, 0]
-            fy += load[k, 1]
-        else:
-            fx -= load[k, 0]
-            fy -= load[k, 1]
-        mz -= radius[p] * load[k, 2]
-    force[p, 0] = fx
-    force[p, 1] = fy
-    moment[p] = mz
-
-
-# plain arrays in the loops, not the struct (see integrate._move_block)
-@njit(cache=True)
-def _loads_serial(pos, vel, omega, radius, width, dt, kn, ks, mu, m, nb_i, nb_j, nb_fs, load,
-                  energy, slip, ptr, idx, role, force, moment):
-    for k in range(m):
-        _pair_one(k, pos, vel, omega, radius, width, dt, kn, ks, mu, nb_i, nb_j, nb_fs, load,
-                  energy, slip)
-    for p in range(radius.size):
-        _gather_one(p, radius, ptr, idx, role, load, force, moment)
-
-
-@njit(cache=True, parallel=True)
-def _loads_parallel(pos, vel, omega, radius, width, dt, kn, ks, mu, m, nb_i, nb_j, nb_fs, load,
-                    energy, slip, ptr, idx, role, force, moment):
-    # the law per candidate, then the per-disc sums in key order: the same numbers as serial
+def _loads(pos, vel, omega, radius, width, dt, kn, ks, mu, m, nb_i, nb_j, nb_fs, load, energy, slip,
+           ptr, idx, role, force, moment):
+    """The law on every candidate, then each disc's sums in key order (same numbers serial or parallel)."""
     for k in prange(m):
-        _pair_one(k, pos, vel, omega, radius, width, dt, kn, ks, mu, nb_i, nb_j, nb_fs, load,
-                  energy, slip)
+        i = nb_i[k]
+        j = nb_j[k]
+        dx, dy = pair_branch(pos, i, j, width)
+        rs = radius[i] + radius[j]
+        if dx * dx + dy * dy < rs * rs:
+            _, _, L, nx, ny = pair_frame(pos, i, j, width)
+            tx = -ny
+            ty = nx
+            overlap = rs - L
+            vt = ((vel[j, 0] - vel[i, 0]) * tx + (vel[j, 1] - vel[i, 1]) * ty
+                  - (omega[i] * radius[i] + omega[j] * radius[j]))
+            fn, fs, sl = cundall_strack(nb_fs[k], overlap, vt, dt, kn, ks, mu)
+            load[k, 0] = fn * nx + fs * tx
+            load[k, 1] = fn * ny + fs * ty
+            load[k, 2] = fs
+            energy[k] = 0.5 * fn * overlap + (0.5 * fs * fs / ks if ks > 0.0 else 0.0)
+            slip[k] = sl
+            nb_fs[k] = fs
+        else:
+            nb_fs[k] = 0.0          # separated: the shear history ends
+            load[k, 0] = 0.0
+            load[k, 1] = 0.0
+            load[k, 2] = 0.0
+            energy[k] = 0.0
+            slip[k] = 0.0
     for p in prange(radius.size):
-        _gather_one(p, radius, ptr, idx, role, load, force, moment)
+        fx = force[p, 0]
+        fy = force[p, 1]
+        mz = moment[p]
+        for a in range(ptr[p], ptr[p + 1]):
+            k = idx[a]
+            if role[a] == 1:
+                fx += load[k, 0]
+                fy += load[k, 1]
+            else:
+                fx -= load[k, 0]
+                fy -= load[k, 1]
+            mz -= radius[p] * load[k, 2]
+        force[p, 0] = fx
+        force[p, 1] = fy
+        moment[p] = mz
+
+
+# plain arrays, not the struct: writes through namedtuple fields inside prange were lost
+_loads_serial, _loads_parallel = parallel_pair(_loads)
 
 
 @njit(cache=True)

@@ -12,7 +12,7 @@ import numpy as np
 from numba import njit
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True)
 def min_image(dx, width):
     """Nearest periodic image of a separation dx along x (m); unchanged if width <= 0."""
     if width > 0.0:
@@ -20,19 +20,19 @@ def min_image(dx, width):
     return dx
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True)
 def wrap_angle(x):
     """Map an angle to (-pi, pi]."""
     return x - 2.0 * math.pi * math.floor((x + math.pi) / (2.0 * math.pi))
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True)
 def pair_branch(pos, i, j, width):
     """Minimum-image branch vector x_j - x_i as scalars (dx, dy)."""
     return min_image(pos[j, 0] - pos[i, 0], width), pos[j, 1] - pos[i, 1]
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True)
 def pair_frame(pos, i, j, width):
     """(dx, dy, L, nx, ny): branch vector i -> j, its length and unit normal.
 

@@ -32,6 +32,7 @@ from . import contacts as _contacts
 from . import drive as _drive
 from . import kernels as _k
 from .model import BLOCK
+from .twin import parallel_pair
 
 # output energy slots (J per m depth)
 (KE_TRANS, KE_ROT, U_TENSION, U_ROLLING, U_SHEARING, U_CONTACT, W_BOUNDARY, W_BODY,
@@ -49,108 +50,89 @@ OK, NONFINITE, CONTACT_OVERFLOW, BLOWUP = 0, 1, 2, 3
 A_SCALE = 3   # slot of the blow-up guard's energy scale in Accumulators.work
 
 
-@njit(cache=True, inline="always")
-def _move_block(blk, dt, width, pos, vel, theta, omega, mass, inertia, driven, gravity, mask,
-                set_vals, alpha_m, local_c, force, moment, fdamp, mdamp, block, out_v, out_w,
-                out_x, record):
-    """Leapfrog update of the discs of one block; partial sums of the power/KE terms into block.
+def _move(dt, width, pos, vel, theta, omega, mass, inertia, driven, gravity, mask, set_vals,
+          alpha_m, local_c, force, moment, fdamp, mdamp, block, out_v, out_w, out_x, record):
+    """Leapfrog update of every disc, block by block; each block's power/KE partial sums into block.
 
-    Plain arrays, not the structs: numba's parfor lowering lost writes made through
-    namedtuple fields inside prange (out_v stayed zero), so the parallel callers unpack.
+    Plain arrays, not the structs: writes through namedtuple fields inside prange were lost.
     """
     n = pos.shape[0]
-    lo = blk * BLOCK
-    hi = min(n, lo + BLOCK)
-    p_bound = p_body = p_damp = 0.0
-    p_bound_old = p_body_old = p_damp_old = 0.0
-    ke_t = ke_r = 0.0
-    for p in range(lo, hi):
-        m = mass[p]
-        I = inertia[p]
-        fbx = m * gravity[0]
-        fby = m * gravity[1]
-        # damping force on translation and rotation
-        fdx = fdamp[p, 0] - alpha_m * m * vel[p, 0]
-        fdy = fdamp[p, 1] - alpha_m * m * vel[p, 1]
-        mdz = mdamp[p] - alpha_m * I * omega[p]
-        if local_c > 0.0:
-            ux = force[p, 0] + fbx + fdx
-            uy = force[p, 1] + fby + fdy
-            uz = moment[p] + mdz
-            fdx -= local_c * abs(ux) * np.sign(vel[p, 0])
-            fdy -= local_c * abs(uy) * np.sign(vel[p, 1])
-            mdz -= local_c * abs(uz) * np.sign(omega[p])
-        ftx = force[p, 0] + fbx + fdx
-        fty = force[p, 1] + fby + fdy
-        mtz = moment[p] + mdz
-        vx = vel[p, 0] + dt * ftx / m
-        vy = vel[p, 1] + dt * fty / m
-        wz = omega[p] + dt * mtz / I
-        rx = ry = rz = 0.0
-        k = driven[p]
-        if k >= 0:
-            val = set_vals[k]
-            if mask[k, 0]:
-                vx = val[0]
-                rx = m * (vx - vel[p, 0]) / dt - ftx
-            if mask[k, 1]:
-                vy = val[1]
-                ry = m * (vy - vel[p, 1]) / dt - fty
-            if mask[k, 2]:
-                wz = val[2]
-                rz = I * (wz - omega[p]) / dt - mtz
-        # discrete work terms dt/2 f . v_old and dt/2 f . v_new
-        p_bound_old += 0.5 * dt * (rx * vel[p, 0] + ry * vel[p, 1] + rz * omega[p])
-        p_bound += 0.5 * dt * (rx * vx + ry * vy + rz * wz)
-        p_body_old += 0.5 * dt * (fbx * vel[p, 0] + fby * vel[p, 1])
-        p_body += 0.5 * dt * (fbx * vx + fby * vy)
-        p_damp_old -= 0.5 * dt * (fdx * vel[p, 0] + fdy * vel[p, 1] + mdz * omega[p])
-        p_damp -= 0.5 * dt * (fdx * vx + fdy * vy + mdz * wz)
-        if record:
-            ke_t += 0.5 * m * (vel[p, 0] * vx + vel[p, 1] * vy)
-            ke_r += 0.5 * I * omega[p] * wz
-            out_v[p, 0] = 0.5 * (vel[p, 0] + vx)
-            out_v[p, 1] = 0.5 * (vel[p, 1] + vy)
-            out_w[p] = 0.5 * (omega[p] + wz)
-            out_x[p, 0] = pos[p, 0]
-            out_x[p, 1] = pos[p, 1]
-        vel[p, 0] = vx
-        vel[p, 1] = vy
-        omega[p] = wz
-        pos[p, 0] += dt * vx
-        pos[p, 1] += dt * vy
-        theta[p] += dt * wz
-        if width > 0.0:
-            pos[p, 0] -= width * math.floor(pos[p, 0] / width)
-    b = block[blk]
-    b[0] = p_bound_old
-    b[1] = p_bound
-    b[2] = p_body_old
-    b[3] = p_body
-    b[4] = p_damp_old
-    b[5] = p_damp
-    b[6] = ke_t
-    b[7] = ke_r
-
-
-@njit(cache=True)
-def move(dt, width, pos, vel, theta, omega, mass, inertia, driven, gravity, mask, set_vals,
-         alpha_m, local_c, force, moment, fdamp, mdamp, block, out_v, out_w, out_x, record):
-    """Leapfrog update of every disc, block by block (serial)."""
-    for blk in range(block.shape[0]):
-        _move_block(blk, dt, width, pos, vel, theta, omega, mass, inertia, driven, gravity, mask,
-                    set_vals, alpha_m, local_c, force, moment, fdamp, mdamp, block, out_v, out_w,
-                    out_x, record)
-
-
-@njit(cache=True, parallel=True)
-def move_par(dt, width, pos, vel, theta, omega, mass, inertia, driven, gravity, mask, set_vals,
-             alpha_m, local_c, force, moment, fdamp, mdamp, block, out_v, out_w, out_x, record):
-    """move in parallel over blocks: the same per-block sums, so the same numbers."""
     for blk in prange(block.shape[0]):
-        _move_block(blk, dt, width, pos, vel, theta, omega, mass, inertia, driven, gravity, mask,
-                    set_vals, alpha_m, local_c, force, moment, fdamp, mdamp, block, out_v, out_w,
-                    out_x, record)
+        lo = blk * BLOCK
+        hi = min(n, lo + BLOCK)
+        p_bound = p_body = p_damp = 0.0
+        p_bound_old = p_body_old = p_damp_old = 0.0
+        ke_t = ke_r = 0.0
+        for p in range(lo, hi):
+            m = mass[p]
+            I = inertia[p]
+            fbx = m * gravity[0]
+            fby = m * gravity[1]
+            # damping force on translation and rotation
+            fdx = fdamp[p, 0] - alpha_m * m * vel[p, 0]
+            fdy = fdamp[p, 1] - alpha_m * m * vel[p, 1]
+            mdz = mdamp[p] - alpha_m * I * omega[p]
+            if local_c > 0.0:
+                ux = force[p, 0] + fbx + fdx
+                uy = force[p, 1] + fby + fdy
+                uz = moment[p] + mdz
+                fdx -= local_c * abs(ux) * np.sign(vel[p, 0])
+                fdy -= local_c * abs(uy) * np.sign(vel[p, 1])
+                mdz -= local_c * abs(uz) * np.sign(omega[p])
+            ftx = force[p, 0] + fbx + fdx
+            fty = force[p, 1] + fby + fdy
+            mtz = moment[p] + mdz
+            vx = vel[p, 0] + dt * ftx / m
+            vy = vel[p, 1] + dt * fty / m
+            wz = omega[p] + dt * mtz / I
+            rx = ry = rz = 0.0
+            k = driven[p]
+            if k >= 0:
+                val = set_vals[k]
+                if mask[k, 0]:
+                    vx = val[0]
+                    rx = m * (vx - vel[p, 0]) / dt - ftx
+                if mask[k, 1]:
+                    vy = val[1]
+                    ry = m * (vy - vel[p, 1]) / dt - fty
+                if mask[k, 2]:
+                    wz = val[2]
+                    rz = I * (wz - omega[p]) / dt - mtz
+            # discrete work terms dt/2 f . v_old and dt/2 f . v_new
+            p_bound_old += 0.5 * dt * (rx * vel[p, 0] + ry * vel[p, 1] + rz * omega[p])
+            p_bound += 0.5 * dt * (rx * vx + ry * vy + rz * wz)
+            p_body_old += 0.5 * dt * (fbx * vel[p, 0] + fby * vel[p, 1])
+            p_body += 0.5 * dt * (fbx * vx + fby * vy)
+            p_damp_old -= 0.5 * dt * (fdx * vel[p, 0] + fdy * vel[p, 1] + mdz * omega[p])
+            p_damp -= 0.5 * dt * (fdx * vx + fdy * vy + mdz * wz)
+            if record:
+                ke_t += 0.5 * m * (vel[p, 0] * vx + vel[p, 1] * vy)
+                ke_r += 0.5 * I * omega[p] * wz
+                out_v[p, 0] = 0.5 * (vel[p, 0] + vx)
+                out_v[p, 1] = 0.5 * (vel[p, 1] + vy)
+                out_w[p] = 0.5 * (omega[p] + wz)
+                out_x[p, 0] = pos[p, 0]
+                out_x[p, 1] = pos[p, 1]
+            vel[p, 0] = vx
+            vel[p, 1] = vy
+            omega[p] = wz
+            pos[p, 0] += dt * vx
+            pos[p, 1] += dt * vy
+            theta[p] += dt * wz
+            if width > 0.0:
+                pos[p, 0] -= width * math.floor(pos[p, 0] / width)
+        b = block[blk]
+        b[0] = p_bound_old
+        b[1] = p_bound
+        b[2] = p_body_old
+        b[3] = p_body
+        b[4] = p_damp_old
+        b[5] = p_damp
+        b[6] = ke_t
+        b[7] = ke_r
+
+
+move, move_par = parallel_pair(_move)
 
 
 @njit(cache=True)
@@ -204,15 +186,18 @@ def run_steps(n_steps, step0, dt, width, parallel, P, B, mat, law, cl, drv, damp
         record = (s == n_steps - 1 or (kh < rec.hist_steps.size and rec.hist_steps[kh] == step)
                   or (ks < rec.snap_steps.size and rec.snap_steps[ks] == step))
         # --- forces at x_n (damping from v_{n-1/2}) ---
+        track = nb > 0 and not mat.grow       # fracture off: peak ratios tracked in the bond loop
         if parallel:
             _k.bond_loads_par(P.pos, P.theta, P.vel, P.omega, B.i, B.j, B.bp, B.active, width,
-                              damp.beta_k, W.f_el, W.m_el, W.f_db, W.m_db, W.q)
+                              damp.beta_k, W.f_el, W.m_el, W.f_db, W.m_db, W.q,
+                              track, mat.E, mat.nu, mat.T, B.peak)
             _k.gather_par(B.adj_ptr, B.adj_bond, B.adj_role, W.f_el, W.m_el, W.force, W.moment)
             if damp.beta_k > 0.0:      # fdamp, mdamp stay zero otherwise
                 _k.gather_par(B.adj_ptr, B.adj_bond, B.adj_role, W.f_db, W.m_db, W.fdamp, W.mdamp)
         else:
             _k.bond_loads(P.pos, P.theta, P.vel, P.omega, B.i, B.j, B.bp, B.active, width,
-                          damp.beta_k, W.f_el, W.m_el, W.f_db, W.m_db, W.q)
+                          damp.beta_k, W.f_el, W.m_el, W.f_db, W.m_db, W.q,
+                          track, mat.E, mat.nu, mat.T, B.peak)
             _k.gather(B.adj_ptr, B.adj_bond, B.adj_role, W.f_el, W.m_el, W.force, W.moment)
             if damp.beta_k > 0.0:
                 _k.gather(B.adj_ptr, B.adj_bond, B.adj_role, W.f_db, W.m_db, W.fdamp, W.mdamp)
@@ -222,15 +207,10 @@ def run_steps(n_steps, step0, dt, width, parallel, P, B, mat, law, cl, drv, damp
             if _contacts.update(P.pos, P.vel, P.omega, P.radius, width, dt, law.kn, law.ks, law.mu,
                                 law.skin, cl, W.force, W.moment, A.contact, record, parallel) < 0:
                 return CONTACT_OVERFLOW, dropped, step
-        if nb > 0:
-            if mat.grow:
-                dropped += _k.fracture(t, P.pos, B.i, B.j, B.bp, B.active, W.q, width, mat.E,
-                                       mat.nu, mat.T, True, mat.dbeta, mat.gl_x, mat.gl_w,
-                                       B.peak, A.events, A.n_events, A.fracture)
-            elif parallel:
-                _k.peak_ratios_par(B.bp, B.active, W.q, mat.E, mat.nu, mat.T, B.peak)
-            else:
-                _k.peak_ratios(B.bp, B.active, W.q, mat.E, mat.nu, mat.T, B.peak)
+        if nb > 0 and mat.grow:           # the fracture pass runs only when cracks may grow
+            dropped += _k.fracture(t, P.pos, B.i, B.j, B.bp, B.active, W.q, width, mat.E,
+                                   mat.nu, mat.T, True, mat.dbeta, mat.gl_x, mat.gl_w,
+                                   B.peak, A.events, A.n_events, A.fracture)
         if record:
             e[:] = 0.0
             e[U_TENSION] = W.e_bond[_k.E_TENSION]

@@ -18,6 +18,7 @@ from numba import njit, prange
 
 from . import bonds as _bonds
 from . import geometry as _geo
+from .twin import parallel_pair
 
 # bond parameter columns
 L0, PHI0, THI0, THJ0, KN, KR, A11, A12, A22, R1, R2, GAP, ALPHA, BETA, YT, HT, X1T, X2T = range(18)
@@ -38,7 +39,7 @@ pair_frame = _geo.pair_frame
 
 
 # --- the bond law -----------------------------------------------------------------------
-@njit(cache=True, inline="always")
+@njit(cache=True)
 def bond_law(p, scale, dl, roll, psi_i, psi_j):
     """Generalised forces of one bond from its generalised displacements (the one bond law).
 
@@ -53,70 +54,73 @@ def bond_law(p, scale, dl, roll, psi_i, psi_j):
             scale * (p[A12] * psi_i + p[A22] * psi_j))
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True)
 def disc_loads(fn, mr, gi, gj, L, nx, ny):
     """(fx, fy, m_i, m_j): force on disc j (minus it on i) and moments from generalised forces."""
     ft = (gi + gj) / L
     return -fn * nx + ft * -ny, -fn * ny + ft * nx, -mr - gi, mr - gj
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True)
 def bond_energy(p, q_b):
     """Strain energy of one bond (J/m) from its generalised displacements q_b (4,)."""
     fn, mr, gi, gj = bond_law(p, 1.0, q_b[Q_DL], q_b[Q_ROLL], q_b[Q_PSI_I], q_b[Q_PSI_J])
     return 0.5 * (fn * q_b[Q_DL] + mr * q_b[Q_ROLL] + gi * q_b[Q_PSI_I] + gj * q_b[Q_PSI_J])
 
 
-@njit(cache=True, inline="always")
-def _one_bond(b, pos, theta, vel, omega, bi, bj, bp, active, width, beta_k, f_el, m_el, f_d, m_d, q):
-    """Elastic (and damping, if beta_k > 0) loads of bond b into row b of the per-bond arrays."""
-    if not active[b]:
-        f_el[b, 0] = f_el[b, 1] = m_el[b, 0] = m_el[b, 1] = 0.0
-        if beta_k > 0.0:
-            f_d[b, 0] = f_d[b, 1] = m_d[b, 0] = m_d[b, 1] = 0.0
-        q[b, 0] = q[b, 1] = q[b, 2] = q[b, 3] = 0.0
-        return
-    i = bi[b]
-    j = bj[b]
-    p = bp[b]
-    dx, dy, L, nx, ny = pair_frame(pos, i, j, width)
-    dphi = wrap_angle(math.atan2(dy, dx) - p[PHI0])
-    dl = L - p[L0]
-    # rotations of each disc relative to the line of centres (objective)
-    psi_i = wrap_angle(theta[i] - p[THI0] - dphi)
-    psi_j = wrap_angle(theta[j] - p[THJ0] - dphi)
-    roll = (theta[i] - p[THI0]) - (theta[j] - p[THJ0])
-    q[b, Q_DL] = dl
-    q[b, Q_ROLL] = roll
-    q[b, Q_PSI_I] = psi_i
-    q[b, Q_PSI_J] = psi_j
-    fn, mr, gi, gj = bond_law(p, 1.0, dl, roll, psi_i, psi_j)
-    f_el[b, 0], f_el[b, 1], m_el[b, 0], m_el[b, 1] = disc_loads(fn, mr, gi, gj, L, nx, ny)
-    if beta_k > 0.0:
-        # the same law on the rates of the generalised displacements
-        dvx = vel[j, 0] - vel[i, 0]
-        dvy = vel[j, 1] - vel[i, 1]
-        rate_l = dvx * nx + dvy * ny
-        rate_phi = (dvx * -ny + dvy * nx) / L
-        fn, mr, gi, gj = bond_law(p, beta_k, rate_l, omega[i] - omega[j], omega[i] - rate_phi,
-                                  omega[j] - rate_phi)
-        f_d[b, 0], f_d[b, 1], m_d[b, 0], m_d[b, 1] = disc_loads(fn, mr, gi, gj, L, nx, ny)
+def _bond_loads(pos, theta, vel, omega, bi, bj, bp, active, width, beta_k, f_el, m_el, f_d, m_d, q,
+                track, E, nu, T, peak):
+    """Per-bond loads of every bond into row b of the per-bond arrays (each bond writes only its row).
 
-
-@njit(cache=True)
-def bond_loads(pos, theta, vel, omega, bi, bj, bp, active, width, beta_k, f_el, m_el, f_d, m_d, q):
-    """Per-bond loads of every bond into the per-bond arrays (serial)."""
-    for b in range(bi.size):
-        _one_bond(b, pos, theta, vel, omega, bi, bj, bp, active, width, beta_k,
-                  f_el, m_el, f_d, m_d, q)
-
-
-@njit(cache=True, parallel=True)
-def bond_loads_par(pos, theta, vel, omega, bi, bj, bp, active, width, beta_k, f_el, m_el, f_d, m_d, q):
-    """bond_loads in parallel over bonds: each bond writes only its own row, so the result is the same."""
+    Elastic: the bond law on the generalised displacements; if beta_k > 0 also the damping:
+    the same law on their rates, times beta_k (f_d, m_d). If ``track`` (fracture off), the
+    bond's peak Griffith ratio is updated here too, while its row is in cache.
+    """
     for b in prange(bi.size):
-        _one_bond(b, pos, theta, vel, omega, bi, bj, bp, active, width, beta_k,
-                  f_el, m_el, f_d, m_d, q)
+        fx = fy = mi = mj = 0.0
+        dfx = dfy = dmi = dmj = 0.0
+        dl = roll = psi_i = psi_j = 0.0
+        if active[b]:
+            i = bi[b]
+            j = bj[b]
+            p = bp[b]
+            dx, dy, L, nx, ny = pair_frame(pos, i, j, width)
+            dphi = wrap_angle(math.atan2(dy, dx) - p[PHI0])
+            dl = L - p[L0]
+            # rotations of each disc relative to the line of centres (objective)
+            psi_i = wrap_angle(theta[i] - p[THI0] - dphi)
+            psi_j = wrap_angle(theta[j] - p[THJ0] - dphi)
+            roll = (theta[i] - p[THI0]) - (theta[j] - p[THJ0])
+            fn, mr, gi, gj = bond_law(p, 1.0, dl, roll, psi_i, psi_j)
+            fx, fy, mi, mj = disc_loads(fn, mr, gi, gj, L, nx, ny)
+            if beta_k > 0.0:
+                dvx = vel[j, 0] - vel[i, 0]
+                dvy = vel[j, 1] - vel[i, 1]
+                rate_l = dvx * nx + dvy * ny
+                rate_phi = (dvx * -ny + dvy * nx) / L
+                fn, mr, gi, gj = bond_law(p, beta_k, rate_l, omega[i] - omega[j],
+                                          omega[i] - rate_phi, omega[j] - rate_phi)
+                dfx, dfy, dmi, dmj = disc_loads(fn, mr, gi, gj, L, nx, ny)
+        q[b, Q_DL] = dl
+        q[b, Q_ROLL] = roll
+        q[b, Q_PSI_I] = psi_i
+        q[b, Q_PSI_J] = psi_j
+        if track and active[b]:
+            ratio, _ = criterion(bp[b], q[b], E, nu, T)
+            if ratio > peak[b]:
+                peak[b] = ratio
+        f_el[b, 0] = fx
+        f_el[b, 1] = fy
+        m_el[b, 0] = mi
+        m_el[b, 1] = mj
+        if beta_k > 0.0:
+            f_d[b, 0] = dfx
+            f_d[b, 1] = dfy
+            m_d[b, 0] = dmi
+            m_d[b, 1] = dmj
+
+
+bond_loads, bond_loads_par = parallel_pair(_bond_loads)
 
 
 @njit(cache=True)
@@ -148,9 +152,8 @@ def bond_forces(pos, theta, vel, omega, bi, bj, bp, active, width, beta_k,
     if beta_k <= 0.0:
         f_d[:] = 0.0
         m_d[:] = 0.0
-    for b in range(bi.size):
-        _one_bond(b, pos, theta, vel, omega, bi, bj, bp, active, width, beta_k,
-                  f_el, m_el, f_d, m_d, q)
+    bond_loads(pos, theta, vel, omega, bi, bj, bp, active, width, beta_k, f_el, m_el, f_d, m_d, q,
+               False, 1.0, 0.0, 1.0, np.zeros(0))
     strain_energies(bp, active, q, energy)
 
 
@@ -174,41 +177,31 @@ def law_matrices(bp):
     return D
 
 
-@njit(cache=True, inline="always")
-def _gather_one(p, adj_ptr, adj_bond, adj_role, f_b, m_b, force, moment):
-    fx = 0.0
-    fy = 0.0
-    mz = 0.0
-    for k in range(adj_ptr[p], adj_ptr[p + 1]):
-        b = adj_bond[k]
-        if adj_role[k] == 1:   # p is disc j of bond b
-            fx += f_b[b, 0]
-            fy += f_b[b, 1]
-            mz += m_b[b, 1]
-        else:
-            fx -= f_b[b, 0]
-            fy -= f_b[b, 1]
-            mz += m_b[b, 0]
-    force[p, 0] = fx
-    force[p, 1] = fy
-    moment[p] = mz
+def _gather(adj_ptr, adj_bond, adj_role, f_b, m_b, force, moment):
+    """Per-particle sums of per-bond forces, in adjacency order (deterministic)."""
+    for p in prange(adj_ptr.size - 1):
+        fx = 0.0
+        fy = 0.0
+        mz = 0.0
+        for k in range(adj_ptr[p], adj_ptr[p + 1]):
+            b = adj_bond[k]
+            if adj_role[k] == 1:   # p is disc j of bond b
+                fx += f_b[b, 0]
+                fy += f_b[b, 1]
+                mz += m_b[b, 1]
+            else:
+                fx -= f_b[b, 0]
+                fy -= f_b[b, 1]
+                mz += m_b[b, 0]
+        force[p, 0] = fx
+        force[p, 1] = fy
+        moment[p] = mz
+
+
+gather, gather_par = parallel_pair(_gather)
 
 
 @njit(cache=True)
-def gather(adj_ptr, adj_bond, adj_role, f_b, m_b, force, moment):
-    """Per-particle sums of per-bond forces, in adjacency order (deterministic)."""
-    for p in range(adj_ptr.size - 1):
-        _gather_one(p, adj_ptr, adj_bond, adj_role, f_b, m_b, force, moment)
-
-
-@njit(cache=True, parallel=True)
-def gather_par(adj_ptr, adj_bond, adj_role, f_b, m_b, force, moment):
-    """gather in parallel over particles (each sums its own bonds in the same fixed order)."""
-    for p in prange(adj_ptr.size - 1):
-        _gather_one(p, adj_ptr, adj_bond, adj_role, f_b, m_b, force, moment)
-
-
-@njit(cache=True, inline="always")
 def criterion(p, q_b, E, nu, T):
     """Eq. 2 ratio LHS/RHS at the worse crack tip, and the tension share of the LHS.
 
@@ -309,26 +302,6 @@ def fracture(t, pos, bi, bj, bp, active, q, width, E, nu, T, grow, dbeta, gl_x, 
         else:
             dropped += 1
     return dropped
-
-
-@njit(cache=True)
-def peak_ratios(bp, active, q, E, nu, T, peak):
-    """Fracture off: only track each intact bond's peak Eq. 2 ratio."""
-    for b in range(q.shape[0]):
-        if active[b]:
-            ratio, _ = criterion(bp[b], q[b], E, nu, T)
-            if ratio > peak[b]:
-                peak[b] = ratio
-
-
-@njit(cache=True, parallel=True)
-def peak_ratios_par(bp, active, q, E, nu, T, peak):
-    """peak_ratios in parallel over bonds."""
-    for b in prange(q.shape[0]):
-        if active[b]:
-            ratio, _ = criterion(bp[b], q[b], E, nu, T)
-            if ratio > peak[b]:
-                peak[b] = ratio
 
 
 @njit(cache=True)

@@ -1,0 +1,219 @@
+"""DEM engine benchmark suite: fixed steps on hex-lattice and random-generator packings.
+
+    python -m benchmarks.dem                       # 272, 1e4, 1e5 hex; 272, 1e4 random; JSON + BENCHMARKS.md
+    python -m benchmarks.dem --sizes 1e6 --steps 1000 --packing hex
+    python -m benchmarks.dem --threads 2 --no-markdown
+
+Each case runs in its own process (clean peak memory): build (assembly, bond table,
+critical step), one short run that compiles the kernels or loads them from the cache
+(timed: "first call"), then ``--steps`` steps timed after compilation. Figures: particle-
+and bond-steps per second, s/step, peak RSS, bytes per disc above the imports, threads,
+CPU, date, load average (the machine is shared: figures under load are marked so).
+A stream-triad bandwidth test gives each figure's distance from the memory-bandwidth
+limit, from an estimate of the bytes each bond-step and particle-step moves.
+"""
+from __future__ import annotations
+
+import argparse
+import datetime as _dt
+import json
+import os
+import platform
+import resource
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+# bytes moved per bond-step and per particle-step (reads + writes of the arrays each kernel
+# streams: bond table row 144 B, q 32, loads 32, pairs 17, gather 2 x (17 + 32); particle
+# state r/w 96, masses/driven 24, summed loads 48; contact candidates ~3 per disc x 90)
+BYTES_PER_BOND = 144 + 32 + 32 + 17 + 2 * (17 + 32)
+BYTES_PER_DISC = 96 + 24 + 48
+BYTES_PER_DISC_CONTACTS = 3 * 90
+
+
+def _rss_mib():
+    return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
+
+
+def _cpu():
+    try:
+        for line in open("/proc/cpuinfo"):
+            if line.startswith("model name"):
+                return line.split(":", 1)[1].strip()
+    except OSError:
+        pass
+    return platform.processor() or platform.machine()
+
+
+def stream_triad(n=40_000_000, repeats=5):
+    """Sustained memory bandwidth (GB/s) of a = b + s c, 24 bytes per element."""
+    import numpy as np
+    b = np.ones(n)
+    c = np.ones(n)
+    a = np.empty(n)
+    best = float("inf")
+    for _ in range(repeats):
+        t0 = time.perf_counter()
+        np.multiply(c, 3.0, out=a)
+        np.add(a, b, out=a)
+        best = min(best, time.perf_counter() - t0)
+    # multiply: read c, write a; add: read a, b, write a -> 40 bytes per element
+    return 40 * n / best / 1e9
+
+
+def _assembly(packing, n, seed=0):
+    import math
+    from dem import assembly as A
+    if packing == "hex":
+        nx = int(round(math.sqrt(n)))
+        ny = int(round(n / nx))
+        return A.hex_lattice(nx, ny, 1e-3, 1e-4)
+    length = 32e-3 * n / 270
+    width = None
+    if n > 270:          # square-ish sample: width ~ height
+        width = math.sqrt(n * math.pi * 1e-6 / 0.8)
+        length = width
+    return A.random_assembly(n=n, radius=1e-3, length=length, width=width, seed=seed)
+
+
+def run_case(packing, n, steps, contacts, threads):
+    """One case in this process; returns a dict of figures."""
+    import numpy as np
+    base_rss = _rss_mib()
+    from dem import integrate, model as M, simulate
+    t0 = time.perf_counter()
+    asm = _assembly(packing, n)
+    t_asm = time.perf_counter() - t0
+    cfg = {"threads": threads, "bonds": {"cutoff_gap": 2.5e-4 if packing == "random" else 1.5e-4},
+           "contacts": {"enabled": contacts}, "damping": {"type": "none"},
+           "drive": [{"name": "bottom", "select": {"y_below": float(asm.pos[:, 1].min()) + 1e-4},
+                      "components": ["vx", "vy", "omega"],
+                      "history": {"shape": "square", "velocity": [0.0, -1.0], "duration": 1e-5}}],
+           "time": {"t_end": 1.0}, "output": {"progress": False}}
+    import_rss = _rss_mib()
+    t0 = time.perf_counter()
+    mdl, state = simulate.build(cfg, asm)
+    t_build = time.perf_counter() - t0
+    nd = mdl.radius.size
+    rec = M.recorder([], [], np.zeros((0, nd), bool), nd, integrate.N_ENERGY)
+    parallel = simulate._threads(mdl)
+    compiled_before = bool(integrate.run_steps.signatures)
+    t0 = time.perf_counter()
+    simulate._steps(mdl, state, 2, rec, parallel)
+    t_first = time.perf_counter() - t0
+    t0 = time.perf_counter()
+    simulate._steps(mdl, state, steps, rec, parallel)
+    wall = time.perf_counter() - t0
+    import numba
+    nb = mdl.bonds.n
+    peak = _rss_mib()
+    per_step = wall / steps
+    moved = BYTES_PER_BOND * nb + (BYTES_PER_DISC + (BYTES_PER_DISC_CONTACTS if contacts else 0)) * nd
+    return {"packing": packing, "n_discs": nd, "n_bonds": nb, "contacts": contacts, "steps": steps,
+            "threads": numba.get_num_threads(), "parallel_kernels": parallel,
+            "particle_steps_per_s": nd / per_step, "bond_steps_per_s": nb / per_step,
+            "s_per_step": per_step, "assembly_s": t_asm, "build_s": t_build,
+            "dt_method": mdl.dt_method, "first_call_s": t_first,
+            "first_call_compiled": not compiled_before, "peak_rss_mib": peak,
+            "bytes_per_disc": (peak - base_rss) * 2 ** 20 / nd,
+            "bytes_per_disc_above_imports": (peak - import_rss) * 2 ** 20 / nd,
+            "bytes_moved_per_step": moved, "achieved_gb_s": moved / per_step / 1e9,
+            "load_average": os.getloadavg(), "contact_rebuilds": int(state.contacts.flags[1])}
+
+
+def main(argv=None):
+    p = argparse.ArgumentParser(prog="python -m benchmarks.dem", description=__doc__,
+                                formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("--sizes", default="272,1e4,1e5", help="comma-separated disc counts (default %(default)s)")
+    p.add_argument("--random-sizes", default="272,1e4",
+                   help="sizes for the random generator's packings (default %(default)s; '' for none)")
+    p.add_argument("--packing", choices=("hex", "random", "both"), default="both")
+    p.add_argument("--steps", type=int, default=400, help="timed steps per case (default %(default)s)")
+    p.add_argument("--threads", type=int, default=1, help="numba threads (default %(default)s)")
+    p.add_argument("--contacts", choices=("on", "off", "both"), default="both")
+    p.add_argument("--json", type=Path, default=ROOT / "results" / "bench_dem.json")
+    p.add_argument("--no-markdown", action="store_true", help="do not update BENCHMARKS.md")
+    p.add_argument("--case", help=argparse.SUPPRESS)
+    args = p.parse_args(argv)
+    if args.case:                      # child process: one case, JSON on stdout
+        packing, n, steps, contacts, threads = args.case.split(":")
+        print(json.dumps(run_case(packing, int(float(n)), int(steps), contacts == "on", int(threads))))
+        return 0
+    sizes = [int(float(s)) for s in args.sizes.split(",") if s]
+    rsizes = [int(float(s)) for s in args.random_sizes.split(",") if s]
+    cases = []
+    for packing, ns in (("hex", sizes), ("random", rsizes)):
+        if args.packing not in (packing, "both"):
+            continue
+        for n in ns:
+            for c in (("on", "off") if args.contacts == "both" else (args.contacts,)):
+                cases.append((packing, n, c))
+    env = dict(os.environ, NUMBA_NUM_THREADS=str(max(args.threads, 1)))
+    rows = []
+    for packing, n, c in cases:
+        cmd = [sys.executable, "-m", "benchmarks.dem", "--case", f"{packing}:{n}:{args.steps}:{c}:{args.threads}"]
+        out = subprocess.run(cmd, cwd=ROOT, env=env, capture_output=True, text=True)
+        if out.returncode:
+            print(f"{packing} {n} contacts {c}: failed\n{out.stderr[-2000:]}", file=sys.stderr)
+            continue
+        row = json.loads(out.stdout.strip().splitlines()[-1])
+        rows.append(row)
+        print(f"{packing:6s} N={row['n_discs']:>8d} bonds={row['n_bonds']:>8d} contacts {c:3s}: "
+              f"{row['particle_steps_per_s']:.3g} particle-steps/s, {row['bond_steps_per_s']:.3g} bond-steps/s, "
+              f"{row['s_per_step'] * 1e3:.3g} ms/step, build {row['build_s']:.2f} s, "
+              f"first call {row['first_call_s']:.2f} s, peak {row['peak_rss_mib']:.0f} MiB "
+              f"({row['bytes_per_disc_above_imports']:.0f} B/disc), load {row['load_average'][0]:.2f}",
+              flush=True)
+    bw = stream_triad()
+    report = {"date": _dt.datetime.now(_dt.timezone.utc).isoformat(timespec="seconds"),
+              "cpu": _cpu(), "cores": os.cpu_count(), "python": platform.python_version(),
+              "stream_triad_gb_s": bw, "uptime": subprocess.run(["uptime"], capture_output=True,
+                                                              text=True).stdout.strip(),
+              "command": "python -m benchmarks.dem " + " ".join(argv if argv is not None else sys.argv[1:]),
+              "cases": rows}
+    for r in rows:
+        r["fraction_of_bandwidth"] = r["achieved_gb_s"] / bw
+    args.json.parent.mkdir(parents=True, exist_ok=True)
+    args.json.write_text(json.dumps(report, indent=1))
+    print(f"stream triad {bw:.1f} GB/s; JSON -> {args.json}")
+    if not args.no_markdown:
+        _markdown(report)
+    return 0
+
+
+def _markdown(report):
+    """Replace the generated table in BENCHMARKS.md (between the markers) with this session's."""
+    path = ROOT / "BENCHMARKS.md"
+    start, end = "<!-- bench-dem:start -->", "<!-- bench-dem:end -->"
+    loaded = max(r["load_average"][0] for r in report["cases"]) if report["cases"] else 0
+    lines = [start, "", f"`{report['command']}` — {report['date']}, {report['cpu']} ({report['cores']} cores), "
+             f"Python {report['python']}; stream triad {report['stream_triad_gb_s']:.1f} GB/s; "
+             f"`uptime`: {report['uptime']}.",
+             "" if loaded < 0.5 else f"**Taken under load** (load average up to {loaded:.2f} on "
+             f"{report['cores']} cores, shared with other jobs): figures are lower bounds.", "",
+             "| packing | N | bonds | contacts | threads | particle-steps/s | bond-steps/s | s/step | build s "
+             "| first call s | peak RSS MiB | B/disc above imports | GB/s moved (of triad) | load |",
+             "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+    for r in report["cases"]:
+        lines.append(f"| {r['packing']} | {r['n_discs']} | {r['n_bonds']} | {'on' if r['contacts'] else 'off'} "
+                     f"| {r['threads']} | {r['particle_steps_per_s']:.3g} | {r['bond_steps_per_s']:.3g} "
+                     f"| {r['s_per_step']:.3g} | {r['build_s']:.2f} ({r['dt_method']}) | {r['first_call_s']:.2f}"
+                     f"{' (compiled)' if r['first_call_compiled'] else ''} | {r['peak_rss_mib']:.0f} "
+                     f"| {r['bytes_per_disc_above_imports']:.0f} | {r['achieved_gb_s']:.2f} "
+                     f"({100 * r['fraction_of_bandwidth']:.0f} %) | {r['load_average'][0]:.2f} |")
+    lines += ["", end]
+    text = path.read_text() if path.exists() else "# Benchmarks\n"
+    block = "\n".join(lines)
+    if start in text and end in text:
+        text = text[:text.index(start)] + block + text[text.index(end) + len(end):]
+    else:
+        text = text.rstrip() + "\n\n## DEM engine suite (generated by `python -m benchmarks.dem`)\n\n" + block + "\n"
+    path.write_text(text)
+    print(f"updated {path}")
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,25 @@
+"""Serial twins of parallel kernels: one source, two compiled variants, the same numbers.
+
+Each hot loop is written once with ``prange`` and compiled with ``parallel=True``; its
+serial twin is the same code compiled without it (``prange`` is then ``range``), for
+small systems and one thread, where launching threads costs more than it saves. The
+twin gets its own name so numba's on-disk cache keeps the two apart.
+
+(Loop bodies are written in the loops, not in inlined helpers taking many arrays: each
+array passed through an inlined call cost reference-count updates per iteration, which
+made the bond loop ~4x slower.)
+"""
+from __future__ import annotations
+
+import types
+
+from numba import njit
+
+
+def parallel_pair(fn):
+    """(serial, parallel) compiled variants of ``fn``."""
+    twin = types.FunctionType(fn.__code__, fn.__globals__, fn.__name__ + "_serial",
+                              fn.__defaults__, fn.__closure__)
+    twin.__qualname__ = fn.__qualname__ + "_serial"
+    twin.__doc__ = fn.__doc__
+    return njit(cache=True)(twin), njit(cache=True, parallel=True)(fn)

@@ -35,7 +35,19 @@ BYTES_PER_DISC_CONTACTS = 3 * 90
 
 
 def _rss_mib():
+    """Peak resident memory of this process so far, MiB."""
     return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
+
+
+def _rss_now_mib():
+    """Current resident memory, MiB (Linux /proc; peak elsewhere)."""
+    try:
+        for line in open("/proc/self/status"):
+            if line.startswith("VmRSS:"):
+                return int(line.split()[1]) / 1024
+    except OSError:
+        pass
+    return _rss_mib()
 
 
 def _cpu():
@@ -71,12 +83,8 @@ def _assembly(packing, n, seed=0):
         nx = int(round(math.sqrt(n)))
         ny = int(round(n / nx))
         return A.hex_lattice(nx, ny, 1e-3, 1e-4)
-    length = 32e-3 * n / 270
-    width = None
-    if n > 270:          # square-ish sample: width ~ height
-        width = math.sqrt(n * math.pi * 1e-6 / 0.8)
-        length = width
-    return A.random_assembly(n=n, radius=1e-3, length=length, width=width, seed=seed)
+    # the paper's sample scaled in both directions: 270 discs in 32 mm x ~7 mm
+    return A.random_assembly(n=n, radius=1e-3, length=32e-3 * math.sqrt(n / 270), seed=seed)
 
 
 def run_case(packing, n, steps, contacts, threads):
@@ -93,7 +101,7 @@ def run_case(packing, n, steps, contacts, threads):
                       "components": ["vx", "vy", "omega"],
                       "history": {"shape": "square", "velocity": [0.0, -1.0], "duration": 1e-5}}],
            "time": {"t_end": 1.0}, "output": {"progress": False}}
-    import_rss = _rss_mib()
+    import_rss = _rss_now_mib()
     t0 = time.perf_counter()
     mdl, state = simulate.build(cfg, asm)
     t_build = time.perf_counter() - t0
@@ -110,6 +118,7 @@ def run_case(packing, n, steps, contacts, threads):
     import numba
     nb = mdl.bonds.n
     peak = _rss_mib()
+    now = _rss_now_mib()
     per_step = wall / steps
     moved = BYTES_PER_BOND * nb + (BYTES_PER_DISC + (BYTES_PER_DISC_CONTACTS if contacts else 0)) * nd
     return {"packing": packing, "n_discs": nd, "n_bonds": nb, "contacts": contacts, "steps": steps,
@@ -119,7 +128,8 @@ def run_case(packing, n, steps, contacts, threads):
             "dt_method": mdl.dt_method, "first_call_s": t_first,
             "first_call_compiled": not compiled_before, "peak_rss_mib": peak,
             "bytes_per_disc": (peak - base_rss) * 2 ** 20 / nd,
-            "bytes_per_disc_above_imports": (peak - import_rss) * 2 ** 20 / nd,
+            "bytes_per_disc_above_imports": (now - import_rss) * 2 ** 20 / nd,
+            "rss_after_run_mib": now,
             "bytes_moved_per_step": moved, "achieved_gb_s": moved / per_step / 1e9,
             "load_average": os.getloadavg(), "contact_rebuilds": int(state.contacts.flags[1])}
 
@@ -136,6 +146,9 @@ def main(argv=None):
     p.add_argument("--contacts", choices=("on", "off", "both"), default="both")
     p.add_argument("--json", type=Path, default=ROOT / "results" / "bench_dem.json")
     p.add_argument("--no-markdown", action="store_true", help="do not update BENCHMARKS.md")
+    p.add_argument("--no-lammps", action="store_true", help="skip the LAMMPS BPM comparison")
+    p.add_argument("--no-compile", action="store_true",
+                   help="skip the cold-cache compilation timing")
     p.add_argument("--case", help=argparse.SUPPRESS)
     args = p.parse_args(argv)
     if args.case:                      # child process: one case, JSON on stdout
@@ -167,13 +180,24 @@ def main(argv=None):
               f"first call {row['first_call_s']:.2f} s, peak {row['peak_rss_mib']:.0f} MiB "
               f"({row['bytes_per_disc_above_imports']:.0f} B/disc), load {row['load_average'][0]:.2f}",
               flush=True)
+    compile_s = None
+    if not args.no_compile:
+        import tempfile
+        with tempfile.TemporaryDirectory() as cache:
+            cmd = [sys.executable, "-m", "benchmarks.dem", "--case", "hex:272:10:on:1"]
+            out = subprocess.run(cmd, cwd=ROOT, env=dict(env, NUMBA_CACHE_DIR=cache),
+                                 capture_output=True, text=True)
+            if out.returncode == 0:
+                compile_s = json.loads(out.stdout.strip().splitlines()[-1])["first_call_s"]
+                print(f"first-run compilation (empty cache): {compile_s:.1f} s", flush=True)
+    lammps = _lammps(rows, args.steps, env) if not args.no_lammps else []
     bw = stream_triad()
     report = {"date": _dt.datetime.now(_dt.timezone.utc).isoformat(timespec="seconds"),
               "cpu": _cpu(), "cores": os.cpu_count(), "python": platform.python_version(),
               "stream_triad_gb_s": bw, "uptime": subprocess.run(["uptime"], capture_output=True,
                                                               text=True).stdout.strip(),
               "command": "python -m benchmarks.dem " + " ".join(argv if argv is not None else sys.argv[1:]),
-              "cases": rows}
+              "compile_s": compile_s, "lammps": lammps, "cases": rows}
     for r in rows:
         r["fraction_of_bandwidth"] = r["achieved_gb_s"] / bw
     args.json.parent.mkdir(parents=True, exist_ok=True)
@@ -182,6 +206,31 @@ def main(argv=None):
     if not args.no_markdown:
         _markdown(report)
     return 0
+
+
+def _lammps(rows, steps, env):
+    """The hex cases again in LAMMPS BPM (benchmarks.lammps_bpm); ratio engine / LAMMPS, or the error."""
+    env = dict(env, LD_LIBRARY_PATH=os.pathsep.join(
+        [str(Path(sys.prefix) / "lib"), env.get("LD_LIBRARY_PATH", "")]).rstrip(os.pathsep))
+    out_rows = []
+    for r in rows:
+        if r["packing"] != "hex" or r["n_discs"] > 200_000:
+            continue
+        cmd = [sys.executable, "-m", "benchmarks.lammps_bpm", "--n", str(r["n_discs"]), "--steps",
+               str(steps)] + (["--contacts"] if r["contacts"] else [])
+        out = subprocess.run(cmd, cwd=ROOT, env=env, capture_output=True, text=True)
+        if out.returncode:
+            err = (out.stderr.strip().splitlines() or ["unknown error"])[-1]
+            print(f"LAMMPS not run: {err}", flush=True)
+            return [{"error": err}]
+        lr = json.loads(out.stdout.strip().splitlines()[-1])
+        lr["ratio_engine_over_lammps"] = r["particle_steps_per_s"] / lr["particle_steps_per_s"]
+        lr["load_average"] = os.getloadavg()
+        out_rows.append(lr)
+        print(f"LAMMPS BPM N={lr['n_discs']} contacts {'on' if lr['contacts'] else 'off'}: "
+              f"{lr['particle_steps_per_s']:.3g} particle-steps/s; engine / LAMMPS = "
+              f"{lr['ratio_engine_over_lammps']:.2f}", flush=True)
+    return out_rows
 
 
 def _markdown(report):
@@ -204,6 +253,20 @@ def _markdown(report):
                      f"{' (compiled)' if r['first_call_compiled'] else ''} | {r['peak_rss_mib']:.0f} "
                      f"| {r['bytes_per_disc_above_imports']:.0f} | {r['achieved_gb_s']:.2f} "
                      f"({100 * r['fraction_of_bandwidth']:.0f} %) | {r['load_average'][0]:.2f} |")
+    if report.get("compile_s") is not None:
+        lines += ["", f"First-run compilation (empty numba cache, 272 discs, contacts on): "
+                      f"{report['compile_s']:.1f} s; later runs load the cache."]
+    lam = report.get("lammps") or []
+    if lam and "error" in lam[0]:
+        lines += ["", f"LAMMPS BPM comparison not run: `{lam[0]['error']}`"]
+    elif lam:
+        lines += ["", "LAMMPS 22Jul2025 BPM (`pip install -e '.[bench]'`, serial, `bond_style bpm/rotational`, "
+                      "same lattice and steps, fully periodic box):", "",
+                  "| N | bonds | contacts | LAMMPS particle-steps/s | engine / LAMMPS | load |", "|---|---|---|---|---|---|"]
+        for r in lam:
+            lines.append(f"| {r['n_discs']} | {r['n_bonds']} | {'on' if r['contacts'] else 'off'} "
+                         f"| {r['particle_steps_per_s']:.3g} | {r['ratio_engine_over_lammps']:.2f} "
+                         f"| {r['load_average'][0]:.2f} |")
     lines += ["", end]
     text = path.read_text() if path.exists() else "# Benchmarks\n"
     block = "\n".join(lines)

@@ -40,7 +40,6 @@ ContactList = namedtuple("ContactList", [
     "load",             # (cap, 3) float64: fx, fy on disc j (N/m) and shear force fs this step
     "energy",           # (cap,) float64: stored energy of each candidate, J/m
     "slip",             # (cap,) float64: work dissipated by sliding this step, J/m
-    "tmp_i", "tmp_j", "tmp_fs",  # (cap,) scratch for the rebuild
     "flags",            # (2,) int64: [0] 1 = rebuild before the next step, [1] rebuilds so far
 ])
 
@@ -51,7 +50,20 @@ def make_list(n: int, capacity: int) -> ContactList:
     return ContactList(i64(capacity), i64(capacity), np.zeros(capacity), i64(1), np.zeros((n, 2)),
                        i64(n + 1), i64(2 * capacity), np.zeros(2 * capacity, np.int8),
                        np.zeros((capacity, 3)), np.zeros(capacity), np.zeros(capacity),
-                       i64(capacity), i64(capacity), np.zeros(capacity), np.array([1, 0], np.int64))
+                       np.array([1, 0], np.int64))
+
+
+def grow_list(cl: ContactList, capacity: int) -> ContactList:
+    """A larger list holding the same candidates and shear history (the next step rebuilds it)."""
+    new = make_list(cl.x_ref.shape[0], capacity)
+    m = int(cl.n_nb[0])
+    new.nb_i[:m] = cl.nb_i[:m]
+    new.nb_j[:m] = cl.nb_j[:m]
+    new.nb_fs[:m] = cl.nb_fs[:m]
+    new.n_nb[0] = m
+    new.x_ref[:] = cl.x_ref
+    new.flags[1] = cl.flags[1]
+    return new
 
 
 # --- neighbour search -------------------------------------------------------------------
@@ -143,10 +155,15 @@ def moved_too_far(pos, x_ref, width, skin):
 def rebuild(pos, radius, width, skin, cl):
     """New candidate list, shear forces carried over by pair key, per-disc CSR. -1 on overflow."""
     n = pos.shape[0]
-    m = search(pos, radius, width, skin, cl.tmp_i, cl.tmp_j)
+    cap = cl.nb_i.size
+    # scratch for the rebuild only (rebuilds are rare: allocated here, not kept)
+    tmp_i = np.empty(cap, np.int64)
+    tmp_j = np.empty(cap, np.int64)
+    tmp_fs = np.empty(cap)
+    m = search(pos, radius, width, skin, tmp_i, tmp_j)
     if m < 0:
         return -1
-    keys = cl.tmp_i[:m] * n + cl.tmp_j[:m]
+    keys = tmp_i[:m] * n + tmp_j[:m]
     order = np.argsort(keys)
     # shear-history carry-over: the old list is sorted by key too, so one merge pass
     old_n = cl.n_nb[0]
@@ -157,12 +174,12 @@ def rebuild(pos, radius, width, skin, cl):
         while k_old < old_n and cl.nb_i[k_old] * n + cl.nb_j[k_old] < key:
             k_old += 1
         hit = k_old < old_n and cl.nb_i[k_old] * n + cl.nb_j[k_old] == key
-        cl.tmp_fs[k] = cl.nb_fs[k_old] if hit else 0.0
+        tmp_fs[k] = cl.nb_fs[k_old] if hit else 0.0
     for k in range(m):
         idx = order[k]
         cl.nb_i[k] = keys[idx] // n
         cl.nb_j[k] = keys[idx] % n
-        cl.nb_fs[k] = cl.tmp_fs[k]
+        cl.nb_fs[k] = tmp_fs[k]
     cl.n_nb[0] = m
     # CSR per disc, in key order
     cl.ptr[:] = 0

@@ -248,6 +248,14 @@ def build(cfg: dict | None = None, assembly=None):
     return model, new_state(model, asm)
 
 
+INITIAL_CANDIDATES_PER_DISC = 2
+
+
+def contact_capacity(model: Model) -> int:
+    """Largest contact candidate list: contacts.capacity x N (at least 16)."""
+    return max(16, model.cfg["contacts"]["capacity"] * model.radius.size)
+
+
 def new_state(model: Model, asm) -> State:
     """The initial state of a model: the assembly's positions and velocities, bonds intact."""
     n = model.radius.size
@@ -256,8 +264,11 @@ def new_state(model: Model, asm) -> State:
                              np.array(asm.vel, float).reshape(n, 2).copy(), np.zeros(n),
                              np.array(asm.omega, float).reshape(n).copy(), model.mass, model.inertia,
                              model.radius, model.driven)
-    bonds = _m.Bonds(tb.i, tb.j, tb.bp.copy(), tb.active.copy(), np.zeros(tb.n), *model.adj)
-    cap = max(16, model.cfg["contacts"]["capacity"] * n) if model.contact_on else 1
+    # the bond table changes only under crack growth; otherwise the state shares the model's
+    bp = tb.bp.copy() if model.material.grow else tb.bp
+    bonds = _m.Bonds(tb.i, tb.j, bp, tb.active.copy(), np.zeros(tb.n), *model.adj)
+    # the candidate list starts small and grows on demand up to contacts.capacity x N
+    cap = min(INITIAL_CANDIDATES_PER_DISC * n + 16, contact_capacity(model)) if model.contact_on else 1
     # events happen only under crack growth: room for a growth step per bond and increment
     n_ev = max(1024, 64 * tb.n) if model.material.grow else 1
     acc = _m.Accumulators(np.zeros(4), np.zeros(2), np.zeros(1), np.zeros((n_ev, 7)),
@@ -297,10 +308,18 @@ def _threads(model: Model):
 
 def _steps(model: Model, state: State, n_steps: int, rec: _m.Recorder, parallel: bool):
     """n_steps compiled steps from state.step, recording into ``rec``; raises on failure."""
-    status, dropped, at = _int.run_steps(
-        n_steps, state.step, model.dt, model.width, parallel, state.particles, state.bonds,
-        model.material, model.law, state.contacts, model.drive, model.damping, state.acc,
-        state.work, rec)
+    while True:
+        status, dropped, at = _int.run_steps(
+            n_steps, state.step, model.dt, model.width, parallel, state.particles, state.bonds,
+            model.material, model.law, state.contacts, model.drive, model.damping, state.acc,
+            state.work, rec)
+        cap = state.contacts.nb_i.size
+        if status != _int.CONTACT_OVERFLOW or cap >= contact_capacity(model):
+            break
+        # the step that overflowed had changed nothing yet but its work arrays: redo it
+        n_steps -= at - state.step
+        state.step = at
+        state.contacts = _contacts.grow_list(state.contacts, min(2 * cap, contact_capacity(model)))
     t = at * model.dt
     if status == _int.BLOWUP:
         e = state.work.out_e
@@ -315,7 +334,7 @@ def _steps(model: Model, state: State, n_steps: int, rec: _m.Recorder, parallel:
                               f"dt = {model.dt:.4g} s, critical {model.dt_critical:.4g} s")
     if status == _int.CONTACT_OVERFLOW:
         raise SimulationError(f"more contact candidates than contacts.capacity x N = "
-                              f"{state.contacts.nb_i.size} at t = {t:.4g} s (pairs closer than the "
+                              f"{contact_capacity(model)} at t = {t:.4g} s (pairs closer than the "
                               f"Verlet skin {model.law.skin:.3g} m); raise contacts.capacity")
     if dropped:
         raise SimulationError(f"{dropped} fracture events did not fit the event log at t = {t:.4g} s")

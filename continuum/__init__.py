@@ -6,7 +6,7 @@ Modules: ``elastic`` (moduli, Eq. 3), ``mesh``, ``forms``, ``drive``,
 (d'Alembert, dispersion, convergence study), ``cli`` (``python -m continuum``).
 See docs/continuum.md.
 """
-from .errors import ConfigError
+from common.errors import ConfigError
 
 __all__ = ["ConfigError", "convergence_study"]
 

@@ -1,7 +1,8 @@
-"""Command line: ``python -m continuum run CONFIG.yaml -o FEM.nc [--force]``.
+"""Command line: ``python -m continuum run CONFIG.yaml -o FEM.nc [--force] [--set a.b=v]``.
 
-Exit codes: 0 success; 2 bad command line, bad config or an existing output
-without ``--force`` (no output file is written); 1 an unexpected failure.
+Exit codes and the error policy are those of every bondwave CLI (``common.cli``): 0
+success; 2 bad command line, config or output target (nothing is written); 130
+interrupted; 3 an unexpected error (a bug, with its traceback).
 """
 from __future__ import annotations
 
@@ -10,9 +11,7 @@ import json
 import sys
 import time
 
-from dem.io import OutputExistsError
-
-from .errors import ConfigError
+from common.cli import Interrupted, guard
 
 
 def _parser() -> argparse.ArgumentParser:
@@ -30,6 +29,10 @@ def _parser() -> argparse.ArgumentParser:
     r.add_argument("-q", "--quiet", action="store_true", help="no progress lines")
     v = sub.add_parser("validate", help="validate a config and print it with defaults filled")
     v.add_argument("config", metavar="CONFIG.yaml")
+    for q in (r, v):
+        q.add_argument("--set", action="append", default=[], metavar="PATH=VALUE",
+                       help="override one config field, e.g. --set mesh.h=1e-3 (value read as "
+                            "YAML; repeatable)")
     sub.add_parser("schema", help="print the JSON schema of the config")
     return p
 
@@ -37,14 +40,16 @@ def _parser() -> argparse.ArgumentParser:
 class _Progress:
     """A short progress line on stderr at most every ``every`` s of wall time."""
 
-    def __init__(self, every: float = 2.0):
-        self.every = every
+    def __init__(self, every: float = 2.0, quiet: bool = False):
+        self.every, self.quiet = every, quiet
         self.t0 = time.perf_counter()
         self.last = self.t0
+        self.n = self.n_steps = 0
 
     def __call__(self, n: int, n_steps: int):
+        self.n, self.n_steps = n, n_steps          # where an interrupt stopped the run
         now = time.perf_counter()
-        if now - self.last >= self.every and n < n_steps:
+        if not self.quiet and now - self.last >= self.every and n < n_steps:
             self.last = now
             print(f"continuum: step {n}/{n_steps} ({100 * n / max(n_steps, 1):.0f} %), "
                   f"{now - self.t0:.1f} s", file=sys.stderr, flush=True)
@@ -53,23 +58,27 @@ class _Progress:
 def main(argv=None) -> int:
     parser = _parser()
     args = parser.parse_args(argv)
+    return guard(lambda: _main(args), parser.prog)
+
+
+def _main(args) -> int:
     from . import config as cfgmod
 
     if args.command == "schema":
         print(json.dumps(cfgmod.schema(), indent=2))
         return 0
+    cfg = cfgmod.load(args.config, args.set)
+    if args.command == "validate":
+        print(json.dumps(cfgmod.resolve(cfg), indent=2, sort_keys=True))
+        return 0
+    from .run import run
+    t0 = time.perf_counter()
+    progress = _Progress(quiet=args.quiet)
     try:
-        cfg = cfgmod.load(args.config)
-        if args.command == "validate":
-            print(json.dumps(cfgmod.resolve(cfg), indent=2, sort_keys=True))
-            return 0
-        from .run import run
-        t0 = time.perf_counter()
-        ds = run(cfg, out=args.output, overwrite=args.force,
-                 progress=None if args.quiet else _Progress())
-    except (ConfigError, OutputExistsError, FileNotFoundError) as exc:
-        print(f"{parser.prog}: error: {exc}", file=sys.stderr)
-        return 2
+        ds = run(cfg, out=args.output, overwrite=args.force, progress=progress)
+    except KeyboardInterrupt:
+        where = f"at step {progress.n} of {progress.n_steps}" if progress.n_steps else "before the run"
+        raise Interrupted(where) from None
     if not args.quiet:
         a = ds.attrs
         print(f"continuum: wrote {args.output} ({a['numerics.n_dofs']} DOFs, {a['numerics.n_steps']} "

@@ -2,29 +2,25 @@
 
 The schema (``continuum/schemas/run.json``) is the single source of the
 defaults. :func:`resolve` validates a user mapping, fills the defaults and adds
-the derived material constants; every failure is a :class:`ConfigError` whose
-message names the field path (``mesh.h``), the value and what is allowed.
+the derived material constants; every failure is a :class:`common.errors.ConfigError`
+whose message names the field path (``mesh.h``), the value and what is allowed. The
+YAML reading, validation and defaults machinery is shared with the DEM (``common.config``).
 """
 from __future__ import annotations
 
 import copy
 import json
-import math
 from functools import lru_cache
 from importlib import resources
-from pathlib import Path
 
-import jsonschema
 import numpy as np
-import yaml
 
-from dem.config import YamlLoader
-from dem.provenance import flatten  # noqa: F401  (re-exported: one flatten for dem and continuum)
+from common import config as _c
+from common.errors import ConfigError
 
 from . import elastic
-from .errors import ConfigError
 
-__all__ = ["ConfigError", "schema", "defaults", "resolve", "load", "load_yaml", "flatten"]
+__all__ = ["ConfigError", "schema", "defaults", "resolve", "load", "load_yaml"]
 
 PARAMETRISATIONS = (("lam", "mu"), ("E", "nu"), ("M", "nu"))
 
@@ -39,80 +35,9 @@ def schema() -> dict:
     return json.loads(_schema_text())
 
 
-def _fill(node: dict, sch: dict) -> dict:
-    for key, sub in sch.get("properties", {}).items():
-        if key not in node and "default" in sub:
-            node[key] = copy.deepcopy(sub["default"])
-        if isinstance(node.get(key), dict) and sub.get("type") == "object":
-            _fill(node[key], sub)
-    return node
-
-
 def defaults() -> dict:
     """All defaulted fields (``material`` has no default and must be given)."""
-    return _fill({}, schema())
-
-
-def _path(parts) -> str:
-    out = ""
-    for p in parts:
-        out += f"[{p}]" if isinstance(p, int) else (f".{p}" if out else str(p))
-    return out or "<config>"
-
-
-def _sub_schema(sch: dict, parts) -> dict:
-    for p in parts:
-        if isinstance(p, int):
-            sch = sch.get("items", {})
-        else:
-            sch = sch.get("properties", {}).get(p, {})
-    return sch
-
-
-def _describe(err: jsonschema.ValidationError, sch: dict) -> ConfigError:
-    parts = list(err.absolute_path)
-    v, val = err.validator, err.validator_value
-    if v == "additionalProperties":
-        extra = sorted(set(err.instance) - set(err.schema.get("properties", {})))
-        allowed = sorted(err.schema.get("properties", {}))
-        return ConfigError(_path(parts + [extra[0]]), err.instance[extra[0]],
-                           f"absent: unknown field; allowed fields here are {allowed}")
-    if v == "required":
-        missing = [k for k in val if k not in err.instance][0]
-        desc = _sub_schema(sch, parts + [missing]).get("description", "given")
-        return ConfigError(_path(parts + [missing]), None, f"given (required): {desc}")
-    desc = _sub_schema(sch, parts).get("description")
-    why = {
-        "type": f"of JSON type {val}",
-        "exclusiveMinimum": f"> {val}",
-        "minimum": f">= {val}",
-        "exclusiveMaximum": f"< {val}",
-        "maximum": f"<= {val}",
-        "enum": f"one of {val}",
-        "minItems": f"a list of at least {val} items",
-        "maxItems": f"a list of at most {val} items",
-    }.get(v, err.message)
-    return ConfigError(_path(parts), err.instance, why + (f" ({desc})" if desc else ""))
-
-
-def _check_finite(node, parts=()):
-    if isinstance(node, dict):
-        for k, v in node.items():
-            _check_finite(v, parts + (k,))
-    elif isinstance(node, (list, tuple)):
-        for i, v in enumerate(node):
-            _check_finite(v, parts + (i,))
-    elif isinstance(node, float) and not math.isfinite(node):
-        raise ConfigError(_path(parts), node, "a finite number")
-
-
-def _validate(cfg, sch):
-    validator = jsonschema.Draft202012Validator(sch)
-    errors = sorted(validator.iter_errors(cfg), key=lambda e: (len(e.absolute_path), list(map(str, e.absolute_path))))
-    if errors:
-        # the deepest error is the most specific one (an 'if/then' failure sits on its parent)
-        best = max(errors, key=lambda e: len(e.absolute_path))
-        raise _describe(best, sch) from None
+    return _c.defaults(schema())
 
 
 def _material(mat: dict) -> dict:
@@ -149,10 +74,10 @@ def resolve(cfg: dict | None) -> dict:
         raise ConfigError("<config>", type(cfg).__name__, "a mapping of sections (see continuum/schemas/run.json)")
     sch = schema()
     cfg = copy.deepcopy(cfg)
-    _check_finite(cfg)
-    _validate(cfg, sch)
-    cfg = _fill(cfg, sch)
-    _validate(cfg, sch)
+    cfg.pop("include", None)
+    _c.validate(cfg, sch)
+    cfg = _c.fill_defaults(cfg, sch)
+    _c.validate(cfg, sch)
     W, L = cfg["geometry"]["W"], cfg["geometry"]["L"]
     from .mesh import validate_h
     validate_h(cfg["mesh"]["h"], W, L)
@@ -195,18 +120,14 @@ def resolve(cfg: dict | None) -> dict:
 # ------------------------------------------------------------------ YAML
 
 def load_yaml(text: str) -> dict:
-    try:
-        data = yaml.load(text, Loader=YamlLoader)
-    except yaml.YAMLError as exc:
-        raise ConfigError("<config>", "unparsable YAML", f"valid YAML ({exc})") from None
+    """Parse config text (YAML 1.2 numbers, duplicate keys refused); not validated."""
+    data = _c.load_yaml(text)
     return {} if data is None else data
 
 
-def load(path) -> dict:
-    """Read a YAML (or JSON) config file; not yet validated (see :func:`resolve`)."""
-    path = Path(path)
-    try:
-        text = path.read_text()
-    except OSError as exc:
-        raise ConfigError("<config file>", str(path), f"a readable file ({exc.strerror})") from None
-    return load_yaml(text)
+def load(path, overrides=()) -> dict:
+    """Read a YAML (or JSON) config file, following ``include`` (relative paths against the
+    file's folder), then apply ``--set`` style ``overrides``; not yet validated (see
+    :func:`resolve`)."""
+    sch = schema()
+    return _c.apply_overrides(_c.load_file(path, sch), overrides, sch)

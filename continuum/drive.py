@@ -1,4 +1,4 @@
-"""The driven bottom edge: prescribed velocity from a ``dem.drive.History``.
+"""The driven bottom edge: prescribed velocity from a ``common.history.History``.
 
 The FEM imposes the *displacement* ``G(t) = int_0^t g(s) ds`` of the driven
 nodes exactly at every step time (``g`` = (vx, vy) of the history, omega is
@@ -8,14 +8,14 @@ driven DOF over a step is therefore the exact mean of ``g`` over that step,
 wherever ``g`` is linear and keeps the total imposed displacement exact
 across the jumps of a square pulse.
 
-Semantics follow ``dem.drive.evaluate``: linear between breakpoints, constant
+Semantics follow ``common.history.evaluate``: linear between breakpoints, constant
 ``values[0]`` before the first and the last value after the last breakpoint.
 """
 from __future__ import annotations
 
 import numpy as np
 
-from dem.drive import History
+from common.history import History
 
 
 def _antiderivative(history: History, time) -> np.ndarray:
@@ -48,5 +48,5 @@ def displacement(history: History, time) -> np.ndarray:
 
 
 def velocity(history: History, time) -> np.ndarray:
-    """Prescribed (vx, vy) in m/s at ``time`` (via the numba ``dem.drive.evaluate``)."""
+    """Prescribed (vx, vy) in m/s at ``time`` (via the numba ``common.history.evaluate``)."""
     return history(time)[..., :2]

@@ -13,7 +13,7 @@ import math
 import numpy as np
 from skfem import MeshTri
 
-from .errors import ConfigError
+from common.errors import ConfigError
 
 DEFAULT_H = 0.5e-3      # m
 MAX_NODES = 4_000_000   # refuse meshes that would not fit a workstation's memory

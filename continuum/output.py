@@ -1,7 +1,7 @@
 """Continuum outputs: the ParaView VTU series of the snapshots.
 
-The netCDF itself is written with :func:`dem.io.write_netcdf` (atomic, no-clobber),
-the code version comes from :func:`dem.provenance.code_version`.
+The netCDF itself is written with :func:`common.io.write_netcdf` (atomic, no-clobber),
+the code version comes from :func:`common.provenance.code_version`.
 """
 from __future__ import annotations
 
@@ -12,7 +12,7 @@ from pathlib import Path
 
 import numpy as np
 
-from dem.io import OutputExistsError
+from common.errors import OutputExistsError
 
 __all__ = ["OutputExistsError", "fields_dir_for", "write_vtu_series"]
 

@@ -19,15 +19,15 @@ import numpy as np
 import scipy.sparse as sp
 import xarray as xr
 
-from dem import drive as dem_drive
-from dem import io as dem_io
-from dem import provenance
-from dem import regions as dem_regions
+from common import history as dem_drive
+from common import io as dem_io
+from common import provenance
+from common import regions as dem_regions
+from common.errors import ConfigError
 
 from . import config as _config
 from . import elastic, mesh as _mesh, output, solver
 from .drive import velocity as drive_velocity
-from .errors import ConfigError
 
 
 class Setup(NamedTuple):

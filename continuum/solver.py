@@ -41,7 +41,7 @@ import scipy.sparse.linalg as spla
 
 from . import forms
 from .drive import displacement
-from .errors import ConfigError
+from common.errors import ConfigError
 
 DEFAULT_SAFETY = 0.9
 LATERAL = ("rollers", "periodic")

@@ -2,7 +2,7 @@
 
 * :func:`dalembert_fixed_free` - exact 1D velocity in a column whose base
   velocity is prescribed and whose top is free (method of images); this is
-  :func:`dem.wavespeed.dalembert_fixed_free` ``(t, y, c, length, history)``,
+  :func:`common.exact.dalembert_fixed_free` ``(t, y, c, length, history)``,
   re-exported here, returning an (n_time, n_y) array.
 * :func:`discrete_phase_speed` - the phase speed of P1 + lumped mass + central
   differences on a uniform 1D grid (what the plane-wave column reduces to).
@@ -22,7 +22,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from dem.wavespeed import dalembert_fixed_free  # noqa: F401  (the one exact solution, shared with dem)
+from common.exact import dalembert_fixed_free  # noqa: F401  (the one exact solution, shared with dem)
 
 from . import elastic
 

@@ -29,6 +29,8 @@ import numpy as np
 from numba import njit
 from scipy.spatial import cKDTree
 
+from common.errors import ConfigError
+
 # --- calibrated defaults of the random generator (see docs/assembly.md) -------------------
 G_MIN_R = 0.005           # smallest surface gap between any two discs, g_min / R (docs/calibration.md)
 G_MAX_R = 0.267           # largest gap at which a falling disc comes to rest on another, / R
@@ -575,92 +577,112 @@ def write_csv(assembly: Assembly, path) -> Path:
     return path
 
 
-def read_csv(path, width=None) -> Assembly:
+def read_csv(path, width=None, field: str = "assembly.csv.path") -> Assembly:
     """Read an assembly written by :func:`write_csv` (or by hand).
 
     A header row names the columns: x, y, radius required; vx, vy (both or neither) and
-    omega optional; values in SI units. Lines starting with '#' are comments; a comment
-    '# width = <m>' sets the periodic width, which the ``width`` argument overrides
-    (absent both, the assembly is not periodic). Raises ValueError naming the line and
-    column of a bad value, a missing or unknown column, a radius <= 0 or overlapping discs.
+    omega optional; values in SI units, separated by commas (a UTF-8 byte-order mark is
+    allowed). Lines starting with '#' are comments; a comment '# width = <m>' sets the
+    periodic width, which the ``width`` argument overrides (absent both, the assembly is
+    not periodic). Every defect is a ConfigError (a ValueError) naming ``field``, the file
+    and the line and column: a missing file, a directory, an empty file or header only, a
+    missing, unknown or repeated column, a ';' separator, a short or long row, a value that
+    is not a finite number, a radius <= 0, overlapping or duplicate discs.
     """
     path = Path(path)
+
+    def bad(msg):
+        return ConfigError(f"{field} = {str(path)!r}: {msg}")
+
+    if path.is_dir():
+        raise bad("is a directory; give the CSV file of the assembly")
+    try:
+        text_all = path.read_bytes().decode("utf-8-sig")
+    except FileNotFoundError:
+        raise bad("no such file (a relative path in a config is relative to the config file's "
+                  "folder)") from None
+    except UnicodeDecodeError as exc:
+        raise bad(f"byte {exc.start} is not UTF-8 text; an assembly must be a CSV text file") from None
+    except OSError as exc:
+        raise bad(f"cannot be read ({exc.strerror})") from None
     file_width = None
     header = None
     header_line = 0
     rows = []
-    with path.open(newline="") as fh:
-        for lineno, line in enumerate(fh, start=1):
-            text = line.strip()
-            if not text:
-                continue
-            if text.startswith("#"):
-                body = text.lstrip("#").strip()
-                if "=" in body:
-                    key, _, val = body.partition("=")
-                    if key.strip().lower() == "width":
-                        try:
-                            file_width = float(val)
-                        except ValueError:
-                            raise ValueError(f"{path}: line {lineno}: width = {val.strip()!r} "
-                                             "is not a number") from None
-                continue
-            fields = next(csv.reader([text]))
-            if header is None:
-                header = [f.strip().lower() for f in fields]
-                header_line = lineno
-                continue
-            rows.append((lineno, fields))
+    for lineno, line in enumerate(text_all.splitlines(), start=1):
+        text = line.strip()
+        if not text:
+            continue
+        if text.startswith("#"):
+            body = text.lstrip("#").strip()
+            if "=" in body:
+                key, _, val = body.partition("=")
+                if key.strip().lower() == "width":
+                    try:
+                        file_width = float(val)
+                    except ValueError:
+                        raise bad(f"line {lineno}: width = {val.strip()!r} is not a number") from None
+            continue
+        fields = next(csv.reader([text]))
+        if header is None:
+            if len(fields) == 1 and ";" in text:
+                raise bad(f"line {lineno}: columns are separated by ';'; use commas "
+                          "(x,y,radius,...)")
+            header = [f.strip().lower() for f in fields]
+            header_line = lineno
+            continue
+        rows.append((lineno, fields))
     if header is None:
-        raise ValueError(f"{path}: no header row (need columns x, y, radius)")
+        raise bad("no header row (the file is empty or only comments; need columns x, y, radius)")
     for c in header:
         if c not in _CSV_COLUMNS:
-            raise ValueError(f"{path}: line {header_line}: unknown column {c!r}; allowed columns "
-                             f"are {', '.join(_CSV_COLUMNS)}")
+            raise bad(f"line {header_line}: unknown column {c!r}; allowed columns are "
+                      f"{', '.join(_CSV_COLUMNS)}")
     dup = {c for c in header if header.count(c) > 1}
     if dup:
-        raise ValueError(f"{path}: line {header_line}: duplicate column(s) {sorted(dup)}")
+        raise bad(f"line {header_line}: duplicate column(s) {sorted(dup)}")
     for c in ("x", "y", "radius"):
         if c not in header:
-            raise ValueError(f"{path}: missing column {c!r} (header on line {header_line}: {header})")
+            raise bad(f"missing column {c!r} (header on line {header_line}: {header})")
     if ("vx" in header) != ("vy" in header):
         missing = "vy" if "vx" in header else "vx"
-        raise ValueError(f"{path}: missing column {missing!r}: give both vx and vy or neither")
+        raise bad(f"missing column {missing!r}: give both vx and vy or neither")
     if not rows:
-        raise ValueError(f"{path}: no data rows after the header")
+        raise bad("no data rows after the header")
     data = np.zeros((len(rows), len(header)))
     for r, (lineno, fields) in enumerate(rows):
         if len(fields) != len(header):
-            raise ValueError(f"{path}: line {lineno}: {len(fields)} values, header has "
-                             f"{len(header)} columns")
+            raise bad(f"line {lineno}: {len(fields)} values, header has {len(header)} columns")
         for c, (name, val) in enumerate(zip(header, fields)):
             try:
                 v = float(val)
             except ValueError:
-                raise ValueError(f"{path}: line {lineno}, column {name!r}: {val.strip()!r} is not "
-                                 "a number") from None
+                raise bad(f"line {lineno}, column {name!r}: {val.strip()!r} is not a number") from None
             if not math.isfinite(v):
-                raise ValueError(f"{path}: line {lineno}, column {name!r}: {val.strip()!r} is not "
-                                 "finite")
+                raise bad(f"line {lineno}, column {name!r}: {val.strip()!r} is not finite")
             data[r, c] = v
     col = {name: data[:, c] for c, name in enumerate(header)}
-    bad = np.flatnonzero(col["radius"] <= 0)
-    if bad.size:
-        r = int(bad[0])
-        raise ValueError(f"{path}: line {rows[r][0]}, column 'radius': {col['radius'][r]!r} m; "
-                         "radii must be positive")
+    bad_r = np.flatnonzero(col["radius"] <= 0)
+    if bad_r.size:
+        r = int(bad_r[0])
+        raise bad(f"line {rows[r][0]}, column 'radius': {col['radius'][r]!r} m; radii must be positive")
     w = width if width is not None else (file_width if file_width is not None else 0.0)
     w = float(w)
     if not (math.isfinite(w) and w >= 0):
-        raise ValueError(f"{path}: width = {w!r}: must be a length >= 0 in m (0 = not periodic)")
+        raise bad(f"width = {w!r}: must be a length >= 0 in m (0 = not periodic)")
     vel = np.column_stack([col["vx"], col["vy"]]) if "vx" in col else None
     omega = col.get("omega")
-    asm = Assembly(np.column_stack([col["x"], col["y"]]), col["radius"], w, vel, omega)
-    if w > 0 and 2 * float(asm.radius.max()) >= 0.5 * w:
-        raise ValueError(f"{path}: width = {w!r} m is less than four times the largest radius")
-    i, j, gap = find_pairs(asm, 0.0)
+    if w > 0 and 2 * float(col["radius"].max()) >= 0.5 * w:
+        raise bad(f"width = {w!r} m is less than four times the largest radius")
+    try:
+        asm = Assembly(np.column_stack([col["x"], col["y"]]), col["radius"], w, vel, omega)
+        i, j, gap = find_pairs(asm, 0.0)
+    except ValueError as exc:          # e.g. coordinates too large for the neighbour search
+        raise bad(str(exc)) from None
     if i.size:
         k = int(np.argmin(gap))
-        raise ValueError(f"{path}: overlapping discs on lines {rows[i[k]][0]} and {rows[j[k]][0]} "
-                         f"(gap {gap[k]:.3g} m); discs must not overlap")
+        same = "duplicate" if gap[k] <= -2 * min(asm.radius[i[k]], asm.radius[j[k]]) * (1 - 1e-12) \
+            else "overlapping"
+        raise bad(f"{same} discs on lines {rows[i[k]][0]} and {rows[j[k]][0]} "
+                  f"(gap {gap[k]:.3g} m); discs must not overlap")
     return asm

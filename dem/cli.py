@@ -1,21 +1,45 @@
-"""Command line: ``python -m dem run CONFIG.yaml -o RUN.nc`` (and ``homogenise``)."""
+"""Command line: ``python -m dem run CONFIG.yaml -o RUN.nc [--set a.b=v ...]`` (and
+``homogenise``, ``validate``, ``schema``). Exit codes and error policy: ``common.cli``."""
 from __future__ import annotations
 
 import argparse
+import json
 import sys
 from pathlib import Path
 
-from .config import ConfigError, load
-from .io import OutputExistsError, check_target, write_netcdf
+from common.cli import Interrupted, guard
+from common.errors import ConfigError
+from common.io import check_target, write_netcdf
+
+from .config import budget, load, schema
+
+
+def _assembly(cfg):
+    """The config's assembly; a generator's refusal (ValueError) is the config's fault."""
+    from .simulate import make_assembly
+    try:
+        return make_assembly(cfg)
+    except ConfigError:
+        raise
+    except ValueError as exc:
+        src = cfg["assembly"]["source"]
+        raise ConfigError(f"assembly.{src} = {cfg['assembly'].get(src)!r}: {exc}") from None
 
 
 def _run(args) -> int:
-    from .simulate import simulate
-    cfg = load(args.config)
+    from .simulate import build, run
+    cfg = load(args.config, args.set)
     if args.quiet:
         cfg["output"]["progress"] = False
     check_target(args.output, args.force)          # fail before the (long) run
-    ds = simulate(cfg)
+    model, state = build(cfg, _assembly(cfg))
+    plan = budget(model.cfg, model.dt, model.radius.size, model.bonds.n)
+    try:
+        ds = run(model, state)
+    except KeyboardInterrupt:
+        t = state.step * model.dt
+        raise Interrupted(f"at step {state.step} of {plan['n_steps']} (t = {t:.4g} s of "
+                          f"time.t_end = {model.cfg['time']['t_end']:.4g} s)") from None
     write_netcdf(ds, args.output, overwrite=args.force)
     print(f"wrote {args.output}: {ds.attrs['n_particles']} discs, {ds.attrs['n_bonds']} bonds, "
           f"{ds.attrs['n_steps']} steps of {ds.attrs['dt']:.4g} s")
@@ -23,40 +47,70 @@ def _run(args) -> int:
 
 
 def _homogenise(args) -> int:
-    from .homogenise import homogenise_config
-    cfg = load(args.config)
+    from .homogenise import effective_moduli, to_dataset
+    from .simulate import build
+    cfg = load(args.config, args.set)
     check_target(args.output, args.force)
-    ds = homogenise_config(cfg)
+    model, state = build(cfg, _assembly(cfg))
+    res = effective_moduli(state.pos, model.radius, model.width, model.bonds, model.mass)
+    ds = to_dataset(res, model.cfg)
     write_netcdf(ds, args.output, overwrite=args.force)
     print(f"wrote {args.output}: M = {float(ds['M']):.4g} Pa, "
           f"c_static = {float(ds['c_static']):.4g} m/s")
     return 0
 
 
-def main(argv=None) -> int:
+def _validate(args) -> int:
+    print(json.dumps(load(args.config, args.set), indent=2, sort_keys=True))
+    return 0
+
+
+def _schema(args) -> int:
+    from common.config import markdown_table
+    print(markdown_table(schema()) if args.markdown else json.dumps(schema(), indent=1), end="")
+    return 0
+
+
+def _common(p):
+    p.add_argument("config", type=Path, help="YAML run config (see config/ and dem/schemas/run.json)")
+    p.add_argument("--set", action="append", default=[], metavar="PATH=VALUE",
+                   help="override one config field, e.g. --set bonds.alpha=0.5 (value read as YAML; "
+                        "repeatable)")
+
+
+def parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="python -m dem",
                                      description="bondwave bonded-DEM engine (SI units)")
     sub = parser.add_subparsers(dest="command", required=True)
     p = sub.add_parser("run", help="run one simulation from a YAML config")
-    p.add_argument("config", type=Path, help="YAML run config (see config/ and dem/schemas/run.json)")
+    _common(p)
     p.add_argument("-o", "--output", type=Path, required=True, help="netCDF file to write")
     p.add_argument("--force", action="store_true", help="replace an existing output file")
     p.add_argument("-q", "--quiet", action="store_true", help="no progress bar")
     p.set_defaults(func=_run)
     h = sub.add_parser("homogenise", help="quasi-static effective moduli of an assembly")
-    h.add_argument("config", type=Path, help="YAML run config (assembly, bonds, material)")
+    _common(h)
     h.add_argument("-o", "--output", type=Path, required=True, help="netCDF file to write")
     h.add_argument("--force", action="store_true", help="replace an existing output file")
     h.set_defaults(func=_homogenise)
-    args = parser.parse_args(argv)
-    try:
-        return args.func(args)
-    except (ConfigError, OutputExistsError, FileNotFoundError) as exc:
-        print(f"error: {exc}", file=sys.stderr)
-        return 2
-    except Exception as exc:  # noqa: BLE001 - a run error must not leave a traceback-only exit
-        from .simulate import SimulationError
-        if isinstance(exc, SimulationError):
-            print(f"error: {exc}", file=sys.stderr)
-            return 1
-        raise
+    v = sub.add_parser("validate", help="print the resolved config (defaults filled)")
+    _common(v)
+    v.set_defaults(func=_validate)
+    s = sub.add_parser("schema", help="print the config schema")
+    s.add_argument("--markdown", action="store_true", help="as the docs/dem.md parameter table")
+    s.set_defaults(func=_schema)
+    return parser
+
+
+def main(argv=None) -> int:
+    args = parser().parse_args(argv)
+    return guard(lambda: args.func(args), "python -m dem", failures=_failures())
+
+
+def _failures():
+    from .simulate import SimulationError
+    return (SimulationError,)
+
+
+if __name__ == "__main__":  # pragma: no cover
+    sys.exit(main())

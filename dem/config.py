@@ -1,75 +1,41 @@
-"""Run configuration: defaults, YAML loading and schema validation with named errors.
+"""DEM run configuration: the schema's defaults, YAML loading and validation.
 
-All values are SI. ``resolve(cfg)`` deep-merges a user mapping over DEFAULTS and
-validates it against ``dem/schemas/run.json``; errors name the field, the value and
-what is allowed.
+All values are SI. ``dem/schemas/run.json`` is the single source of every default and
+its meaning; ``resolve(cfg)`` validates a user mapping, fills the defaults from the
+schema and checks what a schema cannot say (self-bonds, the output interval against
+``t_end``). Every refusal is a :class:`common.errors.ConfigError` naming the field, the
+value and what is allowed. ``load(path, overrides)`` reads a YAML file (``include:``,
+relative paths against the file's folder, ``--set`` overrides) and resolves it.
 """
 from __future__ import annotations
 
 import copy
 import json
-import re
+from functools import lru_cache
 from importlib import resources
-from pathlib import Path
 
-import jsonschema
-import yaml
+from common import config as _c
+from common.errors import ConfigError
 
-DEFAULTS = {
-    "name": "run",
-    "seed": 0,
-    "assembly": {"source": "random", "random": {}},
-    "material": {"density": 2400.0},
-    "bonds": {"cutoff_gap": 2.5e-4, "pairs": None, "alpha": 0.9, "intact_fraction": 0.95,
-              "modulus": 2.0e10, "poisson": 0.18, "surface_energy": 1.0, "fracture": "off",
-              "growth_increment": 0.02},
-    "contacts": {"enabled": True, "normal_stiffness": None, "shear_stiffness": None,
-                 "friction": 0.5, "capacity": 8},
-    "damping": {"type": "none", "ratio": 0.05, "frequency": 2.0e4, "mode": "both",
-                "local": 0.7},
-    "drive": [{"name": "bottom", "select": {"lowest": 20}, "components": ["vx", "vy", "omega"],
-               "history": {"shape": "square", "velocity": [0.0, -10.0], "duration": 1.0e-5}}],
-    "gravity": [0.0, 0.0],
-    "time": {"t_end": 2.0e-4, "dt": None, "safety": 0.5},
-    "output": {"interval": 1.0e-7, "snapshots": [],
-               "regions": {"n": 6, "thickness": 4.0e-3, "bands": None}, "progress": True},
-}
+__all__ = ["ConfigError", "schema", "defaults", "resolve", "load_raw", "load", "budget"]
+
+MAX_STEPS = 2_000_000_000       # ~ days of wall time even for a few discs
+MAX_BYTES_FRACTION = 0.5        # of the physical memory, for the recorded histories and snapshots
 
 
-class YamlLoader(yaml.SafeLoader):
-    """SafeLoader that reads ``35e-3``, ``1e5`` and ``-.5`` as floats (YAML 1.2 style).
-
-    PyYAML follows YAML 1.1, where a float needs a dot (``1e-5`` and ``5.5e10`` would
-    be strings). Shared by the ``dem`` and ``continuum`` config readers.
-    """
+@lru_cache(maxsize=1)
+def _schema_text() -> str:
+    return resources.files("dem").joinpath("schemas/run.json").read_text()
 
 
-YamlLoader.add_implicit_resolver(
-    "tag:yaml.org,2002:float",
-    re.compile(r"""^(?:[-+]?(?:[0-9][0-9_]*)(?:\.[0-9_]*)?(?:[eE][-+]?[0-9]+)
-                 |[-+]?(?:[0-9][0-9_]*)\.[0-9_]*
-                 |[-+]?\.[0-9_]+(?:[eE][-+]?[0-9]+)?
-                 |[-+]?\.(?:inf|Inf|INF)
-                 |\.(?:nan|NaN|NAN))$""", re.X),
-    list("-+0123456789."))
+def schema() -> dict:
+    """The run schema as a fresh dict."""
+    return json.loads(_schema_text())
 
 
-class ConfigError(ValueError):
-    """A configuration value is missing, of the wrong type, or out of range."""
-
-
-def _schema():
-    return json.loads(resources.files("dem").joinpath("schemas/run.json").read_text())
-
-
-def merge(base: dict, over: dict) -> dict:
-    out = copy.deepcopy(base)
-    for key, val in (over or {}).items():
-        if isinstance(val, dict) and isinstance(out.get(key), dict):
-            out[key] = merge(out[key], val)
-        else:
-            out[key] = copy.deepcopy(val)
-    return out
+def defaults() -> dict:
+    """The complete default config (what an empty mapping resolves to)."""
+    return resolve({})
 
 
 def _lists(obj):
@@ -92,65 +58,100 @@ def _normalise(cfg: dict) -> dict:
     return cfg
 
 
-def _describe(err: jsonschema.ValidationError) -> str:
-    field = ".".join(str(p) for p in err.absolute_path) or "<top level>"
-    allowed = err.schema.get("description") if isinstance(err.schema, dict) else None
-    if err.validator == "additionalProperties":
-        extra = sorted(set(err.instance) - set(err.schema.get("properties", {})))
-        known = ", ".join(sorted(err.schema.get("properties", {})))
-        return f"config field {field}: unknown key(s) {extra}; allowed keys: {known}"
-    if err.validator == "enum":
-        return f"config field {field} = {err.instance!r}: allowed values are {err.validator_value}"
-    msg = f"config field {field} = {err.instance!r}: {err.message}"
-    return msg + (f" (expected: {allowed})" if allowed else "")
-
-
-def validate(cfg: dict, schema: dict | None = None) -> dict:
-    schema = schema or _schema()
-    validator = jsonschema.Draft202012Validator(schema)
-    errors = sorted(validator.iter_errors(cfg), key=lambda e: list(e.absolute_path))
-    if errors:
-        shown = "; ".join(_describe(e) for e in errors[:5])
-        more = f" (and {len(errors) - 5} more)" if len(errors) > 5 else ""
-        raise ConfigError(shown + more)
-    return cfg
+def _check(full: dict):
+    pairs = full["bonds"]["pairs"]
+    if pairs is not None:
+        seen = {}
+        for k, (i, j) in enumerate(pairs):
+            if i == j:
+                raise ConfigError(f"bonds.pairs[{k}]", [i, j], "a pair of two different discs "
+                                  "(a disc cannot be bonded to itself)")
+            key = (min(i, j), max(i, j))
+            if key in seen:
+                raise ConfigError(f"bonds.pairs[{k}]", [i, j], f"a pair listed once (also "
+                                  f"bonds.pairs[{seen[key]}])")
+            seen[key] = k
+    t_end = full["time"]["t_end"]
+    iv = full["output"]["interval"]
+    if iv > t_end:
+        raise ConfigError("output.interval", iv, f"at most time.t_end = {t_end!r} s (otherwise "
+                          "the histories hold the initial state only)")
+    for k, ts in enumerate(full["output"]["snapshots"]):
+        if ts > t_end * (1 + 1e-12):
+            raise ConfigError(f"output.snapshots[{k}]", ts, f"a time in [0, time.t_end = {t_end!r}] s")
+    bands = full["output"]["regions"]["bands"]
+    for k, (lo, hi) in enumerate(bands or ()):
+        if lo > hi:
+            raise ConfigError(f"output.regions.bands[{k}]", [lo, hi], "[y_lo, y_hi] with y_lo <= y_hi in m")
+    for k, d in enumerate(full["drive"]):
+        h = d["history"]
+        if h["shape"] == "table":
+            if len(h["values"]) != len(h["t"]):
+                raise ConfigError(f"drive[{k}].history.values", h["values"],
+                                  f"one [vx, vy, omega] row per breakpoint ({len(h['t'])} in t)")
+            if any(b < a for a, b in zip(h["t"], h["t"][1:])):
+                raise ConfigError(f"drive[{k}].history.t", h["t"], "a non-decreasing list of times in s")
 
 
 def resolve(cfg: dict | None = None) -> dict:
     """Defaults + user values, validated. The result is the full parameter record."""
     if cfg is not None and not isinstance(cfg, dict):
-        raise ConfigError(f"config must be a mapping, got {type(cfg).__name__}")
+        raise ConfigError("<config>", type(cfg).__name__, "a mapping of sections (dem/schemas/run.json)")
+    sch = schema()
     user = _normalise(copy.deepcopy(cfg or {}))
-    validate(user)                    # catch unknown keys before merging hides them
-    full = merge(DEFAULTS, user)
-    if "drive" in user:
-        full["drive"] = [merge(DEFAULTS["drive"][0], d) for d in user["drive"]]
-    validate(full)
+    user.pop("include", None)
+    _c.validate(user, sch)            # unknown keys and bad values, as the user wrote them
+    full = _c.fill_defaults(user, sch)
+    _c.validate(full, sch)
+    _check(full)
     return full
 
 
-def load_raw(path, _seen=()) -> dict:
-    """Read a YAML config; an ``include: other.yaml`` key (relative to this file) is read
-    first and this file's values are merged over it."""
-    path = Path(path)
-    if not path.is_file():
-        raise ConfigError(f"config file {path} does not exist")
-    if path.resolve() in _seen:
-        raise ConfigError(f"config file {path}: include loop")
+def load_raw(path, overrides=()) -> dict:
+    """Read a YAML config (following ``include``; relative paths against the folder of the
+    file that holds them) and apply ``--set`` style ``overrides``; not yet resolved."""
+    sch = schema()
+    return _c.apply_overrides(_c.load_file(path, sch), overrides, sch)
+
+
+def load(path, overrides=()) -> dict:
+    """Read a YAML config file (following ``include``, then ``overrides``) and resolve it."""
+    return resolve(load_raw(path, overrides))
+
+
+def _physical_memory() -> int | None:
+    import os
     try:
-        data = yaml.load(path.read_text(), Loader=YamlLoader) or {}
-    except yaml.YAMLError as exc:
-        raise ConfigError(f"config file {path} is not valid YAML: {exc}") from exc
-    if not isinstance(data, dict):
-        raise ConfigError(f"config file {path}: top level must be a mapping")
-    inc = data.pop("include", None)
-    if inc is not None:
-        if not isinstance(inc, str):
-            raise ConfigError(f"config field include = {inc!r} in {path}: must be a file name")
-        data = merge(load_raw(path.parent / inc, _seen + (path.resolve(),)), data)
-    return data
+        return os.sysconf("SC_PAGE_SIZE") * os.sysconf("SC_PHYS_PAGES")
+    except (ValueError, OSError, AttributeError):     # pragma: no cover
+        return None
 
 
-def load(path) -> dict:
-    """Read a YAML config file (following ``include``) and resolve it."""
-    return resolve(load_raw(path))
+def budget(cfg: dict, dt: float, n_particles: int, n_bonds: int) -> dict:
+    """Refuse a run whose step count or recorded output would be absurd, with the figures.
+
+    Returns {"n_steps", "bytes"}: the steps of ``time.t_end`` at ``dt`` and the bytes of
+    the history, energy and snapshot arrays the run keeps in memory.
+    """
+    import math
+    t_end = cfg["time"]["t_end"]
+    if not (math.isfinite(dt) and dt > 0):
+        raise ConfigError("time.dt", dt, "a positive finite step; the critical step of this assembly "
+                          "is not (check bonds.modulus, material.density and the stiffnesses)")
+    steps = t_end / dt
+    if steps > MAX_STEPS:
+        raise ConfigError("time.t_end", t_end, f"reachable in at most {MAX_STEPS:.3g} steps; at "
+                          f"dt = {dt:.4g} s it needs {steps:.4g} steps (check bonds.modulus, "
+                          "material.density, time.dt and time.t_end)")
+    n_out = t_end / cfg["output"]["interval"] + 1
+    n_reg = cfg["output"]["regions"]["n"] if cfg["output"]["regions"]["bands"] is None \
+        else len(cfg["output"]["regions"]["bands"])
+    need = 8.0 * (n_out * (2 * n_reg + 16) + len(cfg["output"]["snapshots"]) * 5 * n_particles
+                  + 64 * 7 * n_bonds)
+    mem = _physical_memory()
+    if mem is not None and need > MAX_BYTES_FRACTION * mem:
+        raise ConfigError("output.interval", cfg["output"]["interval"],
+                          f"coarse enough for the outputs to fit in memory: {n_out:.4g} samples and "
+                          f"{len(cfg['output']['snapshots'])} snapshots need {need / 1e9:.3g} GB, "
+                          f"more than half of the {mem / 1e9:.3g} GB of this machine")
+    return {"n_steps": int(math.ceil(steps - 1e-9)), "bytes": int(need)}

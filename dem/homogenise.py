@@ -27,7 +27,8 @@ import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 import xarray as xr
 
-from . import provenance
+from common import provenance
+
 from . import system as _sys
 
 STRAINS = ("exx", "eyy", "exy")

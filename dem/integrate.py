@@ -24,8 +24,9 @@ import math
 import numpy as np
 from numba import njit
 
+from common import history as _drive
+
 from . import contacts as _contacts
-from . import drive as _drive
 from . import kernels as _k
 
 # output energy slots (J per m depth)

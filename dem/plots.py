@@ -172,7 +172,7 @@ def _drive_history(ds, t):
     """The first driven set's prescribed vertical velocity at times t (from the run record)."""
     import json
 
-    from . import drive
+    from common import history as drive
     cfg = json.loads(ds.attrs["config_json"])
     if not cfg.get("drive"):
         return None

@@ -1,40 +1,28 @@
-"""Velocity-probe regions: horizontal bands, as the shaded areas of Trent's Fig. 2.
-
-Membership is Lagrangian: a particle belongs to a region if its *initial* centre
-lies in the band, so the probe follows the same material throughout a run.
-
-Default layout (the paper does not give its bounds): ``n`` bands of thickness
-``thickness`` (default 4 mm, about two particle layers) whose centres are evenly
-spaced from the bottom of the sample to its top. Band 1 therefore holds the driven
-bottom layer and band ``n`` touches the free surface.
-"""
+"""Probe regions of a disc assembly: the shared band layout (``common.regions``) applied
+to the initial disc centres, refusing a band that would record nothing."""
 from __future__ import annotations
 
 import numpy as np
 
-
-def default_bands(y_bottom: float, y_top: float, n: int = 6, thickness: float = 4e-3):
-    """Bands as an (n, 2) array of [y_lo, y_hi] in m; band 0 at the bottom."""
-    if n < 1:
-        raise ValueError(f"regions.n = {n!r}: must be an integer >= 1")
-    if not thickness > 0:
-        raise ValueError(f"regions.thickness = {thickness!r}: must be a positive length in m")
-    if not y_top > y_bottom:
-        raise ValueError(f"regions: y_top ({y_top}) must exceed y_bottom ({y_bottom})")
-    h = min(thickness, (y_top - y_bottom) / n)
-    if n == 1:
-        lo = np.array([y_bottom])
-    else:
-        lo = y_bottom + np.arange(n) * (y_top - y_bottom - h) / (n - 1)
-    return np.column_stack([lo, lo + h])
+from common import regions as _bands
+from common.errors import ConfigError
+from common.regions import default_bands, names  # noqa: F401  (the layout used by dem.simulate)
 
 
-def membership(y: np.ndarray, bands: np.ndarray) -> np.ndarray:
-    """(n_regions, N) boolean mask: particle centre y inside band [lo, hi]."""
-    y = np.asarray(y)
+def membership(y0: np.ndarray, bands: np.ndarray, field: str = "output.regions") -> np.ndarray:
+    """(n_regions, N) mask of the discs whose initial centre ``y0`` lies in each band.
+
+    A band holding no disc centre would give an all-NaN history, so it is a ConfigError:
+    "outside the sample" when it lies beyond every centre, else "holds no disc".
+    """
+    y0 = np.asarray(y0, dtype=float)
     bands = np.asarray(bands, dtype=float)
-    return (y[None, :] >= bands[:, :1]) & (y[None, :] <= bands[:, 1:])
-
-
-def names(n: int) -> list[str]:
-    return [f"region_{k + 1}" for k in range(n)]
+    members = _bands.membership(y0, bands)
+    for k in np.flatnonzero(~members.any(axis=1)):
+        lo, hi = (float(b) for b in bands[k])
+        span = f"disc centres span y = {y0.min():.6g} .. {y0.max():.6g} m"
+        where = "lies outside the sample" if (hi < y0.min() or lo > y0.max()) else "holds no disc centre"
+        raise ConfigError(f"{field}: region {k + 1} = [{lo:.6g}, {hi:.6g}] m {where} ({span}); "
+                          "every probe band must hold at least one disc centre: change "
+                          f"{field}.bands, or use fewer or thicker bands ({field}.n, {field}.thickness)")
+    return members

@@ -15,13 +15,17 @@ from dataclasses import dataclass, field
 import numpy as np
 import xarray as xr
 
+from common import history as _drive
+from common import provenance
+from common.errors import ConfigError
+
 from . import bonds as _bonds
-from . import drive as _drive
 from . import integrate as _int
 from . import kernels as _k
-from . import provenance, regions
+from . import regions
 from . import system as _sys
-from .config import ConfigError, resolve
+from .config import resolve
+from .drive import select
 
 COMPONENTS = ("vx", "vy", "omega")
 
@@ -104,23 +108,6 @@ def make_assembly(cfg: dict):
     if "path" not in c:
         raise ConfigError("config field assembly.csv.path: required when assembly.source = 'csv'")
     return _asm.read_csv(c["path"], width=c.get("width"))
-
-
-def select(sel: dict, pos: np.ndarray, name: str) -> np.ndarray:
-    n = pos.shape[0]
-    if "ids" in sel:
-        ids = np.asarray(sel["ids"], dtype=np.int64)
-        if ids.size and ids.max() >= n:
-            raise ConfigError(f"config field drive[{name}].select.ids: index {ids.max()} >= N = {n}")
-        return np.unique(ids)
-    if "lowest" in sel:
-        k = sel["lowest"]
-        if k > n:
-            raise ConfigError(f"config field drive[{name}].select.lowest = {k}: more than N = {n} discs")
-        return np.sort(np.lexsort((pos[:, 0], pos[:, 1]))[:k])
-    if "y_below" in sel:
-        return np.flatnonzero(pos[:, 1] < sel["y_below"])
-    raise ConfigError(f"config field drive[{name}].select: give one of lowest, ids, y_below")
 
 
 def damping_coefficients(d: dict):

@@ -19,8 +19,10 @@ from pathlib import Path
 import numpy as np
 from scipy.optimize import brentq
 
+from common.config import merge
+
 from . import wavespeed
-from .config import merge, resolve
+from .config import resolve
 
 PAPER_CSV = Path(__file__).resolve().parent.parent / "config" / "paper_results.csv"
 RHO_EQ3 = 2400.0           # kg/m^3, the paper's Eq. 3 density

@@ -7,8 +7,9 @@ import numpy as np
 import pytest
 import yaml
 
-from dem import io as dio
-from dem.config import ConfigError, load, resolve
+from common import io as dio
+from common.errors import ConfigError
+from dem.config import load, resolve
 
 HEX = {"assembly": {"source": "hex", "hex": {"nx": 6, "ny": 8, "radius": 1.0e-3, "gap": 1.0e-4}},
        "bonds": {"cutoff_gap": 2.0e-4},
@@ -93,7 +94,7 @@ def test_interrupted_write_leaves_nothing(tmp_path, monkeypatch):
 def test_python_api_config_errors():
     with pytest.raises(ConfigError, match="bonds.poisson"):
         resolve({"bonds": {"poisson": 0.5}})
-    with pytest.raises(ConfigError, match="drive.0.select"):
+    with pytest.raises(ConfigError, match=r"drive\[0\]\.select"):
         resolve({"drive": [{"select": {"lowest": 0}}]})
 
 

@@ -5,8 +5,8 @@ from scipy.integrate import quad
 
 from continuum import elastic, forms, mesh, solver
 from continuum.drive import displacement
-from continuum.errors import ConfigError
-from dem.drive import pulse, table
+from common.errors import ConfigError
+from common.history import pulse, table
 
 LAM, MU = elastic.lame_from_E_nu(20e9, 0.18)
 RHO = 2400.0

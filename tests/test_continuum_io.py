@@ -10,7 +10,7 @@ import pytest
 import xarray as xr
 
 from continuum import config
-from continuum.errors import ConfigError
+from common.errors import ConfigError
 from continuum.run import run, setup
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -186,8 +186,7 @@ def test_failed_run_leaves_no_output(tmp_path, monkeypatch):
         run(SMALL, out=out, progress=interrupted)
     assert list(tmp_path.iterdir()) == []
 
-    def broken_write(self, path, *a, **k):
-        Path(path).write_bytes(b"partial")
+    def broken_write(self, *a, **k):          # serialisation fails (the netCDF is made in memory)
         raise OSError("disk full")
 
     monkeypatch.setattr(xr.Dataset, "to_netcdf", broken_write)

@@ -5,7 +5,7 @@ from scipy.optimize import minimize_scalar
 
 from continuum import verify
 from continuum.run import run, setup, simulate, to_dataset
-from dem.wavespeed import dalembert_fixed_free
+from common.exact import dalembert_fixed_free
 
 MATERIAL = {"rho": 2400.0, "E": 20e9, "nu": 0.18}     # Eq. 3 speed 3008 m/s
 

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from dem import integrate, simulate
-from dem.config import ConfigError
+from common.errors import ConfigError
 from tests.helpers import (R, RHO, asm, brute_pairs, free_config, period_from_zero_crossings,
                            trajectory)
 

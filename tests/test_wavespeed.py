@@ -74,7 +74,7 @@ def test_dalembert_free_end_zero_gradient_and_modal_antiperiodicity():
 
 
 def test_dalembert_accepts_drive_history():
-    from dem.drive import pulse
+    from common.history import pulse
     a = ws.dalembert_fixed_free(T, DEM_HEIGHTS, 1460.0, L, pulse((0.0, V0), TAU))
     b = ws.dalembert_fixed_free(T, DEM_HEIGHTS, 1460.0, L, square())
     np.testing.assert_allclose(a, b, rtol=0, atol=1e-12)

@@ -40,7 +40,7 @@ def test_tiny_study_end_to_end(tmp_path):
     r = _snakemake("--configfile", str(p))
     assert r.returncode == 0, r.stderr[-4000:]
     res = tmp_path / "results"
-    from dem.io import read_netcdf
+    from common.io import read_netcdf
     paper = read_netcdf(res / "paper" / "paper.nc")
     assert set(paper.dims) >= {"calibration", "figure", "seed", "estimator"}
     for v in list(paper.data_vars) + list(paper.coords):

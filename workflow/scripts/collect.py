@@ -3,7 +3,7 @@ import itertools
 import sys
 
 from dem import study
-from dem.io import write_netcdf
+from common.io import write_netcdf
 
 sys.stdout = sys.stderr = open(snakemake.log[0], "w")
 p = snakemake.params

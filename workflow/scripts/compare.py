@@ -6,7 +6,7 @@ from pathlib import Path
 
 from continuum.compare import compare, plot_overlay
 from dem import plots
-from dem.io import read_netcdf
+from common.io import read_netcdf
 
 sys.stdout = sys.stderr = open(snakemake.log[0], "w")
 fig = int(snakemake.wildcards.fig)

@@ -4,7 +4,7 @@ import sys
 
 from dem import study
 from dem.config import load_raw
-from dem.io import write_netcdf
+from common.io import write_netcdf
 
 sys.stdout = sys.stderr = open(snakemake.log[0], "w")
 w = snakemake.wildcards

@@ -3,7 +3,7 @@ import sys
 from pathlib import Path
 
 from dem import plots
-from dem.io import read_netcdf
+from common.io import read_netcdf
 
 sys.stdout = sys.stderr = open(snakemake.log[0], "w")
 fig = plots.plot_energy(read_netcdf(snakemake.input[0]), title="Fig. 9: energy terms (Fig. 8 run)")

@@ -3,7 +3,7 @@ import sys
 
 from continuum.compare import fem_config
 from continuum.run import run
-from dem.io import read_netcdf
+from common.io import read_netcdf
 
 sys.stdout = sys.stderr = open(snakemake.log[0], "w")
 runs = [read_netcdf(p) for p in snakemake.input.runs]

@@ -5,7 +5,7 @@ import sys
 import xarray as xr
 
 from dem.homogenise import homogenise_config
-from dem.io import read_netcdf, write_netcdf
+from common.io import read_netcdf, write_netcdf
 
 sys.stdout = sys.stderr = open(snakemake.log[0], "w")
 per_seed = [homogenise_config(json.loads(read_netcdf(p).attrs["config_json"]))

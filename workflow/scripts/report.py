@@ -4,7 +4,7 @@ import sys
 from pathlib import Path
 
 from dem import study
-from dem.io import read_netcdf
+from common.io import read_netcdf
 
 sys.stdout = sys.stderr = open(snakemake.log[0], "w")
 res = Path(snakemake.output[0]).parent

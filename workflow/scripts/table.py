@@ -2,7 +2,7 @@
 import sys
 
 from dem import study
-from dem.io import read_netcdf
+from common.io import read_netcdf
 
 sys.stdout = sys.stderr = open(snakemake.log[0], "w")
 rows = study.table_rows(read_netcdf(snakemake.input[0]))

@@ -4,7 +4,7 @@ import sys
 import xarray as xr
 
 from dem import study
-from dem.io import read_netcdf, write_netcdf
+from common.io import read_netcdf, write_netcdf
 
 sys.stdout = sys.stderr = open(snakemake.log[0], "w")
 per_seed = [study.speed_dataset(read_netcdf(p)) for p in snakemake.input.runs]

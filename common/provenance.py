@@ -5,9 +5,9 @@ import functools
 import json
 import os
 import subprocess
+from importlib import metadata
 from pathlib import Path
 
-from . import __version__
 
 
 @functools.lru_cache(maxsize=1)
@@ -18,6 +18,10 @@ def code_version() -> str:
     runs do not contend for its lock), with a timeout, and computed once per process.
     Used for the ``code_version`` attribute of both the DEM and the continuum outputs.
     """
+    try:
+        version = metadata.version("bondwave")
+    except metadata.PackageNotFoundError:      # pragma: no cover - run from an unpacked tree
+        version = "unknown"
     root = Path(__file__).resolve().parent.parent
     env = dict(os.environ, GIT_OPTIONAL_LOCKS="0")
     try:
@@ -26,7 +30,7 @@ def code_version() -> str:
         rev = out.stdout.strip() if out.returncode == 0 else ""
     except (OSError, subprocess.SubprocessError):
         rev = ""
-    return f"bondwave {__version__}" + (f" ({rev})" if rev else "")
+    return f"bondwave {version}" + (f" ({rev})" if rev else "")
 
 
 def flatten(cfg: dict, prefix: str = "") -> dict:

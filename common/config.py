@@ -1,0 +1,401 @@
+"""Configs: YAML reading, schema defaults and validation, dotted overrides.
+
+One philosophy for the DEM, FEM and workflow configs:
+
+* the JSON schema is the single source of every default (``default``) and of every
+  field's meaning (``description``); :func:`fill_defaults` builds the resolved config
+  from it and :func:`markdown_table` documents it;
+* :func:`load_file` reads YAML 1.2-style numbers (``1e-5`` is a float), refuses duplicate
+  mapping keys, follows ``include: other.yaml`` (this file's values win) and resolves a
+  relative path in a field marked ``"format": "path"`` against the folder of the file
+  that holds it;
+* :func:`validate` refuses NaN/inf and anything the schema forbids with one
+  :class:`~common.errors.ConfigError` naming the field, the value and what is allowed;
+* :func:`parse_override` / :func:`set_dotted` apply ``--set bonds.alpha=0.5`` (the value
+  read as YAML) after checking the dotted path against the schema.
+"""
+from __future__ import annotations
+
+import copy
+import math
+import re
+from pathlib import Path
+
+import jsonschema
+import yaml
+
+from .errors import ConfigError
+
+__all__ = ["ConfigError", "YamlLoader", "load_yaml", "load_file", "merge", "fill_defaults",
+           "defaults", "validate", "check_finite", "field_path", "sub_schema", "parse_override",
+           "set_dotted", "apply_overrides", "markdown_table"]
+
+
+# --------------------------------------------------------------------------- YAML
+class _DuplicateKey(yaml.MarkedYAMLError):
+    pass
+
+
+class YamlLoader(yaml.SafeLoader):
+    """SafeLoader with YAML-1.2 floats (``35e-3``, ``1e5``, ``-.5``) and no duplicate keys.
+
+    PyYAML follows YAML 1.1, where a float needs a dot (``1e-5`` would be a string), and
+    lets the last of two equal keys win silently; here a repeated key is an error.
+    """
+
+    def construct_mapping(self, node, deep=False):
+        seen = {}
+        for key_node, _ in node.value:
+            if key_node.tag == "tag:yaml.org,2002:merge":
+                continue
+            key = self.construct_object(key_node, deep=True)
+            try:
+                hash(key)
+            except TypeError:
+                continue            # SafeLoader reports unhashable keys itself
+            if key in seen:
+                raise _DuplicateKey("while reading a mapping", node.start_mark,
+                                    f"duplicate key {key!r} (first on line {seen[key] + 1})",
+                                    key_node.start_mark)
+            seen[key] = key_node.start_mark.line
+        return super().construct_mapping(node, deep)
+
+
+YamlLoader.add_implicit_resolver(
+    "tag:yaml.org,2002:float",
+    re.compile(r"""^(?:[-+]?(?:[0-9][0-9_]*)(?:\.[0-9_]*)?(?:[eE][-+]?[0-9]+)
+                 |[-+]?(?:[0-9][0-9_]*)\.[0-9_]*
+                 |[-+]?\.[0-9_]+(?:[eE][-+]?[0-9]+)?
+                 |[-+]?\.(?:inf|Inf|INF)
+                 |\.(?:nan|NaN|NAN))$""", re.X),
+    list("-+0123456789."))
+
+
+def load_yaml(text: str, source: str = "<config>"):
+    """Parse YAML text with :class:`YamlLoader`; a syntax error or duplicate key is a
+    ConfigError naming ``source`` and the line."""
+    try:
+        return yaml.load(text, Loader=YamlLoader)
+    except yaml.YAMLError as exc:
+        where = ""
+        mark = getattr(exc, "problem_mark", None)
+        if mark is not None:
+            where = f", line {mark.line + 1} column {mark.column + 1}"
+        what = getattr(exc, "problem", None) or str(exc).splitlines()[0]
+        raise ConfigError(f"config file {source}{where}: not valid YAML ({what}); "
+                          "fix the file (keys must be unique, brackets closed)") from None
+
+
+def merge(base: dict, over: dict) -> dict:
+    """Deep merge: mappings merge key by key, anything else in ``over`` replaces."""
+    out = copy.deepcopy(base)
+    for key, val in (over or {}).items():
+        if isinstance(val, dict) and isinstance(out.get(key), dict):
+            out[key] = merge(out[key], val)
+        else:
+            out[key] = copy.deepcopy(val)
+    return out
+
+
+def _read_text(path: Path) -> str:
+    if not path.exists():
+        raise ConfigError(f"config file {path} does not exist")
+    if path.is_dir():
+        raise ConfigError(f"config file {path} is a directory; give a YAML file")
+    try:
+        return path.read_bytes().decode("utf-8-sig")
+    except UnicodeDecodeError as exc:
+        raise ConfigError(f"config file {path}: byte {exc.start} is not UTF-8 text; "
+                          "a config must be a UTF-8 YAML file") from None
+    except OSError as exc:
+        raise ConfigError(f"config file {path}: cannot be read ({exc.strerror})") from None
+
+
+def _resolve_paths(node, sch: dict, root: dict, folder: Path):
+    """Make relative strings of ``"format": "path"`` fields relative to ``folder``."""
+    sch = _deref(sch, root)
+    if isinstance(node, dict):
+        props = sch.get("properties", {})
+        for key, val in node.items():
+            sub = _deref(props.get(key, {}), root)
+            if isinstance(val, str) and sub.get("format") == "path":
+                p = Path(val).expanduser()
+                node[key] = str(p if p.is_absolute() else (folder / p))
+            elif isinstance(val, (dict, list)):
+                _resolve_paths(val, sub, root, folder)
+    elif isinstance(node, list) and isinstance(sch.get("items"), dict):
+        for item in node:
+            _resolve_paths(item, sch["items"], root, folder)
+
+
+def load_file(path, schema: dict | None = None, _seen=()) -> dict:
+    """Read a YAML config file: a mapping, following ``include`` (string or list, relative
+    to this file; the including file's values win) and, given the ``schema``, making the
+    relative paths of ``format: path`` fields relative to the file's folder. Not validated.
+
+    An empty file is refused (it would silently mean "all defaults"; write ``{}`` for that).
+    """
+    path = Path(path)
+    key = path.resolve()
+    if key in _seen:
+        chain = " -> ".join(str(p) for p in _seen + (key,))
+        raise ConfigError(f"config file {path}: include loop ({chain})")
+    data = load_yaml(_read_text(path), str(path))
+    if data is None:
+        raise ConfigError(f"config file {path} is empty; write the settings to change "
+                          "(or {} to accept every default)")
+    if not isinstance(data, dict):
+        raise ConfigError(f"config file {path}: the top level must be a mapping of sections, "
+                          f"not a {type(data).__name__}")
+    if schema is not None:
+        _resolve_paths(data, schema, schema, path.parent)
+    inc = data.pop("include", None)
+    if inc is None:
+        return data
+    names = [inc] if isinstance(inc, str) else inc
+    if not (isinstance(names, list) and names and all(isinstance(n, str) for n in names)):
+        raise ConfigError(f"config file {path}: include = {inc!r}: must be a file name or a list "
+                          "of file names (relative to this file)")
+    base: dict = {}
+    for name in names:
+        base = merge(base, load_file(path.parent / name, schema, _seen + (key,)))
+    return merge(base, data)
+
+
+# --------------------------------------------------------------------------- schema
+def _deref(sch, root: dict) -> dict:
+    """Follow a local ``$ref`` (``#/definitions/x`` or ``#/$defs/x``); siblings win."""
+    if not isinstance(sch, dict):
+        return {}
+    while "$ref" in sch:
+        ref = sch["$ref"]
+        if not ref.startswith("#/"):
+            break
+        target = root
+        for part in ref[2:].split("/"):
+            target = target[part]
+        sch = {**target, **{k: v for k, v in sch.items() if k != "$ref"}}
+    return sch
+
+
+def field_path(parts) -> str:
+    """``["drive", 0, "select"]`` -> ``drive[0].select``."""
+    out = ""
+    for p in parts:
+        out += f"[{p}]" if isinstance(p, int) else (f".{p}" if out else str(p))
+    return out or "<config>"
+
+
+def sub_schema(sch: dict, parts, root: dict | None = None) -> dict:
+    """The schema of the field at ``parts`` (``{}`` where the schema says nothing)."""
+    root = sch if root is None else root
+    sch = _deref(sch, root)
+    for p in parts:
+        if isinstance(p, int):
+            sch = _deref(sch.get("items", {}), root)
+        else:
+            sch = _deref(sch.get("properties", {}).get(p, {}), root)
+    return sch
+
+
+def fill_defaults(node, sch: dict, root: dict | None = None):
+    """Fill every absent field that has a schema ``default`` (in place), recursing into
+    mappings and the items of lists. Returns ``node``."""
+    root = sch if root is None else root
+    sch = _deref(sch, root)
+    if isinstance(node, dict):
+        for key, sub in sch.get("properties", {}).items():
+            sub = _deref(sub, root)
+            if key not in node and "default" in sub:
+                node[key] = copy.deepcopy(sub["default"])
+            if isinstance(node.get(key), (dict, list)):
+                fill_defaults(node[key], sub, root)
+    elif isinstance(node, list) and isinstance(sch.get("items"), dict):
+        for item in node:
+            if isinstance(item, (dict, list)):
+                fill_defaults(item, sch["items"], root)
+    return node
+
+
+def defaults(sch: dict) -> dict:
+    """Every defaulted field of a schema."""
+    return fill_defaults({}, sch)
+
+
+def check_finite(node, parts=()):
+    """NaN and inf pass every schema bound (comparisons are false), so refuse them first."""
+    if isinstance(node, dict):
+        for k, v in node.items():
+            check_finite(v, parts + (k,))
+    elif isinstance(node, (list, tuple)):
+        for i, v in enumerate(node):
+            check_finite(v, parts + (i,))
+    elif isinstance(node, float) and not math.isfinite(node):
+        raise ConfigError(field_path(parts), node, "a finite number (NaN and inf are not values)")
+
+
+def _describe(err: jsonschema.ValidationError, root: dict) -> ConfigError:
+    parts = list(err.absolute_path)
+    v, val = err.validator, err.validator_value
+    if v == "additionalProperties":
+        allowed = sorted(err.schema.get("properties", {}))
+        extra = sorted(set(err.instance) - set(allowed), key=str)
+        return ConfigError(field_path(parts + [extra[0]]), err.instance[extra[0]],
+                           f"absent: unknown field; allowed fields here are {allowed}")
+    if v == "required":
+        missing = [k for k in val if k not in err.instance][0]
+        desc = sub_schema(root, parts + [missing]).get("description", "given")
+        return ConfigError(field_path(parts + [missing]), None, f"given (required): {desc}")
+    desc = err.schema.get("description") if isinstance(err.schema, dict) else None
+    desc = desc or sub_schema(root, parts).get("description")
+    why = {
+        "type": f"of JSON type {val}",
+        "exclusiveMinimum": f"> {val}",
+        "minimum": f">= {val}",
+        "exclusiveMaximum": f"< {val}",
+        "maximum": f"<= {val}",
+        "enum": f"one of {val}",
+        "const": f"{val!r}",
+        "minItems": f"a list of at least {val} items",
+        "maxItems": f"a list of at most {val} items",
+        "minProperties": f"a mapping of at least {val} keys",
+        "maxProperties": f"a mapping of at most {val} keys",
+        "uniqueItems": "a list without repeated items",
+    }.get(v, err.message)
+    return ConfigError(field_path(parts), err.instance, why + (f" ({desc})" if desc else ""))
+
+
+def validate(cfg, sch: dict):
+    """Refuse non-finite numbers, then anything ``sch`` forbids (the deepest error, which
+    is the most specific one). Returns ``cfg``."""
+    if not isinstance(cfg, dict):
+        raise ConfigError("<config>", type(cfg).__name__,
+                          f"a mapping of sections ({sch.get('title', 'see the schema')})")
+    check_finite(cfg)
+    errors = list(jsonschema.Draft202012Validator(sch).iter_errors(cfg))
+    if errors:
+        best = max(errors, key=lambda e: (len(e.absolute_path), e.validator != "additionalProperties"))
+        raise _describe(best, sch) from None
+    return cfg
+
+
+# --------------------------------------------------------------------------- overrides
+def _split(path: str) -> list:
+    """``drive[0].select.y_below`` or ``drive.0.select.y_below`` -> ['drive', 0, 'select', 'y_below']."""
+    parts = []
+    for tok in re.split(r"\.|(?=\[)", path):
+        if not tok:
+            raise ConfigError(f"override path {path!r}: empty component; write e.g. bonds.alpha")
+        m = re.fullmatch(r"\[(\d+)\]", tok)
+        parts.append(int(m.group(1)) if m else (int(tok) if tok.isdigit() else tok))
+    return parts
+
+
+def parse_override(text: str):
+    """``"bonds.alpha=0.5"`` -> ``("bonds.alpha", 0.5)``; the value is read as YAML, so
+    ``seeds=[0, 1, 2]`` gives a list of integers and ``dt=null`` gives None."""
+    if not isinstance(text, str) or "=" not in text:
+        raise ConfigError(f"override {text!r}: must be dotted.path=value, e.g. bonds.alpha=0.5")
+    path, _, raw = text.partition("=")
+    path = path.strip()
+    if not path:
+        raise ConfigError(f"override {text!r}: the dotted path before '=' is empty")
+    return path, load_yaml(raw, f"override {path}")
+
+
+def set_dotted(cfg: dict, path: str, value, sch: dict | None = None) -> dict:
+    """Set ``cfg[a][b]... = value`` for ``path = "a.b..."`` (in place; returns ``cfg``).
+
+    With ``sch`` each component must be a field the schema defines (an unknown one is a
+    ConfigError listing the allowed keys); list items are addressed by index
+    (``drive.0.select.y_below``). Missing mappings on the way are created.
+    """
+    parts = _split(path)
+    node = cfg
+    here = sch
+    for depth, key in enumerate(parts):
+        if sch is not None:
+            s = _deref(here, sch)
+            if isinstance(key, int):
+                if "items" not in s:
+                    raise ConfigError(f"override {path}: {field_path(parts[:depth]) or '<config>'} "
+                                      "is not a list; no index allowed there")
+                here = s["items"]
+            else:
+                props = s.get("properties")
+                if props is None or key not in props:
+                    allowed = sorted(props or {})
+                    raise ConfigError(f"override {path}: unknown field {key!r} in "
+                                      f"{field_path(parts[:depth]) or 'the top level'}; allowed "
+                                      f"keys there are {allowed}")
+                here = props[key]
+        last = depth == len(parts) - 1
+        if isinstance(key, int):
+            if not isinstance(node, list) or key >= len(node):
+                n = len(node) if isinstance(node, list) else 0
+                raise ConfigError(f"override {path}: index {key} but {field_path(parts[:depth])} "
+                                  f"has {n} item(s) in this config")
+        elif not isinstance(node, dict):
+            raise ConfigError(f"override {path}: {field_path(parts[:depth])} is not a mapping")
+        if last:
+            node[key] = value
+        else:
+            if not isinstance(key, int) and not isinstance(node.get(key), (dict, list)):
+                node[key] = {}
+            node = node[key]
+    return cfg
+
+
+def apply_overrides(cfg: dict, overrides, sch: dict | None = None) -> dict:
+    """Apply ``["a.b=1", ...]`` (CLI ``--set``) to a copy of ``cfg``."""
+    cfg = copy.deepcopy(cfg)
+    for text in overrides or ():
+        path, value = parse_override(text)
+        set_dotted(cfg, path, value, sch)
+    return cfg
+
+
+# --------------------------------------------------------------------------- documentation
+def _allowed(s: dict) -> str:
+    if "enum" in s:
+        return " \\| ".join(f"`{e}`" for e in s["enum"])
+    t = s.get("type", "")
+    t = "/".join(t) if isinstance(t, list) else t
+    bounds = []
+    for k, sym in (("exclusiveMinimum", ">"), ("minimum", "≥"), ("exclusiveMaximum", "<"),
+                   ("maximum", "≤")):
+        if k in s:
+            bounds.append(f"{sym} {s[k]:g}" if isinstance(s[k], (int, float)) else f"{sym} {s[k]}")
+    return (t + (" " + ", ".join(bounds) if bounds else "")).strip()
+
+
+def _fmt_default(s: dict) -> str:
+    if "default" not in s:
+        return "—"
+    d = s["default"]
+    if isinstance(d, (dict, list)) and d and any(isinstance(x, dict) for x in (d if isinstance(d, list) else [d])):
+        return "see below" if isinstance(d, dict) else "see description"
+    return f"`{yaml.safe_dump(d, default_flow_style=True, width=1000).strip().removesuffix('...').strip()}`"
+
+
+def markdown_table(sch: dict) -> str:
+    """A ``| key | allowed | default | meaning |`` table of every leaf field of ``sch``."""
+    rows = ["| key | allowed | default | meaning |", "|---|---|---|---|"]
+
+    def walk(s, prefix):
+        s = _deref(s, sch)
+        props = s.get("properties")
+        if props and s.get("type", "object") == "object":
+            for key, sub in props.items():
+                walk(sub, f"{prefix}.{key}" if prefix else key)
+            return
+        items = _deref(s.get("items", {}), sch)
+        if s.get("type") == "array" and items.get("properties"):
+            rows.append(f"| `{prefix}` | list | {_fmt_default(s)} | {s.get('description', '')} |")
+            for key, sub in items["properties"].items():
+                walk(sub, f"{prefix}[].{key}")
+            return
+        rows.append(f"| `{prefix}` | {_allowed(s)} | {_fmt_default(s)} | {s.get('description', '')} |")
+
+    walk(sch, "")
+    return "\n".join(rows) + "\n"

@@ -3,9 +3,15 @@
 #            tables, figures and report; DEM -> effective moduli -> FEM run -> comparison.
 from snakemake.utils import min_version, validate
 
+from common.config import with_includes
+
 min_version("8.0")
 
 configfile: "config/config.yaml"
+# include: in a workflow config (common.config: the same rule as the DEM and FEM configs)
+_cfg = with_includes(config, workflow.configfiles)
+config.clear()
+config.update(_cfg)
 validate(config, "workflow/schemas/config.schema.yaml")
 
 include: "workflow/rules/common.smk"

@@ -16,8 +16,10 @@ from __future__ import annotations
 import signal
 import sys
 import traceback
+import warnings
 
 from .errors import NamedError
+from .warn import InputWarning
 
 EXIT_FAILED, EXIT_REFUSED, EXIT_BUG, EXIT_INT, EXIT_TERM = 1, 2, 3, 130, 143
 
@@ -51,8 +53,17 @@ def guard(fn, prog: str, failures=()) -> int:
             saved[sig] = signal.signal(sig, handler)
         except ValueError:          # not the main thread: keep the process's handlers
             pass
+    def show(message, category, filename, lineno, file=None, line=None):
+        if issubclass(category, InputWarning):
+            print(f"{prog}: warning: {message}", file=sys.stderr)
+        else:
+            print(warnings.formatwarning(message, category, filename, lineno, line),
+                  file=sys.stderr, end="")
     try:
-        return _guarded(fn, prog, failures)
+        with warnings.catch_warnings():
+            warnings.simplefilter("always", InputWarning)
+            warnings.showwarning = show
+            return _guarded(fn, prog, failures)
     finally:
         for sig, handler in saved.items():
             signal.signal(sig, handler)

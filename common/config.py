@@ -234,6 +234,13 @@ def check_finite(node, parts=()):
         raise ConfigError(field_path(parts), node, "a finite number (NaN and inf are not values)")
 
 
+def _num(v):
+    """1e13 rather than 10000000000000.0 (when that is exact)."""
+    if isinstance(v, float) and float(f"{v:g}") == v:
+        return f"{v:g}"
+    return v
+
+
 def _describe(err: jsonschema.ValidationError, root: dict) -> ConfigError:
     parts = list(err.absolute_path)
     v, val = err.validator, err.validator_value
@@ -248,12 +255,13 @@ def _describe(err: jsonschema.ValidationError, root: dict) -> ConfigError:
         return ConfigError(field_path(parts + [missing]), None, f"given (required): {desc}")
     desc = err.schema.get("description") if isinstance(err.schema, dict) else None
     desc = desc or sub_schema(root, parts).get("description")
+    num = _num(val)
     why = {
         "type": f"of JSON type {val}",
-        "exclusiveMinimum": f"> {val}",
-        "minimum": f">= {val}",
-        "exclusiveMaximum": f"< {val}",
-        "maximum": f"<= {val}",
+        "exclusiveMinimum": f"> {num}",
+        "minimum": f">= {num}",
+        "exclusiveMaximum": f"< {num}",
+        "maximum": f"<= {num}",
         "enum": f"one of {val}",
         "const": f"{val!r}",
         "minItems": f"a list of at least {val} items",
@@ -375,6 +383,10 @@ def _fmt_default(s: dict) -> str:
     d = s["default"]
     if isinstance(d, (dict, list)) and d and any(isinstance(x, dict) for x in (d if isinstance(d, list) else [d])):
         return "see below" if isinstance(d, dict) else "see description"
+    if isinstance(d, float):
+        return f"`{d:g}`"
+    if isinstance(d, list) and all(isinstance(x, float) for x in d):
+        return "`[" + ", ".join(f"{x:g}" for x in d) + "]`"
     return f"`{yaml.safe_dump(d, default_flow_style=True, width=1000).strip().removesuffix('...').strip()}`"
 
 
@@ -399,3 +411,21 @@ def markdown_table(sch: dict) -> str:
 
     walk(sch, "")
     return "\n".join(rows) + "\n"
+
+
+# --------------------------------------------------------------------------- workflow
+def with_includes(config: dict, configfiles, schema: dict | None = None) -> dict:
+    """A Snakemake ``config`` with the ``include:`` of its config files applied.
+
+    Snakemake reads the config files itself and ignores ``include``; this merges, under
+    ``config`` (which already holds the files' own values and any ``--config``), what each
+    file includes, relative to that file. Returns a new mapping without ``include``.
+    """
+    base: dict = {}
+    for f in configfiles or ():
+        p = Path(f)
+        raw = load_yaml(_read_text(p), str(p))
+        if isinstance(raw, dict) and "include" in raw:
+            base = merge(base, load_file(p, schema))
+    out = merge(base, {k: v for k, v in config.items() if k != "include"})
+    return out

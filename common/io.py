@@ -40,8 +40,13 @@ def check_target(path, overwrite=False) -> Path:
     folder = path.parent
     if not folder.is_dir():
         raise OutputError(f"output {path}: folder {folder} does not exist; create it first")
-    if not os.access(folder, os.W_OK | os.X_OK):
-        raise OutputError(f"output {path}: folder {folder} is not writable; choose another -o")
+    try:                                 # the real test (root ignores permission bits; a
+        fd, probe = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".probe", dir=folder)
+    except OSError as exc:               # read-only mount refuses even root)
+        raise OutputError(f"output {path}: folder {folder} is not writable ({exc.strerror}); "
+                          "choose another -o") from None
+    os.close(fd)
+    os.unlink(probe)
     return path
 
 

@@ -8,6 +8,8 @@ import subprocess
 from importlib import metadata
 from pathlib import Path
 
+from . import warn
+
 
 
 @functools.lru_cache(maxsize=1)
@@ -53,9 +55,13 @@ def flatten(cfg: dict, prefix: str = "") -> dict:
 
 
 def attrs(cfg: dict, **extra) -> dict:
-    """Global attributes: the full config as JSON, flattened copies and the code version."""
+    """Global attributes: the full config as JSON, flattened copies, the code version and
+    the input warnings of this run (``warnings``, a JSON list; absent when there are none)."""
     out = {"config_json": json.dumps(cfg, sort_keys=True), "code_version": code_version(),
            "units_convention": "SI; 2D quantities are per unit out-of-plane depth (1 m)"}
     out.update({f"param.{k}": v for k, v in flatten(cfg).items()})
     out.update(extra)
+    pending = warn.drain()
+    if pending:
+        out["warnings"] = json.dumps(pending)
     return out

@@ -15,6 +15,7 @@ from functools import lru_cache
 from importlib import resources
 
 from common import config as _c
+from common import warn
 from common.errors import ConfigError
 
 __all__ = ["ConfigError", "schema", "defaults", "resolve", "load_raw", "load", "budget"]
@@ -97,6 +98,7 @@ def resolve(cfg: dict | None = None) -> dict:
     """Defaults + user values, validated. The result is the full parameter record."""
     if cfg is not None and not isinstance(cfg, dict):
         raise ConfigError("<config>", type(cfg).__name__, "a mapping of sections (dem/schemas/run.json)")
+    warn.reset()                      # a run records only the warnings of its own set-up
     sch = schema()
     user = _normalise(copy.deepcopy(cfg or {}))
     user.pop("include", None)

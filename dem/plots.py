@@ -1,7 +1,7 @@
 """Figures of assemblies in the style of Trent (1989), Figs. 2-3.
 
 Discs are outlined, bonds are straight lines between centres, the six velocity
-probe regions (:func:`dem.regions.default_bands` over the sample height, as the
+probe regions (:func:`common.regions.default_bands` over the sample height, as the
 simulation uses them) are shaded and numbered 1..6 from the bottom, and a header
 reads "N BALLS, C CONTACTS, B BONDS" (contacts = touching or overlapping pairs).
 Axes are in mm. The default size suits a journal column (3.5 in wide).
@@ -22,7 +22,8 @@ from matplotlib.collections import LineCollection, PatchCollection
 from matplotlib.figure import Figure
 from matplotlib.patches import Circle, Rectangle
 
-from . import regions
+from common import regions
+
 from .assembly import Assembly, branch_vector, crosses_boundary, find_pairs
 
 MM = 1e3          # plotted unit: mm

@@ -247,7 +247,7 @@ def collect(files: dict, cals, figs, seeds) -> "xr.Dataset":
     import xarray as xr
 
     from continuum.elastic import eq3_speed
-    from .io import read_netcdf
+    from common.io import read_netcdf
     figs = [int(f) for f in figs]
     parts = {(c, int(f)): read_netcdf(p).sel(seed=list(seeds)) for (c, f), p in files.items()}
     rows = [xr.concat([parts[(c, f)] for f in figs], dim="figure") for c in cals]

@@ -38,4 +38,8 @@ properties:
     properties:
       enabled: {type: boolean}
       mesh_size: {type: number, exclusiveMinimum: 0}
+  include:
+    type: [string, array]
+    items: {type: string}
+    description: config file(s) to start from, relative to this file (this file's values win)
 required: [results, seeds, estimator, figures, calibrations, paper_configs]

@@ -11,7 +11,7 @@ import json
 import sys
 import time
 
-from common.cli import Interrupted, guard
+from common.cli import EXIT_INT, Interrupted, guard
 
 
 def _parser() -> argparse.ArgumentParser:
@@ -76,9 +76,9 @@ def _main(args) -> int:
     progress = _Progress(quiet=args.quiet)
     try:
         ds = run(cfg, out=args.output, overwrite=args.force, progress=progress)
-    except KeyboardInterrupt:
+    except (KeyboardInterrupt, Interrupted) as exc:
         where = f"at step {progress.n} of {progress.n_steps}" if progress.n_steps else "before the run"
-        raise Interrupted(where) from None
+        raise Interrupted(where, getattr(exc, "status", EXIT_INT)) from None
     if not args.quiet:
         a = ds.attrs
         print(f"continuum: wrote {args.output} ({a['numerics.n_dofs']} DOFs, {a['numerics.n_steps']} "

@@ -7,23 +7,25 @@ import json
 import sys
 from pathlib import Path
 
-from common.cli import Interrupted, guard
+from common.cli import EXIT_INT, Interrupted, guard
 from common.errors import ConfigError
 from common.io import check_target, write_netcdf
 
-from .config import budget, load, schema
+from .config import budget, check_extent, load, schema
 
 
 def _assembly(cfg):
     """The config's assembly; a generator's refusal (ValueError) is the config's fault."""
     from .simulate import make_assembly
     try:
-        return make_assembly(cfg)
+        asm = make_assembly(cfg)
     except ConfigError:
         raise
     except ValueError as exc:
         src = cfg["assembly"]["source"]
         raise ConfigError(f"assembly.{src} = {cfg['assembly'].get(src)!r}: {exc}") from None
+    check_extent(cfg, asm.pos, asm.radius, asm.width)
+    return asm
 
 
 def _run(args) -> int:
@@ -36,10 +38,13 @@ def _run(args) -> int:
     plan = budget(model.cfg, model.dt, model.radius.size, model.bonds.n)
     try:
         ds = run(model, state)
-    except KeyboardInterrupt:
+    except (KeyboardInterrupt, Interrupted) as exc:
+        if model.cfg["output"]["progress"]:
+            sys.stderr.write("\n")                   # end the progress bar's line
         t = state.step * model.dt
         raise Interrupted(f"at step {state.step} of {plan['n_steps']} (t = {t:.4g} s of "
-                          f"time.t_end = {model.cfg['time']['t_end']:.4g} s)") from None
+                          f"time.t_end = {model.cfg['time']['t_end']:.4g} s)",
+                          getattr(exc, "status", EXIT_INT)) from None
     write_netcdf(ds, args.output, overwrite=args.force)
     print(f"wrote {args.output}: {ds.attrs['n_particles']} discs, {ds.attrs['n_bonds']} bonds, "
           f"{ds.attrs['n_steps']} steps of {ds.attrs['dt']:.4g} s")

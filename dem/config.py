@@ -18,10 +18,12 @@ from common import config as _c
 from common import warn
 from common.errors import ConfigError
 
-__all__ = ["ConfigError", "schema", "defaults", "resolve", "load_raw", "load", "budget"]
+__all__ = ["ConfigError", "schema", "defaults", "resolve", "load_raw", "load", "budget",
+           "check_extent"]
 
 MAX_STEPS = 2_000_000_000       # ~ days of wall time even for a few discs
 MAX_BYTES_FRACTION = 0.5        # of the physical memory, for the recorded histories and snapshots
+MAX_CELLS = 50_000_000          # contact cell list (8 bytes a cell): the sample in disc diameters
 
 
 @lru_cache(maxsize=1)
@@ -157,3 +159,21 @@ def budget(cfg: dict, dt: float, n_particles: int, n_bonds: int) -> dict:
                           f"{len(cfg['output']['snapshots'])} snapshots need {need / 1e9:.3g} GB, "
                           f"more than half of the {mem / 1e9:.3g} GB of this machine")
     return {"n_steps": int(math.ceil(steps - 1e-9)), "bytes": int(need)}
+
+
+def check_extent(cfg: dict, pos, radius, width: float):
+    """Refuse an assembly whose extent in disc diameters is absurd (the contact cell list
+    would need more than MAX_CELLS cells), with the figures."""
+    import numpy as np
+    if not cfg["contacts"]["enabled"] or len(radius) < 32:
+        return
+    d = 2.0 * float(np.max(radius))
+    y = np.asarray(pos)[:, 1]
+    nx = width / d if width > 0 else 1.0
+    ny = (float(y.max()) - float(y.min())) / d + 1.0
+    if nx * ny > MAX_CELLS:
+        src = cfg["assembly"]["source"]
+        raise ConfigError(f"assembly.{src}: the sample is {width:.4g} m wide and "
+                          f"{ny * d:.4g} m tall, {nx:.3g} x {ny:.3g} disc diameters; the contact "
+                          f"search would need {nx * ny:.3g} cells (at most {MAX_CELLS:.3g}); make the "
+                          "gaps or the sample smaller, or set contacts.enabled: false")

@@ -19,8 +19,10 @@ from pathlib import Path
 import numpy as np
 from scipy.optimize import brentq
 
+from common.config import merge
+
 from . import wavespeed
-from .config import merge, resolve
+from .config import resolve
 
 PAPER_CSV = Path(__file__).resolve().parent.parent / "config" / "paper_results.csv"
 RHO_EQ3 = 2400.0           # kg/m^3, the paper's Eq. 3 density
@@ -245,7 +247,7 @@ def collect(files: dict, cals, figs, seeds) -> "xr.Dataset":
     import xarray as xr
 
     from continuum.elastic import eq3_speed
-    from .io import read_netcdf
+    from common.io import read_netcdf
     figs = [int(f) for f in figs]
     parts = {(c, int(f)): read_netcdf(p).sel(seed=list(seeds)) for (c, f), p in files.items()}
     rows = [xr.concat([parts[(c, f)] for f in figs], dim="figure") for c in cals]

@@ -9,14 +9,15 @@ import platform
 import resource
 import time
 
-from dem import study
+from study.cases import case_config
+from study.paper import figure_config
 from dem.simulate import build, run
 
 TARGET_S = 1.0
 
 
 def case(density=2400.0, alpha=0.9, t_end=2e-4):
-    cfg = study.case_config(study.figure_config(8), alpha, density, 0)
+    cfg = case_config(figure_config(8), alpha, density, 0)
     cfg["time"]["t_end"] = t_end
     cfg["output"]["progress"] = False
     return cfg

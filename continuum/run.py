@@ -144,7 +144,6 @@ def numerics(s: Setup) -> dict:
 
 def to_dataset(s: Setup, tr: solver.Trajectory) -> xr.Dataset:
     n_reg = s.bands.shape[0]
-    names = dem_regions.names(n_reg)
     t = tr.t
     g = drive_velocity(s.history, t)
     y = s.mesh.p[1]
@@ -152,23 +151,23 @@ def to_dataset(s: Setup, tr: solver.Trajectory) -> xr.Dataset:
     dims_tr = ("time", "region")
     per_unit = " per unit thickness out of plane"
     data = {
-        "region_vy": (dims_tr, tr.probe[:, :n_reg], _attrs(
+        "vy": (dims_tr, tr.probe[:, :n_reg], _attrs(
             "m s-1", "region-averaged vertical velocity (lumped-mass-weighted mean of v_y over "
             "the nodes whose initial y lies in the band)")),
-        "region_vx": (dims_tr, tr.probe[:, n_reg:], _attrs(
+        "vx": (dims_tr, tr.probe[:, n_reg:], _attrs(
             "m s-1", "region-averaged horizontal velocity (lumped-mass-weighted mean of v_x)")),
         "drive_vx": (("time",), g[:, 0], _attrs("m s-1", "prescribed horizontal velocity of the bottom edge")),
         "drive_vy": (("time",), g[:, 1], _attrs("m s-1", "prescribed vertical velocity of the bottom edge")),
         "energy_kinetic": (("time",), tr.kinetic, _attrs(
             "J m-1", "kinetic energy 1/2 v(n-1/2).M v(n+1/2)" + per_unit)),
         "energy_strain": (("time",), tr.strain, _attrs("J m-1", "strain energy 1/2 u.K u" + per_unit)),
-        "work_boundary": (("time",), tr.work, _attrs(
+        "energy_work_boundary": (("time",), tr.work, _attrs(
             "J m-1", "work done on the column by the driven bottom edge (exact discrete sum)" + per_unit)),
-        "energy_balance": (("time",), tr.kinetic + tr.strain - tr.work, _attrs(
+        "energy_total": (("time",), tr.kinetic + tr.strain - tr.work, _attrs(
             "J m-1", "kinetic + strain - boundary work (zero up to round-off)" + per_unit)),
         "region_y_lo": (("region",), s.bands[:, 0], _attrs("m", "lower bound of the region band")),
         "region_y_hi": (("region",), s.bands[:, 1], _attrs("m", "upper bound of the region band")),
-        "region_y_mean": (("region",), s.weights @ y, _attrs(
+        "region_height": (("region",), s.weights @ y, _attrs(
             "m", "lumped-mass-weighted mean initial height of the region's nodes")),
         "region_mass": (("region",), (s.weights > 0).astype(float) @ m_nodes, _attrs(
             "kg m-1", "lumped mass of the region's nodes" + per_unit)),
@@ -177,7 +176,7 @@ def to_dataset(s: Setup, tr: solver.Trajectory) -> xr.Dataset:
     }
     coords = {
         "time": (("time",), t, _attrs("s", "time")),
-        "region": (("region",), np.array(names, dtype=object), _attrs("1", "region name (band 1 at the bottom)")),
+        "region": (("region",), np.arange(1, n_reg + 1), _attrs("1", "probe region number (1 = driven bottom)")),
     }
     if tr.snap_step.size:
         P = s.prob.P

@@ -22,7 +22,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from dem.wavespeed import dalembert_fixed_free  # noqa: F401  (the one exact solution, shared with dem)
+from .exact import dalembert_fixed_free  # noqa: F401  (re-exported: the verification tools in one place)
 
 from . import elastic
 
@@ -129,7 +129,7 @@ def convergence_study(hs=(1e-3, 0.5e-3, 0.25e-3, 0.125e-3), material=None, width
         ds = run(cfg)
         c = ds.attrs["numerics.c_p"]
         dt = ds.attrs["numerics.dt"]
-        v = ds["region_vy"].values
+        v = ds["vy"].values
         tt = ds["time"].values
         cm = measure_phase_speed(tt, v[:, 0], v[:, 1], y2 - y1, omega, c, taper(tt, flat))
         c_meas.append(cm)

@@ -125,21 +125,21 @@ def test_netcdf_round_trip_units_and_long_names(written):
     back = xr.open_dataset(out, engine="h5netcdf")
     try:
         names = list(back.data_vars) + list(back.coords)
-        for name in ("time", "region", "region_vy", "region_y_mean", "energy_kinetic",
-                     "energy_strain", "work_boundary", "snapshot_vy", "snapshot_time"):
+        for name in ("time", "region", "vy", "region_height", "energy_kinetic",
+                     "energy_strain", "energy_work_boundary", "snapshot_vy", "snapshot_time"):
             assert name in names
         for name in names:
             assert back[name].attrs.get("units"), name
             assert back[name].attrs.get("long_name"), name
-        assert back["region_vy"].dims == ("time", "region")
+        assert back["vy"].dims == ("time", "region")
         assert back["time"].dtype == np.float64
-        np.testing.assert_array_equal(back["region_vy"].values, ds["region_vy"].values)
+        np.testing.assert_array_equal(back["vy"].values, ds["vy"].values)
         params = json.loads(back.attrs["parameters"])
         assert params["config"]["mesh"]["h"] == 1e-3
         assert params["numerics"]["dt"] == back.attrs["numerics.dt"]
         assert back.attrs["mesh.h"] == 1e-3 and back.attrs["boundary.lateral"] == "rollers"
         assert back.attrs["code_version"].startswith("bondwave")
-        lo, hi, ym = (back[k].values for k in ("region_y_lo", "region_y_hi", "region_y_mean"))
+        lo, hi, ym = (back[k].values for k in ("region_y_lo", "region_y_hi", "region_height"))
         assert np.all((lo <= ym) & (ym <= hi))
         assert np.allclose(back["snapshot_time"].values, [0.0, 5e-6, 10e-6], atol=0.51 * back.attrs["numerics.dt"])
     finally:

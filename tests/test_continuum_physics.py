@@ -5,7 +5,7 @@ from scipy.optimize import minimize_scalar
 
 from continuum import verify
 from continuum.run import run, setup, simulate, to_dataset
-from dem.wavespeed import dalembert_fixed_free
+from continuum.exact import dalembert_fixed_free
 
 MATERIAL = {"rho": 2400.0, "E": 20e9, "nu": 0.18}     # Eq. 3 speed 3008 m/s
 
@@ -50,7 +50,7 @@ def test_wave_speed_matches_eq3_on_default_mesh(half_sine_column):
     c3 = ds.attrs["numerics.c_eq3"]
     assert c3 == pytest.approx(3008.05, abs=0.01)
     t = ds["time"].values
-    v = ds["region_vy"].values
+    v = ds["vy"].values
     top = v[:, -1]
     misfit = lambda c: np.sum((top - _exact_regions(s, t, c, [-1])[:, 0]) ** 2)
     c_fit = minimize_scalar(misfit, bounds=(0.9 * c3, 1.1 * c3), method="bounded",
@@ -70,11 +70,11 @@ def test_rollers_equal_periodic_for_the_plane_wave():
     base = {"material": MATERIAL, "geometry": {"W": 6e-3}, "time": {"t_end": 80e-6}}
     per = run(dict(base, boundary={"lateral": "periodic"}))
     rol = run(dict(base, boundary={"lateral": "rollers"}))
-    peak = np.abs(per["region_vy"]).max()
+    peak = np.abs(per["vy"]).max()
     # periodic: exactly plane (no horizontal motion beyond round-off)
-    assert np.abs(per["region_vx"]).max() < 1e-9 * peak
+    assert np.abs(per["vx"]).max() < 1e-9 * peak
     # rollers: the same wave up to the corner-mass effect of the row-sum lumping
-    assert np.abs(rol["region_vy"] - per["region_vy"]).max() < 2e-3 * peak
+    assert np.abs(rol["vy"] - per["vy"]).max() < 2e-3 * peak
     assert per.attrs["numerics.dt"] == pytest.approx(rol.attrs["numerics.dt"], rel=1e-2)
 
 
@@ -98,13 +98,13 @@ def default_square_run():
 
 def test_energy_balance_exact_to_round_off(default_square_run):
     ds = default_square_run
-    ke, se, wk = (ds[k].values for k in ("energy_kinetic", "energy_strain", "work_boundary"))
+    ke, se, wk = (ds[k].values for k in ("energy_kinetic", "energy_strain", "energy_work_boundary"))
     bal = np.abs(ke + se - wk).max() / np.abs(wk).max()
     # KE + U - W = 0 is an algebraic identity of the scheme (see continuum.solver);
     # only round-off remains: ~1e-13 for ~1900 steps. The un-regrouped trapezoid
     # would leave an O(dt) end term of ~5e-3 here.
     assert bal < 1e-10, bal
-    assert np.allclose(ds["energy_balance"].values, ke + se - wk)
+    assert np.allclose(ds["energy_total"].values, ke + se - wk)
     # after the pulse the base is held fixed: no more work, energy constant
     after = ds["time"].values > 12e-6
     assert np.ptp(wk[after]) < 1e-10 * wk.max()
@@ -120,7 +120,7 @@ def test_work_input_matches_impedance_and_converges():
                   "boundary": {"lateral": "periodic"}, "time": {"t_end": 15e-6}})
         c = ds.attrs["numerics.c_p"]
         w0 = MATERIAL["rho"] * c * 10.0 ** 2 * 1e-3 * 10e-6
-        errs.append(ds["work_boundary"].values[-1] / w0 - 1)
+        errs.append(ds["energy_work_boundary"].values[-1] / w0 - 1)
     assert abs(errs[0]) < 0.015
     assert 1.7 < errs[0] / errs[1] < 2.3
 
@@ -139,6 +139,6 @@ def test_periodic_sides_carry_a_shear_wave_at_sqrt_mu_over_rho():
     t = ds["time"].values
     V = dalembert_fixed_free(t, ys, cs, L, lambda tt: s.history(tt)[..., 0])
     ex = (s.weights[[-1]][:, nodes] @ V[:, idx].T).T[:, 0]
-    top = ds["region_vx"].values[:, -1]
+    top = ds["vx"].values[:, -1]
     assert np.linalg.norm(top - ex) / np.linalg.norm(ex) < 0.02
-    assert np.abs(ds["region_vy"]).max() < 1e-9 * np.abs(top).max()
+    assert np.abs(ds["vy"]).max() < 1e-9 * np.abs(top).max()

@@ -10,7 +10,10 @@ import math
 
 import pytest
 
-from dem import assembly, modal, study, wavespeed
+from dem import assembly
+from study import estimators as wavespeed
+from study import modal
+from study.measure import measure
 from dem.simulate import build, run
 
 NX, NY, R, GAP = 4, 30, 1e-3, 1e-4
@@ -55,6 +58,6 @@ def test_time_of_flight_recovers_the_lattice_speed(lattice_run):
     ds, c, _, spacing, _ = lattice_run
     # the pulse (1.5 us, c tau / 2 = 7 mm) is short enough that only the free-surface band
     # sees its own reflection during the first arrival; that band is left out
-    est = study.measure(ds, ("tof_threshold", "tof_xcorr"))
+    est = measure(ds, ("tof_threshold", "tof_xcorr"))
     for e in est.values():
         assert e.value == pytest.approx(c, rel=0.03), e

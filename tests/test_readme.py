@@ -16,5 +16,5 @@ def test_readme_python_blocks_run(monkeypatch):
         ns = {}
         exec(compile(code, "README.md", "exec"), ns)
     assert ns["moduli"]["M"] > 0
-    assert float(ns["fem"]["region_vy"].max()) > 0 or float(ns["fem"]["region_vy"].min()) < 0
+    assert float(ns["fem"]["vy"].max()) > 0 or float(ns["fem"]["vy"].min()) < 0
     assert set(ns["speeds"]) >= {"resonance", "cycle_count"}

@@ -1,4 +1,4 @@
-"""Wave-speed estimators (dem/wavespeed.py) against the exact fixed-free column solution."""
+"""Wave-speed estimators (study/estimators) against the exact fixed-free column solution."""
 import functools
 import math
 
@@ -6,7 +6,8 @@ import numpy as np
 import pytest
 from scipy import stats
 
-from dem import wavespeed as ws
+from continuum.exact import dalembert_fixed_free
+from study import estimators as ws
 
 L = 32e-3            # column length, m (Trent 1989)
 DT = 0.1e-6          # sampling step, s
@@ -26,7 +27,7 @@ def half_sine(tau=TAU, a=V0):
 
 
 def free_surface(c, g=None, t=T):
-    return ws.dalembert_fixed_free(t, L, c, L, g or square())[:, 0]
+    return dalembert_fixed_free(t, L, c, L, g or square())[:, 0]
 
 
 def noisy(v, level, seed):
@@ -46,7 +47,7 @@ def assert_recovers(est, c, rel, n_sigma=3.0):
 @pytest.mark.parametrize("c", [1460.0, 1050.0])
 def test_dalembert_boundaries_and_first_arrival(c):
     y = np.array([0.0, 0.3 * L, L])
-    v = ws.dalembert_fixed_free(T, y, c, L, square())
+    v = dalembert_fixed_free(T, y, c, L, square())
     g = square()(T)
     # driven end: exactly the prescribed velocity, zero (fixed) after the pulse
     np.testing.assert_array_equal(v[:, 0], g)
@@ -63,20 +64,20 @@ def test_dalembert_free_end_zero_gradient_and_modal_antiperiodicity():
     c = 1460.0
     g = half_sine()
     dy = 1e-7
-    v = ws.dalembert_fixed_free(T, [L - dy, L], c, L, g)
+    v = dalembert_fixed_free(T, [L - dy, L], c, L, g)
     assert np.max(np.abs(v[:, 1] - v[:, 0])) < 1e-6 * np.max(np.abs(v))   # dv/dy = 0: free
     # after the drive stops, all modes are odd multiples of c/(4L): v(t + 2L/c) = -v(t)
     y = np.array([0.1, 0.5, 0.9]) * L
     t = TAU + np.arange(500) * DT
-    a = ws.dalembert_fixed_free(t, y, c, L, g)
-    b = ws.dalembert_fixed_free(t + 2 * L / c, y, c, L, g)
+    a = dalembert_fixed_free(t, y, c, L, g)
+    b = dalembert_fixed_free(t + 2 * L / c, y, c, L, g)
     np.testing.assert_allclose(b, -a, atol=1e-9)
 
 
 def test_dalembert_accepts_drive_history():
     from dem.drive import pulse
-    a = ws.dalembert_fixed_free(T, DEM_HEIGHTS, 1460.0, L, pulse((0.0, V0), TAU))
-    b = ws.dalembert_fixed_free(T, DEM_HEIGHTS, 1460.0, L, square())
+    a = dalembert_fixed_free(T, DEM_HEIGHTS, 1460.0, L, pulse((0.0, V0), TAU))
+    b = dalembert_fixed_free(T, DEM_HEIGHTS, 1460.0, L, square())
     np.testing.assert_allclose(a, b, rtol=0, atol=1e-12)
 
 
@@ -157,7 +158,7 @@ def test_resonance_refuses_unresolved_fundamental():
 
 def test_threshold_arrivals_and_xcorr_lags_are_exact_for_a_half_sine():
     c = 1460.0
-    V = ws.dalembert_fixed_free(T, HEIGHTS, c, L, half_sine())
+    V = dalembert_fixed_free(T, HEIGHTS, c, L, half_sine())
     arr = ws.arrival_times_threshold(T, V, 0.5)
     # |v| = 10 sin(pi s / tau) reaches half its peak at s = tau/6
     np.testing.assert_allclose(arr, HEIGHTS / c + TAU / 6, atol=0.01 * DT)
@@ -167,7 +168,7 @@ def test_threshold_arrivals_and_xcorr_lags_are_exact_for_a_half_sine():
 
 @pytest.mark.parametrize("c", [1460.0, 1050.0])
 def test_tof_recovers_speed(c):
-    V = ws.dalembert_fixed_free(T, HEIGHTS, c, L, half_sine())
+    V = dalembert_fixed_free(T, HEIGHTS, c, L, half_sine())
     for fn in (ws.tof_threshold, ws.tof_xcorr):
         est = fn(T, V, HEIGHTS)
         assert est.method == fn.__name__
@@ -177,7 +178,7 @@ def test_tof_recovers_speed(c):
 
 def test_tof_xcorr_with_noise():
     c = 1460.0
-    V = noisy(ws.dalembert_fixed_free(T, HEIGHTS, c, L, half_sine()), 0.05, seed=3)
+    V = noisy(dalembert_fixed_free(T, HEIGHTS, c, L, half_sine()), 0.05, seed=3)
     assert_recovers(ws.tof_xcorr(T, V, HEIGHTS), c, 0.03)
 
 
@@ -202,8 +203,8 @@ def test_time_of_flight_matches_linear_regression():
 
 @pytest.mark.parametrize("c", [1460.0, 1050.0])
 def test_all_estimates_dem_layout(c):
-    V = ws.dalembert_fixed_free(T, DEM_HEIGHTS, c, L, half_sine())
-    V[:, -1] = ws.dalembert_fixed_free(T, L, c, L, half_sine())[:, 0]   # top band at the free surface
+    V = dalembert_fixed_free(T, DEM_HEIGHTS, c, L, half_sine())
+    V[:, -1] = dalembert_fixed_free(T, L, c, L, half_sine())[:, 0]   # top band at the free surface
     out = ws.all_estimates(T, V, DEM_HEIGHTS, L)
     assert tuple(out) == ws.ESTIMATORS
     for name, est in out.items():
@@ -241,7 +242,7 @@ def test_safe_wraps_value_errors_only():
 
 def test_region_selection_and_bad_indices():
     c = 1460.0
-    V = ws.dalembert_fixed_free(T, HEIGHTS, c, L, half_sine())
+    V = dalembert_fixed_free(T, HEIGHTS, c, L, half_sine())
     est = ws.tof_xcorr(T, V, HEIGHTS, use=[1, 2, 4])
     assert est.info["regions_used"] == [1, 2, 4] and est.value == pytest.approx(c, rel=1e-3)
     with pytest.raises(ValueError, match="out of range"):

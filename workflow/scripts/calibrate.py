@@ -3,13 +3,13 @@ import json
 import os
 import sys
 
-from dem import study
+from study import calibration, paper
 
 sys.stdout = sys.stderr = open(snakemake.log[0], "w")
 seeds = [int(s) for s in snakemake.params.seeds]
-figs = {f: study.figure_config(f, snakemake.params.folder) for f in (8, 11, 12)}
+figs = {f: paper.figure_config(f, snakemake.params.folder) for f in (8, 11, 12)}
 assemblies = dict(zip(seeds, snakemake.input.assemblies))
-res = study.calibrate(figs, seeds, snakemake.params.estimator, assemblies,
+res = calibration.calibrate(figs, seeds, snakemake.params.estimator, assemblies,
                       tuple(snakemake.params.bounds), log=lambda m: print(m, flush=True))
 tmp = snakemake.output[0] + ".tmp"
 with open(tmp, "w") as fh:

@@ -2,12 +2,12 @@
 import itertools
 import sys
 
-from dem import study
+from study.collect import collect
 from dem.io import write_netcdf
 
 sys.stdout = sys.stderr = open(snakemake.log[0], "w")
 p = snakemake.params
 files = dict(zip(itertools.product(p.cals, p.figs), snakemake.input.speeds))
-ds = study.collect(files, list(p.cals), p.figs, p.seeds)
+ds = collect(files, list(p.cals), p.figs, p.seeds)
 write_netcdf(ds, snakemake.output[0], overwrite=True)
 print(ds)

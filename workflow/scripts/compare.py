@@ -4,9 +4,9 @@ import os
 import sys
 from pathlib import Path
 
-from continuum.compare import compare, plot_overlay
 from dem import plots
 from dem.io import read_netcdf
+from study.compare import compare, plot_overlay
 
 sys.stdout = sys.stderr = open(snakemake.log[0], "w")
 fig = int(snakemake.wildcards.fig)

@@ -2,9 +2,9 @@
 import json
 import sys
 
-from continuum.compare import COLUMNS
-from dem import study
+from study.compare import COLUMNS
+from study.tables import write_rows
 
 sys.stdout = sys.stderr = open(snakemake.log[0], "w")
 rows = [json.load(open(p)) for p in snakemake.input.rows]
-study.write_rows(rows, snakemake.output.csv, snakemake.output.md, list(COLUMNS))
+write_rows(rows, snakemake.output.csv, snakemake.output.md, list(COLUMNS))

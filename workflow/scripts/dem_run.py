@@ -2,18 +2,18 @@
 import json
 import sys
 
-from dem import study
 from dem.config import load_raw
 from dem.io import write_netcdf
+from study.cases import case_config, run_case
 
 sys.stdout = sys.stderr = open(snakemake.log[0], "w")
 w = snakemake.wildcards
 cal = json.load(open(snakemake.input.cal))[w.cal]
 raw = load_raw(snakemake.input.config)
 for seed, asm, out in zip(snakemake.params.seeds, snakemake.input.assemblies, snakemake.output):
-    cfg = study.case_config(raw, cal["alpha"], cal["density"], int(seed), asm)
+    cfg = case_config(raw, cal["alpha"], cal["density"], int(seed), asm)
     cfg["output"]["progress"] = False
-    ds = study.run_case(cfg)
+    ds = run_case(cfg)
     ds.attrs.update(calibration=w.cal, figure=int(w.fig), seed=int(seed))
     write_netcdf(ds, out, overwrite=True)
     print(f"{w.cal} fig{w.fig} seed{seed}: {ds.attrs['n_bonds']} bonds, dt {ds.attrs['dt']:.3g} s,"

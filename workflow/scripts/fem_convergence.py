@@ -6,12 +6,13 @@ import numpy as np
 from matplotlib.figure import Figure
 
 from continuum.verify import convergence_study, observed_order
-from dem import plots, study
+from dem import plots
+from study.tables import write_rows
 
 sys.stdout = sys.stderr = open(snakemake.log[0], "w")
 h, err = convergence_study()
 order = observed_order(h, err)
-study.write_rows([{"h_m": float(a), "phase_speed_error": float(b),
+write_rows([{"h_m": float(a), "phase_speed_error": float(b),
                    "observed_order": float(o) if k else float("nan")}
                   for k, (a, b, o) in enumerate(zip(h, err, np.r_[np.nan, order]))],
                  snakemake.output.csv, str(Path(snakemake.output.csv).with_suffix(".md")))

@@ -1,9 +1,9 @@
 """Snakemake: the FEM twin of one case, with the seed-averaged fitted moduli."""
 import sys
 
-from continuum.compare import fem_config
 from continuum.run import run
 from dem.io import read_netcdf
+from study.link import fem_config
 
 sys.stdout = sys.stderr = open(snakemake.log[0], "w")
 runs = [read_netcdf(p) for p in snakemake.input.runs]

@@ -3,7 +3,7 @@ import json
 import sys
 from pathlib import Path
 
-from dem import study
+from study.paper import CALIBRATIONS, targets, targets_markdown
 from dem.io import read_netcdf
 
 sys.stdout = sys.stderr = open(snakemake.log[0], "w")
@@ -20,7 +20,7 @@ parts = [
     "\n".join(["| route | alpha | density (kg/m^3) | target matched inside the bounds |",
                "|---|---|---|---|"]
               + [f"| {r} | {cal[r]['alpha']:.4f} | {cal[r]['density']:.0f} | {cal[r]['matched']} |"
-                 for r in study.CALIBRATIONS if r in cal]),
+                 for r in CALIBRATIONS if r in cal]),
     "The Eq. 3 density of the paper is 2400 kg/m^3; see docs/calibration.md for the discussion.",
     "Sensitivity to alpha (seed means): the 12/11 ratio is the two-parameter target "
     f"({cal['two_parameter']['ratio_target']:.4f}), the Fig. 8 speed at 2400 kg/m^3 the one-parameter one.",
@@ -28,7 +28,7 @@ parts = [
               + [f"| {r['alpha']:.3f} | {r['ratio_12_11']:.4f} | {r['fig8_speed_rho2400']:.0f} |"
                  for r in cal.get("alpha_scan", [])]),
     *[part for c in paper["calibration"].values
-      for part in (f"## Targets ({c} calibration)", study.targets_markdown(study.targets(paper, est, c)))],
+      for part in (f"## Targets ({c} calibration)", targets_markdown(targets(paper, est, c)))],
     "## Wave speeds (mean and spread over seeds)",
     "Eq. 3 speeds use the bond material (nu = 0.18, rho = 2400 kg/m^3): 3008 m/s at 20 GPa, "
     "2.06 times the paper's 1460 m/s.",

@@ -1,9 +1,9 @@
 """Snakemake: paper.nc -> wave_speeds.csv and wave_speeds.md."""
 import sys
 
-from dem import study
 from dem.io import read_netcdf
+from study.tables import table_rows, write_table
 
 sys.stdout = sys.stderr = open(snakemake.log[0], "w")
-rows = study.table_rows(read_netcdf(snakemake.input[0]))
-study.write_table(rows, snakemake.output.csv, snakemake.output.md)
+rows = table_rows(read_netcdf(snakemake.input[0]))
+write_table(rows, snakemake.output.csv, snakemake.output.md)

@@ -3,11 +3,11 @@ import sys
 
 import xarray as xr
 
-from dem import study
 from dem.io import read_netcdf, write_netcdf
+from study.measure import speed_dataset
 
 sys.stdout = sys.stderr = open(snakemake.log[0], "w")
-per_seed = [study.speed_dataset(read_netcdf(p)) for p in snakemake.input.runs]
+per_seed = [speed_dataset(read_netcdf(p)) for p in snakemake.input.runs]
 seed = xr.DataArray([int(s) for s in snakemake.params.seeds], dims="seed",
                     attrs={"units": "1", "long_name": "assembly seed"})
 ds = xr.concat(per_seed, dim=seed, combine_attrs="drop_conflicts")

@@ -1,16 +1,9 @@
-"""The homogenisation comparison: DEM vs its homogeneous continuum twin vs Eq. 3.
+"""The DEM-FEM comparison: a DEM case against its homogeneous continuum twin
+(``study.link.fem_config``) and against Eq. 3.
 
-For one paper case (a figure, all seeds of one calibration):
-
-* the quasi-static moduli (``dem.homogenise``) of every seed, averaged; the FEM takes the
-  modulus along the column, M = C22 (the packings are anisotropic, and in the laterally
-  constrained column only M acts), with the isotropic fit's Poisson ratio;
-* a FEM column with the DEM's width, its acoustic length (free surface to the driven
-  layer's centre line, which is where the DEM's prescribed velocity acts), the DEM's
-  effective density and moduli, the same drive history and the same probe bands (shifted
-  by the driven layer's height);
-* the DEM's seed-averaged region histories against the FEM's: a normalised RMS misfit
-  over all regions and the arrival-time difference per region (threshold picks).
+For one case (all seeds of one calibration): the DEM's seed-averaged region histories against
+the FEM's, a normalised RMS misfit over all regions and the arrival-time difference per
+region (threshold picks); the speeds of both, the quasi-static speed sqrt(M / rho) and Eq. 3.
 """
 from __future__ import annotations
 
@@ -19,40 +12,14 @@ import math
 
 import numpy as np
 
-from dem import wavespeed
-from dem.study import acoustic_length, sample_length
+from continuum.elastic import E_nu_from_lame, eq3_speed
 
-from .elastic import E_nu_from_lame, eq3_speed
-
-
-def fem_config(runs, moduli, mesh_h=5e-4) -> dict:
-    """A continuum run config reproducing the DEM test on a homogeneous column."""
-    run0 = runs[0]
-    dem_cfg = json.loads(run0.attrs["config_json"])
-    y0, driven = run0["y0"].values, run0["driven_set"].values >= 0
-    y_drive = float(y0[driven].mean())
-    length = float(np.mean([acoustic_length(r) for r in runs]))
-    bands = np.column_stack([run0["region_y_lo"].values, run0["region_y_hi"].values]) - y_drive
-    bands = np.clip(bands, 0.0, length)
-    out = dem_cfg["output"]
-    return {
-        "geometry": {"W": float(run0.attrs["width"]), "L": length},
-        # the column is in uniaxial strain (rollers), so only the modulus along it acts:
-        # M = C22 of the (anisotropic) DEM network, with the isotropic fit's Poisson ratio
-        "material": {"rho": float(moduli["rho_eff"].mean()), "M": float(moduli["M"].mean()),
-                     "nu": float(moduli["nu"].mean())},
-        "boundary": {"lateral": "rollers"},
-        "mesh": {"h": float(mesh_h)},
-        "drive": dem_cfg["drive"][0]["history"],
-        "time": {"t_end": float(dem_cfg["time"]["t_end"])},
-        "output": {"interval": float(out["interval"])},
-        "regions": {"bands": bands.tolist()},
-        "snapshots": {"times": [t for t in (2.5e-5, 5e-5, 1e-4) if t <= dem_cfg["time"]["t_end"]]},
-    }
+from . import estimators
+from .runschema import acoustic_length, sample_length
 
 
 def _arrivals(t, V):
-    return wavespeed.arrival_times_threshold(t, V, 0.5)
+    return estimators.arrival_times_threshold(t, V, 0.5)
 
 
 def compare(fig: int, runs, speeds, moduli, fem, dem_estimator="modal") -> dict:
@@ -63,7 +30,7 @@ def compare(fig: int, runs, speeds, moduli, fem, dem_estimator="modal") -> dict:
     interp = lambda t, tt, V: np.column_stack([np.interp(t, tt, V[:, k]) for k in range(V.shape[1])])
     V_d = np.mean([interp(t_d, r["time"].values, r["vy"].values) for r in runs], axis=0)
     t_f = fem["time"].values
-    V_f = interp(t_d, t_f, fem["region_vy"].values)
+    V_f = interp(t_d, t_f, fem["vy"].values)
     rms = lambda m: float(np.sqrt(np.nansum((V_d[m] - V_f[m]) ** 2) / np.nansum(V_d[m] ** 2)))
     misfit = rms(slice(None))
     # the first transit: pulse, arrival at the top and return to the base
@@ -84,7 +51,7 @@ def compare(fig: int, runs, speeds, moduli, fem, dem_estimator="modal") -> dict:
     c_static = math.sqrt(M / rho)
     length = fem.attrs.get("geometry.L", None)
     length = float(length) if length is not None else float(np.mean([acoustic_length(r) for r in runs]))
-    res = wavespeed.safe(wavespeed.resonance, t_f, fem["region_vy"].values[:, -1], length)
+    res = estimators.safe(estimators.resonance, t_f, fem["vy"].values[:, -1], length)
     # the DEM's modal speed uses the paper's length convention (sample length); the FEM
     # column is the acoustic length long, so compare like with like:
     ratio_l = float(np.mean([acoustic_length(r) / sample_length(r) for r in runs]))

@@ -16,7 +16,7 @@ from __future__ import annotations
 import numpy as np
 import scipy.linalg as sla
 
-from . import system as _sys
+from dem import system as _sys
 
 
 def base_modes(pos, width, table, mass, inertia, fixed):

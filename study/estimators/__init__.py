@@ -1,0 +1,79 @@
+"""Macroscopic wave-speed estimators for a driven fixed-free column, each with an uncertainty.
+
+Setting (Trent 1989): a column of acoustic length ``L`` (m) is driven at its bottom
+by a short velocity pulse and then held fixed; its top is a free surface. Region
+velocity histories ``V[:, k]`` (m/s) are recorded at times ``t`` (s, uniform step)
+in horizontal bands at mean heights ``heights[k]`` (m) above the driven layer.
+
+Estimators (all return :class:`Estimate`, value and uncertainty in m/s):
+
+* :func:`resonance`     -- c = 4 L f, f the fundamental of the free-surface velocity.
+* :func:`cycle_count`   -- c = 2 L n / (t_last - t_first), Trent's method.
+* :func:`tof_threshold` -- time of flight, threshold picks vs height, c = 1/slope.
+* :func:`tof_xcorr`     -- time of flight, cross-correlation lags vs height.
+
+Estimators raise ``ValueError`` naming what is missing (flat or short signal, too
+few extrema, ...); :func:`safe` turns that into a NaN estimate carrying the reason,
+and :func:`all_estimates` runs all four that way. The exact 1-D solution they are
+verified against is :func:`continuum.exact.dalembert_fixed_free`.
+See docs/wavespeed.md for formulas, defaults and the uncertainty definitions.
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from .base import Estimate, safe
+from .cycles import cycle_count
+from .flight import (arrival_times_threshold, arrival_times_xcorr, time_of_flight, tof_threshold,
+                     tof_xcorr)
+from .resonance import LEAKAGE_FRACTION, NOISE_COEFFICIENT, resonance
+
+__all__ = [
+    "ESTIMATORS", "Estimate", "safe", "resonance", "cycle_count",
+    "arrival_times_threshold", "arrival_times_xcorr", "time_of_flight", "tof_threshold",
+    "tof_xcorr", "all_estimates", "LEAKAGE_FRACTION", "NOISE_COEFFICIENT",
+]
+
+ESTIMATORS = ("resonance", "cycle_count", "tof_threshold", "tof_xcorr")
+
+
+def all_estimates(t, V, heights, length, free_surface_index=-1, *, tof_exclude_free_surface=True,
+                  options=None) -> dict:
+    """Run every estimator in ESTIMATORS; returns {name: Estimate}, NaN + info["error"] on failure.
+
+    t: (n_time,) s; V: (n_time, n_regions) m/s; heights: (n_regions,) m; length: L in m;
+    free_surface_index: column of V used by resonance and cycle_count. The time-of-flight
+    fits leave that region out when ``tof_exclude_free_surface`` (default; its first pulse
+    overlaps its own reflection) and at least 3 regions remain. ``options`` maps an
+    estimator name to extra keyword arguments for it.
+    """
+    options = dict(options or {})
+    unknown = set(options) - set(ESTIMATORS)
+    if unknown:
+        raise ValueError(f"all_estimates: options for unknown estimator(s) {sorted(unknown)}; "
+                         f"known: {ESTIMATORS}")
+    V = np.asarray(V, dtype=float)
+    if V.ndim != 2:
+        return {name: Estimate(math.nan, math.nan, name, {"error": f"V: shape {V.shape}; need (n_time, n_regions)"})
+                for name in ESTIMATORS}
+    nreg = V.shape[1]
+    out = {}
+    try:
+        vs = V[:, free_surface_index]
+    except IndexError:
+        msg = f"free_surface_index = {free_surface_index!r}: no such region (have {nreg})"
+        out["resonance"] = Estimate(math.nan, math.nan, "resonance", {"error": msg})
+        out["cycle_count"] = Estimate(math.nan, math.nan, "cycle_count", {"error": msg})
+    else:
+        out["resonance"] = safe(resonance, t, vs, length, **options.get("resonance", {}))
+        out["cycle_count"] = safe(cycle_count, t, vs, length, **options.get("cycle_count", {}))
+    tof_kw = {}
+    if tof_exclude_free_surface and nreg - 1 >= 3 and -nreg <= free_surface_index < nreg:
+        mask = np.ones(nreg, dtype=bool)
+        mask[free_surface_index] = False
+        tof_kw["use"] = mask
+    out["tof_threshold"] = safe(tof_threshold, t, V, heights, **{**tof_kw, **options.get("tof_threshold", {})})
+    out["tof_xcorr"] = safe(tof_xcorr, t, V, heights, **{**tof_kw, **options.get("tof_xcorr", {})})
+    return {name: out[name] for name in ESTIMATORS}

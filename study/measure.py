@@ -1,0 +1,69 @@
+"""measure(): every wave-speed estimate of one run, DEM or FEM.
+
+Both engines write the same run-output schema (``study.runschema``): region histories
+``vy`` (time x region, region numbered 1.. from the driven bottom), ``region_height`` and the
+energies ``energy_work_boundary`` and ``energy_total``. Heights are measured from the
+driven line; the free-surface band is the last region.
+"""
+from __future__ import annotations
+
+import math
+
+from . import estimators
+from .runschema import acoustic_length, check_run, drive_height, sample_length
+
+# The paper's reading of Fig. 8: three complete cycles from the first extremum.
+ESTIMATOR_OPTIONS = {"cycle_count": {"n_cycles": 3}}
+
+
+def measure(ds, names=estimators.ESTIMATORS, options=None) -> dict:
+    """All wave-speed estimates of one run: {name: Estimate}. ``options`` default to
+    ESTIMATOR_OPTIONS (cycle count over 3 cycles, as the paper)."""
+    check_run(ds)
+    t = ds["time"].values
+    V = ds["vy"].values
+    heights = ds["region_height"].values - drive_height(ds)
+    est = estimators.all_estimates(t, V, heights, sample_length(ds),
+                                   options=ESTIMATOR_OPTIONS if options is None else options)
+    return {k: est[k] for k in names}
+
+
+def speed_dataset(run) -> "xr.Dataset":
+    """Wave speeds (every estimator) and topology of one run, as a small Dataset."""
+    import xarray as xr
+
+    from dem import topology
+    est = measure(run)
+    if "modal_speed" in run:
+        est["modal"] = estimators.Estimate(float(run["modal_speed"]), float(run["modal_speed_uncertainty"]),
+                                          "modal", {"mass_fraction": float(run["modal_mass_fraction"])})
+    names = list(est)
+    n = run.sizes["particle"]
+    i, j = run["bond_i"].values, run["bond_j"].values
+    topo = topology.report(n, i, j)
+    length = sample_length(run)
+    width = float(run.attrs["width"])
+    rho_eff = float(run["mass"].values.sum() / (width * length)) if width > 0 else math.nan
+    scalar = lambda v, u, ln: ((), float(v), {"units": u, "long_name": ln})
+    ds = xr.Dataset(
+        {"wave_speed": ("estimator", [est[k].value for k in names],
+                        {"units": "m s-1", "long_name": "macroscopic longitudinal wave speed"}),
+         "wave_speed_uncertainty": ("estimator", [est[k].uncertainty for k in names],
+                                    {"units": "m s-1", "long_name": "one-sigma uncertainty of the wave speed"}),
+         "bond_count": scalar(len(i), "1", "number of bonds"),
+         "coordination": scalar(2.0 * len(i) / n, "1", "mean coordination number 2 B / N"),
+         "detached": scalar(len(topo["detached"]), "1", "particles with no bond"),
+         "small_clusters": scalar(len(topo["cluster_sizes"]), "1",
+                                  "bonded clusters not connected to the largest one"),
+         "sample_length": scalar(length, "m", "sample length L used by the estimators"),
+         "acoustic_length": scalar(acoustic_length(run), "m",
+                                   "free surface to driven-layer centre line"),
+         "rho_eff": scalar(rho_eff, "kg m-3", "particle mass per sample area"),
+         "density": scalar(run.attrs["param.material.density"], "kg m-3", "disc density"),
+         "alpha": scalar(run.attrs["param.bonds.alpha"], "1", "bond half-width alpha")},
+        coords={"estimator": ("estimator", names, {"units": "1", "long_name": "wave-speed estimator"})},
+        attrs={k: run.attrs[k] for k in ("code_version", "calibration", "figure", "seed")
+               if k in run.attrs})
+    ds.attrs["estimator_errors"] = "; ".join(f"{k}: {est[k].info['error']}" for k in names
+                                             if "error" in est[k].info)
+    return ds

@@ -5,7 +5,7 @@ BIN     := $(VENV)/bin
 STAMP   := $(VENV)/.installed
 CORES   ?= $(shell nproc 2>/dev/null || echo 2)
 
-.PHONY: run test venv bench clean-results
+.PHONY: run test venv bench clean-results sweep report
 
 $(STAMP): pyproject.toml
 	test -x $(BIN)/python || $(PY) -m venv $(VENV)
@@ -17,6 +17,19 @@ venv: $(STAMP)
 
 run: $(STAMP)
 	$(BIN)/snakemake --cores $(CORES) --configfile config/config.yaml
+
+SWEEP   ?= config/sweeps/microstructure.yaml
+SWEEPS  ?=
+
+# One sweep file (config/sweeps/*.yaml): results/<name>/sweep.nc, tables and figures.
+sweep: $(STAMP)
+	$(BIN)/snakemake --cores $(CORES) sweeps --configfile config/config.yaml --config 'sweeps=["$(SWEEP)"]'
+
+# The self-contained HTML report of the paper study (and of the sweeps in SWEEPS, e.g.
+# make report SWEEPS=config/sweeps/microstructure.yaml): runs what is missing first.
+report: $(STAMP)
+	$(BIN)/snakemake --cores $(CORES) --configfile config/config.yaml $(if $(SWEEPS),--config 'sweeps=[$(foreach s,$(SWEEPS),"$(s)",)]')
+	$(BIN)/snakemake --cores $(CORES) --configfile config/config.yaml $(if $(SWEEPS),--config 'sweeps=[$(foreach s,$(SWEEPS),"$(s)",)]') --report results/report.html
 
 test: $(STAMP)
 	$(BIN)/python -m pytest -q

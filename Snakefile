@@ -1,23 +1,37 @@
-# bondwave: Trent (1989) reproduced, then linked to the continuum.
+# bondwave: Trent (1989) reproduced, then linked to the continuum, plus config-declared sweeps.
 # Data flow: assembly -> calibration -> DEM run -> wave speed -> collected dataset ->
-#            tables, figures and report; DEM -> effective moduli -> FEM run -> comparison.
+#            tables, figures and report; DEM -> effective moduli -> FEM run -> comparison;
+#            sweep file -> batches of points -> sweep.nc -> tables, figures.
+import os
+
+import yaml
 from snakemake.utils import min_version, validate
+
+from study.sweeps import coerce_cli
 
 min_version("8.0")
 
-configfile: "config/config.yaml"
-validate(config, "workflow/schemas/config.schema.yaml")
+configfile: os.path.join(workflow.basedir, "config", "config.yaml")
+_SCHEMA = os.path.join(workflow.basedir, "workflow", "schemas", "config.schema.yaml")
+with open(_SCHEMA) as _fh:
+    coerce_cli(config, yaml.safe_load(_fh))      # --config seeds=[0,1,2] gives strings
+validate(config, _SCHEMA)
+
+report: "workflow/report/workflow.rst"
 
 include: "workflow/rules/common.smk"
 include: "workflow/rules/assembly.smk"
 include: "workflow/rules/dem.smk"
 include: "workflow/rules/continuum.smk"
 include: "workflow/rules/paper.smk"
+include: "workflow/rules/sweep.smk"
 
 
 rule all:
     input:
         paper_outputs(),
         continuum_outputs(),
+        sweep_outputs(),
         f"{RES}/report.md",
+        f"{RES}/config_used.yaml",
     default_target: True

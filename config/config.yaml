@@ -9,6 +9,7 @@ calibration:
   alpha_bounds: [0.02, 1.0]      # search interval for the bond half-width
 paper_configs: config/paper      # where figNN.yaml live
 snapshot_seed: 0                 # the seed drawn in the figures
+sweeps: []                       # sweep files to run too, e.g. [config/sweeps/microstructure.yaml] (make sweep)
 continuum:
   enabled: true
   mesh_size: 5.0e-4              # m, P1 triangles

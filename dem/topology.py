@@ -1,8 +1,10 @@
-"""Connectivity of the bond network: components, detached discs, coordination.
+"""Connectivity of the bond network: components, detached discs, coordination, the
+cluster spanning the driven layer to the free surface and its load-bearing backbone.
 
 Trent (1989) notes for his Fig. 2 assembly (397 bonds) one unattached particle and a
 cluster of three detached from the rest; :func:`report` gives the same description
-for any bond list.
+for any bond list. Rigidity itself (the rank of the stiffness) is judged by
+``study.validity``, which uses these graph tools.
 """
 from __future__ import annotations
 
@@ -111,3 +113,45 @@ def summary(rep: dict) -> str:
     if "unreached" in rep:
         s += f"; {len(rep['unreached'])} discs not connected to the driven set"
     return s
+
+
+def n_clusters(n: int, i, j) -> int:
+    """Number of bonded clusters: connected components of two or more discs."""
+    lab = components(n, i, j)
+    return int(np.count_nonzero(np.bincount(lab) >= 2)) if n else 0
+
+
+def spanning(n: int, i, j, bottom, top) -> np.ndarray:
+    """Boolean mask of the discs in components holding a disc of ``bottom`` and one of ``top``
+    (index arrays, e.g. the driven layer and the free surface)."""
+    lab = components(n, i, j)
+    bottom = np.asarray(bottom, dtype=np.int64).ravel()
+    top = np.asarray(top, dtype=np.int64).ravel()
+    both = np.intersect1d(np.unique(lab[bottom]), np.unique(lab[top]))
+    return np.isin(lab, both)
+
+
+def backbone(n: int, i, j, mask, keep=None) -> np.ndarray:
+    """Discs of ``mask`` left after pruning dead ends: discs with at most one bond inside the
+    set are removed, repeatedly (a dangling branch carries no load between the ends).
+    Discs in ``keep`` (indices, e.g. the driven layer) are never pruned."""
+    n, i, j = _check(n, i, j)
+    alive = np.asarray(mask, dtype=bool).copy()
+    fixed = np.zeros(n, dtype=bool)
+    if keep is not None:
+        fixed[np.asarray(keep, dtype=np.int64)] = True
+    while True:
+        inside = alive[i] & alive[j]
+        deg = np.bincount(i[inside], minlength=n) + np.bincount(j[inside], minlength=n)
+        drop = alive & ~fixed & (deg <= 1)
+        if not drop.any():
+            return alive
+        alive &= ~drop
+
+
+def coordination_of(n: int, i, j, mask) -> float:
+    """Mean number of bonds per disc among the discs of ``mask``, counting only bonds inside it."""
+    n, i, j = _check(n, i, j)
+    mask = np.asarray(mask, dtype=bool)
+    k = int(mask.sum())
+    return 2.0 * int(np.count_nonzero(mask[i] & mask[j])) / k if k else 0.0

@@ -9,7 +9,7 @@ import numpy as np
 
 
 def human(v) -> str:
-    """A number as a person writes it: 1460, 0.987, 2.5e-4 -> '0.00025', 27 400 -> '27400'; NaN -> ''."""
+    """A number as a person writes it: 1460, 27400, 3.49, 0.848, 0.00025; NaN -> ''."""
     if isinstance(v, (bool, np.bool_)):
         return "yes" if v else "no"
     if isinstance(v, (int, np.integer)):
@@ -19,19 +19,18 @@ def human(v) -> str:
     if not math.isfinite(v):
         return ""
     a = abs(v)
-    if a == 0:
-        return "0"
     if a >= 100:
         return f"{v:.0f}"
-    if a >= 1e-4:
-        digits = max(0, 3 - int(math.floor(math.log10(a))) - 1)
-        return f"{v:.{digits}f}"
-    return f"{v:.3g}"
+    if a < 1e-4:
+        return f"{v:.3g}" if a else "0"
+    digits = max(0, 2 - int(math.floor(math.log10(a))))        # three significant digits
+    text = f"{v:.{digits}f}"
+    return text.rstrip("0").rstrip(".") if "." in text else text
 
 
-def write_rows(rows, csv_path, md_path, columns=None, fmt=None):
-    """Any list of flat dicts as CSV and Markdown (atomic). CSV keeps 6 significant digits;
-    Markdown uses ``fmt`` (default :func:`human`)."""
+def write_rows(rows, csv_path, md_path=None, columns=None, fmt=None):
+    """Any list of flat dicts as CSV and (unless ``md_path`` is None) Markdown, atomically.
+    CSV keeps 6 significant digits; Markdown uses ``fmt`` (default :func:`human`)."""
     columns = list(columns or rows[0])
     fmt = fmt or human
     plain = lambda v: ("" if isinstance(v, float) and math.isnan(v) else
@@ -43,6 +42,8 @@ def write_rows(rows, csv_path, md_path, columns=None, fmt=None):
         for r in rows:
             w.writerow({k: plain(r.get(k, math.nan)) for k in columns})
     os.replace(tmp, csv_path)
+    if md_path is None:
+        return
     lines = ["| " + " | ".join(columns) + " |", "|" + "---|" * len(columns)]
     lines += ["| " + " | ".join(fmt(r.get(k, math.nan)) for k in columns) + " |" for r in rows]
     tmp = str(md_path) + ".tmp"
@@ -85,3 +86,110 @@ def table_rows(ds) -> list:
 def write_table(rows, csv_path, md_path):
     """wave_speeds.csv and its Markdown twin; written to temporary files and renamed."""
     write_rows(rows, csv_path, md_path, TABLE_COLUMNS)
+
+
+# --- sweeps ---------------------------------------------------------------------------
+def _ci95(x):
+    """(mean, low, high, n) of the finite values: mean with a Student-t 95 % interval."""
+    from scipy import stats
+    x = np.asarray(x, float)
+    x = x[np.isfinite(x)]
+    n = x.size
+    if n == 0:
+        return math.nan, math.nan, math.nan, 0
+    m = float(x.mean())
+    if n == 1:
+        return m, math.nan, math.nan, 1
+    h = float(stats.t.ppf(0.975, n - 1) * x.std(ddof=1) / math.sqrt(n))
+    return m, m - h, m + h, n
+
+
+def sweep_frame(ds, estimator="modal"):
+    """One row per (point, seed) of a sweep Dataset, swept parameters as columns (pandas)."""
+    sub = ds.sel(estimator=estimator)
+    keep = [v for v in sub.data_vars if sub[v].dtype.kind in "fiub" and set(sub[v].dims) == set(sub["valid"].dims)]
+    df = sub[keep].to_dataframe().reset_index()
+    return df
+
+
+def sweep_rows(ds, estimator="modal") -> list:
+    """Speed against microstructure: one row per parameter point, mean and 95 % interval over
+    seeds of the valid runs; sorted by the swept parameters other than the cut-off, then by
+    the mechanical coordination. Normalised by sqrt(E / rho) and by Eq. 3 of the bond material."""
+    df = sweep_frame(ds, estimator)
+    params = [c for c in ds.coords if ds[c].attrs.get("config_path")]
+    rows = []
+    for key, g in df.groupby(params, sort=True):
+        key = key if isinstance(key, tuple) else (key,)
+        ok = g[g["valid"] == 1]
+        c = ok["wave_speed"].to_numpy()
+        m, lo, hi, n = _ci95(c)
+        norm = c / np.sqrt(ok["bond_modulus"].to_numpy() / ok["density"].to_numpy())
+        n_m, n_lo, n_hi, _ = _ci95(norm)
+        q_m, q_lo, q_hi, _ = _ci95(c / ok["eq3_speed_bond"].to_numpy())
+        row = {p: float(v) for p, v in zip(params, key)}
+        row.update({
+            "n_seeds": int(len(g)), "n_valid": n,
+            "bond_count": float(g["bond_count"].mean()),
+            "coordination": float(g["coordination"].mean()),
+            "mechanical_coordination": float(ok["mechanical_coordination"].mean()) if n else math.nan,
+            "c_mean_m_s": m, "c_ci_low_m_s": lo, "c_ci_high_m_s": hi,
+            "c_over_sqrt_E_rho": n_m, "c_over_sqrt_E_rho_ci_low": n_lo, "c_over_sqrt_E_rho_ci_high": n_hi,
+            "c_over_c_eq3": q_m, "c_over_c_eq3_ci_low": q_lo, "c_over_c_eq3_ci_high": q_hi,
+            "c_fem_m_s": _ci95(ok["fem_speed"])[0], "misfit": _ci95(ok["misfit"])[0],
+            "why_invalid": "; ".join(sorted({str(r) for r in _reasons(ds, g)}))})
+        rows.append(row)
+    others = [p for p in params if p != "cutoff_gap"]
+    rows.sort(key=lambda r: tuple(r[p] for p in others) + (
+        r["mechanical_coordination"] if math.isfinite(r["mechanical_coordination"]) else -1.0,))
+    return rows
+
+
+def _reasons(ds, g):
+    """The invalidity reasons of a group's points (first clause only, for the table)."""
+    if "invalid_reason" not in ds:
+        return []
+    ids = set(g.loc[g["valid"] != 1, "point_id"]) if "point_id" in g else set()
+    flat = ds["invalid_reason"].values.ravel()
+    pid = ds["point_id"].values.ravel()
+    return [str(r).split(":")[0] for r, p in zip(flat, pid) if p in ids and str(r)]
+
+
+def sweep_markdown(rows, params, radius=1e-3) -> list:
+    """The sweep table for people: E in GPa, cut-off in disc radii, speeds with their interval."""
+    out = []
+    for r in rows:
+        o = {}
+        if "modulus" in r:
+            o["E (GPa)"] = human(r["modulus"] / 1e9)
+        if "intact_fraction" in r:
+            o["intact"] = human(r["intact_fraction"])
+        if "cutoff_gap" in r:
+            o["cut-off (R)"] = human(r["cutoff_gap"] / radius)
+        for k in params:
+            if k not in ("modulus", "intact_fraction", "cutoff_gap"):
+                o[k] = human(r[k])
+        o["seeds valid"] = f"{r['n_valid']}/{r['n_seeds']}"
+        o["z"] = human(r["coordination"])
+        o["z_mech"] = human(r["mechanical_coordination"])
+        ci = lambda m, lo, hi: "" if not math.isfinite(m) else (
+            human(m) if not math.isfinite(lo) else f"{human(m)} [{human(lo)}, {human(hi)}]")
+        o["c (m/s), 95 % interval"] = ci(r["c_mean_m_s"], r["c_ci_low_m_s"], r["c_ci_high_m_s"])
+        o["c / sqrt(E/rho)"] = ci(r["c_over_sqrt_E_rho"], r["c_over_sqrt_E_rho_ci_low"],
+                                  r["c_over_sqrt_E_rho_ci_high"])
+        o["c / c_Eq3"] = ci(r["c_over_c_eq3"], r["c_over_c_eq3_ci_low"], r["c_over_c_eq3_ci_high"])
+        o["c_FEM (m/s)"] = human(r["c_fem_m_s"])
+        o["why no speed"] = r["why_invalid"]
+        out.append(o)
+    return out
+
+
+def write_markdown(rows, path):
+    """Pre-formatted rows (strings) as a Markdown table (atomic)."""
+    cols = list(rows[0])
+    lines = ["| " + " | ".join(cols) + " |", "|" + "---|" * len(cols)]
+    lines += ["| " + " | ".join(str(r.get(c, "")) for c in cols) + " |" for r in rows]
+    tmp = str(path) + ".tmp"
+    with open(tmp, "w") as fh:
+        fh.write("\n".join(lines) + "\n")
+    os.replace(tmp, path)

@@ -2,9 +2,10 @@ rule assembly:
     """One random packing per seed (dem.assembly.random_assembly), as CSV."""
     input:
         base=f"{PAPER_CFG}/base.yaml",
-        code=DEM_CODE,
     output:
         f"{RES}/assemblies/seed{{seed}}.csv",
+    params:
+        code=code("dem"),
     log:
         f"{RES}/logs/assembly/seed{{seed}}.log",
     script:
@@ -17,13 +18,16 @@ rule assembly_figures:
         csv=f"{RES}/assemblies/seed{SNAP_SEED}.csv",
         fig2=f"{PAPER_CFG}/fig08.yaml",
         fig3=f"{PAPER_CFG}/fig11.yaml",
-        code=DEM_CODE + PLOT_CODE,
     output:
-        png2=f"{RES}/paper/figures/fig02_assembly.png",
-        png3=f"{RES}/paper/figures/fig03_assembly.png",
+        png2=report(f"{RES}/paper/figures/fig02_assembly.png", category=PAPER_CATEGORY,
+                    subcategory="Figures", caption="../report/paper_assembly.rst"),
+        png3=report(f"{RES}/paper/figures/fig03_assembly.png", category=PAPER_CATEGORY,
+                    subcategory="Figures", caption="../report/paper_assembly.rst"),
         topology=f"{RES}/paper/topology.json",
         vtu2=f"{RES}/paper/vtu/fig02_assembly.vtu",
         vtu3=f"{RES}/paper/vtu/fig03_assembly.vtu",
+    params:
+        code=code("dem", "plots"),
     log:
         f"{RES}/logs/assembly_figures.log",
     script:

@@ -1,9 +1,16 @@
 # Shared names and helpers for the rules.
+import os
+
+from study.codehash import layer_hash
+
+BASEDIR = workflow.basedir        # the repository: paths in the config are relative to it
 RES = config["results"]
 SEEDS = [int(s) for s in config["seeds"]]
 FIGS = [f"{int(f):02d}" for f in config["figures"]]
 CALS = list(config["calibrations"])
 PAPER_CFG = config["paper_configs"]
+if not os.path.isabs(PAPER_CFG):
+    PAPER_CFG = os.path.join(BASEDIR, PAPER_CFG)
 SNAP_SEED = int(config.get("snapshot_seed", SEEDS[0]))
 if SNAP_SEED not in SEEDS:
     raise ValueError(f"config field snapshot_seed = {SNAP_SEED}: must be one of seeds {SEEDS}")
@@ -11,17 +18,62 @@ CONTINUUM = bool(config.get("continuum", {}).get("enabled", True))
 DAMPED = [f for f in FIGS if f in ("04", "06")]
 UNDAMPED = [f for f in FIGS if f not in ("04", "06")]
 
-# The package code is an input of every rule that runs it, so a change to the engine
-# reruns what depends on it (Snakemake itself only tracks the scripts).
-PLOT_CODE = ["dem/plots.py", "dem/export.py"]
-DEM_CODE = [f"dem/{n}.py" for n in sorted(glob_wildcards("dem/{name}.py").name)
-            if f"dem/{n}.py" not in PLOT_CODE] + ["dem/schemas/run.json"]
-FEM_CODE = [f"continuum/{n}.py" for n in sorted(glob_wildcards("continuum/{name}.py").name)]
+# Code inputs per layer: a content hash that ignores docstrings and comments, passed as a
+# param (Snakemake reruns a job whose params changed). Editing the FEM reruns only the FEM
+# rules; a docstring edit reruns nothing. Rule scripts are tracked by Snakemake itself.
+_COMMON = ["common/**/*.py"]
+_LAYERS = {
+    "dem": (["dem/*.py", "dem/schemas/*.json"] + _COMMON, ("dem/plots.py", "dem/export.py")),
+    "plots": (["dem/plots.py", "dem/export.py"], ()),
+    "fem": (["continuum/*.py", "continuum/schemas/*.json"] + _COMMON, ()),
+    "cases": (["study/cases.py", "study/modal.py", "study/paper.py", "config/paper_results.csv"], ()),
+    "estimators": (["study/estimators/*.py", "study/measure.py", "study/runschema.py"], ()),
+    "calibration": (["study/calibration.py"], ()),
+    "link": (["study/link.py"], ()),
+    "compare": (["study/compare.py"], ()),
+    "collect": (["study/collect.py", "study/sweeps.py", "workflow/schemas/sweep.schema.yaml"], ()),
+    "tables": (["study/tables.py"], ()),
+    "figures": (["study/figures.py", "study/tables.py"], ()),
+    "sensitivity": (["study/sensitivity.py"], ()),
+    "sweep_point": (["study/point.py", "study/validity.py", "study/sweeps.py"], ()),
+}
+_HASH = {k: layer_hash(BASEDIR, pats, excl) for k, (pats, excl) in _LAYERS.items()}
+
+
+def code(*layers):
+    """{layer: hash} of the code a rule runs."""
+    return {k: _HASH[k] for k in layers}
+
+
+CODE_HASH = {
+    "point": code("dem", "fem", "cases", "estimators", "link", "compare", "sweep_point"),
+    "collect": code("collect"),
+    "tables": code("tables"),
+    "figures": code("figures", "plots"),
+}
+
+PAPER_CATEGORY = "Paper study"
+
+
+rule config_used:
+    """The study config as the workflow saw it (after --config overrides), for the report."""
+    output:
+        report(f"{RES}/config_used.yaml", category="Configuration", caption="../report/config_used.rst"),
+    params:
+        config=lambda w: {k: v for k, v in config.items()},
+    localrule: True
+    log:
+        f"{RES}/logs/config_used.log",
+    script:
+        "../scripts/config_used.py"
+
 
 wildcard_constraints:
     fig=r"\d\d",
     seed=r"\d+",
     cal="two_parameter|one_parameter",
+    sweep=r"[A-Za-z0-9_-]+",
+    batch=r"\d+",
 
 
 def runs(cal="{cal}", figs=None, seeds=None):

@@ -13,10 +13,10 @@ rule homogenise:
     """Quasi-static effective moduli of every seed's assembly of one paper case."""
     input:
         runs=runs(cal=CMP_CAL, figs=["{fig}"]),
-        code=DEM_CODE,
     output:
         f"{RES}/continuum/moduli/fig{{fig}}.nc",
     params:
+        code=code("dem"),
         seeds=SEEDS,
     log:
         f"{RES}/logs/continuum/moduli_fig{{fig}}.log",
@@ -29,10 +29,10 @@ rule fem_run:
     input:
         moduli=f"{RES}/continuum/moduli/fig{{fig}}.nc",
         runs=runs(cal=CMP_CAL, figs=["{fig}"]),
-        code=DEM_CODE + FEM_CODE,
     output:
         f"{RES}/continuum/fem/fig{{fig}}.nc",
     params:
+        code=code("fem", "link"),
         mesh_h=config.get("continuum", {}).get("mesh_size", 5e-4),
     log:
         f"{RES}/logs/continuum/fem_fig{{fig}}.log",
@@ -47,10 +47,12 @@ rule compare:
         fem=f"{RES}/continuum/fem/fig{{fig}}.nc",
         speeds=f"{RES}/speeds/{CMP_CAL}/fig{{fig}}.nc",
         runs=runs(cal=CMP_CAL, figs=["{fig}"]),
-        code=DEM_CODE + FEM_CODE + PLOT_CODE,
     output:
         json=f"{RES}/continuum/compare/fig{{fig}}.json",
-        png=f"{RES}/continuum/figures/fig{{fig}}_dem_vs_fem.png",
+        png=report(f"{RES}/continuum/figures/fig{{fig}}_dem_vs_fem.png", category="Continuum",
+                   caption="../report/continuum_overlay.rst"),
+    params:
+        code=code("compare", "estimators", "plots"),
     log:
         f"{RES}/logs/continuum/compare_fig{{fig}}.log",
     script:
@@ -61,10 +63,12 @@ rule comparison_table:
     """comparison.csv and its Markdown twin: one row per paper case."""
     input:
         rows=expand(f"{RES}/continuum/compare/fig{{fig}}.json", fig=FIGS),
-        code=DEM_CODE + FEM_CODE,
     output:
-        csv=f"{RES}/continuum/comparison.csv",
+        csv=report(f"{RES}/continuum/comparison.csv", category="Continuum",
+                   caption="../report/continuum_comparison.rst"),
         md=f"{RES}/continuum/comparison.md",
+    params:
+        code=code("compare", "tables"),
     log:
         f"{RES}/logs/continuum/comparison.log",
     script:
@@ -74,10 +78,12 @@ rule comparison_table:
 rule fem_convergence:
     """Mesh convergence of the FEM's dispersion error (expected second order)."""
     input:
-        code=FEM_CODE,
     output:
-        png=f"{RES}/continuum/convergence.png",
+        png=report(f"{RES}/continuum/convergence.png", category="Continuum",
+                   caption="../report/continuum_convergence.rst"),
         csv=f"{RES}/continuum/convergence.csv",
+    params:
+        code=code("fem", "tables", "plots"),
     log:
         f"{RES}/logs/continuum/convergence.log",
     script:

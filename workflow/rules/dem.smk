@@ -3,10 +3,11 @@ rule calibrate:
     input:
         assemblies=expand(f"{RES}/assemblies/seed{{seed}}.csv", seed=SEEDS),
         configs=expand(f"{PAPER_CFG}/fig{{fig}}.yaml", fig=["08", "11", "12"]),
-        code=DEM_CODE,
     output:
-        f"{RES}/paper/calibration.json",
+        report(f"{RES}/paper/calibration.json", category=PAPER_CATEGORY, subcategory="Calibration",
+               caption="../report/paper_calibration.rst"),
     params:
+        code=code("dem", "cases", "estimators", "calibration"),
         seeds=SEEDS,
         estimator=config["estimator"],
         bounds=config.get("calibration", {}).get("alpha_bounds", [0.05, 1.0]),
@@ -24,10 +25,10 @@ rule dem_run:
         cal=f"{RES}/paper/calibration.json",
         assemblies=expand(f"{RES}/assemblies/seed{{seed}}.csv", seed=SEEDS),
         config=f"{PAPER_CFG}/fig{{fig}}.yaml",
-        code=DEM_CODE,
     output:
         runs(cal="{cal}", figs=["{fig}"]),
     params:
+        code=code("dem", "cases"),
         seeds=SEEDS,
     log:
         f"{RES}/logs/runs/{{cal}}_fig{{fig}}.log",
@@ -39,10 +40,10 @@ rule wave_speed:
     """Every estimator on the region histories of each seed's run of one figure."""
     input:
         runs=runs(cal="{cal}", figs=["{fig}"]),
-        code=DEM_CODE,
     output:
         f"{RES}/speeds/{{cal}}/fig{{fig}}.nc",
     params:
+        code=code("estimators"),
         seeds=SEEDS,
     log:
         f"{RES}/logs/speeds/{{cal}}_fig{{fig}}.log",

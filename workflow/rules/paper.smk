@@ -18,10 +18,10 @@ rule collect:
     input:
         speeds=speeds(),
         cal=f"{RES}/paper/calibration.json",
-        code=DEM_CODE,
     output:
         f"{RES}/paper/paper.nc",
     params:
+        code=code("collect", "cases"),
         cals=CALS,
         figs=FIGS,
         seeds=SEEDS,
@@ -35,10 +35,12 @@ rule table:
     """wave_speeds.csv and its Markdown twin, made from paper.nc."""
     input:
         f"{RES}/paper/paper.nc",
-        code=DEM_CODE,
     output:
-        csv=f"{RES}/paper/wave_speeds.csv",
+        csv=report(f"{RES}/paper/wave_speeds.csv", category=PAPER_CATEGORY, subcategory="Tables",
+                   caption="../report/paper_wave_speeds.rst"),
         md=f"{RES}/paper/wave_speeds.md",
+    params:
+        code=code("tables"),
     log:
         f"{RES}/logs/table.log",
     script:
@@ -49,9 +51,11 @@ rule history_figure:
     """Six-region velocity histories in the style of Figs. 4, 6, 8, 10, 11, 12."""
     input:
         f"{RES}/runs/two_parameter/fig{{fig}}/seed{SNAP_SEED}.nc",
-        code=PLOT_CODE,
     output:
-        f"{RES}/paper/figures/fig{{fig}}_histories.png",
+        report(f"{RES}/paper/figures/fig{{fig}}_histories.png", category=PAPER_CATEGORY,
+               subcategory="Figures", caption="../report/paper_histories.rst"),
+    params:
+        code=code("plots"),
     log:
         f"{RES}/logs/figures/fig{{fig}}_histories.log",
     script:
@@ -62,11 +66,13 @@ rule snapshot_figure:
     """Figs. 5a-f and 7a-f: vertical velocity of every particle at six times (+ VTU series)."""
     input:
         lambda w: f"{RES}/runs/two_parameter/fig{'04' if w.num == '05' else '06'}/seed{SNAP_SEED}.nc",
-        code=PLOT_CODE,
     output:
-        f"{RES}/paper/figures/fig{{num}}_snapshots.png",
+        report(f"{RES}/paper/figures/fig{{num}}_snapshots.png", category=PAPER_CATEGORY,
+               subcategory="Figures", caption="../report/paper_snapshots.rst"),
     wildcard_constraints:
         num="05|07",
+    params:
+        code=code("plots"),
     log:
         f"{RES}/logs/figures/fig{{num}}_snapshots.log",
     script:
@@ -77,9 +83,11 @@ rule energy_figure:
     """Fig. 9: energy terms of the undamped 20 GPa run, with the boundary work."""
     input:
         f"{RES}/runs/two_parameter/fig08/seed{SNAP_SEED}.nc",
-        code=PLOT_CODE,
     output:
-        f"{RES}/paper/figures/fig09_energy.png",
+        report(f"{RES}/paper/figures/fig09_energy.png", category=PAPER_CATEGORY,
+               subcategory="Figures", caption="../report/paper_energy.rst"),
+    params:
+        code=code("plots"),
     log:
         f"{RES}/logs/figures/fig09_energy.log",
     script:
@@ -94,10 +102,10 @@ rule report:
         cal=f"{RES}/paper/calibration.json",
         table=f"{RES}/paper/wave_speeds.md",
         topology=f"{RES}/paper/topology.json",
-        code=DEM_CODE + PLOT_CODE,
     output:
         f"{RES}/report.md",
     params:
+        code=code("cases", "tables"),
         continuum=CONTINUUM,
     log:
         f"{RES}/logs/report.log",
@@ -111,11 +119,12 @@ rule sensitivity:
         cal=f"{RES}/paper/calibration.json",
         assemblies=expand(f"{RES}/assemblies/seed{{seed}}.csv", seed=SEEDS),
         configs=expand(f"{PAPER_CFG}/fig{{fig}}.yaml", fig=["04", "06", "08"]),
-        code=DEM_CODE,
     output:
-        csv=f"{RES}/paper/sensitivity.csv",
+        csv=report(f"{RES}/paper/sensitivity.csv", category=PAPER_CATEGORY, subcategory="Tables",
+                   caption="../report/paper_sensitivity.rst"),
         md=f"{RES}/paper/sensitivity.md",
     params:
+        code=code("dem", "cases", "estimators", "sensitivity"),
         seeds=SEEDS,
         folder=PAPER_CFG,
     log:

@@ -32,6 +32,12 @@ properties:
         maxItems: 2
   paper_configs: {type: string}
   snapshot_seed: {type: integer, minimum: 0}
+  sweeps:
+    type: array
+    items: {type: string}
+    uniqueItems: true
+    default: []
+    description: sweep files (config/sweeps/*.yaml, relative to the repository) to run and collect
   continuum:
     type: object
     additionalProperties: false

@@ -1,0 +1,263 @@
+"""Sweeps declared in config files: a grid or an explicit list of points over run parameters
+named by their dotted config path, times a list of seeds.
+
+A sweep file (``config/sweeps/*.yaml``, schema ``workflow/schemas/sweep.schema.yaml``)::
+
+    name: microstructure           # results/<name>/
+    base: ../paper/fig08.yaml      # the run config every point starts from (relative to this file)
+    grid:                          # or  points: [{bonds.modulus: 1.0e10, ...}, ...]
+      bonds.cutoff_gap: [1.25e-4, 2.5e-4]
+      bonds.modulus: [1.0e10, 2.0e10]
+    seeds: [0, 1, 2, 3, 4]
+    alpha_rho: {source: fixed, alpha: 0.98, density: 27400.0}   # or {source: calibration, route: two_parameter}
+
+:func:`load` validates everything before any job starts: the file against its schema, every
+path against the DEM run schema (a misspelled path is a :class:`SweepError` naming it and the
+allowed names), and every point's full run config (an impossible value is the DEM's
+``ConfigError`` naming the field, prefixed with the point). A point's config is
+base <- alpha/rho <- swept values <- seed.
+"""
+from __future__ import annotations
+
+import copy
+import inspect
+import itertools
+import json
+from functools import lru_cache
+from importlib import resources
+from pathlib import Path
+
+import jsonschema
+import yaml
+
+SCHEMA = Path(__file__).resolve().parent.parent / "workflow" / "schemas" / "sweep.schema.yaml"
+# Paths that would change what a point *is* rather than a parameter of it.
+FORBIDDEN = {"name", "include", "drive", "bonds.pairs", "assembly.source", "assembly.csv.path",
+             "output.progress", "output.snapshots"}
+
+
+class SweepError(ValueError):
+    """A sweep file that cannot run: names the file, the field, the value and what is allowed."""
+
+
+def set_dotted(cfg: dict, path: str, value) -> dict:
+    """Set ``cfg[a][b][c] = value`` for ``path = "a.b.c"`` (creating dicts on the way), in place.
+
+    Local twin of ``common.config.set_dotted`` (input helper) until that lands on main.
+    """
+    keys = path.split(".")
+    node = cfg
+    for k in keys[:-1]:
+        nxt = node.get(k)
+        if not isinstance(nxt, dict):
+            nxt = node[k] = {}
+        node = nxt
+    node[keys[-1]] = value
+    return cfg
+
+
+@lru_cache(maxsize=None)
+def _run_schema() -> dict:
+    return json.loads(resources.files("dem").joinpath("schemas/run.json").read_text())
+
+
+@lru_cache(maxsize=None)
+def _sweep_schema() -> dict:
+    return yaml.safe_load(SCHEMA.read_text())
+
+
+def _random_kwargs() -> set:
+    from dem.assembly import random_assembly
+    return {p for p in inspect.signature(random_assembly).parameters if p != "seed"}
+
+
+def known_path(path: str) -> bool:
+    """True if ``path`` names a scalar leaf of the DEM run schema (or a random-assembly argument)."""
+    node = _run_schema()
+    keys = path.split(".")
+    for depth, k in enumerate(keys):
+        props = node.get("properties")
+        if props is None or k not in props:
+            return False
+        node = props[k]
+        if keys[:depth + 1] == ["assembly", "random"]:
+            rest = keys[depth + 1:]
+            return len(rest) == 1 and rest[0] in _random_kwargs()
+    return "properties" not in node
+
+
+def allowed_paths() -> list:
+    out = []
+
+    def walk(node, prefix):
+        props = node.get("properties")
+        if props is None:
+            out.append(prefix)
+            return
+        for k, v in props.items():
+            p = f"{prefix}.{k}" if prefix else k
+            if p == "assembly.random":
+                out.extend(f"{p}.{a}" for a in sorted(_random_kwargs()))
+            else:
+                walk(v, p)
+    walk(_run_schema(), "")
+    return sorted(p for p in out if p not in FORBIDDEN and p != "seed")
+
+
+def _error(where, field, value, allowed):
+    return SweepError(f"sweep {where}: {field} = {value!r}: {allowed}")
+
+
+def read(path) -> dict:
+    """The sweep file as a dict, checked against its schema (no points resolved yet)."""
+    path = Path(path)
+    if not path.is_file():
+        raise SweepError(f"sweep file {path}: not found")
+    from dem.config import YamlLoader     # YAML 1.2 floats: 1e10 is a number
+    raw = yaml.load(path.read_text(), Loader=YamlLoader) or {}
+    errors = sorted(jsonschema.Draft202012Validator(_sweep_schema()).iter_errors(raw),
+                    key=lambda e: list(e.absolute_path))
+    if errors:
+        e = errors[0]
+        field = ".".join(str(p) for p in e.absolute_path) or "(top level)"
+        raise SweepError(f"sweep {path}: {field}: {e.message}")
+    raw = _with_defaults(copy.deepcopy(raw), _sweep_schema())
+    raw["_file"] = str(path.resolve())
+    raw["base"] = str((path.parent / raw["base"]).resolve())
+    return raw
+
+
+def _with_defaults(raw: dict, schema: dict) -> dict:
+    """Fill the schema's defaults (the one home of every default) into ``raw``."""
+    for key, sub in schema.get("properties", {}).items():
+        if "default" in sub and key not in raw:
+            raw[key] = copy.deepcopy(sub["default"])
+        elif sub.get("type") == "object" and "properties" in sub:
+            raw[key] = _with_defaults(raw.get(key, {}), sub)
+    return raw
+
+
+def parameters(sweep: dict) -> list:
+    """The swept dotted paths, in declaration order."""
+    if "grid" in sweep:
+        return list(sweep["grid"])
+    names = []
+    for p in sweep["points"]:
+        names += [k for k in p if k not in names]
+    return names
+
+
+def points(sweep: dict) -> list:
+    """[{path: value}] of the sweep's points (without the seed), grid order = C order."""
+    if "grid" in sweep:
+        names = list(sweep["grid"])
+        return [dict(zip(names, combo)) for combo in itertools.product(*sweep["grid"].values())]
+    names = parameters(sweep)
+    out = []
+    for k, p in enumerate(sweep["points"]):
+        missing = [n for n in names if n not in p]
+        if missing:
+            raise _error(sweep["_file"], f"points[{k}]", p, f"every point must set {names}; missing {missing}")
+        out.append({n: p[n] for n in names})
+    return out
+
+
+def table(sweep: dict) -> list:
+    """Every job of the sweep: [{"point": "p0000", "seed": s, path: value, ...}], seeds innermost."""
+    rows = []
+    for k, (p, s) in enumerate(itertools.product(points(sweep), sweep["seeds"])):
+        rows.append({"point": f"p{k:04d}", "seed": int(s), **p})
+    return rows
+
+
+def alpha_rho(sweep: dict, calibration: dict | None = None) -> tuple:
+    """(alpha, density) of the sweep: fixed, or a route of a calibration.json."""
+    ar = sweep["alpha_rho"]
+    if ar["source"] == "fixed":
+        return float(ar["alpha"]), float(ar["density"])
+    if calibration is None:
+        raise SweepError(f"sweep {sweep['_file']}: alpha_rho.source = 'calibration' needs the "
+                         "calibration file (results/paper/calibration.json)")
+    c = calibration[ar["route"]]
+    return float(c["alpha"]), float(c["density"])
+
+
+def point_config(sweep: dict, row: dict, alpha: float | None, rho: float | None) -> dict:
+    """The raw (unresolved) run config of one job: base <- alpha/rho <- swept values <- seed."""
+    from dem.config import load_raw
+    raw = copy.deepcopy(load_raw(sweep["base"]))
+    if alpha is not None:
+        set_dotted(raw, "bonds.alpha", alpha)
+    if rho is not None:
+        set_dotted(raw, "material.density", rho)
+    for name in parameters(sweep):
+        set_dotted(raw, name, row[name])
+    raw["seed"] = int(row["seed"])
+    raw["name"] = f"{sweep['name']}_{row['point']}"
+    return raw
+
+
+def load(path) -> dict:
+    """Read and fully validate a sweep file; returns it with ``rows`` (the job table)."""
+    from dem.config import ConfigError, resolve
+    sweep = read(path)
+    where = sweep["_file"]
+    names = parameters(sweep)
+    for n in names:
+        if n == "seed":
+            raise _error(where, "grid/points path", n, "the seeds are given by `seeds:`, not as a path")
+        if n in FORBIDDEN or not known_path(n):
+            raise _error(where, "grid/points path", n,
+                         f"not a run parameter of the DEM schema; allowed: {', '.join(allowed_paths())}")
+    swept_ar = {"bonds.alpha", "material.density"} & set(names)
+    if swept_ar and sweep["alpha_rho"]["source"] == "calibration":
+        raise _error(where, "alpha_rho.source", "calibration",
+                     f"{sorted(swept_ar)} are swept; a calibration would fix them. Use source: fixed")
+    rows = table(sweep)
+    fixed = sweep["alpha_rho"]["source"] == "fixed"
+    alpha, rho = alpha_rho(sweep) if fixed else (None, None)
+    for row in rows:
+        raw = point_config(sweep, row, alpha, rho)
+        try:
+            resolve(raw)
+        except ConfigError as exc:
+            vals = ", ".join(f"{n} = {row[n]!r}" for n in names)
+            raise SweepError(f"sweep {where}: point {row['point']} ({vals}, seed {row['seed']}): "
+                             f"{exc}") from None
+        rand = raw.get("assembly", {}).get("random") or {}
+        for k in ("n", "max_trials", "max_drops_per_disc"):
+            v = rand.get(k)
+            if v is not None and (not isinstance(v, int) or isinstance(v, bool) or v < 1):
+                raise _error(where, f"point {row['point']}: assembly.random.{k}", v, "an integer >= 1")
+        for k in ("radius", "length", "width"):
+            v = rand.get(k)
+            if v is not None and not (isinstance(v, (int, float)) and v > 0):
+                raise _error(where, f"point {row['point']}: assembly.random.{k}", v, "a positive length in m")
+    sweep["rows"] = rows
+    return sweep
+
+
+def batches(rows: list, size: int) -> list:
+    """The job table cut into consecutive batches of ``size`` points: [[row, ...], ...]."""
+    return [rows[k:k + size] for k in range(0, len(rows), size)]
+
+
+def coerce_cli(config: dict, schema: dict) -> dict:
+    """Turn ``--config seeds=[0,1,2]`` items (Snakemake passes them as strings) into the
+    numbers the schema asks for; anything else is left for the schema to refuse."""
+    for key, sub in (schema.get("properties") or {}).items():
+        val = config.get(key)
+        items = sub.get("items", {}) if isinstance(sub, dict) else {}
+        numeric = items.get("type") in ("integer", "number") or (
+            "enum" in items and all(isinstance(e, (int, float)) for e in items["enum"]))
+        if isinstance(val, list) and numeric:
+            out = []
+            for v in val:
+                if isinstance(v, str):
+                    try:
+                        v = yaml.safe_load(v)
+                    except yaml.YAMLError:
+                        pass
+                out.append(v)
+            config[key] = out
+    return config

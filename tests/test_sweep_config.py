@@ -1,0 +1,112 @@
+"""Sweep files: validated before any job starts, with errors that name the field."""
+from pathlib import Path
+
+import pytest
+import yaml
+
+from study import sweeps
+
+ROOT = Path(__file__).resolve().parent.parent
+TINY = ROOT / "tests" / "data" / "tiny" / "sweeps"
+
+
+def _write(tmp_path, **changes):
+    raw = yaml.safe_load((TINY / "tiny.yaml").read_text())
+    raw["base"] = str(TINY / "base.yaml")
+    raw.update(changes)
+    for k, v in list(raw.items()):
+        if v is None:
+            del raw[k]
+    p = tmp_path / "sweep.yaml"
+    p.write_text(yaml.safe_dump(raw))
+    return p
+
+
+def test_shipped_microstructure_sweep_is_valid_and_as_specified():
+    s = sweeps.load(ROOT / "config" / "sweeps" / "microstructure.yaml")
+    g = s["grid"]
+    R = 1e-3
+    assert g["bonds.cutoff_gap"] == pytest.approx([R / 8, R / 4, 3 * R / 8, R / 2, 3 * R / 4])
+    assert g["bonds.intact_fraction"] == [1.0, 0.95, 0.8, 0.6]
+    assert g["bonds.modulus"] == [1e10, 2e10]
+    assert len(s["seeds"]) >= 5
+    assert s["alpha_rho"]["source"] == "fixed"
+    assert len(s["rows"]) == 5 * 4 * 2 * len(s["seeds"]) >= 200
+    assert len({r["point"] for r in s["rows"]}) == len(s["rows"])
+
+
+def test_defaults_come_from_the_schema(tmp_path):
+    s = sweeps.load(_write(tmp_path, fem=None, validity=None, batch=None))
+    assert s["fem"] == {"enabled": True, "mesh_size": 1e-3}
+    assert s["validity"]["min_rigid_fraction"] == 0.9
+    assert s["batch"] == 10 and s["estimator"] == "modal"
+
+
+def test_misspelled_path_is_named_with_the_allowed_ones(tmp_path):
+    p = _write(tmp_path, grid={"bonds.cutof_gap": [1e-4]})
+    with pytest.raises(sweeps.SweepError, match=r"bonds\.cutof_gap.*allowed: .*bonds\.cutoff_gap"):
+        sweeps.load(p)
+
+
+def test_impossible_value_names_the_point_and_field(tmp_path):
+    p = _write(tmp_path, grid={"bonds.intact_fraction": [0.9, 1.5]})
+    with pytest.raises(sweeps.SweepError, match=r"point p0002 .*bonds\.intact_fraction = 1\.5"):
+        sweeps.load(p)
+
+
+def test_assembly_size_and_other_paths_are_sweepable(tmp_path):
+    s = sweeps.load(_write(tmp_path, grid=None, points=[
+        {"assembly.random.n": 30, "damping.ratio": 0.05, "bonds.poisson": 0.2, "material.density": 2400.0},
+        {"assembly.random.n": 40, "damping.ratio": 0.1, "bonds.poisson": 0.25, "material.density": 2400.0}]))
+    assert [r["assembly.random.n"] for r in s["rows"]] == [30, 30, 40, 40]
+    with pytest.raises(sweeps.SweepError, match="assembly.random.n"):
+        sweeps.load(_write(tmp_path, grid={"assembly.random.n": [0]}))
+
+
+def test_explicit_points_must_all_set_the_same_paths(tmp_path):
+    p = _write(tmp_path, grid=None, points=[{"bonds.modulus": 1e10}, {"bonds.alpha": 0.5}])
+    with pytest.raises(sweeps.SweepError, match=r"points\[0\].*missing \['bonds.alpha'\]"):
+        sweeps.load(p)
+
+
+def test_calibrated_alpha_cannot_be_swept(tmp_path):
+    p = _write(tmp_path, grid={"bonds.alpha": [0.5, 0.9]},
+               alpha_rho={"source": "calibration", "route": "two_parameter"})
+    with pytest.raises(sweeps.SweepError, match="alpha_rho.source"):
+        sweeps.load(p)
+
+
+def test_schema_errors_name_the_field(tmp_path):
+    with pytest.raises(sweeps.SweepError, match="alpha_rho"):
+        sweeps.load(_write(tmp_path, alpha_rho={"source": "fixed", "alpha": 0.9}))
+    with pytest.raises(sweeps.SweepError, match="seeds"):
+        sweeps.load(_write(tmp_path, seeds=[]))
+    with pytest.raises(sweeps.SweepError, match="seed"):
+        sweeps.load(_write(tmp_path, grid={"seed": [0, 1]}))
+
+
+def test_point_config_order_base_alpha_rho_swept_seed(tmp_path):
+    s = sweeps.load(_write(tmp_path, grid={"bonds.alpha": [0.5]}))
+    raw = sweeps.point_config(s, s["rows"][1], None, 2400.0)
+    assert raw["bonds"]["alpha"] == 0.5 and raw["material"]["density"] == 2400.0
+    assert raw["seed"] == 1 and raw["name"] == "tiny_sweep_p0001"
+
+
+def test_set_dotted_creates_levels():
+    cfg = {"bonds": {"alpha": 0.9}}
+    sweeps.set_dotted(cfg, "bonds.alpha", 0.5)
+    sweeps.set_dotted(cfg, "assembly.random.n", 30)
+    assert cfg == {"bonds": {"alpha": 0.5}, "assembly": {"random": {"n": 30}}}
+
+
+def test_cli_lists_arrive_as_numbers():
+    schema = yaml.safe_load((ROOT / "workflow" / "schemas" / "config.schema.yaml").read_text())
+    cfg = sweeps.coerce_cli({"seeds": ["0", "1", "2"], "figures": ["8"], "results": "r"}, schema)
+    assert cfg["seeds"] == [0, 1, 2] and cfg["figures"] == [8] and cfg["results"] == "r"
+
+
+def test_batches_cover_every_point_once():
+    rows = [{"point": f"p{k:04d}"} for k in range(23)]
+    b = sweeps.batches(rows, 10)
+    assert [len(x) for x in b] == [10, 10, 3]
+    assert [r for x in b for r in x] == rows

@@ -1,0 +1,124 @@
+"""A tiny sweep end to end through Snakemake: sweep.nc, tables, figures; NaN with a reason for
+non-rigid points; the README snippet; collection of an unfinished sweep names what is missing."""
+import re
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+import xarray as xr
+
+from study import sweeps
+from study.codehash import file_digest
+from study.collect import SweepIncomplete, collect_sweep
+
+ROOT = Path(__file__).resolve().parent.parent
+SNAKEMAKE = Path(sys.executable).parent / "snakemake"
+TINY = ROOT / "tests" / "data" / "tiny"
+SWEEP = TINY / "sweeps" / "tiny.yaml"
+
+
+def _targets(res):
+    s = res / "tiny_sweep"
+    return [str(s / "sweep.nc"), str(s / "speed_vs_coordination.csv"), str(s / "points.csv"),
+            *(str(s / "figures" / f"{f}.png") for f in ("speed_vs_coordination", "collapse",
+                                                        "dem_fem_eq3", "modulus_vs_coordination"))]
+
+
+def _snakemake(res, *args):
+    return subprocess.run([str(SNAKEMAKE), "--cores", "2", *args, "--configfile", str(TINY / "config.yaml"),
+                           "--config", f"results={res}", f'sweeps=["{SWEEP}"]'],
+                          cwd=ROOT, capture_output=True, text=True, timeout=600)
+
+
+@pytest.fixture(scope="module")
+def tiny(tmp_path_factory):
+    res = tmp_path_factory.mktemp("sweep") / "results"
+    r = _snakemake(res, *_targets(res))
+    assert r.returncode == 0, r.stderr[-4000:]
+    return res
+
+
+def test_sweep_dataset_has_the_grid_as_dimensions_and_full_metadata(tiny):
+    ds = xr.open_dataset(tiny / "tiny_sweep" / "sweep.nc")
+    assert dict(ds.sizes) == {"cutoff_gap": 2, "intact_fraction": 1, "modulus": 2, "seed": 2, "estimator": 5}
+    assert ds["cutoff_gap"].attrs["config_path"] == "bonds.cutoff_gap"
+    for v in list(ds.data_vars) + list(ds.coords):
+        assert ds[v].attrs.get("units") and ds[v].attrs.get("long_name"), v
+    assert ds.attrs["Conventions"].startswith("CF")
+    assert "bondwave" in ds.attrs["code_version"]
+    assert "bonds.cutoff_gap" in ds.attrs["sweep_config"] and ds.attrs["missing_points"] == ""
+    for v in ("wave_speed", "wave_speed_uncertainty", "C11", "C22", "C33", "anisotropy", "fem_speed",
+              "eq3_speed_bond", "eq3_speed_fitted", "bond_count", "mechanical_coordination", "valid",
+              "misfit"):
+        assert v in ds, v
+    assert int(ds["computed"].sum()) == 8
+
+
+def test_non_rigid_points_have_nan_speeds_and_a_reason(tiny):
+    ds = xr.open_dataset(tiny / "tiny_sweep" / "sweep.nc")
+    bad = ds.sel(cutoff_gap=1.25e-4)            # 40 discs at R/8: fallen apart
+    assert (bad["valid"] == 0).all()
+    assert np.isnan(bad["wave_speed"]).all() and np.isnan(bad["fem_speed"]).all()
+    assert all(str(r) for r in bad["invalid_reason"].values.ravel())
+    good = ds.sel(cutoff_gap=5e-4)
+    assert (good["valid"] == 1).all()
+    assert (good["wave_speed"].sel(estimator="modal") > 0).all()
+    assert (good["C22"] < good["C22_affine"]).all()          # relaxation only lowers the modulus
+    # linear model: c scales as sqrt(E) at a fixed network, to round-off
+    r = good["wave_speed"].sel(estimator="modal", modulus=2e10) / good["wave_speed"].sel(estimator="modal", modulus=1e10)
+    np.testing.assert_allclose(r.values, np.sqrt(2), rtol=1e-6)
+
+
+def test_tables_are_for_people(tiny):
+    md = (tiny / "tiny_sweep" / "speed_vs_coordination.md").read_text()
+    assert "c (m/s), 95 % interval" in md and "e+" not in md and "e-" not in md
+    csv = (tiny / "tiny_sweep" / "speed_vs_coordination.csv").read_text().splitlines()
+    assert csv[0].startswith("cutoff_gap,intact_fraction,modulus,n_seeds,n_valid")
+    assert len(csv) == 1 + 4
+
+
+def test_readme_sweep_snippet_runs_on_the_tiny_sweep(tiny, monkeypatch):
+    text = (ROOT / "README.md").read_text()
+    sweeps_section = text[text.index("## Sweeps"):]
+    code = re.findall(r"```py\n(.*?)```", sweeps_section, re.S)[0]
+    code = code.replace("results/microstructure/sweep.nc", str(tiny / "tiny_sweep" / "sweep.nc"))
+    ns = {}
+    exec(compile(code, "README.md", "exec"), ns)
+    assert np.isfinite(ns["c"]).all()
+
+
+def test_rerun_has_nothing_to_do(tiny):
+    r = _snakemake(tiny, "-n", *_targets(tiny))
+    assert "Nothing to be done" in r.stdout + r.stderr, r.stdout[-2000:]
+
+
+def test_collecting_an_unfinished_sweep_names_the_missing_points(tiny):
+    sweep = sweeps.load(SWEEP)
+    parts = [xr.load_dataset(p) for p in sorted((tiny / "tiny_sweep" / "batches").glob("b*.nc"))]
+    assert len(parts) == 3                       # batch: 3 -> 3 + 3 + 2 points
+    with pytest.raises(SweepIncomplete, match=r"2 of 8 points have no result: p0006 .*; p0007"):
+        collect_sweep(sweep, parts[:2])
+    ds = collect_sweep(sweep, parts[:2], allow_missing=True)
+    assert int(ds["computed"].sum()) == 6
+    assert "p0006" in ds.attrs["missing_points"] and "p0007" in ds.attrs["missing_points"]
+    last = ds.sel(cutoff_gap=5e-4, modulus=2e10)
+    assert (last["computed"] == 0).all() and np.isnan(last["wave_speed"]).all()
+    assert set(last["point_id"].values.ravel()) == {"p0006", "p0007"}
+
+
+def test_cli_seed_list_passes_validation(tmp_path):
+    r = subprocess.run([str(SNAKEMAKE), "-n", "--quiet", "rules", "--config", "seeds=[0,1,2]",
+                        f"results={tmp_path}"], cwd=ROOT, capture_output=True, text=True, timeout=300)
+    assert r.returncode == 0, r.stderr[-2000:]
+
+
+def test_code_hash_ignores_docstrings_and_comments(tmp_path):
+    a = tmp_path / "a.py"
+    a.write_text('def f(x):\n    """Old words."""\n    return 2 * x  # why\n')
+    h0 = file_digest(a)
+    a.write_text('def f(x):\n    """New words, longer."""\n    # another comment\n    return 2 * x\n')
+    assert file_digest(a) == h0
+    a.write_text('def f(x):\n    """New words."""\n    return 3 * x\n')
+    assert file_digest(a) != h0

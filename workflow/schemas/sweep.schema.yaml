@@ -1,0 +1,84 @@
+$schema: "https://json-schema.org/draft/2020-12/schema"
+description: >-
+  A sweep over run parameters (config/sweeps/*.yaml; study/sweeps.py). Paths are dotted DEM
+  run-config paths (dem/schemas/run.json); every point's full run config is validated too.
+type: object
+additionalProperties: false
+required: [name, base, seeds, alpha_rho]
+oneOf:
+  - required: [grid]
+  - required: [points]
+properties:
+  name:
+    type: string
+    pattern: "^[A-Za-z0-9_-]+$"
+    description: results/<name>/ holds the sweep's outputs
+  description: {type: string}
+  base:
+    type: string
+    description: the run config every point starts from, relative to the sweep file
+  grid:
+    type: object
+    minProperties: 1
+    description: "dotted path -> list of values; the points are their Cartesian product"
+    propertyNames: {pattern: "^[a-z_]+(\\.[a-z_]+)*$"}
+    additionalProperties:
+      type: array
+      minItems: 1
+      uniqueItems: true
+  points:
+    type: array
+    minItems: 1
+    description: "explicit points, each {dotted path: value}; every point sets the same paths"
+    items:
+      type: object
+      minProperties: 1
+      propertyNames: {pattern: "^[a-z_]+(\\.[a-z_]+)*$"}
+  seeds:
+    type: array
+    minItems: 1
+    uniqueItems: true
+    items: {type: integer, minimum: 0}
+    description: assembly seeds; every point runs once per seed
+  alpha_rho:
+    description: where the bond half-width alpha and the disc density come from
+    oneOf:
+      - type: object
+        additionalProperties: false
+        required: [source, alpha, density]
+        properties:
+          source: {const: fixed}
+          alpha: {type: number, exclusiveMinimum: 0, maximum: 1}
+          density: {type: number, exclusiveMinimum: 0}
+      - type: object
+        additionalProperties: false
+        required: [source, route]
+        properties:
+          source: {const: calibration}
+          route: {enum: [two_parameter, one_parameter]}
+  fem:
+    type: object
+    additionalProperties: false
+    description: the homogenised FEM twin of every point
+    properties:
+      enabled: {type: boolean, default: true}
+      mesh_size: {type: number, exclusiveMinimum: 0, default: 1.0e-3, description: "m; coarse on purpose (docs)"}
+  validity:
+    type: object
+    additionalProperties: false
+    properties:
+      min_rigid_fraction:
+        type: number
+        exclusiveMinimum: 0
+        maximum: 1
+        default: 0.9
+        description: share of the discs that must sit on the rigid cluster spanning driven layer to free surface
+  estimator:
+    enum: [modal, resonance, cycle_count, tof_threshold, tof_xcorr]
+    default: modal
+    description: the headline estimator of the tables and figures (every estimator is in sweep.nc)
+  batch:
+    type: integer
+    minimum: 1
+    default: 10
+    description: points per job (short runs are batched so a cluster is not flooded)

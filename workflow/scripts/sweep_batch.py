@@ -1,0 +1,34 @@
+"""Snakemake: one batch of sweep points -> one netCDF (dim job), written atomically."""
+import os
+
+os.environ.setdefault("OMP_NUM_THREADS", "1")         # one core per job: the scheduler counts them
+os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
+import json   # noqa: E402
+import sys    # noqa: E402
+
+import xarray as xr   # noqa: E402
+
+from dem.io import write_netcdf   # noqa: E402
+from study import sweeps          # noqa: E402
+from study.point import run_point  # noqa: E402
+
+sys.stdout = sys.stderr = open(snakemake.log[0], "w")
+sweep = sweeps.read(snakemake.input.sweep)
+cfg = snakemake.params.settings
+cal = json.load(open(snakemake.input.cal[0])) if snakemake.input.cal else None
+alpha, rho = sweeps.alpha_rho({**sweep, **cfg}, cal)
+swept = set(sweeps.parameters(sweep))
+out = []
+for row in snakemake.params.rows:
+    raw = sweeps.point_config(sweep, row, None if "bonds.alpha" in swept else alpha,
+                              None if "material.density" in swept else rho)
+    ds = run_point(raw, cfg["validity"]["min_rigid_fraction"], cfg["fem"], cfg["estimator"],
+                   log=lambda m: print(m, flush=True))
+    print(f"{row}: {cfg['estimator']} {float(ds['wave_speed'].sel(estimator=cfg['estimator'])):.1f} m/s, "
+          f"valid {int(ds['valid'])} {ds.attrs['warning']}, {float(ds['wall_time']):.2f} s", flush=True)
+    out.append(ds.expand_dims(job=1).assign_coords(point=("job", [row["point"]], {"units": "1", "long_name": "job id of the point (points.csv)"})))
+batch = xr.concat(out, dim="job", combine_attrs="drop_conflicts")
+batch.attrs["code_version"] = ", ".join(sorted({d.attrs["code_version"] for d in out}))
+batch.attrs["warnings"] = "; ".join(f"{r['point']}: {d.attrs['warning']}" for r, d in
+                                    zip(snakemake.params.rows, out) if d.attrs["warning"])
+write_netcdf(batch, snakemake.output[0], overwrite=True)

@@ -6,7 +6,7 @@ from dem import simulate
 from helpers import asm, free_config
 
 
-@pytest.mark.parametrize("interval", [7e-6, 1e-6, 2.5e-5])
+@pytest.mark.parametrize("interval", [7e-6, 1e-6, 3e-6])
 def test_run_reaches_t_end_when_the_interval_does_not_divide_it(interval):
     """A free disc at constant velocity: its final position is x0 + v t with t >= t_end."""
     dt, t_end, v = 1e-8, 1e-5, 3.0

@@ -8,7 +8,8 @@ acoustic length (``study.runschema.acoustic_length``) is ~3 % shorter; it is rec
 """
 from __future__ import annotations
 
-from dem.config import merge, resolve
+from common.config import merge
+from dem.config import resolve
 
 
 def case_config(raw: dict, alpha: float | None, rho: float | None, seed: int,

@@ -5,7 +5,7 @@ import math
 
 import numpy as np
 
-from dem.config import merge
+from common.config import merge
 
 from .cases import case_config
 from .measure import measure

@@ -30,6 +30,8 @@ from pathlib import Path
 import jsonschema
 import yaml
 
+from common.config import set_dotted  # noqa: F401  (the one dotted-path setter)
+
 SCHEMA = Path(__file__).resolve().parent.parent / "workflow" / "schemas" / "sweep.schema.yaml"
 # Paths that would change what a point *is* rather than a parameter of it.
 FORBIDDEN = {"name", "include", "drive", "bonds.pairs", "assembly.source", "assembly.csv.path",
@@ -38,22 +40,6 @@ FORBIDDEN = {"name", "include", "drive", "bonds.pairs", "assembly.source", "asse
 
 class SweepError(ValueError):
     """A sweep file that cannot run: names the file, the field, the value and what is allowed."""
-
-
-def set_dotted(cfg: dict, path: str, value) -> dict:
-    """Set ``cfg[a][b][c] = value`` for ``path = "a.b.c"`` (creating dicts on the way), in place.
-
-    Local twin of ``common.config.set_dotted`` (input helper) until that lands on main.
-    """
-    keys = path.split(".")
-    node = cfg
-    for k in keys[:-1]:
-        nxt = node.get(k)
-        if not isinstance(nxt, dict):
-            nxt = node[k] = {}
-        node = nxt
-    node[keys[-1]] = value
-    return cfg
 
 
 @lru_cache(maxsize=None)
@@ -199,7 +185,8 @@ def point_config(sweep: dict, row: dict, alpha: float | None, rho: float | None)
 
 def load(path) -> dict:
     """Read and fully validate a sweep file; returns it with ``rows`` (the job table)."""
-    from dem.config import ConfigError, resolve
+    from common.errors import ConfigError
+    from dem.config import resolve
     sweep = read(path)
     where = sweep["_file"]
     names = parameters(sweep)

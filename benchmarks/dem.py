@@ -134,6 +134,27 @@ def run_case(packing, n, steps, contacts, threads):
             "load_average": os.getloadavg(), "contact_rebuilds": int(state.contacts.flags[1])}
 
 
+def paper_case(repeats=3):
+    """The paper's Fig. 8 run (270 discs, 600 us, output every step): best wall time of ``run``."""
+    from dem.simulate import build, run
+    try:
+        from common.config import load
+    except ImportError:                      # pragma: no cover - before the common/ package
+        from dem.config import load
+    cfg = load(ROOT / "config" / "paper" / "fig08.yaml")
+    cfg["output"]["progress"] = False
+    cfg["threads"] = 1
+    run(*build(cfg))                         # compile or load the cache
+    best = float("inf")
+    for _ in range(repeats):
+        model, state = build(cfg)
+        t0 = time.perf_counter()
+        ds = run(model, state)
+        best = min(best, time.perf_counter() - t0)
+    return {"n_discs": int(model.radius.size), "n_bonds": int(model.bonds.n), "steps": int(state.step),
+            "history_samples": int(ds.time.size), "wall_s": best, "load_average": os.getloadavg()}
+
+
 def main(argv=None):
     p = argparse.ArgumentParser(prog="python -m benchmarks.dem", description=__doc__,
                                 formatter_class=argparse.RawDescriptionHelpFormatter)
@@ -151,6 +172,9 @@ def main(argv=None):
                    help="skip the cold-cache compilation timing")
     p.add_argument("--case", help=argparse.SUPPRESS)
     args = p.parse_args(argv)
+    if args.case == "paper":
+        print(json.dumps(paper_case()))
+        return 0
     if args.case:                      # child process: one case, JSON on stdout
         packing, n, steps, contacts, threads = args.case.split(":")
         print(json.dumps(run_case(packing, int(float(n)), int(steps), contacts == "on", int(threads))))
@@ -191,13 +215,18 @@ def main(argv=None):
                 compile_s = json.loads(out.stdout.strip().splitlines()[-1])["first_call_s"]
                 print(f"first-run compilation (empty cache): {compile_s:.1f} s", flush=True)
     lammps = _lammps(rows, args.steps, env) if not args.no_lammps else []
+    paper = json.loads(subprocess.run([sys.executable, "-m", "benchmarks.dem", "--case", "paper"],
+                                      cwd=ROOT, env=dict(env, NUMBA_NUM_THREADS="1"),
+                                      capture_output=True, text=True).stdout.strip().splitlines()[-1])
+    print(f"paper Fig. 8 case: {paper['n_discs']} discs, {paper['steps']} steps, "
+          f"{paper['history_samples']} samples: {paper['wall_s']:.3f} s after compilation", flush=True)
     bw = stream_triad()
     report = {"date": _dt.datetime.now(_dt.timezone.utc).isoformat(timespec="seconds"),
               "cpu": _cpu(), "cores": os.cpu_count(), "python": platform.python_version(),
               "stream_triad_gb_s": bw, "uptime": subprocess.run(["uptime"], capture_output=True,
                                                               text=True).stdout.strip(),
               "command": "python -m benchmarks.dem " + " ".join(argv if argv is not None else sys.argv[1:]),
-              "compile_s": compile_s, "lammps": lammps, "cases": rows}
+              "compile_s": compile_s, "lammps": lammps, "paper_case": paper, "cases": rows}
     for r in rows:
         r["fraction_of_bandwidth"] = r["achieved_gb_s"] / bw
     args.json.parent.mkdir(parents=True, exist_ok=True)
@@ -253,6 +282,11 @@ def _markdown(report):
                      f"{' (compiled)' if r['first_call_compiled'] else ''} | {r['peak_rss_mib']:.0f} "
                      f"| {r['bytes_per_disc_above_imports']:.0f} | {r['achieved_gb_s']:.2f} "
                      f"({100 * r['fraction_of_bandwidth']:.0f} %) | {r['load_average'][0]:.2f} |")
+    pc = report.get("paper_case")
+    if pc:
+        lines += ["", f"Paper case (config/paper/fig08.yaml: {pc['n_discs']} discs, {pc['n_bonds']} bonds, "
+                      f"{pc['steps']} steps, output every step = {pc['history_samples']} samples, one thread): "
+                      f"**{pc['wall_s']:.3f} s** after compilation (load {pc['load_average'][0]:.2f})."]
     if report.get("compile_s") is not None:
         lines += ["", f"First-run compilation (empty numba cache, 272 discs, contacts on): "
                       f"{report['compile_s']:.1f} s; later runs load the cache."]

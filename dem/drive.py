@@ -1,10 +1,12 @@
-"""Driven disc sets: which discs a ``drive`` entry moves (``select``).
+"""Driven disc sets: which discs a ``drive`` entry moves (``select``), and the engine's
+allocation-free history evaluation (``evaluate_into``).
 
 The velocity histories themselves are shared with the FEM and live in ``common.history``.
 """
 from __future__ import annotations
 
 import numpy as np
+from numba import njit
 
 from common.errors import ConfigError
 
@@ -38,3 +40,27 @@ def select(sel: dict, pos: np.ndarray, name: str) -> np.ndarray:
         raise ConfigError(f"{field}.{key}", val, f"a selection that leaves some of the N = {n} discs "
                           "free (it picks every disc, so no wave can travel)")
     return ids
+
+
+@njit(cache=True)
+def evaluate_into(t, values, time, out):
+    """Write a history table's value at ``time`` into out (3,), allocation-free (the engine's step loop).
+
+    The same arithmetic as ``common.history.evaluate``: linear between breakpoints, the
+    later value at a repeated time, the end values held outside the table.
+    """
+    k = np.searchsorted(t, time, side="right")  # first breakpoint strictly after time
+    if k == 0:
+        out[:] = values[0]
+        return
+    if k >= t.size:
+        out[:] = values[t.size - 1]
+        return
+    t0 = t[k - 1]
+    t1 = t[k]
+    if t1 <= t0:
+        out[:] = values[k - 1]
+        return
+    s = (time - t0) / (t1 - t0)
+    for c in range(out.size):
+        out[c] = (1.0 - s) * values[k - 1, c] + s * values[k, c]

@@ -23,6 +23,7 @@ from . import elastic
 __all__ = ["ConfigError", "schema", "defaults", "resolve", "load", "load_yaml"]
 
 PARAMETRISATIONS = (("lam", "mu"), ("E", "nu"), ("M", "nu"))
+MAX_STEPS = 2_000_000_000       # ~ days of wall time even on a coarse mesh
 
 
 @lru_cache(maxsize=1)
@@ -61,6 +62,40 @@ def _material(mat: dict) -> dict:
     E, nu = elastic.E_nu_from_lame(lam, mu)
     return {"rho": float(mat["rho"]), "lam": float(lam), "mu": float(mu), "E": float(E),
             "nu": float(nu), "M": float(elastic.p_wave_modulus(lam, mu)), "given": list(p)}
+
+
+def _budget(cfg: dict, mat: dict):
+    """Refuse an absurd step count (estimated from the CFL limit h / c_p, which bounds the
+    critical step from above) or output size, with the figures."""
+    import math
+    import os
+    from .mesh import divisions
+    W, L, h = cfg["geometry"]["W"], cfg["geometry"]["L"], cfg["mesh"]["h"]
+    c = math.sqrt(mat["M"] / mat["rho"])
+    t_end = cfg["time"]["t_end"]
+    steps = t_end * c / h
+    if not steps <= MAX_STEPS:
+        raise ConfigError("time.t_end", t_end, f"reachable in at most {MAX_STEPS:.3g} steps; with "
+                          f"c_p = {c:.4g} m/s and mesh.h = {h:.4g} m it needs at least {steps:.4g} "
+                          "(check material and time.t_end)")
+    iv = cfg["output"]["interval"]
+    n_out = steps if iv is None else t_end / iv
+    n_reg = cfg["regions"]["n"] if cfg["regions"]["bands"] is None else len(cfg["regions"]["bands"])
+    n_nodes = (divisions(W, h) + 1) * (divisions(L, h) + 1)
+    hist = 8.0 * n_out * (2 * n_reg + 6)
+    snaps = 8.0 * len(cfg["snapshots"]["times"]) * 4 * n_nodes
+    need = hist + snaps
+    try:
+        mem = os.sysconf("SC_PAGE_SIZE") * os.sysconf("SC_PHYS_PAGES")
+    except (ValueError, OSError, AttributeError):     # pragma: no cover
+        return
+    if need > 0.5 * mem:
+        field, val = ("output.interval", iv) if hist >= snaps else \
+            ("snapshots.times", f"{len(cfg['snapshots']['times'])} times")
+        raise ConfigError(field, val, f"small enough for the records to fit in memory: {n_out:.4g} "
+                          f"samples and {len(cfg['snapshots']['times'])} snapshots of {n_nodes} nodes "
+                          f"need {need / 1e9:.3g} GB, more than half of the {mem / 1e9:.3g} GB of "
+                          "this machine")
 
 
 def resolve(cfg: dict | None) -> dict:
@@ -113,6 +148,7 @@ def resolve(cfg: dict | None) -> dict:
         for i, (lo, hi) in enumerate(bands):
             if not (0.0 <= lo <= hi <= L):
                 raise ConfigError(f"regions.bands[{i}]", [lo, hi], f"[y_lo, y_hi] with 0 <= y_lo <= y_hi <= L = {L!r} m")
+    _budget(cfg, derived)
     cfg["material_derived"] = derived
     return cfg
 

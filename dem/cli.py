@@ -24,7 +24,8 @@ def _assembly(cfg):
     except ValueError as exc:
         src = cfg["assembly"]["source"]
         raise ConfigError(f"assembly.{src} = {cfg['assembly'].get(src)!r}: {exc}") from None
-    check_extent(cfg, asm.pos, asm.radius, asm.width)
+    from .assembly import min_gap
+    check_extent(cfg, asm.pos, asm.radius, asm.width, min_gap(asm))
     return asm
 
 

@@ -161,10 +161,22 @@ def budget(cfg: dict, dt: float, n_particles: int, n_bonds: int) -> dict:
     return {"n_steps": int(math.ceil(steps - 1e-9)), "bytes": int(need)}
 
 
-def check_extent(cfg: dict, pos, radius, width: float):
-    """Refuse an assembly whose extent in disc diameters is absurd (the contact cell list
-    would need more than MAX_CELLS cells), with the figures."""
+def check_extent(cfg: dict, pos, radius, width: float, gap: float | None = None):
+    """Refuse an assembly whose discs touch (``gap``: the smallest surface gap, m) while
+    bonds are to be made, a bond cut-off that reaches round the periodic width, or whose extent in disc diameters is absurd (the contact cell
+    list would need more than MAX_CELLS cells), with the figures."""
     import numpy as np
+    if gap is not None and gap <= 0 and cfg["bonds"]["pairs"] != []:
+        src = cfg["assembly"]["source"]
+        raise ConfigError(f"assembly.{src}: two discs touch or overlap (smallest surface gap "
+                          f"{gap:.3g} m); Trent's bonds join discs that do not touch, so every gap "
+                          "must be positive (for a hex lattice: a gap well above round-off)")
+    cut = cfg["bonds"]["cutoff_gap"]
+    reach = 2.0 * float(np.max(radius)) + cut
+    if cfg["bonds"]["pairs"] is None and width > 0 and reach >= 0.5 * width:
+        raise ConfigError("bonds.cutoff_gap", cut, f"small enough that 2 R_max + cutoff_gap "
+                          f"({reach:.4g} m) stays below half the periodic width ({0.5 * width:.4g} m), "
+                          "so that each pair is bonded once")
     if not cfg["contacts"]["enabled"] or len(radius) < 32:
         return
     d = 2.0 * float(np.max(radius))

@@ -95,6 +95,9 @@ DEM_CASES = [
     ("random_n_zero", {"assembly": {"source": "random", "random": {"n": 0}}}, ["assembly.random.n", ">= 1"]),
     ("random_cannot_fit", {"assembly": {"source": "random", "random": {"n": 20, "radius": 1e-3, "length": 1e-3}}},
      ["assembly.random", "length"]),
+    ("cutoff_round_the_period", {"bonds.cutoff_gap": 0.5}, ["bonds.cutoff_gap", "half the periodic width"]),
+    ("discs_touch", {"assembly.hex.gap": 1e-40}, ["assembly.hex", "touch"]),
+    ("sample_absurd", {"assembly.hex.gap": 10.0}, ["assembly.hex", "cells"]),
     ("gravity_one_component", {"gravity": [0.0]}, ["gravity", "at least 2"]),
     ("seed_negative", {"seed": -1}, ["seed", ">= 0"]),
     ("capacity_zero", {"contacts.capacity": 0}, ["contacts.capacity", ">= 1"]),
@@ -279,6 +282,10 @@ FEM_CASES = [
     ("rollers_with_vx", {"drive": {"velocity": [1.0, -10.0]}}, [], ["drive.velocity", "rollers"]),
     ("set_unknown", {}, ["--set", "mesh.size=1"], ["mesh.size", "allowed keys there are ['h']"]),
     ("dt_above_critical", {"time": {"t_end": 2e-6, "dt": 1e-3}}, [], ["time.dt = 0.001", "dt_crit"]),
+    ("E_absurd", {"material": {"rho": 2400.0, "E": 1e300, "nu": 0.18}}, [], ["material.E", "<= 1e+13"]),
+    ("steps_absurd", {"time": {"t_end": 1e5}}, [], ["time.t_end", "steps", "c_p"]),
+    ("records_absurd", {"mesh.h": 1e-5, "snapshots": {"times": [k * 1e-10 for k in range(20000)]}}, [],
+     ["snapshots.times", "20000 times", "GB"]),
 ]
 
 

@@ -77,8 +77,9 @@ def test_mutated_dem_config_runs_or_is_refused_by_name(tmp_path_factory, capsys,
     err = capsys.readouterr().err
     assert status in (0, 1, 2), err
     assert "Traceback" not in err and "internal error" not in err, (cfg, err)
+    lines = [x for x in err.strip().splitlines() if not x.startswith("python -m dem: warning: ")]
     if status:
-        assert err.startswith("python -m dem: error: ") and len(err.strip().splitlines()) == 1, err
+        assert len(lines) == 1 and lines[0].startswith("python -m dem: error: "), err
         assert not out.exists() and [q.name for q in folder.iterdir()] == ["cfg.yaml"]
     else:
         assert out.exists()

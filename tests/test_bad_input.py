@@ -242,7 +242,7 @@ def test_csv_with_byte_order_mark_is_read(tmp_path):
 def test_homogenise_refuses_like_run(workdir, capsys):
     status, out, before = _dem(workdir, yaml.safe_dump(_patch(HEX, {"bonds.alpha": 0.0})),
                                command="homogenise")
-    _check_refused(capsys, out.parent, out, before, status, 2, ["bonds.alpha", "> 0"])
+    _check_refused(capsys, out.parent, out, before, status, 2, ["bonds.alpha", ">= 1e-06"])
 
 
 # --- output targets ----------------------------------------------------------------------------

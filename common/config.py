@@ -223,7 +223,8 @@ def defaults(sch: dict) -> dict:
 
 
 def check_finite(node, parts=()):
-    """NaN and inf pass every schema bound (comparisons are false), so refuse them first."""
+    """NaN and inf pass every schema bound (comparisons are false), so refuse them first;
+    likewise integers too large for the 64-bit record."""
     if isinstance(node, dict):
         for k, v in node.items():
             check_finite(v, parts + (k,))
@@ -232,6 +233,9 @@ def check_finite(node, parts=()):
             check_finite(v, parts + (i,))
     elif isinstance(node, float) and not math.isfinite(node):
         raise ConfigError(field_path(parts), node, "a finite number (NaN and inf are not values)")
+    elif isinstance(node, int) and not isinstance(node, bool) and abs(node) >= 2 ** 63:
+        raise ConfigError(field_path(parts), node, "an integer of magnitude below 2**63 (it is "
+                          "recorded as a 64-bit number)")
 
 
 def _num(v):

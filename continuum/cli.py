@@ -7,11 +7,13 @@ interrupted; 3 an unexpected error (a bug, with its traceback).
 from __future__ import annotations
 
 import argparse
+import errno
 import json
 import sys
 import time
 
 from common.cli import EXIT_INT, Interrupted, guard
+from common.errors import OutputError
 
 
 def _parser() -> argparse.ArgumentParser:
@@ -79,6 +81,11 @@ def _main(args) -> int:
     except (KeyboardInterrupt, Interrupted) as exc:
         where = f"at step {progress.n} of {progress.n_steps}" if progress.n_steps else "before the run"
         raise Interrupted(where, getattr(exc, "status", EXIT_INT)) from None
+    except OSError as exc:        # the VTU snapshot series (meshio) on a full disk
+        if exc.errno in (errno.ENOSPC, errno.EFBIG, errno.EDQUOT):
+            raise OutputError(f"output {args.output}: not enough space for the snapshot fields "
+                              f"({exc.strerror}); nothing was written") from None
+        raise
     if not args.quiet:
         a = ds.attrs
         print(f"continuum: wrote {args.output} ({a['numerics.n_dofs']} DOFs, {a['numerics.n_steps']} "

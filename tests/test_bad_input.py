@@ -57,6 +57,8 @@ DEM_CASES = [
     ("gravity_nan", {"gravity": [0.0, NAN]}, ["gravity[1]", "finite"]),
     ("velocity_inf", {"drive": [{"select": {"lowest": 6}, "history": {"velocity": [0.0, -INF]}}]},
      ["drive[0].history.velocity[1]", "finite"]),
+    ("integer_beyond_int64", {"assembly": {"source": "random", "random": {"floor_roughness": 2 ** 64}}},
+     ["assembly.random.floor_roughness", "2**63"]),
     ("modulus_absurd", {"bonds.modulus": 1e300}, ["bonds.modulus", "1e+300", "<= 1e+13"]),
     ("steps_absurd", {"time.t_end": 1.0e3, "output.interval": 1.0e-3}, ["time.t_end", "steps"]),
     ("memory_absurd", {"time.t_end": 1.0, "output.interval": 1.0e-12}, ["output.interval", "GB"]),

@@ -202,3 +202,24 @@ def test_relative_path_kept_for_python_dicts(tmp_path, monkeypatch):
     cfg = dcfg.resolve({"assembly": {"source": "csv", "csv": {"path": "a.csv"}}})
     assert cfg["assembly"]["csv"]["path"] == "a.csv"
     assert os.getcwd() == str(tmp_path)
+
+
+# --- the package layers ------------------------------------------------------------------------
+@pytest.mark.parametrize("package, forbidden", [
+    ("common", {"dem", "continuum", "study"}),
+    ("dem", {"continuum", "study"}),
+    ("continuum", {"dem", "study"}),
+])
+def test_package_layers(package, forbidden):
+    """common is the base; dem and continuum import neither each other nor the study layer."""
+    import ast
+    bad = []
+    for f in sorted((ROOT / package).rglob("*.py")):
+        for node in ast.walk(ast.parse(f.read_text())):
+            names = []
+            if isinstance(node, ast.Import):
+                names = [a.name for a in node.names]
+            elif isinstance(node, ast.ImportFrom) and node.level == 0 and node.module:
+                names = [node.module]
+            bad += [f"{f.relative_to(ROOT)}: {n}" for n in names if n.split(".")[0] in forbidden]
+    assert bad == []

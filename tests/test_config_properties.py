@@ -119,3 +119,29 @@ def test_mutated_csv_reads_or_is_refused_by_name(tmp_path_factory, data):
         assert str(exc).startswith(f"assembly.csv.path = {str(p)!r}: ")
     else:
         assert a.n >= 1 and (a.radius > 0).all()
+
+
+FEM = {"material": {"rho": 2400.0, "E": 20.0e9, "nu": 0.18}, "geometry": {"W": 4e-3, "L": 8e-3},
+       "mesh": {"h": 1e-3}, "time": {"t_end": 2e-6}}
+
+
+@FAST
+@given(mutations=st.lists(st.tuples(st.sampled_from(
+    ["material.rho", "material.E", "material.nu", "material.mu", "geometry.W", "geometry.L",
+     "mesh.h", "time.t_end", "time.dt", "time.safety", "output.interval", "regions.n",
+     "regions.bands", "drive.shape", "drive.velocity", "drive.duration", "snapshots.times",
+     "boundary.lateral", "bogus"]), HOSTILE), min_size=1, max_size=3))
+def test_mutated_fem_config_resolves_or_is_refused_by_name(mutations):
+    from continuum import config as fcfg
+    cfg = yaml.safe_load(yaml.safe_dump(FEM))
+    for path, value in mutations:
+        try:
+            C.set_dotted(cfg, path, value)
+        except ConfigError:
+            pass
+    try:
+        out = fcfg.resolve(cfg)
+    except ConfigError as exc:
+        assert str(exc)
+    else:
+        assert fcfg.resolve({k: v for k, v in out.items() if k != "material_derived"}) == out

@@ -23,8 +23,8 @@ include: "workflow/rules/common.smk"
 include: "workflow/rules/assembly.smk"
 include: "workflow/rules/dem.smk"
 include: "workflow/rules/continuum.smk"
-include: "workflow/rules/paper.smk"
 include: "workflow/rules/sweep.smk"
+include: "workflow/rules/paper.smk"
 
 
 rule all:

@@ -9,7 +9,15 @@ calibration:
   alpha_bounds: [0.02, 1.0]      # search interval for the bond half-width
 paper_configs: config/paper      # where figNN.yaml live
 snapshot_seed: 0                 # the seed drawn in the figures
-sweeps: []                       # sweep files to run too, e.g. [config/sweeps/microstructure.yaml] (make sweep)
+paper_sweeps:                    # the paper study's sweeps: sensitivity to unstated choices, alpha scan
+  - config/sweeps/sensitivity_pulse.yaml
+  - config/sweeps/sensitivity_regions.yaml
+  - config/sweeps/sensitivity_damping04.yaml
+  - config/sweeps/sensitivity_damping06.yaml
+  - config/sweeps/alpha_scan_fig08.yaml
+  - config/sweeps/alpha_scan_fig11.yaml
+  - config/sweeps/alpha_scan_fig12.yaml
+sweeps: []                       # further sweep files, e.g. [config/sweeps/microstructure.yaml] (make sweep)
 continuum:
   enabled: true
   mesh_size: 5.0e-4              # m, P1 triangles

@@ -48,7 +48,8 @@ def calibrate(figs: dict, seeds, estimator="modal", assemblies=None,
     that already gives paper-like speeds (one Fig 8 pass at ``alpha0``).
     one_parameter: rho = 2400 kg/m^3 and alpha so that Fig 8 averages 1460 m/s.
     Seed averages skip estimates that failed (NaN); c ~ rho^-1/2 exactly, so each rho
-    step is one evaluation.
+    step is one evaluation. The alpha scan of both targets is a sweep of its own
+    (config/sweeps/alpha_scan_fig*.yaml).
     """
     table = paper_table()
     target_ratio = table[12]["paper_m_s"] / table[11]["paper_m_s"]
@@ -88,19 +89,11 @@ def calibrate(figs: dict, seeds, estimator="modal", assemblies=None,
     log(f"  two_parameter: alpha = {alpha2:.4f}, rho = {rho2:.0f} kg/m^3")
     alpha1, matched1 = _root(speed8, lo, hi)
     log(f"  one_parameter: alpha = {alpha1:.4f}, rho = 2400 kg/m^3")
-    # the sensitivity of both targets to alpha, for the record (docs/calibration.md)
-    scan = []
-    for a in np.linspace(lo, hi, 8):
-        _, c11 = mean_speed(11, a, rho2)
-        _, c12 = mean_speed(12, a, rho2)
-        c8a, _ = mean_speed(8, a, RHO_EQ3)
-        scan.append({"alpha": float(a), "ratio_12_11": float(np.nanmean(c12 / c11)),
-                     "fig8_speed_rho2400": c8a})
     return {
         "estimator": estimator, "seeds": [int(s) for s in seeds],
         "two_parameter": {"alpha": float(alpha2), "density": float(rho2),
                           "ratio_target": target_ratio, "matched": matched2,
                           "reference_density": float(rho_ref)},
         "one_parameter": {"alpha": float(alpha1), "density": RHO_EQ3, "matched": matched1},
-        "history": history, "alpha_scan": scan,
+        "history": history,
     }

@@ -27,9 +27,12 @@ def _scalar(v, units, long_name):
     return ((), v, {"units": units, "long_name": long_name})
 
 
-def run_point(raw: dict, min_rigid_fraction=0.9, fem=None, headline="modal", log=None):
+def run_point(raw: dict, min_rigid_fraction=0.9, fem=None, headline="modal", log=None, dynamics=True,
+              modal_speed=True, moduli=True):
     """Everything measured at one point; ``raw`` is the point's (unresolved) run config,
-    ``fem`` = {"enabled", "mesh_size"}."""
+    ``fem`` = {"enabled", "mesh_size"}. ``dynamics=False``: no time integration (only the
+    modal speed, the moduli and validity; the FEM twin needs the DEM run and is skipped);
+    ``modal_speed``, ``moduli``: whether to compute those (the FEM twin needs the moduli)."""
     import xarray as xr
 
     from continuum.elastic import eq3_speed
@@ -61,20 +64,27 @@ def run_point(raw: dict, min_rigid_fraction=0.9, fem=None, headline="modal", log
     cmp = {"c_fem": nan, "c_fem_uncertainty": nan, "c_eq3_fitted": nan, "misfit": nan,
            "misfit_first_transit": nan, "c_dem_acoustic": nan}
     E_bond = float(cfg["bonds"]["modulus"])
+    dissipated = nan
     if not rec["valid"]:
         log(f"WARNING {cfg['name']}: not a rigid network, speeds are NaN: {rec['reason']}")
     else:
         # the linear analyses use the initial state; the run then moves the discs
-        m = modal.column_speed(model, state)
-        r = homogenise.effective_moduli(state.pos, model.radius, model.width, model.bonds, model.mass)
-        aff = homogenise.effective_moduli(state.pos, model.radius, model.width, model.bonds, model.mass,
-                                          boundary=np.ones(model.radius.size, bool))
-        ds = run(model, state)
-        speed["modal"], unc["modal"] = m["speed"], m["uncertainty"]
-        for k, e in measure(ds).items():
-            speed[k], unc[k] = e.value, e.uncertainty
-            if "error" in e.info:
-                errors[k] = e.info["error"]
+        if modal_speed:
+            m = modal.column_speed(model, state)
+            speed["modal"], unc["modal"] = m["speed"], m["uncertainty"]
+        if moduli:
+            r = homogenise.effective_moduli(state.pos, model.radius, model.width, model.bonds, model.mass)
+            aff = homogenise.effective_moduli(state.pos, model.radius, model.width, model.bonds,
+                                              model.mass, boundary=np.ones(model.radius.size, bool))
+        if dynamics:
+            ds = run(model, state)
+            for k, e in measure(ds).items():
+                speed[k], unc[k] = e.value, e.uncertainty
+                if "error" in e.info:
+                    errors[k] = e.info["error"]
+            w = float(ds["energy_work_boundary"].values[-1])
+            dissipated = float(ds["energy_dissipated_damping"].values[-1]) / w if w > 0 else nan
+    if rec["valid"] and moduli:
         C = r["C"]
         mod.update(C11=float(C[0, 0]), C22=float(C[1, 1]), C33=float(C[2, 2]), C12=float(C[0, 1]),
                    anisotropy=r["anisotropy"], M_affine=float(aff["C"][1, 1]), rho_eff=r["rho_eff"],
@@ -85,15 +95,15 @@ def run_point(raw: dict, min_rigid_fraction=0.9, fem=None, headline="modal", log
             speed = {k: nan for k in DEM_ESTIMATORS}
             unc = dict(speed)
             log(f"WARNING {cfg['name']}: {rec['reason']}, speeds are NaN")
-        elif fem["enabled"]:
-            moduli = homogenise.to_dataset(r, model.cfg)
+        elif fem["enabled"] and dynamics:
+            moduli_ds = homogenise.to_dataset(r, model.cfg)
             ds.attrs["config_json"] = json.dumps(model.cfg)
-            fcfg = fem_config([ds], moduli, fem["mesh_size"])
+            fcfg = fem_config([ds], moduli_ds, fem["mesh_size"])
             fcfg["snapshots"] = {"times": []}
             fds = fem_run(fcfg)
             sp = xr.Dataset({"wave_speed": ("estimator", [speed[headline]])},
                             coords={"estimator": [headline]})
-            row, _ = compare(0, [ds], sp, moduli, fds, headline)
+            row, _ = compare(0, [ds], sp, moduli_ds, fds, headline)
             cmp.update({k: float(row[k]) for k in cmp})
     wall = time.perf_counter() - t0
     est_attrs = {"units": "1", "long_name": "wave-speed estimator"}
@@ -121,6 +131,8 @@ def run_point(raw: dict, min_rigid_fraction=0.9, fem=None, headline="modal", log
          "misfit": _scalar(cmp["misfit"], "1", "DEM-FEM normalised RMS misfit of the region histories"),
          "misfit_first_transit": _scalar(cmp["misfit_first_transit"], "1",
                                          "DEM-FEM misfit over the first transit (pulse, top, return)"),
+         "dissipated_fraction": _scalar(dissipated, "1",
+                                        "share of the boundary work dissipated by damping at t_end"),
          "bond_count": _scalar(rec["n_bonds"], "1", "number of bonds"),
          "coordination": _scalar(rec["coordination"], "1", "mean coordination number 2 B / N"),
          "mechanical_coordination": _scalar(rec["mechanical_coordination"], "1",

@@ -1,67 +1,58 @@
-"""Effect of the choices the paper does not state: pulse length, probe bands, damping."""
+"""Effect of the choices the paper does not state, and the calibration's alpha scan, read from
+their sweeps (config/sweeps/sensitivity_*.yaml, alpha_scan_fig*.yaml; one job per batch).
+
+Rows are (choice, value, unit, quantity, mean, std, n, quantity_unit): pulse length (Fig. 8,
+the resonance, cycle-count and threshold time-of-flight speeds), probe band thickness (Fig. 8,
+time of flight), damping ratio (Figs. 4 and 6: share of the input work dissipated by t_end),
+each over the seeds.
+"""
 from __future__ import annotations
 
 import math
 
 import numpy as np
 
-from dem.config import merge
+# sweep name -> (choice, swept dimension, unit, [(quantity, variable, estimator or None, unit)])
+SENSITIVITY = {
+    "sensitivity_pulse": ("pulse_duration", "duration", "s",
+                          [(f"c_{e}", "wave_speed", e, "m/s") for e in ("resonance", "cycle_count", "tof_threshold")]),
+    "sensitivity_regions": ("region_thickness", "thickness", "m",
+                            [(f"c_{e}", "wave_speed", e, "m/s") for e in ("tof_threshold", "tof_xcorr")]),
+    "sensitivity_damping04": ("damping_ratio_fig04", "ratio", "1",
+                              [("dissipated_fraction", "dissipated_fraction", None, "1")]),
+    "sensitivity_damping06": ("damping_ratio_fig06", "ratio", "1",
+                              [("dissipated_fraction", "dissipated_fraction", None, "1")]),
+}
 
-from .cases import case_config
-from .measure import measure
-from .paper import figure_config
+
+def _stats(vals):
+    vals = np.asarray(vals, float).ravel()
+    ok = vals[np.isfinite(vals)]
+    return (float(ok.mean()) if ok.size else math.nan,
+            float(ok.std(ddof=1)) if ok.size > 1 else math.nan, int(ok.size))
 
 
-def _dissipated_fraction(ds):
-    """Share of the work put in by the driven base that damping has dissipated by t_end."""
-    w = float(ds["energy_work_boundary"].values[-1])
-    return float(ds["energy_dissipated_damping"].values[-1]) / w if w > 0 else math.nan
+def rows(datasets: dict) -> list:
+    """Sensitivity rows from {sweep name: sweep Dataset}."""
+    out = []
+    for name, (choice, dim, unit, quantities) in SENSITIVITY.items():
+        ds = datasets[name]
+        for value in ds[dim].values:
+            sub = ds.sel({dim: value})
+            for quantity, var, est, qunit in quantities:
+                v = sub[var].sel(estimator=est) if est else sub[var]
+                mean, std, n = _stats(v.values)
+                out.append({"choice": choice, "value": float(value), "unit": unit, "quantity": quantity,
+                            "mean": mean, "std": std, "n": n, "quantity_unit": qunit})
+    return out
 
 
-def sensitivity(folder, cal: dict, seeds, assemblies=None, log=print) -> list:
-    """Effect of the choices the paper does not state, one row per (choice, value, quantity).
-
-    pulse length (Fig. 8), probe band thickness (Fig. 8, time of flight), damping ratio
-    (Figs. 4 and 6: share of the input work dissipated by t_end), each over ``seeds``.
-    """
-    from dem.simulate import simulate
-    rows = []
-    alpha, rho = cal["alpha"], cal["density"]
-
-    def runs(fig, over):
-        out = []
-        for s in seeds:
-            cfg = case_config(merge(figure_config(fig, folder), over), alpha, rho, s,
-                              assemblies.get(s) if assemblies else None)
-            cfg["output"]["progress"] = False
-            out.append(simulate(cfg))
-        return out
-
-    def add(choice, value, unit, quantity, vals, qunit):
-        vals = np.asarray(vals, float)
-        ok = vals[np.isfinite(vals)]
-        rows.append({"choice": choice, "value": value, "unit": unit, "quantity": quantity,
-                     "mean": float(ok.mean()) if ok.size else math.nan,
-                     "std": float(ok.std(ddof=1)) if ok.size > 1 else math.nan,
-                     "n": int(ok.size), "quantity_unit": qunit})
-        log(f"  {choice} = {value} {unit}: {quantity} = {rows[-1]['mean']:.4g} {qunit}")
-
-    for tau in (1e-5, 2.5e-5, 5e-5, 1e-4):
-        dss = runs(8, {"drive": [{"name": "bottom", "select": {"lowest": 20},
-                                  "history": {"shape": "square", "velocity": [0.0, -10.0],
-                                              "duration": tau}}]})
-        for est in ("resonance", "cycle_count", "tof_threshold"):
-            add("pulse_duration", tau, "s", f"c_{est}", [measure(d, (est,))[est].value for d in dss],
-                "m/s")
-    for h in (2e-3, 4e-3, 5e-3):
-        dss = runs(8, {"output": {"regions": {"n": 6, "thickness": h}}})
-        for est in ("tof_threshold", "tof_xcorr"):
-            add("region_thickness", h, "m", f"c_{est}", [measure(d, (est,))[est].value for d in dss],
-                "m/s")
-    for fig in (4, 6):
-        for xi in (0.05, 0.1, 0.2):
-            dss = runs(fig, {"damping": {"type": "rayleigh", "mode": "both", "ratio": xi,
-                                         "frequency": 2.0e4}, "output": {"snapshots": []}})
-            add(f"damping_ratio_fig{fig:02d}", xi, "1", "dissipated_fraction",
-                [_dissipated_fraction(d) for d in dss], "1")
-    return rows
+def alpha_scan(fig8, fig11, fig12, estimator="modal") -> list:
+    """Seed means of c12/c11 (the two-parameter target) and of c(Fig. 8) at 2400 kg/m3 over alpha."""
+    out = []
+    for a in fig8["alpha"].values:
+        c = {k: d["wave_speed"].sel(alpha=a, estimator=estimator).values for k, d in
+             (("8", fig8), ("11", fig11), ("12", fig12))}
+        out.append({"alpha": float(a), "ratio_12_11": float(np.nanmean(c["12"] / c["11"])),
+                    "fig8_speed_rho2400": float(np.nanmean(c["8"]))})
+    return out

@@ -15,7 +15,9 @@ A sweep file (``config/sweeps/*.yaml``, schema ``workflow/schemas/sweep.schema.y
 path against the DEM run schema (a misspelled path is a :class:`SweepError` naming it and the
 allowed names), and every point's full run config (an impossible value is the DEM's
 ``ConfigError`` naming the field, prefixed with the point). A point's config is
-base <- alpha/rho <- swept values <- seed.
+base <- alpha/rho (fixed or calibrated) <- swept values <- seed: a swept ``bonds.alpha`` or
+``material.density`` wins over the calibration (the alpha scan sweeps alpha at the calibrated
+density).
 """
 from __future__ import annotations
 
@@ -42,17 +44,25 @@ class SweepError(ValueError):
 
 def set_dotted(cfg: dict, path: str, value) -> dict:
     """Set ``cfg[a][b][c] = value`` for ``path = "a.b.c"`` (creating dicts on the way), in place.
+    A numeric key indexes an existing list (``drive.0.history.duration``).
 
     Local twin of ``common.config.set_dotted`` (input helper) until that lands on main.
     """
     keys = path.split(".")
     node = cfg
-    for k in keys[:-1]:
+    for k, nxt_key in zip(keys[:-1], keys[1:]):
+        if isinstance(node, list):
+            node = node[int(k)]
+            continue
         nxt = node.get(k)
-        if not isinstance(nxt, dict):
+        if not isinstance(nxt, (dict, list)):
             nxt = node[k] = {}
         node = nxt
-    node[keys[-1]] = value
+    last = keys[-1]
+    if isinstance(node, list):
+        node[int(last)] = value
+    else:
+        node[last] = value
     return cfg
 
 
@@ -71,11 +81,23 @@ def _random_kwargs() -> set:
     return {p for p in inspect.signature(random_assembly).parameters if p != "seed"}
 
 
+def _deref(node):
+    ref = node.get("$ref")
+    if ref:
+        node = {**_run_schema()["definitions"][ref.split("/")[-1]], **{k: v for k, v in node.items() if k != "$ref"}}
+    return node
+
+
 def known_path(path: str) -> bool:
-    """True if ``path`` names a scalar leaf of the DEM run schema (or a random-assembly argument)."""
+    """True if ``path`` names a scalar leaf of the DEM run schema (or a random-assembly
+    argument); a numeric component indexes a list (``drive.0.history.duration``)."""
     node = _run_schema()
     keys = path.split(".")
     for depth, k in enumerate(keys):
+        node = _deref(node)
+        if k.isdigit() and node.get("type") == "array" and isinstance(node.get("items"), dict):
+            node = node["items"]
+            continue
         props = node.get("properties")
         if props is None or k not in props:
             return False
@@ -83,7 +105,8 @@ def known_path(path: str) -> bool:
         if keys[:depth + 1] == ["assembly", "random"]:
             rest = keys[depth + 1:]
             return len(rest) == 1 and rest[0] in _random_kwargs()
-    return "properties" not in node
+    node = _deref(node)
+    return "properties" not in node and not (node.get("type") == "array" and "properties" in node.get("items", {}))
 
 
 def allowed_paths() -> list:
@@ -98,8 +121,10 @@ def allowed_paths() -> list:
             p = f"{prefix}.{k}" if prefix else k
             if p == "assembly.random":
                 out.extend(f"{p}.{a}" for a in sorted(_random_kwargs()))
+            elif p == "drive":
+                walk(v["items"], "drive.0")
             else:
-                walk(v, p)
+                walk(_deref(v), p)
     walk(_run_schema(), "")
     return sorted(p for p in out if p not in FORBIDDEN and p != "seed")
 
@@ -209,15 +234,16 @@ def load(path) -> dict:
         if n in FORBIDDEN or not known_path(n):
             raise _error(where, "grid/points path", n,
                          f"not a run parameter of the DEM schema; allowed: {', '.join(allowed_paths())}")
-    swept_ar = {"bonds.alpha", "material.density"} & set(names)
-    if swept_ar and sweep["alpha_rho"]["source"] == "calibration":
-        raise _error(where, "alpha_rho.source", "calibration",
-                     f"{sorted(swept_ar)} are swept; a calibration would fix them. Use source: fixed")
     rows = table(sweep)
     fixed = sweep["alpha_rho"]["source"] == "fixed"
     alpha, rho = alpha_rho(sweep) if fixed else (None, None)
     for row in rows:
-        raw = point_config(sweep, row, alpha, rho)
+        try:
+            raw = point_config(sweep, row, alpha, rho)
+        except (IndexError, KeyError, TypeError, ValueError) as exc:
+            raise _error(where, f"point {row['point']}", {n: row[n] for n in names},
+                         f"cannot be set on the base config {sweep['base']} ({exc!r}); a list "
+                         "index must name an element the base has") from None
         try:
             resolve(raw)
         except ConfigError as exc:

@@ -69,11 +69,20 @@ def test_explicit_points_must_all_set_the_same_paths(tmp_path):
         sweeps.load(p)
 
 
-def test_calibrated_alpha_cannot_be_swept(tmp_path):
-    p = _write(tmp_path, grid={"bonds.alpha": [0.5, 0.9]},
-               alpha_rho={"source": "calibration", "route": "two_parameter"})
-    with pytest.raises(sweeps.SweepError, match="alpha_rho.source"):
-        sweeps.load(p)
+def test_swept_alpha_wins_over_the_calibration(tmp_path):
+    s = sweeps.load(_write(tmp_path, grid={"bonds.alpha": [0.5, 0.9]},
+                           alpha_rho={"source": "calibration", "route": "two_parameter"}))
+    alpha, rho = sweeps.alpha_rho(s, {"two_parameter": {"alpha": 0.98, "density": 27400.0}})
+    raw = sweeps.point_config(s, s["rows"][2], alpha, rho)
+    assert raw["material"]["density"] == 27400.0 and raw["bonds"]["alpha"] == 0.9
+
+
+def test_list_elements_are_sweepable_by_index(tmp_path):
+    s = sweeps.load(_write(tmp_path, grid={"drive.0.history.duration": [1e-5, 2e-5]}))
+    raw = sweeps.point_config(s, s["rows"][2], None, None)
+    assert raw["drive"][0]["history"]["duration"] == 2e-5
+    with pytest.raises(sweeps.SweepError, match="list index"):
+        sweeps.load(_write(tmp_path, grid={"drive.3.history.duration": [1e-5]}))
 
 
 def test_schema_errors_name_the_field(tmp_path):

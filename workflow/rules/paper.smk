@@ -8,9 +8,15 @@ def paper_outputs():
         out.append(f"{RES}/paper/figures/fig07_snapshots.png")
     if "08" in FIGS:
         out.append(f"{RES}/paper/figures/fig09_energy.png")
-    if {"04", "06", "08"} <= set(FIGS):
+    if SENSITIVITY <= set(SWEEPS):
         out.append(f"{RES}/paper/sensitivity.md")
+    if ALPHA_SCAN <= set(SWEEPS):
+        out.append(f"{RES}/paper/alpha_scan.md")
     return out
+
+
+SENSITIVITY = {"sensitivity_pulse", "sensitivity_regions", "sensitivity_damping04", "sensitivity_damping06"}
+ALPHA_SCAN = {"alpha_scan_fig08", "alpha_scan_fig11", "alpha_scan_fig12"}
 
 
 rule collect:
@@ -114,20 +120,36 @@ rule report:
 
 
 rule sensitivity:
-    """Effect of the unstated choices: pulse length, probe bands, damping level."""
+    """Effect of the unstated choices (pulse length, probe bands, damping level), from their sweeps."""
     input:
-        cal=f"{RES}/paper/calibration.json",
-        assemblies=expand(f"{RES}/assemblies/seed{{seed}}.csv", seed=SEEDS),
-        configs=expand(f"{PAPER_CFG}/fig{{fig}}.yaml", fig=["04", "06", "08"]),
+        expand(f"{RES}/{{name}}/sweep.nc", name=sorted(SENSITIVITY)),
     output:
         csv=report(f"{RES}/paper/sensitivity.csv", category=PAPER_CATEGORY, subcategory="Tables",
                    caption="../report/paper_sensitivity.rst"),
         md=f"{RES}/paper/sensitivity.md",
     params:
-        code=code("dem", "cases", "estimators", "sensitivity"),
-        seeds=SEEDS,
-        folder=PAPER_CFG,
+        code=code("sensitivity", "tables"),
+        names=sorted(SENSITIVITY),
+    localrule: True
     log:
         f"{RES}/logs/sensitivity.log",
     script:
         "../scripts/sensitivity.py"
+
+
+rule alpha_scan:
+    """The calibration's alpha scan (c12/c11 and the Fig. 8 speed at 2400 kg/m3), from its sweeps."""
+    input:
+        expand(f"{RES}/{{name}}/sweep.nc", name=sorted(ALPHA_SCAN)),
+    output:
+        csv=report(f"{RES}/paper/alpha_scan.csv", category=PAPER_CATEGORY, subcategory="Calibration",
+                   caption="../report/paper_alpha_scan.rst"),
+        md=f"{RES}/paper/alpha_scan.md",
+    params:
+        code=code("sensitivity", "tables"),
+        names=sorted(ALPHA_SCAN),
+    localrule: True
+    log:
+        f"{RES}/logs/alpha_scan.log",
+    script:
+        "../scripts/alpha_scan.py"

@@ -3,7 +3,7 @@
 from study import sweeps as _sweeps
 
 SWEEPS = {}
-for _f in config.get("sweeps", []):
+for _f in list(config.get("paper_sweeps", [])) + list(config.get("sweeps", [])):
     _s = _sweeps.load(_f if os.path.isabs(_f) else os.path.join(BASEDIR, _f))
     if _s["name"] in SWEEPS:
         raise ValueError(f"config field sweeps: two sweep files are named {_s['name']!r}")
@@ -21,11 +21,21 @@ def sweep_batches(name):
 def sweep_outputs():
     out = []
     for name in SWEEPS:
-        out += [f"{RES}/{name}/sweep.nc", f"{RES}/{name}/points.csv", f"{RES}/{name}/sweep_config.yaml",
-                f"{RES}/{name}/speed_vs_coordination.csv",
-                f"{RES}/{name}/speed_vs_coordination.md"]
-        out += expand(f"{RES}/{name}/figures/{{plot}}.png", plot=SWEEP_FIGURES)
+        products = SWEEPS[name]["products"]
+        out += [f"{RES}/{name}/sweep.nc", f"{RES}/{name}/points.csv", f"{RES}/{name}/sweep_config.yaml"]
+        if "tables" in products:
+            out += [f"{RES}/{name}/speed_vs_coordination.csv", f"{RES}/{name}/speed_vs_coordination.md"]
+        if "figures" in products:
+            out += expand(f"{RES}/{name}/figures/{{plot}}.png", plot=SWEEP_FIGURES)
     return out
+
+
+def _sweep_assemblies(w):
+    """The paper's packings of the batch's seeds, if the sweep uses them."""
+    if not SWEEPS[w.sweep]["paper_assemblies"]:
+        return []
+    seeds = sorted({r["seed"] for r in sweep_batches(w.sweep)[int(w.batch)]})
+    return expand(f"{RES}/assemblies/seed{{s}}.csv", s=seeds)
 
 
 def _sweep_cal(w):
@@ -56,11 +66,13 @@ rule sweep_batch:
         sweep=lambda w: SWEEPS[w.sweep]["_file"],
         base=lambda w: SWEEPS[w.sweep]["base"],
         cal=_sweep_cal,
+        assemblies=_sweep_assemblies,
     output:
         f"{RES}/{{sweep}}/batches/b{{batch}}.nc",
     params:
         rows=lambda w: sweep_batches(w.sweep)[int(w.batch)],
-        settings=lambda w: {k: SWEEPS[w.sweep][k] for k in ("alpha_rho", "fem", "validity", "estimator")},
+        settings=lambda w: {k: SWEEPS[w.sweep][k] for k in ("alpha_rho", "fem", "validity", "estimator", "dynamics",
+                                                              "modal", "moduli", "paper_assemblies")},
         code=CODE_HASH["point"],
     threads: 1
     resources:

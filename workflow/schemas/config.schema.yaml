@@ -32,6 +32,12 @@ properties:
         maxItems: 2
   paper_configs: {type: string}
   snapshot_seed: {type: integer, minimum: 0}
+  paper_sweeps:
+    type: array
+    items: {type: string}
+    uniqueItems: true
+    default: []
+    description: the paper study's own sweeps (sensitivity, alpha scan), run by make run
   sweeps:
     type: array
     items: {type: string}

@@ -21,7 +21,7 @@ properties:
     type: object
     minProperties: 1
     description: "dotted path -> list of values; the points are their Cartesian product"
-    propertyNames: {pattern: "^[a-z_]+(\\.[a-z_]+)*$"}
+    propertyNames: {pattern: "^[a-z_]+(\\.([a-z_]+|[0-9]+))*$"}
     additionalProperties:
       type: array
       minItems: 1
@@ -33,7 +33,7 @@ properties:
     items:
       type: object
       minProperties: 1
-      propertyNames: {pattern: "^[a-z_]+(\\.[a-z_]+)*$"}
+      propertyNames: {pattern: "^[a-z_]+(\\.([a-z_]+|[0-9]+))*$"}
   seeds:
     type: array
     minItems: 1
@@ -73,6 +73,28 @@ properties:
         maximum: 1
         default: 0.9
         description: share of the discs that must sit on the rigid cluster spanning driven layer to free surface
+  modal:
+    type: boolean
+    default: true
+    description: the modal resonance speed of the linearised column
+  moduli:
+    type: boolean
+    default: true
+    description: the quasi-static moduli and the affine bound (the FEM twin needs them)
+  paper_assemblies:
+    type: boolean
+    default: false
+    description: use the paper study's packings results/assemblies/seedS.csv (assembly not swept)
+  products:
+    type: array
+    items: {enum: [tables, figures]}
+    uniqueItems: true
+    default: [tables, figures]
+    description: the speed-against-microstructure table and figures of the sweep
+  dynamics:
+    type: boolean
+    default: true
+    description: run the DEM in time (every estimator); false keeps only the modal speed and the moduli
   estimator:
     enum: [modal, resonance, cycle_count, tof_threshold, tof_xcorr]
     default: modal

@@ -24,9 +24,8 @@ parts = [
     "The Eq. 3 density of the paper is 2400 kg/m^3; see docs/calibration.md for the discussion.",
     "Sensitivity to alpha (seed means): the 12/11 ratio is the two-parameter target "
     f"({cal['two_parameter']['ratio_target']:.4f}), the Fig. 8 speed at 2400 kg/m^3 the one-parameter one.",
-    "\n".join(["| alpha | c12/c11 | c(Fig. 8), rho = 2400 (m/s) |", "|---|---|---|"]
-              + [f"| {r['alpha']:.3f} | {r['ratio_12_11']:.4f} | {r['fig8_speed_rho2400']:.0f} |"
-                 for r in cal.get("alpha_scan", [])]),
+    *([(res / "paper" / "alpha_scan.md").read_text()] if (res / "paper" / "alpha_scan.md").exists() else
+      ["(no alpha scan: its sweeps are not in paper_sweeps)"]),
     *[part for c in paper["calibration"].values
       for part in (f"## Targets ({c} calibration)", targets_markdown(targets(paper, est, c)))],
     "## Wave speeds (mean and spread over seeds)",

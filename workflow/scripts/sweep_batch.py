@@ -5,6 +5,7 @@ os.environ.setdefault("OMP_NUM_THREADS", "1")         # one core per job: the sc
 os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 import json   # noqa: E402
 import sys    # noqa: E402
+from pathlib import Path   # noqa: E402
 
 import xarray as xr   # noqa: E402
 
@@ -17,13 +18,16 @@ sweep = sweeps.read(snakemake.input.sweep)
 cfg = snakemake.params.settings
 cal = json.load(open(snakemake.input.cal[0])) if snakemake.input.cal else None
 alpha, rho = sweeps.alpha_rho({**sweep, **cfg}, cal)
-swept = set(sweeps.parameters(sweep))
+# the paper's packings, by seed (their file names end in seedS.csv)
+packings = {int(Path(p).stem[4:]): p for p in snakemake.input.assemblies}
 out = []
 for row in snakemake.params.rows:
-    raw = sweeps.point_config(sweep, row, None if "bonds.alpha" in swept else alpha,
-                              None if "material.density" in swept else rho)
+    raw = sweeps.point_config(sweep, row, alpha, rho)      # swept alpha or rho win
+    if cfg["paper_assemblies"]:
+        raw["assembly"] = {"source": "csv", "csv": {"path": str(packings[int(row["seed"])])}}
     ds = run_point(raw, cfg["validity"]["min_rigid_fraction"], cfg["fem"], cfg["estimator"],
-                   log=lambda m: print(m, flush=True))
+                   log=lambda m: print(m, flush=True), dynamics=cfg["dynamics"],
+                   modal_speed=cfg["modal"], moduli=cfg["moduli"])
     print(f"{row}: {cfg['estimator']} {float(ds['wave_speed'].sel(estimator=cfg['estimator'])):.1f} m/s, "
           f"valid {int(ds['valid'])} {ds.attrs['warning']}, {float(ds['wall_time']):.2f} s", flush=True)
     out.append(ds.expand_dims(job=1).assign_coords(point=("job", [row["point"]], {"units": "1", "long_name": "job id of the point (points.csv)"})))

@@ -1,0 +1,14 @@
+# Sensitivity of the paper study to a choice the paper does not state: damping ratio (Fig. 6): share of the input work dissipated.
+# Part of make run (config/config.yaml paper_sweeps); results/paper/sensitivity.md is made from it.
+name: sensitivity_damping06
+base: ../paper/fig06.yaml
+grid:
+  damping.ratio: [0.05, 0.1, 0.2]
+seeds: [0, 1, 2, 3, 4]
+alpha_rho: {source: calibration, route: two_parameter}
+paper_assemblies: true
+modal: false
+moduli: false
+fem: {enabled: false}
+products: []
+batch: 10

@@ -7,11 +7,16 @@ import os
 import yaml
 from snakemake.utils import min_version, validate
 
+from common.config import with_includes
 from study.sweeps import coerce_cli
 
 min_version("8.0")
 
 configfile: os.path.join(workflow.basedir, "config", "config.yaml")
+# include: in a workflow config (common.config: the same rule as the DEM and FEM configs)
+_cfg = with_includes(config, workflow.configfiles)
+config.clear()
+config.update(_cfg)
 _SCHEMA = os.path.join(workflow.basedir, "workflow", "schemas", "config.schema.yaml")
 with open(_SCHEMA) as _fh:
     coerce_cli(config, yaml.safe_load(_fh))      # --config seeds=[0,1,2] gives strings

@@ -138,7 +138,7 @@ def read(path) -> dict:
     path = Path(path)
     if not path.is_file():
         raise SweepError(f"sweep file {path}: not found")
-    from dem.config import YamlLoader     # YAML 1.2 floats: 1e10 is a number
+    from common.config import YamlLoader     # YAML 1.2 floats: 1e10 is a number
     raw = yaml.load(path.read_text(), Loader=YamlLoader) or {}
     errors = sorted(jsonschema.Draft202012Validator(_sweep_schema()).iter_errors(raw),
                     key=lambda e: list(e.absolute_path))

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 from scipy import stats
 
-from continuum.exact import dalembert_fixed_free
+from common.exact import dalembert_fixed_free
 from study import estimators as ws
 
 L = 32e-3            # column length, m (Trent 1989)
@@ -75,7 +75,7 @@ def test_dalembert_free_end_zero_gradient_and_modal_antiperiodicity():
 
 
 def test_dalembert_accepts_drive_history():
-    from dem.drive import pulse
+    from common.history import pulse
     a = dalembert_fixed_free(T, DEM_HEIGHTS, 1460.0, L, pulse((0.0, V0), TAU))
     b = dalembert_fixed_free(T, DEM_HEIGHTS, 1460.0, L, square())
     np.testing.assert_allclose(a, b, rtol=0, atol=1e-12)

@@ -15,7 +15,7 @@ Estimators (all return :class:`Estimate`, value and uncertainty in m/s):
 Estimators raise ``ValueError`` naming what is missing (flat or short signal, too
 few extrema, ...); :func:`safe` turns that into a NaN estimate carrying the reason,
 and :func:`all_estimates` runs all four that way. The exact 1-D solution they are
-verified against is :func:`continuum.exact.dalembert_fixed_free`.
+verified against is :func:`common.exact.dalembert_fixed_free`.
 See docs/wavespeed.md for formulas, defaults and the uncertainty definitions.
 """
 from __future__ import annotations

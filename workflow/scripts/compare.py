@@ -5,7 +5,7 @@ import sys
 from pathlib import Path
 
 from dem import plots
-from dem.io import read_netcdf
+from common.io import read_netcdf
 from study.compare import compare, plot_overlay
 
 sys.stdout = sys.stderr = open(snakemake.log[0], "w")

@@ -3,7 +3,7 @@ import json
 import sys
 
 from dem.config import load_raw
-from dem.io import write_netcdf
+from common.io import write_netcdf
 from study.cases import case_config, run_case
 
 sys.stdout = sys.stderr = open(snakemake.log[0], "w")

@@ -2,7 +2,7 @@
 import sys
 
 from continuum.run import run
-from dem.io import read_netcdf
+from common.io import read_netcdf
 from study.link import fem_config
 
 sys.stdout = sys.stderr = open(snakemake.log[0], "w")

@@ -9,7 +9,7 @@ from pathlib import Path   # noqa: E402
 
 import xarray as xr   # noqa: E402
 
-from dem.io import write_netcdf   # noqa: E402
+from common.io import write_netcdf   # noqa: E402
 from study import sweeps          # noqa: E402
 from study.point import run_point  # noqa: E402
 

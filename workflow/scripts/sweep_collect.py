@@ -2,7 +2,7 @@
 import sys
 from pathlib import Path
 
-from dem.io import read_netcdf, write_netcdf
+from common.io import read_netcdf, write_netcdf
 from study import sweeps
 from study.collect import collect_sweep
 

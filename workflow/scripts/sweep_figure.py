@@ -3,7 +3,7 @@ import sys
 from pathlib import Path
 
 from dem import plots
-from dem.io import read_netcdf
+from common.io import read_netcdf
 from study.figures import FIGURES
 from study.tables import sweep_frame, sweep_rows
 

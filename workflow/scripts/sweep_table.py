@@ -1,7 +1,7 @@
 """Snakemake: speed against mechanical coordination (CSV in SI, Markdown for people)."""
 import sys
 
-from dem.io import read_netcdf
+from common.io import read_netcdf
 from study.tables import sweep_markdown, sweep_rows, write_markdown, write_rows
 
 sys.stdout = sys.stderr = open(snakemake.log[0], "w")

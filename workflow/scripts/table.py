@@ -1,7 +1,7 @@
 """Snakemake: paper.nc -> wave_speeds.csv and wave_speeds.md."""
 import sys
 
-from dem.io import read_netcdf
+from common.io import read_netcdf
 from study.tables import table_rows, write_table
 
 sys.stdout = sys.stderr = open(snakemake.log[0], "w")

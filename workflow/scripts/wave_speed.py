@@ -3,7 +3,7 @@ import sys
 
 import xarray as xr
 
-from dem.io import read_netcdf, write_netcdf
+from common.io import read_netcdf, write_netcdf
 from study.measure import speed_dataset
 
 sys.stdout = sys.stderr = open(snakemake.log[0], "w")

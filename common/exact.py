@@ -1,7 +1,7 @@
-"""The exact 1-D solution of the driven fixed-free column (d'Alembert by images).
+"""Exact solutions used to verify both the DEM and the FEM.
 
-One home for it: the wave-speed estimators (``study.estimators``) are verified against it,
-and so is the continuum twin (``continuum.verify``).
+:func:`dalembert_fixed_free`: the 1-D wave in a column whose base velocity is prescribed
+and whose top is free (method of images).
 """
 from __future__ import annotations
 
@@ -11,7 +11,7 @@ __all__ = ["dalembert_fixed_free"]
 
 
 def _history_function(history, component):
-    """A vectorised g(s) from a callable or a dem.drive.History (later value wins at a jump)."""
+    """A vectorised g(s) from a callable or a common.history.History (later value wins at a jump)."""
     if hasattr(history, "t") and hasattr(history, "values"):
         ht = np.asarray(history.t, dtype=float)
         hv = np.asarray(history.values, dtype=float)
@@ -29,7 +29,7 @@ def _history_function(history, component):
         return g
     if callable(history):
         return lambda s: np.asarray(history(s), dtype=float)
-    raise ValueError("history: need a callable g(t) -> velocity (m/s) or a dem.drive.History")
+    raise ValueError("history: need a callable g(t) -> velocity (m/s) or a common.history.History")
 
 
 def dalembert_fixed_free(t, y, c, length, history, component=1):
@@ -46,7 +46,7 @@ def dalembert_fixed_free(t, y, c, length, history, component=1):
     g(t - (2k+1)L/c): the free surface moves at twice the incident velocity.
 
     t: (n_time,) s; y: scalar or (n_y,) heights in m (0..L); c: m/s; length: L in m;
-    history: vectorised callable g(t) (m/s) or a dem.drive.History (``component``
+    history: vectorised callable g(t) (m/s) or a common.history.History (``component``
     1 = vy). Returns an (n_time, n_y) array.
     """
     t = np.atleast_1d(np.asarray(t, dtype=float))
@@ -68,3 +68,5 @@ def dalembert_fixed_free(t, y, c, length, history, component=1):
         sign = -1.0 if k % 2 else 1.0
         out += sign * (g0(tt - (2 * k * length + yy) / c) + g0(tt - (2 * (k + 1) * length - yy) / c))
     return out
+
+

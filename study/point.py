@@ -37,7 +37,8 @@ def run_point(raw: dict, min_rigid_fraction=0.9, fem=None, headline="modal", log
 
     from continuum.elastic import eq3_speed
     from continuum.run import run as fem_run
-    from dem import homogenise, provenance
+    from common import provenance
+    from dem import homogenise
     from dem.config import resolve
     from dem.simulate import build, run
 

@@ -32,6 +32,8 @@ from pathlib import Path
 import jsonschema
 import yaml
 
+from common.config import set_dotted
+
 SCHEMA = Path(__file__).resolve().parent.parent / "workflow" / "schemas" / "sweep.schema.yaml"
 # Paths that would change what a point *is* rather than a parameter of it.
 FORBIDDEN = {"name", "include", "drive", "bonds.pairs", "assembly.source", "assembly.csv.path",
@@ -40,30 +42,6 @@ FORBIDDEN = {"name", "include", "drive", "bonds.pairs", "assembly.source", "asse
 
 class SweepError(ValueError):
     """A sweep file that cannot run: names the file, the field, the value and what is allowed."""
-
-
-def set_dotted(cfg: dict, path: str, value) -> dict:
-    """Set ``cfg[a][b][c] = value`` for ``path = "a.b.c"`` (creating dicts on the way), in place.
-    A numeric key indexes an existing list (``drive.0.history.duration``).
-
-    Local twin of ``common.config.set_dotted`` (input helper) until that lands on main.
-    """
-    keys = path.split(".")
-    node = cfg
-    for k, nxt_key in zip(keys[:-1], keys[1:]):
-        if isinstance(node, list):
-            node = node[int(k)]
-            continue
-        nxt = node.get(k)
-        if not isinstance(nxt, (dict, list)):
-            nxt = node[k] = {}
-        node = nxt
-    last = keys[-1]
-    if isinstance(node, list):
-        node[int(last)] = value
-    else:
-        node[last] = value
-    return cfg
 
 
 @lru_cache(maxsize=None)

@@ -101,13 +101,6 @@ def test_point_config_order_base_alpha_rho_swept_seed(tmp_path):
     assert raw["seed"] == 1 and raw["name"] == "tiny_sweep_p0001"
 
 
-def test_set_dotted_creates_levels():
-    cfg = {"bonds": {"alpha": 0.9}}
-    sweeps.set_dotted(cfg, "bonds.alpha", 0.5)
-    sweeps.set_dotted(cfg, "assembly.random.n", 30)
-    assert cfg == {"bonds": {"alpha": 0.5}, "assembly": {"random": {"n": 30}}}
-
-
 def test_cli_lists_arrive_as_numbers():
     schema = yaml.safe_load((ROOT / "workflow" / "schemas" / "config.schema.yaml").read_text())
     cfg = sweeps.coerce_cli({"seeds": ["0", "1", "2"], "figures": ["8"], "results": "r"}, schema)

@@ -1,7 +1,7 @@
 """Snakemake: the calibration's alpha scan from its three sweeps."""
 import sys
 
-from dem.io import read_netcdf
+from common.io import read_netcdf
 from study.sensitivity import alpha_scan
 from study.tables import write_rows
 

@@ -1,7 +1,7 @@
 """Snakemake: the sensitivity table from the sensitivity sweeps."""
 import sys
 
-from dem.io import read_netcdf
+from common.io import read_netcdf
 from study.sensitivity import rows
 from study.tables import write_rows
 

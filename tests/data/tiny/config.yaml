@@ -8,3 +8,4 @@ calibration: {alpha_bounds: [0.2, 1.0]}
 paper_configs: tests/data/tiny/paper
 snapshot_seed: 0
 continuum: {enabled: false}
+paper_sweeps: []              # the paper sweeps (config/config.yaml) are too long for a test

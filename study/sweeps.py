@@ -202,7 +202,8 @@ def point_config(sweep: dict, row: dict, alpha: float | None, rho: float | None)
 
 def load(path) -> dict:
     """Read and fully validate a sweep file; returns it with ``rows`` (the job table)."""
-    from dem.config import ConfigError, resolve
+    from common.errors import ConfigError
+    from dem.config import resolve
     sweep = read(path)
     where = sweep["_file"]
     names = parameters(sweep)

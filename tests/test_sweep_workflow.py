@@ -97,15 +97,15 @@ def test_rerun_has_nothing_to_do(tiny):
 def test_collecting_an_unfinished_sweep_names_the_missing_points(tiny):
     sweep = sweeps.load(SWEEP)
     parts = [xr.load_dataset(p) for p in sorted((tiny / "tiny_sweep" / "batches").glob("b*.nc"))]
-    assert len(parts) == 3                       # batch: 3 -> 3 + 3 + 2 points
-    with pytest.raises(SweepIncomplete, match=r"2 of 8 points have no result: p0006 .*; p0007"):
-        collect_sweep(sweep, parts[:2])
-    ds = collect_sweep(sweep, parts[:2], allow_missing=True)
-    assert int(ds["computed"].sum()) == 6
-    assert "p0006" in ds.attrs["missing_points"] and "p0007" in ds.attrs["missing_points"]
-    last = ds.sel(cutoff_gap=5e-4, modulus=2e10)
+    assert len(parts) == 2                       # batch: 4 -> 4 + 4 points
+    with pytest.raises(SweepIncomplete, match=r"4 of 8 points have no result: p0004 .*; p0007"):
+        collect_sweep(sweep, parts[:1])
+    ds = collect_sweep(sweep, parts[:1], allow_missing=True)
+    assert int(ds["computed"].sum()) == 4
+    assert all(f"p000{k}" in ds.attrs["missing_points"] for k in range(4, 8))
+    last = ds.sel(cutoff_gap=5e-4)
     assert (last["computed"] == 0).all() and np.isnan(last["wave_speed"]).all()
-    assert set(last["point_id"].values.ravel()) == {"p0006", "p0007"}
+    assert set(last["point_id"].values.ravel()) == {"p0004", "p0005", "p0006", "p0007"}
 
 
 def test_cli_seed_list_passes_validation(tmp_path):

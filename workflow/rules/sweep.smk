@@ -124,20 +124,19 @@ rule sweep_table:
         "../scripts/sweep_table.py"
 
 
-rule sweep_figure:
-    """One sweep figure (study/figures.py)."""
+rule sweep_figures:
+    """The sweep's figures (study/figures.py), in one job."""
     input:
         f"{RES}/{{sweep}}/sweep.nc",
     output:
-        report(f"{RES}/{{sweep}}/figures/{{plot}}.png", category=SWEEP_CATEGORY, subcategory="{sweep}",
-               caption="../report/sweep_{plot}.rst"),
+        **{plot: report(f"{RES}/{{sweep}}/figures/{plot}.png", category=SWEEP_CATEGORY,
+                        subcategory="{sweep}", caption=f"../report/sweep_{plot}.rst")
+           for plot in SWEEP_FIGURES},
     params:
         estimator=lambda w: SWEEPS[w.sweep]["estimator"],
         code=CODE_HASH["figures"],
-    wildcard_constraints:
-        plot="|".join(SWEEP_FIGURES),
     log:
-        f"{RES}/logs/{{sweep}}/figure_{{plot}}.log",
+        f"{RES}/logs/{{sweep}}/figures.log",
     script:
         "../scripts/sweep_figure.py"
 

@@ -9,4 +9,4 @@ seeds: [0, 1]
 alpha_rho: {source: fixed, alpha: 0.9, density: 27400.0}
 fem: {enabled: true, mesh_size: 1.0e-3}
 validity: {min_rigid_fraction: 0.9}
-batch: 3
+batch: 4

@@ -239,8 +239,9 @@ def run(config: dict, out=None, overwrite: bool = False, progress: Callable | No
     fields = bool(s.cfg["snapshots"]["fields"] and s.snap_steps.size)
     if out is not None:
         dem_io.check_target(out, overwrite)
-        if fields:
-            dem_io.check_target(output.fields_dir_for(out), overwrite)
+        fdir = output.fields_dir_for(out)
+        if fields and fdir.exists() and not overwrite:    # a directory: check_target is for files
+            raise output.OutputExistsError(fdir)
     tr = simulate(s, progress)
     ds = to_dataset(s, tr)
     if out is not None:

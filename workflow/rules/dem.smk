@@ -7,7 +7,8 @@ rule calibrate:
         report(f"{RES}/paper/calibration.json", category=PAPER_CATEGORY, subcategory="Calibration",
                caption="../report/paper_calibration.rst"),
     params:
-        code=code("dem", "cases", "estimators", "calibration"),
+        # the modal speed (study/modal.py, "cases") needs no time-domain estimator
+        code=code("dem", "cases", "calibration", *(["estimators"] if config["estimator"] != "modal" else [])),
         seeds=SEEDS,
         estimator=config["estimator"],
         bounds=config.get("calibration", {}).get("alpha_bounds", [0.05, 1.0]),

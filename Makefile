@@ -5,7 +5,7 @@ BIN     := $(VENV)/bin
 STAMP   := $(VENV)/.installed
 CORES   ?= $(shell nproc 2>/dev/null || echo 2)
 
-.PHONY: run test venv bench clean-results
+.PHONY: run test venv bench clean-results test-slurm
 
 $(STAMP): pyproject.toml
 	test -x $(BIN)/python || $(PY) -m venv $(VENV)
@@ -23,3 +23,8 @@ test: $(STAMP)
 
 bench: $(STAMP)
 	$(BIN)/python -m benchmarks.run_all
+
+# The workflow through snakemake-executor-plugin-slurm on a one-node SLURM cluster that it starts
+# on localhost, checked against a local run (root; installs slurm-wlm + munge if missing; ~3 min).
+test-slurm: $(STAMP)
+	bash tools/slurm_local.sh

@@ -5,7 +5,12 @@ from snakemake.utils import min_version, validate
 
 min_version("8.0")
 
-configfile: "config/config.yaml"
+# The workflow's own folder (this file's, also when used as a `module` from another workflow):
+# the default config, run configs and code are found relative to it, never to the working
+# directory, which only holds the results.
+BASEDIR = str(workflow.current_basedir)
+
+configfile: f"{BASEDIR}/config/config.yaml"
 validate(config, "workflow/schemas/config.schema.yaml")
 
 include: "workflow/rules/common.smk"

@@ -1,9 +1,11 @@
 # Shared names and helpers for the rules.
+import os
+
 RES = config["results"]
 SEEDS = [int(s) for s in config["seeds"]]
 FIGS = [f"{int(f):02d}" for f in config["figures"]]
 CALS = list(config["calibrations"])
-PAPER_CFG = config["paper_configs"]
+PAPER_CFG = os.path.join(BASEDIR, config["paper_configs"])   # relative: to the workflow folder
 SNAP_SEED = int(config.get("snapshot_seed", SEEDS[0]))
 if SNAP_SEED not in SEEDS:
     raise ValueError(f"config field snapshot_seed = {SNAP_SEED}: must be one of seeds {SEEDS}")
@@ -13,10 +15,11 @@ UNDAMPED = [f for f in FIGS if f not in ("04", "06")]
 
 # The package code is an input of every rule that runs it, so a change to the engine
 # reruns what depends on it (Snakemake itself only tracks the scripts).
-PLOT_CODE = ["dem/plots.py", "dem/export.py"]
-DEM_CODE = [f"dem/{n}.py" for n in sorted(glob_wildcards("dem/{name}.py").name)
-            if f"dem/{n}.py" not in PLOT_CODE] + ["dem/schemas/run.json"]
-FEM_CODE = [f"continuum/{n}.py" for n in sorted(glob_wildcards("continuum/{name}.py").name)]
+PLOT_CODE = [f"{BASEDIR}/dem/plots.py", f"{BASEDIR}/dem/export.py"]
+DEM_CODE = [f"{BASEDIR}/dem/{n}.py" for n in sorted(glob_wildcards(f"{BASEDIR}/dem/{{name}}.py").name)
+            if f"{BASEDIR}/dem/{n}.py" not in PLOT_CODE] + [f"{BASEDIR}/dem/schemas/run.json"]
+FEM_CODE = [f"{BASEDIR}/continuum/{n}.py"
+            for n in sorted(glob_wildcards(f"{BASEDIR}/continuum/{{name}}.py").name)]
 
 wildcard_constraints:
     fig=r"\d\d",

@@ -1,0 +1,96 @@
+"""An interrupted study resumes: Ctrl-C (SIGINT) partway through a tiny study, rerun, and the
+collected dataset equals that of an uninterrupted run; finished jobs are not redone and no
+partial file is taken as a result."""
+import importlib.util
+import os
+import re
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import xarray as xr
+import yaml
+
+ROOT = Path(__file__).resolve().parent.parent
+SNAKEMAKE = Path(sys.executable).parent / "snakemake"
+TARGET = "results/paper/paper.nc"
+_spec = importlib.util.spec_from_file_location("same_dataset", ROOT / "tools" / "same_dataset.py")
+same_dataset = importlib.util.module_from_spec(_spec)
+_spec.loader.exec_module(same_dataset)
+
+
+def _study_folder(folder: Path) -> Path:
+    """A folder holding a copy of the tiny study config, results going to ./results."""
+    folder.mkdir(parents=True)
+    cfg = yaml.safe_load((ROOT / "tests" / "data" / "tiny" / "config.yaml").read_text())
+    cfg["results"] = "results"
+    (folder / "tiny.yaml").write_text(yaml.safe_dump(cfg))
+    return folder
+
+
+def _cmd(*args):
+    # the default profile (workflow/profiles/default) applies: this is the user's command
+    return [str(SNAKEMAKE), "-s", str(ROOT / "Snakefile"), "--configfile=tiny.yaml", *args]
+
+
+def _planned_jobs(folder: Path) -> tuple[dict, set]:
+    """({rule: count}, {output file}) of what a dry run would (re)do for TARGET."""
+    r = subprocess.run(_cmd("--cores", "1", "-n", TARGET), cwd=folder, capture_output=True,
+                       text=True, timeout=120)
+    assert r.returncode == 0, r.stderr[-3000:]
+    text = r.stdout + r.stderr
+    if "Nothing to be done" in text:
+        return {}, set()
+    stats = text.split("Job stats:")[1].split("\n\n")[0]
+    counts = {m[1]: int(m[2]) for m in re.finditer(r"^(\w+)\s+(\d+)$", stats, re.M) if m[1] != "total"}
+    outputs = {folder / f.strip() for m in re.finditer(r"^\s+output: (.*)$", text, re.M)
+               for f in m[1].split(",")}
+    return counts, outputs
+
+
+def test_interrupted_study_resumes_with_the_same_numbers(tmp_path):
+    ref = _study_folder(tmp_path / "uninterrupted")
+    r = subprocess.run(_cmd("--cores", "2", TARGET), cwd=ref, capture_output=True, text=True,
+                       timeout=600)
+    assert r.returncode == 0, r.stderr[-3000:]
+
+    # one job at a time, so that Ctrl-C lands while some DEM runs are done and others are not
+    run = _study_folder(tmp_path / "interrupted")
+    with open(run / "interrupted.log", "w") as log:
+        p = subprocess.Popen(_cmd("--cores", "1", TARGET), cwd=run, stdout=log,
+                             stderr=subprocess.STDOUT, start_new_session=True)
+        deadline = time.monotonic() + 300
+        while "(Rule: dem_run)" not in (run / "interrupted.log").read_text():
+            assert p.poll() is None, "the run ended before any DEM run finished"
+            assert time.monotonic() < deadline, "no DEM run finished in 300 s"
+            time.sleep(0.05)
+        time.sleep(1.0)                       # the next job is now under way
+        assert p.poll() is None, "the run finished before it could be interrupted"
+        os.killpg(p.pid, signal.SIGINT)       # what Ctrl-C does: the whole process group
+        assert p.wait(timeout=120) != 0
+    results = run / "results"
+    assert not (results / "paper" / "paper.nc").exists()
+    leftovers = [f for f in results.rglob("*") if f.is_file() and "tmp" in f.name]
+    assert not leftovers, f"partial files left behind: {leftovers}"
+
+    # a DEM run file that exists but whose job was cut off is redone (Snakemake's metadata marks
+    # it incomplete; the default profile has rerun-incomplete); a finished one is kept
+    planned, outputs = _planned_jobs(run)
+    done = sorted(set(results.glob("runs/*/*/seed0.nc")) - outputs)
+    assert 1 <= len(done) < 3, (done, planned)
+    assert "assembly" not in planned and "calibrate" not in planned, planned
+    assert planned["dem_run"] == 3 - len(done), planned      # only the unfinished points
+    assert planned["collect"] == 1
+    mtimes = {f: f.stat().st_mtime_ns for f in done}
+
+    r = subprocess.run(_cmd("--cores", "2", TARGET), cwd=run, capture_output=True, text=True,
+                       timeout=600)
+    assert r.returncode == 0, r.stderr[-3000:]
+    assert {f: f.stat().st_mtime_ns for f in done} == mtimes, "a finished DEM run was redone"
+    assert _planned_jobs(run) == ({}, set())
+
+    with xr.open_dataset(ref / TARGET) as a, xr.open_dataset(run / TARGET) as b:
+        diff = same_dataset.differences(a.load(), b.load(), folders=(ref, run))
+    assert not diff, "\n".join(diff)

@@ -5,7 +5,7 @@ BIN     := $(VENV)/bin
 STAMP   := $(VENV)/.installed
 CORES   ?= $(shell nproc 2>/dev/null || echo 2)
 
-.PHONY: run test venv bench clean-results test-slurm
+.PHONY: run test test-long test-slurm venv bench clean-results
 
 $(STAMP): pyproject.toml
 	test -x $(BIN)/python || $(PY) -m venv $(VENV)
@@ -19,7 +19,11 @@ run: $(STAMP)
 	$(BIN)/snakemake --cores $(CORES) --configfile config/config.yaml
 
 test: $(STAMP)
-	$(BIN)/python -m pytest -q
+	$(BIN)/python -m pytest -q -m "not long"
+
+# Tests that run the workflow several times (interrupt/resume, HTML report in a headless browser).
+test-long: $(STAMP)
+	$(BIN)/python -m pytest -q -m long
 
 bench: $(STAMP)
 	$(BIN)/python -m benchmarks.run_all

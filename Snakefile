@@ -3,6 +3,8 @@
 #            tables, figures and report; DEM -> effective moduli -> FEM run -> comparison.
 from snakemake.utils import min_version, validate
 
+from common.config import with_includes
+
 min_version("8.0")
 
 # The workflow's own folder (this file's, also when used as a `module` from another workflow):
@@ -11,6 +13,10 @@ min_version("8.0")
 BASEDIR = str(workflow.current_basedir)
 
 configfile: f"{BASEDIR}/config/config.yaml"
+# include: in a workflow config (common.config: the same rule as the DEM and FEM configs)
+_cfg = with_includes(config, workflow.configfiles)
+config.clear()
+config.update(_cfg)
 validate(config, "workflow/schemas/config.schema.yaml")
 
 include: "workflow/rules/common.smk"

@@ -168,8 +168,10 @@ timeout -s INT 600 "$BIN/snakemake" --cores all --configfile="$local_cfg" "$WORK
 if "$BIN/python" "$ROOT/tools/same_dataset.py" --folders "$WORK/slurm" "$WORK/local" \
         "$WORK/slurm/results/$TARGET_REL" "$WORK/local/results/$TARGET_REL"; then
     say "PASS: SLURM and local $TARGET_REL are identical (SLURM wall time $((t1 - t0)) s)"
+    echo "slurm: 1 passed, 0 failed"
     PASSED=1
     exit 0
 fi
 say "FAIL: SLURM and local $TARGET_REL differ (runs kept in $WORK)"
+echo "slurm: 0 passed, 1 failed"
 exit 1

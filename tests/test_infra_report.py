@@ -1,4 +1,4 @@
-"""`snakemake --report` on the tiny study gives a self-contained HTML report that holds every
+"""`snakemake --report` on the tiny study and sweep gives a self-contained HTML report that holds every
 figure the study drew, and a headless browser (Debian's chromium) renders each of them."""
 import base64
 import json
@@ -13,9 +13,6 @@ import pytest
 import yaml
 
 pytestmark = pytest.mark.long          # two workflow runs: `make test-long`, not `make test`
-# Today's rules mark no figure with report(); issue 8's rule rewrite does. Strict: the day the
-# report holds every figure these turn XPASS and fail, so this line must then go.
-PENDING_REPORT_MARKERS = pytest.mark.xfail(strict=True, reason="figures not yet marked report()")
 
 ROOT = Path(__file__).resolve().parent.parent
 SNAKEMAKE = Path(sys.executable).parent / "snakemake"
@@ -32,10 +29,11 @@ def _snakemake(cwd, *args):
 
 @pytest.fixture(scope="module")
 def tiny(tmp_path_factory):
-    """The tiny study run to the end, its report, its figures (every PNG it wrote)."""
+    """The tiny study and the tiny sweep run to the end, their report, and every PNG they drew."""
     folder = tmp_path_factory.mktemp("report")
     cfg = yaml.safe_load((ROOT / "tests" / "data" / "tiny" / "config.yaml").read_text())
     cfg["results"] = "results"
+    cfg["sweeps"] = [str(ROOT / "tests" / "data" / "tiny" / "sweeps" / "tiny.yaml")]
     (folder / "tiny.yaml").write_text(yaml.safe_dump(cfg))
     _snakemake(folder)
     _snakemake(folder, "--report", "report.html")
@@ -56,7 +54,6 @@ def _png_size(data: bytes) -> tuple[int, int]:
     return struct.unpack(">II", data[16:24])
 
 
-@PENDING_REPORT_MARKERS
 def test_report_embeds_every_figure(tiny):
     folder, report, figures = tiny
     results = _embedded_results(report.read_text())
@@ -93,7 +90,6 @@ window.addEventListener("load", () => setTimeout(async () => {
 
 @pytest.mark.skipif(CHROMIUM is None, reason="no headless browser: apt-get install chromium "
                                              "(.ci/run does so when it runs as root)")
-@PENDING_REPORT_MARKERS
 def test_headless_browser_renders_every_figure(tiny, tmp_path):
     folder, report, figures = tiny
     # the report as a browser opens it, plus a probe that shows each image result in turn

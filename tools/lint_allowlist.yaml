@@ -9,14 +9,17 @@
     which a per-rule conda env or container would have to install the same way. On a cluster
     the nodes see the same .venv on the shared filesystem (README, Running on a cluster).
 - lint: Mixed rules and functions in same snakefile
-  for: ["snakefile workflow/rules/paper.smk", "snakefile workflow/rules/continuum.smk"]
+  for: ["snakefile workflow/rules/*.smk"]
   reason: >-
-    paper_outputs() / continuum_outputs() are the target lists of the rules in the same file
-    (used by `rule all` and `rule report`); they sit next to the rules they list so that adding
-    a rule and its target is one edit. Pending the rule rewrite of issue 8.
+    Each rules file keeps the few helpers that compute its own rules' inputs and targets
+    (runs()/speeds()/code() in common.smk, paper_outputs(), continuum_outputs(),
+    sweep_batches()/sweep_outputs() in sweep.smk); they use names defined in that file, and moving
+    them elsewhere would split each layer of the workflow over two files. The lint is advice
+    on readability, not on correctness.
 - lint: Param folder is a prefix of input or output file but hardcoded
   for: ["rule calibrate", "rule sensitivity"]
   reason: >-
-    `folder` is the repository folder of the paper's run configs, which the scripts read
-    through study.figure_config(); the workflow needs a shared filesystem anyway (the
-    project's code and .venv). Pending the rule rewrite of issue 8.
+    `folder` is the repository folder of the paper's run configs (the `paper_configs` field),
+    from which the scripts read figNN.yaml by figure number: an input folder, not an output
+    prefix. The workflow needs a shared filesystem anyway (every job imports the project's
+    code and .venv from it).

@@ -1,6 +1,6 @@
-"""An interrupted study resumes: Ctrl-C (SIGINT) partway through a tiny study, rerun, and the
-collected dataset equals that of an uninterrupted run; finished jobs are not redone and no
-partial file is taken as a result."""
+"""An interrupted sweep resumes: Ctrl-C (SIGINT) partway through the tiny sweep, rerun, and the
+collected sweep.nc equals that of an uninterrupted run; finished batches of points are not
+redone and no partial file is taken as a result."""
 import importlib.util
 import os
 import re
@@ -14,21 +14,23 @@ import pytest
 import xarray as xr
 import yaml
 
-pytestmark = pytest.mark.long          # three workflow runs: `make test-long`, not `make test`
+pytestmark = pytest.mark.long          # three sweep runs: `make test-long`, not `make test`
 
 ROOT = Path(__file__).resolve().parent.parent
 SNAKEMAKE = Path(sys.executable).parent / "snakemake"
-TARGET = "results/paper/paper.nc"
+TARGET = "results/tiny_sweep/sweep.nc"
+BATCHES = "results/tiny_sweep/batches/b*.nc"      # one job (sweep_batch) per batch of points
 _spec = importlib.util.spec_from_file_location("same_dataset", ROOT / "tools" / "same_dataset.py")
 same_dataset = importlib.util.module_from_spec(_spec)
 _spec.loader.exec_module(same_dataset)
 
 
 def _study_folder(folder: Path) -> Path:
-    """A folder holding a copy of the tiny study config, results going to ./results."""
+    """A folder holding the tiny study config with the tiny sweep, results going to ./results."""
     folder.mkdir(parents=True)
     cfg = yaml.safe_load((ROOT / "tests" / "data" / "tiny" / "config.yaml").read_text())
     cfg["results"] = "results"
+    cfg["sweeps"] = [str(ROOT / "tests" / "data" / "tiny" / "sweeps" / "tiny.yaml")]
     (folder / "tiny.yaml").write_text(yaml.safe_dump(cfg))
     return folder
 
@@ -53,45 +55,47 @@ def _planned_jobs(folder: Path) -> tuple[dict, set]:
     return counts, outputs
 
 
-def test_interrupted_study_resumes_with_the_same_numbers(tmp_path):
+def test_interrupted_sweep_resumes_with_the_same_numbers(tmp_path):
     ref = _study_folder(tmp_path / "uninterrupted")
     r = subprocess.run(_cmd("--cores", "2", TARGET), cwd=ref, capture_output=True, text=True,
                        timeout=600)
     assert r.returncode == 0, r.stderr[-3000:]
+    n_batches = len(list(ref.glob(BATCHES)))
+    assert n_batches >= 2
 
-    # one job at a time, so that Ctrl-C lands while some DEM runs are done and others are not
+    # one job at a time, so that Ctrl-C lands while some batches are done and others are not
     run = _study_folder(tmp_path / "interrupted")
     with open(run / "interrupted.log", "w") as log:
         p = subprocess.Popen(_cmd("--cores", "1", TARGET), cwd=run, stdout=log,
                              stderr=subprocess.STDOUT, start_new_session=True)
         deadline = time.monotonic() + 300
-        while "(Rule: dem_run)" not in (run / "interrupted.log").read_text():
-            assert p.poll() is None, "the run ended before any DEM run finished"
-            assert time.monotonic() < deadline, "no DEM run finished in 300 s"
+        while "(Rule: sweep_batch)" not in (run / "interrupted.log").read_text():
+            assert p.poll() is None, "the run ended before any batch finished"
+            assert time.monotonic() < deadline, "no batch finished in 300 s"
             time.sleep(0.05)
         time.sleep(1.0)                       # the next job is now under way
         assert p.poll() is None, "the run finished before it could be interrupted"
         os.killpg(p.pid, signal.SIGINT)       # what Ctrl-C does: the whole process group
         assert p.wait(timeout=120) != 0
     results = run / "results"
-    assert not (results / "paper" / "paper.nc").exists()
+    assert not (run / TARGET).exists()
     leftovers = [f for f in results.rglob("*") if f.is_file() and "tmp" in f.name]
     assert not leftovers, f"partial files left behind: {leftovers}"
 
-    # a DEM run file that exists but whose job was cut off is redone (Snakemake's metadata marks
+    # a batch file that exists but whose job was cut off is redone (Snakemake's metadata marks
     # it incomplete; the default profile has rerun-incomplete); a finished one is kept
     planned, outputs = _planned_jobs(run)
-    done = sorted(set(results.glob("runs/*/*/seed0.nc")) - outputs)
-    assert 1 <= len(done) < 3, (done, planned)
-    assert "assembly" not in planned and "calibrate" not in planned, planned
-    assert planned["dem_run"] == 3 - len(done), planned      # only the unfinished points
-    assert planned["collect"] == 1
+    done = sorted(set(run.glob(BATCHES)) - outputs)
+    assert 1 <= len(done) < n_batches, (done, planned)
+    assert "sweep_points" not in planned, planned
+    assert planned["sweep_batch"] == n_batches - len(done), planned      # only the unfinished points
+    assert planned["sweep_collect"] == 1
     mtimes = {f: f.stat().st_mtime_ns for f in done}
 
     r = subprocess.run(_cmd("--cores", "2", TARGET), cwd=run, capture_output=True, text=True,
                        timeout=600)
     assert r.returncode == 0, r.stderr[-3000:]
-    assert {f: f.stat().st_mtime_ns for f in done} == mtimes, "a finished DEM run was redone"
+    assert {f: f.stat().st_mtime_ns for f in done} == mtimes, "a finished batch was redone"
     assert _planned_jobs(run) == ({}, set())
 
     with xr.open_dataset(ref / TARGET) as a, xr.open_dataset(run / TARGET) as b:

@@ -54,3 +54,9 @@ def test_time_stamps_are_ignored_and_the_run_folder_is_mapped():
     assert diff(_ds(), b, folders=("/runs/a", "/runs/b")) == []
     b.attrs["code_version"] = "bondwave 0.2.0"
     assert any("code_version" in d for d in diff(_ds(), b, folders=("/runs/a", "/runs/b")))
+
+
+def test_measured_run_times_are_not_results():
+    a, b = _ds().assign(wall_time=("seed", [0.7, 1.1])), _ds().assign(wall_time=("seed", [0.9, 1.0]))
+    assert diff(a, b) == []
+    assert diff(a, b.drop_vars("wall_time"))          # but a missing variable still counts

@@ -3,10 +3,11 @@
     python tools/same_dataset.py A.nc B.nc [--folders DIR_A DIR_B]
 
 Same variables, coordinates, dimensions, values (bit for bit, NaN equal to NaN), variable
-attributes and global attributes. Two things may differ between two runs of one workflow and are
+attributes and global attributes. Three things may differ between two runs of one workflow and are
 not results: provenance time stamps / host names (attributes named like ``created``, ``date``,
-``timestamp``, ``host``), which are ignored, and the run's own output folder, which appears in a
-recorded config: ``--folders`` replaces DIR_A by DIR_B in A's text attributes before comparing.
+``timestamp``, ``host``) and measured run times (variables named like ``wall_time``,
+``elapsed``), which are ignored, and the run's own output folder, which appears in a recorded
+config: ``--folders`` replaces DIR_A by DIR_B in A's text attributes before comparing.
 """
 from __future__ import annotations
 
@@ -20,6 +21,8 @@ import xarray as xr
 # attribute names that record when/where a run happened, not what it computed
 PROVENANCE = re.compile(r"(^|[._])(created|date|datetime|timestamp|time_stamp|history|host|hostname)"
                         r"($|[._])", re.IGNORECASE)
+# variables that measure how long a run took, not what it computed
+TIMING = re.compile(r"(^|_)(wall_time|wall_clock|elapsed|cpu_time|run_time|runtime)($|_)", re.IGNORECASE)
 
 
 def _norm(value, folders):
@@ -58,6 +61,8 @@ def differences(a: xr.Dataset, b: xr.Dataset, folders=None) -> list[str]:
     for n in sorted(names_a ^ names_b):
         out.append(f"variable {n!r} only in {'A' if n in names_a else 'B'}")
     for n in sorted(names_a & names_b):
+        if TIMING.search(n) and n not in a.dims:
+            continue
         va, vb = a[n].variable, b[n].variable
         if va.dims != vb.dims:
             out.append(f"{n}: dims {va.dims} vs {vb.dims}")

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# A one-node SLURM cluster on localhost, a tiny study through snakemake-executor-plugin-slurm,
+# A one-node SLURM cluster on localhost, the tiny sweep through snakemake-executor-plugin-slurm,
 # and a check that its collected dataset equals a local run of the same workflow.
 #
 #   tools/slurm_local.sh            (as root; `make test-slurm` installs the apt packages first)
@@ -23,8 +23,9 @@ BIN="$ROOT/.venv/bin"
 CONF=/etc/slurm/slurm.conf
 MARK="# written by bondwave tools/slurm_local.sh"
 MUNGE_SOCKET_DIR=/run/munge
-TINY_CONFIG="${TINY_CONFIG:-$ROOT/tests/data/tiny/config.yaml}"
-TARGET_REL="paper/paper.nc"          # the collected dataset, relative to the results folder
+TINY_CONFIG="$ROOT/tests/data/tiny/config.yaml"
+TINY_SWEEP="$ROOT/tests/data/tiny/sweeps/tiny.yaml"   # 8 points in 3 batches (one SLURM job each)
+TARGET_REL="tiny_sweep/sweep.nc"     # the collected dataset, relative to the results folder
 WORK="$(mktemp -d /tmp/bondwave-slurm.XXXXXX)"
 STARTED=()                           # "name:pid" of every daemon started here
 WROTE_CONF=0
@@ -134,9 +135,10 @@ fi
 say "cluster up: node $HOST idle; slurmctld pid ${STARTED[-2]##*:}, slurmd pid ${STARTED[-1]##*:}"
 
 # ---- the same tiny study, on SLURM and locally ------------------------------------------------
-config_for() {   # config_for NAME -> a copy of the tiny config writing to $WORK/NAME/results
+config_for() {   # config_for NAME -> the tiny config with the tiny sweep, writing to $WORK/NAME/results
     mkdir -p "$WORK/$1"
     sed "s#^results:.*#results: $WORK/$1/results#" "$TINY_CONFIG" >"$WORK/$1/config.yaml"
+    echo "sweeps: [\"$TINY_SWEEP\"]" >>"$WORK/$1/config.yaml"
     echo "$WORK/$1/config.yaml"
 }
 cd "$ROOT"

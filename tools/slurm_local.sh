@@ -72,6 +72,7 @@ if pgrep -x slurmctld >/dev/null || pgrep -x slurmd >/dev/null; then
 fi
 
 # ---- munged ---------------------------------------------------------------------------------
+t_start=$(date +%s%N)
 if munge -n 2>/dev/null | unmunge >/dev/null 2>&1; then
     say "using the munged already running (not ours, left alone)"
 else
@@ -132,7 +133,8 @@ if [[ $state != idle ]]; then
     tail -n 20 "$WORK"/slurmctld.log "$WORK"/slurmd.log 2>/dev/null
     cannot "the one-node cluster did not come up (node state '${state:-none}')"
 fi
-say "cluster up: node $HOST idle; slurmctld pid ${STARTED[-2]##*:}, slurmd pid ${STARTED[-1]##*:}"
+ds=$((($(date +%s%N) - t_start) / 100000000))
+say "cluster up in $((ds / 10)).$((ds % 10)) s: node $HOST idle; slurmctld pid ${STARTED[-2]##*:}, slurmd pid ${STARTED[-1]##*:}"
 
 # ---- the same tiny study, on SLURM and locally ------------------------------------------------
 config_for() {   # config_for NAME -> the tiny config with the tiny sweep, writing to $WORK/NAME/results

@@ -26,7 +26,7 @@ MUNGE_SOCKET_DIR=/run/munge
 TINY_CONFIG="$ROOT/tests/data/tiny/config.yaml"
 TINY_SWEEP="$ROOT/tests/data/tiny/sweeps/tiny.yaml"   # 8 points in 3 batches (one SLURM job each)
 TARGET_REL="tiny_sweep/sweep.nc"     # the collected dataset, relative to the results folder
-WORK="$(mktemp -d /tmp/bondwave-slurm.XXXXXX)"
+WORK=""                              # made once the machine is known to be able to run it
 STARTED=()                           # "name:pid" of every daemon started here
 WROTE_CONF=0
 PASSED=0                             # the work folder is kept for inspection unless the check passed
@@ -48,7 +48,9 @@ cleanup() {
     if ((WROTE_CONF)) && [[ -f $CONF ]] && head -1 "$CONF" | grep -qF "$MARK"; then
         rm -f "$CONF"
     fi
-    if ((PASSED)) && [[ -z ${KEEP_WORK:-} ]]; then rm -rf "$WORK"; else say "work folder kept: $WORK"; fi
+    if [[ -n $WORK ]]; then
+        if ((PASSED)) && [[ -z ${KEEP_WORK:-} ]]; then rm -rf "$WORK"; else say "work folder kept: $WORK"; fi
+    fi
 }
 trap cleanup EXIT
 trap 'exit 1' INT TERM
@@ -72,6 +74,7 @@ if pgrep -x slurmctld >/dev/null || pgrep -x slurmd >/dev/null; then
 fi
 
 # ---- munged ---------------------------------------------------------------------------------
+WORK="$(mktemp -d /tmp/bondwave-slurm.XXXXXX)"
 t_start=$(date +%s%N)
 if munge -n 2>/dev/null | unmunge >/dev/null 2>&1; then
     say "using the munged already running (not ours, left alone)"

@@ -5,7 +5,7 @@ BIN     := $(VENV)/bin
 STAMP   := $(VENV)/.installed
 CORES   ?= $(shell nproc 2>/dev/null || echo 2)
 
-.PHONY: run test venv bench clean-results sweep report
+.PHONY: run test test-long test-slurm venv bench clean-results sweep report
 
 $(STAMP): pyproject.toml
 	test -x $(BIN)/python || $(PY) -m venv $(VENV)
@@ -32,7 +32,16 @@ report: $(STAMP)
 	$(BIN)/snakemake --cores $(CORES) --configfile config/config.yaml $(if $(SWEEPS),--config 'sweeps=[$(foreach s,$(SWEEPS),"$(s)",)]') --report results/report.html
 
 test: $(STAMP)
-	$(BIN)/python -m pytest -q
+	$(BIN)/python -m pytest -q -m "not long"
+
+# Tests that run the workflow several times (interrupt/resume, HTML report in a headless browser).
+test-long: $(STAMP)
+	$(BIN)/python -m pytest -q -m long
 
 bench: $(STAMP)
 	$(BIN)/python -m benchmarks.run_all
+
+# The workflow through snakemake-executor-plugin-slurm on a one-node SLURM cluster that it starts
+# on localhost, checked against a local run (root; installs slurm-wlm + munge if missing; ~3 min).
+test-slurm: $(STAMP)
+	bash tools/slurm_local.sh

@@ -5,7 +5,7 @@ BIN     := $(VENV)/bin
 STAMP   := $(VENV)/.installed
 CORES   ?= $(shell nproc 2>/dev/null || echo 2)
 
-.PHONY: run test venv bench clean-results
+.PHONY: run test test-long test-slurm venv bench clean-results sweep report
 
 $(STAMP): pyproject.toml
 	test -x $(BIN)/python || $(PY) -m venv $(VENV)
@@ -18,8 +18,30 @@ venv: $(STAMP)
 run: $(STAMP)
 	$(BIN)/snakemake --cores $(CORES) --configfile config/config.yaml
 
+SWEEP   ?= config/sweeps/microstructure.yaml
+SWEEPS  ?=
+
+# One sweep file (config/sweeps/*.yaml): results/<name>/sweep.nc, tables and figures.
+sweep: $(STAMP)
+	$(BIN)/snakemake --cores $(CORES) sweeps --configfile config/config.yaml --config 'sweeps=["$(SWEEP)"]'
+
+# The self-contained HTML report of the paper study (and of the sweeps in SWEEPS, e.g.
+# make report SWEEPS=config/sweeps/microstructure.yaml): runs what is missing first.
+report: $(STAMP)
+	$(BIN)/snakemake --cores $(CORES) --configfile config/config.yaml $(if $(SWEEPS),--config 'sweeps=[$(foreach s,$(SWEEPS),"$(s)",)]')
+	$(BIN)/snakemake --cores $(CORES) --configfile config/config.yaml $(if $(SWEEPS),--config 'sweeps=[$(foreach s,$(SWEEPS),"$(s)",)]') --report results/report.html
+
 test: $(STAMP)
-	$(BIN)/python -m pytest -q
+	$(BIN)/python -m pytest -q -m "not long"
+
+# Tests that run the workflow several times (interrupt/resume, HTML report in a headless browser).
+test-long: $(STAMP)
+	$(BIN)/python -m pytest -q -m long
 
 bench: $(STAMP)
 	$(BIN)/python -m benchmarks.run_all
+
+# The workflow through snakemake-executor-plugin-slurm on a one-node SLURM cluster that it starts
+# on localhost, checked against a local run (root; installs slurm-wlm + munge if missing; ~3 min).
+test-slurm: $(STAMP)
+	bash tools/slurm_local.sh

@@ -32,10 +32,26 @@ properties:
         maxItems: 2
   paper_configs: {type: string}
   snapshot_seed: {type: integer, minimum: 0}
+  paper_sweeps:
+    type: array
+    items: {type: string}
+    uniqueItems: true
+    default: []
+    description: the paper study's own sweeps (sensitivity, alpha scan), run by make run
+  sweeps:
+    type: array
+    items: {type: string}
+    uniqueItems: true
+    default: []
+    description: sweep files (config/sweeps/*.yaml, relative to the repository) to run and collect
   continuum:
     type: object
     additionalProperties: false
     properties:
       enabled: {type: boolean}
       mesh_size: {type: number, exclusiveMinimum: 0}
+  include:
+    type: [string, array]
+    items: {type: string}
+    description: config file(s) to start from, relative to this file (this file's values win)
 required: [results, seeds, estimator, figures, calibrations, paper_configs]

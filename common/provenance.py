@@ -5,9 +5,11 @@ import functools
 import json
 import os
 import subprocess
+from importlib import metadata
 from pathlib import Path
 
-from . import __version__
+from . import warn
+
 
 
 @functools.lru_cache(maxsize=1)
@@ -18,6 +20,10 @@ def code_version() -> str:
     runs do not contend for its lock), with a timeout, and computed once per process.
     Used for the ``code_version`` attribute of both the DEM and the continuum outputs.
     """
+    try:
+        version = metadata.version("bondwave")
+    except metadata.PackageNotFoundError:      # pragma: no cover - run from an unpacked tree
+        version = "unknown"
     root = Path(__file__).resolve().parent.parent
     env = dict(os.environ, GIT_OPTIONAL_LOCKS="0")
     try:
@@ -26,7 +32,7 @@ def code_version() -> str:
         rev = out.stdout.strip() if out.returncode == 0 else ""
     except (OSError, subprocess.SubprocessError):
         rev = ""
-    return f"bondwave {__version__}" + (f" ({rev})" if rev else "")
+    return f"bondwave {version}" + (f" ({rev})" if rev else "")
 
 
 def flatten(cfg: dict, prefix: str = "") -> dict:
@@ -49,9 +55,13 @@ def flatten(cfg: dict, prefix: str = "") -> dict:
 
 
 def attrs(cfg: dict, **extra) -> dict:
-    """Global attributes: the full config as JSON, flattened copies and the code version."""
+    """Global attributes: the full config as JSON, flattened copies, the code version and
+    the input warnings of this run (``warnings``, a JSON list; absent when there are none)."""
     out = {"config_json": json.dumps(cfg, sort_keys=True), "code_version": code_version(),
            "units_convention": "SI; 2D quantities are per unit out-of-plane depth (1 m)"}
     out.update({f"param.{k}": v for k, v in flatten(cfg).items()})
     out.update(extra)
+    pending = warn.drain()
+    if pending:
+        out["warnings"] = json.dumps(pending)
     return out

@@ -3,7 +3,7 @@ import os
 
 from study.codehash import layer_hash
 
-BASEDIR = workflow.basedir        # the repository: paths in the config are relative to it
+# BASEDIR (the workflow's folder, also in module use) comes from the Snakefile.
 RES = config["results"]
 SEEDS = [int(s) for s in config["seeds"]]
 FIGS = [f"{int(f):02d}" for f in config["figures"]]

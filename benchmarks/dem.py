@@ -273,13 +273,13 @@ def _markdown(report):
              "" if loaded < 0.5 else f"**Taken under load** (load average up to {loaded:.2f} on "
              f"{report['cores']} cores, shared with other jobs): figures are lower bounds.", "",
              "| packing | N | bonds | contacts | threads | particle-steps/s | bond-steps/s | s/step | build s "
-             "| first call s | peak RSS MiB | B/disc above imports | GB/s moved (of triad) | load |",
+             "| first call s (cache load + 2 steps) | peak RSS MiB | B/disc above imports | GB/s moved (of triad) | load |",
              "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for r in report["cases"]:
         lines.append(f"| {r['packing']} | {r['n_discs']} | {r['n_bonds']} | {'on' if r['contacts'] else 'off'} "
                      f"| {r['threads']} | {r['particle_steps_per_s']:.3g} | {r['bond_steps_per_s']:.3g} "
-                     f"| {r['s_per_step']:.3g} | {r['build_s']:.2f} ({r['dt_method']}) | {r['first_call_s']:.2f}"
-                     f"{' (compiled)' if r['first_call_compiled'] else ''} | {r['peak_rss_mib']:.0f} "
+                     f"| {r['s_per_step']:.3g} | {r['build_s']:.2f} ({r['dt_method']}) | {r['first_call_s']:.2f} "
+                     f"| {r['peak_rss_mib']:.0f} "
                      f"| {r['bytes_per_disc_above_imports']:.0f} | {r['achieved_gb_s']:.2f} "
                      f"({100 * r['fraction_of_bandwidth']:.0f} %) | {r['load_average'][0]:.2f} |")
     pc = report.get("paper_case")

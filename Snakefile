@@ -12,12 +12,17 @@ from study.sweeps import coerce_cli
 
 min_version("8.0")
 
-configfile: os.path.join(workflow.basedir, "config", "config.yaml")
+# The workflow's own folder (this file's, also when used as a `module` from another workflow):
+# the default config, run configs and code are found relative to it, never to the working
+# directory, which only holds the results.
+BASEDIR = str(workflow.current_basedir)
+
+configfile: f"{BASEDIR}/config/config.yaml"
 # include: in a workflow config (common.config: the same rule as the DEM and FEM configs)
 _cfg = with_includes(config, workflow.configfiles)
 config.clear()
 config.update(_cfg)
-_SCHEMA = os.path.join(workflow.basedir, "workflow", "schemas", "config.schema.yaml")
+_SCHEMA = os.path.join(BASEDIR, "workflow", "schemas", "config.schema.yaml")
 with open(_SCHEMA) as _fh:
     coerce_cli(config, yaml.safe_load(_fh))      # --config seeds=[0,1,2] gives strings
 validate(config, _SCHEMA)
@@ -28,8 +33,8 @@ include: "workflow/rules/common.smk"
 include: "workflow/rules/assembly.smk"
 include: "workflow/rules/dem.smk"
 include: "workflow/rules/continuum.smk"
-include: "workflow/rules/paper.smk"
 include: "workflow/rules/sweep.smk"
+include: "workflow/rules/paper.smk"
 
 
 rule all:

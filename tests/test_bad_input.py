@@ -57,6 +57,8 @@ DEM_CASES = [
     ("gravity_nan", {"gravity": [0.0, NAN]}, ["gravity[1]", "finite"]),
     ("velocity_inf", {"drive": [{"select": {"lowest": 6}, "history": {"velocity": [0.0, -INF]}}]},
      ["drive[0].history.velocity[1]", "finite"]),
+    ("integer_beyond_int64", {"assembly": {"source": "random", "random": {"floor_roughness": 2 ** 64}}},
+     ["assembly.random.floor_roughness", "2**63"]),
     ("modulus_absurd", {"bonds.modulus": 1e300}, ["bonds.modulus", "1e+300", "<= 1e+13"]),
     ("steps_absurd", {"time.t_end": 1.0e3, "output.interval": 1.0e-3}, ["time.t_end", "steps"]),
     ("memory_absurd", {"time.t_end": 1.0, "output.interval": 1.0e-12}, ["output.interval", "GB"]),
@@ -95,6 +97,9 @@ DEM_CASES = [
     ("random_n_zero", {"assembly": {"source": "random", "random": {"n": 0}}}, ["assembly.random.n", ">= 1"]),
     ("random_cannot_fit", {"assembly": {"source": "random", "random": {"n": 20, "radius": 1e-3, "length": 1e-3}}},
      ["assembly.random", "length"]),
+    ("cutoff_round_the_period", {"bonds.cutoff_gap": 0.5}, ["bonds.cutoff_gap", "half the periodic width"]),
+    ("discs_touch", {"assembly.hex.gap": 1e-40}, ["assembly.hex", "touch"]),
+    ("sample_absurd", {"assembly.hex.gap": 10.0}, ["assembly.hex", "cells"]),
     ("gravity_one_component", {"gravity": [0.0]}, ["gravity", "at least 2"]),
     ("seed_negative", {"seed": -1}, ["seed", ">= 0"]),
     ("capacity_zero", {"contacts.capacity": 0}, ["contacts.capacity", ">= 1"]),
@@ -239,7 +244,7 @@ def test_csv_with_byte_order_mark_is_read(tmp_path):
 def test_homogenise_refuses_like_run(workdir, capsys):
     status, out, before = _dem(workdir, yaml.safe_dump(_patch(HEX, {"bonds.alpha": 0.0})),
                                command="homogenise")
-    _check_refused(capsys, out.parent, out, before, status, 2, ["bonds.alpha", "> 0"])
+    _check_refused(capsys, out.parent, out, before, status, 2, ["bonds.alpha", ">= 1e-06"])
 
 
 # --- output targets ----------------------------------------------------------------------------
@@ -279,6 +284,10 @@ FEM_CASES = [
     ("rollers_with_vx", {"drive": {"velocity": [1.0, -10.0]}}, [], ["drive.velocity", "rollers"]),
     ("set_unknown", {}, ["--set", "mesh.size=1"], ["mesh.size", "allowed keys there are ['h']"]),
     ("dt_above_critical", {"time": {"t_end": 2e-6, "dt": 1e-3}}, [], ["time.dt = 0.001", "dt_crit"]),
+    ("E_absurd", {"material": {"rho": 2400.0, "E": 1e300, "nu": 0.18}}, [], ["material.E", "<= 1e+13"]),
+    ("steps_absurd", {"time": {"t_end": 1e5}}, [], ["time.t_end", "steps", "c_p"]),
+    ("records_absurd", {"mesh.h": 1e-5, "snapshots": {"times": [k * 1e-10 for k in range(20000)]}}, [],
+     ["snapshots.times", "20000 times", "GB"]),
 ]
 
 

@@ -429,3 +429,49 @@ def deposit_cell(height=32e-3, width=None, radius=1e-3, seed=0, margin=4.0, band
         raise ValueError(f"deposit_cell: none of the {n_windows} cuts of seed {seed} could be "
                          f"relaxed within {band} radii of the seam; raise band or n_windows")
     return best[1], best[2]
+
+
+def plane_wave_branch(cell, bonds, density, direction, k_values, polarisation="P",
+                      max_speed=None):
+    """The branch a plane wave excites, for wavenumbers beyond the cell's first zone too.
+
+    A disordered cell has many folded bands; the wave of a continuum is the mode the plane
+    wave U_p = e exp(i k x_p) (P: e along k; S: e across it) projects on most. Per k, with
+    all modes n at Bloch vector k, the weight of mode n is w_n = |sum_p m_p e.U_pn* exp(i k x_p)|^2
+    (mass-normalised modes; sum_n w_n = sum_p m_p). Returns arrays over k: ``omega``
+    (rad/s) and ``group`` (m/s) of the dominant mode, ``weight`` (its share of the plane
+    wave, 0..1: 1 for a pure mode, as at k -> 0) and ``omega_mean`` (weight-averaged
+    frequency, rad/s). ``max_speed`` (m/s): only modes with omega <= max_speed k are
+    computed (much faster; the weights are then shares of the computed part).
+    """
+    e = np.asarray(direction, float) / np.linalg.norm(direction)
+    pol = e if polarisation == "P" else np.array([-e[1], e[0]])
+    if polarisation not in ("P", "S"):
+        raise ValueError(f"plane_wave_branch: polarisation {polarisation!r}; allowed 'P' or 'S'")
+    mass = mass_diagonal(cell, density)
+    s = 1.0 / np.sqrt(mass)
+    m = mass.reshape(cell.n, 3)[:, 0]
+    Ke = _element_matrices(cell, bonds)[0]
+    out = {name: np.full(len(k_values), np.nan) for name in ("omega", "group", "weight", "omega_mean")}
+    for a, kk in enumerate(k_values):
+        K, dK = dynamical_matrix(cell, bonds, kk * e, Ke, derivative=e)
+        S = s[:, None] * K * s[None, :]
+        if max_speed is None:
+            lam, V = sla.eigh(S)
+        else:                   # only the modes a plane wave of speed <= max_speed can reach
+            lam, V = sla.eigh(S, subset_by_value=(-np.inf, (max_speed * kk) ** 2))
+            if lam.size == 0:
+                continue
+        w = np.sqrt(np.clip(lam, 0.0, None))
+        U = (s[:, None] * V).reshape(cell.n, 3, -1)
+        phase = np.exp(1j * kk * (cell.pos @ e))
+        amp = np.einsum("p,p,pn->n", m, phase, pol[0] * U[:, 0].conj() + pol[1] * U[:, 1].conj())
+        weight = np.abs(amp) ** 2 / m.sum()
+        top = int(np.argmax(weight))
+        v = V[:, top]
+        dlam = float(np.real(v.conj() @ ((s[:, None] * dK * s[None, :]) @ v)))
+        out["omega"][a] = w[top]
+        out["group"][a] = dlam / (2 * w[top]) if w[top] > 0 else np.nan
+        out["weight"][a] = weight[top] / weight.sum()
+        out["omega_mean"][a] = float((weight * w).sum() / weight.sum())
+    return out

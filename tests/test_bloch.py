@@ -143,3 +143,31 @@ def test_deposit_cell_seam_is_no_weaker_than_the_bulk_lines(random_cell):
     cell, _ = random_cell
     cross = bloch.line_crossings(cell, R / 4)
     assert cross[1:].min() <= cross[0]
+
+
+def test_plane_wave_branch_unfolds_the_lattice_dispersion():
+    """On the lattice supercell, the mode a P plane wave excites at k (beyond the supercell's
+    first zone too) is the primitive cell's longitudinal mode at k: weight 1, exact omega."""
+    nx, ny = 4, 4
+    cell, bonds = _lattice(nx, ny)
+    a = 2 * R + GAP
+    kn, kr, A = (bonds.table.bp[0, c] for c in (4, 5, 6))
+    m = RHO * math.pi * R ** 2
+    minv = np.diag(1 / np.sqrt([m, m, 0.5 * m * R ** 2]))
+    ks = np.array([0.2, 1.3, 2.7]) * 2 * math.pi / cell.size[1]       # beyond pi / Ly too
+    res = bloch.plane_wave_branch(cell, bonds, RHO, (0, 1), ks)
+    for kk, w, wt in zip(ks, res["omega"], res["weight"]):
+        lam, vec = np.linalg.eigh(minv @ _primitive_D(np.array([0.0, kk]), kn, kr, A, a) @ minv)
+        p = int(np.argmax(np.abs(vec[1])))           # the mode with y translation: P along y
+        assert w == pytest.approx(math.sqrt(lam[p]), rel=1e-9)
+        assert wt == pytest.approx(1.0, rel=1e-9)
+
+
+def test_plane_wave_branch_with_a_speed_cap_finds_the_same_mode(random_cell):
+    cell, bonds = random_cell
+    ks = np.array([0.3, 2.0]) * 2 * math.pi / cell.size[1]
+    full = bloch.plane_wave_branch(cell, bonds, RHO, (0, 1), ks)
+    cp, _ = bloch.acoustic_speeds(cell, bonds, RHO, (0, 1), 1e-4 * ks[0])
+    capped = bloch.plane_wave_branch(cell, bonds, RHO, (0, 1), ks, max_speed=2 * cp)
+    np.testing.assert_allclose(capped["omega"], full["omega"], rtol=1e-9)
+    np.testing.assert_allclose(capped["group"], full["group"], rtol=1e-6)

@@ -1,4 +1,4 @@
-"""`snakemake --report` on the tiny study gives a self-contained HTML report that holds every
+"""`snakemake --report` on the tiny study and sweep gives a self-contained HTML report that holds every
 figure the study drew, and a headless browser (Debian's chromium) renders each of them."""
 import base64
 import json
@@ -29,12 +29,11 @@ def _snakemake(cwd, *args):
 
 @pytest.fixture(scope="module")
 def tiny(tmp_path_factory):
-    """The tiny study run to the end, its report, and every PNG it drew."""
+    """The tiny study and the tiny sweep run to the end, their report, and every PNG they drew."""
     folder = tmp_path_factory.mktemp("report")
     cfg = yaml.safe_load((ROOT / "tests" / "data" / "tiny" / "config.yaml").read_text())
     cfg["results"] = "results"
-    # (the tiny sweep is left out until its figure captions resolve: sweep.smk gives
-    # caption="../report/sweep_{plot}.rst", and Snakemake does not expand wildcards there)
+    cfg["sweeps"] = [str(ROOT / "tests" / "data" / "tiny" / "sweeps" / "tiny.yaml")]
     (folder / "tiny.yaml").write_text(yaml.safe_dump(cfg))
     _snakemake(folder)
     _snakemake(folder, "--report", "report.html")

@@ -71,3 +71,22 @@ def brute_pairs(pos, radius, width, cutoff_gap):
             if np.hypot(*d) - radius[i] - radius[j] < cutoff_gap:
                 out.append((i, j))
     return out
+
+
+def lattice_column(nx=4, ny=30, gap=1e-4, t_end=6e-4):
+    """A triangular-lattice column driven by a short half-sine at its lowest row, with its
+    exact long-wave speed: c^2 = (3/8)(3 k_n + k_s) a^2 / m (tests/test_homogenise.py) and the
+    acoustic length (ny - 1/2) row spacings of the fixed-free chain. (model, state, c, length)."""
+    import math
+
+    from dem import assembly
+    a = assembly.hex_lattice(nx, ny, R, gap)
+    cfg = {"bonds": {"cutoff_gap": 2 * gap}, "contacts": {"enabled": False},
+           "drive": [{"select": {"lowest": nx},
+                      "history": {"shape": "half_sine", "velocity": [0.0, -1.0], "duration": 1.5e-6}}],
+           "time": {"t_end": t_end}, "output": {"interval": 1e-7, "progress": False}}
+    model, state = simulate.build(cfg, a)
+    length = (ny - 0.5) * (2 * R + gap) * math.sqrt(3) / 2
+    kn, ks = model.bonds.kn[0], model.bonds.ks[0]
+    c = math.sqrt(3 / 8 * (3 * kn + ks) * (2 * R + gap) ** 2 / model.mass[0])
+    return model, state, c, length

@@ -10,27 +10,19 @@ import math
 
 import pytest
 
-from dem import assembly
 from study import estimators as wavespeed
 from study import modal
 from study.measure import measure
-from dem.simulate import build, run
+from dem.simulate import run
+from tests.helpers import lattice_column
 
 NX, NY, R, GAP = 4, 30, 1e-3, 1e-4
 
 
 @pytest.fixture(scope="module")
 def lattice_run():
-    a = assembly.hex_lattice(NX, NY, R, GAP)
-    cfg = {"bonds": {"cutoff_gap": 2e-4}, "contacts": {"enabled": False},
-           "drive": [{"select": {"lowest": NX},
-                      "history": {"shape": "half_sine", "velocity": [0.0, -1.0], "duration": 1.5e-6}}],
-           "time": {"t_end": 6e-4}, "output": {"interval": 1e-7, "progress": False}}
-    model, state = build(cfg, a)
+    model, state, c, length = lattice_column(NX, NY, GAP, t_end=6e-4)
     spacing = (2 * R + GAP) * math.sqrt(3) / 2
-    length = (NY - 0.5) * spacing
-    kn, ks = model.bonds.kn[0], model.bonds.ks[0]
-    c = math.sqrt(3 / 8 * (3 * kn + ks) * (2 * R + GAP) ** 2 / model.mass[0])
     m = modal.column_speed(model, state, length)
     ds = run(model, state)
     return ds, c, length, spacing, m

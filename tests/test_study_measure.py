@@ -1,31 +1,21 @@
 """One measure() for DEM and FEM runs: the shared run schema, and the same speed from both
 engines on a column whose speed is known exactly (a triangular lattice and its continuum)."""
-import math
 
 import numpy as np
 import pytest
 
 from continuum.run import run as fem_run
-from dem import assembly
-from dem.simulate import build, run
+from dem.simulate import run
 from study.measure import measure
 from study.runschema import RUN_VARIABLES, check_run, drive_height, sample_length
+from tests.helpers import lattice_column
 
 NX, NY, R, GAP = 4, 30, 1e-3, 1e-4
 
 
 @pytest.fixture(scope="module")
 def twins():
-    a = assembly.hex_lattice(NX, NY, R, GAP)
-    cfg = {"bonds": {"cutoff_gap": 2e-4}, "contacts": {"enabled": False},
-           "drive": [{"select": {"lowest": NX},
-                      "history": {"shape": "half_sine", "velocity": [0.0, -1.0], "duration": 1.5e-6}}],
-           "time": {"t_end": 4e-4}, "output": {"interval": 1e-7, "progress": False}}
-    model, state = build(cfg, a)
-    spacing = (2 * R + GAP) * math.sqrt(3) / 2
-    length = (NY - 0.5) * spacing           # fixed-free chain of NY - 1 free rows
-    kn, ks = model.bonds.kn[0], model.bonds.ks[0]
-    c = math.sqrt(3 / 8 * (3 * kn + ks) * (2 * R + GAP) ** 2 / model.mass[0])
+    model, state, c, length = lattice_column(NX, NY, GAP, t_end=4e-4)
     dem = run(model, state)
     rho = 2400.0
     y_d = drive_height(dem)

@@ -23,7 +23,7 @@ SWEEPS  ?=
 
 # One sweep file (config/sweeps/*.yaml): results/<name>/sweep.nc, tables and figures.
 sweep: $(STAMP)
-	$(BIN)/snakemake --cores $(CORES) sweeps --configfile config/config.yaml --config 'sweeps=["$(SWEEP)"]'
+	$(BIN)/snakemake --cores $(CORES) sweeps --configfile config/config.yaml --config 'paper_sweeps=[]' 'sweeps=["$(SWEEP)"]'
 
 # The self-contained HTML report of the paper study (and of the sweeps in SWEEPS, e.g.
 # make report SWEEPS=config/sweeps/microstructure.yaml): runs what is missing first.

@@ -33,7 +33,7 @@ def twins():
                     0.0, length)
     fem = fem_run({"geometry": {"W": float(dem.attrs["width"]), "L": length},
                    "material": {"rho": rho, "M": rho * c * c, "nu": 0.25},
-                   "boundary": {"lateral": "rollers"}, "mesh": {"h": 2.5e-4},
+                   "boundary": {"lateral": "rollers"}, "mesh": {"h": 5e-4},
                    "drive": {"shape": "half_sine", "velocity": [0.0, -1.0], "duration": 1.5e-6},
                    "time": {"t_end": 4e-4}, "output": {"interval": 1e-7},
                    "regions": {"bands": bands.tolist()}})

@@ -110,7 +110,7 @@ def _element_matrices(cell: Cell, bonds: CellBonds):
     """(nb, 6, 6) bond stiffnesses K_b and (nb, 2) branch vectors in the unfolded copy."""
     nb = bonds.i.size
     pos_u = np.vstack([cell.pos, cell.pos[bonds.j] + bonds.shift])
-    t = bonds.table
+    t = bonds.table                  # disc j of bond b sits at N + b in the unfolded copy
     unfolded = _sys.BondTable(bonds.i, cell.n + np.arange(nb), t.bp, t.active)
     ii, jj, d, B, D = _sys.bond_matrices(pos_u, 0.0, unfolded)
     if ii.size != nb:
@@ -206,9 +206,11 @@ def subcell(cell: Cell, bonds: CellBonds, keep):
     new[keep] = np.arange(keep.size)
     mask = (new[bonds.i] >= 0) & (new[bonds.j] >= 0)
     t = bonds.table
-    table = _sys.BondTable(t.i[mask], t.j[mask], t.bp[mask].copy(), t.active[mask].copy())
+    bi = new[bonds.i[mask]]
+    table = _sys.BondTable(bi, keep.size + np.arange(bi.size),    # the unfolded numbering
+                           t.bp[mask].copy(), t.active[mask].copy())
     return (Cell(cell.pos[keep], cell.radius[keep], cell.size),
-            CellBonds(new[bonds.i[mask]], new[bonds.j[mask]], bonds.shift[mask], table))
+            CellBonds(bi, new[bonds.j[mask]], bonds.shift[mask], table))
 
 
 # --- quasi-static periodic homogenisation ----------------------------------------------------

@@ -29,7 +29,7 @@ def wavenumbers(length=32e-3, n=10):
     return np.unique(np.r_[k, k0, 3 * k0])
 
 
-def cell_case(cell, bonds_cfg: dict, density: float):
+def cell_case(cell, bonds_cfg: dict):
     """(subcell, bonds, record) for a figure's bond settings on a cell: the wrapping backbone."""
     from dem import bloch
     b = bloch.cell_bonds(cell, bonds_cfg["cutoff_gap"], bonds_cfg["alpha"],
@@ -53,7 +53,8 @@ def dispersion_dataset(figs: dict, seeds, k=None, cells=None, log=print) -> xr.D
     c0, christ = np.full(s2, np.nan), np.full(s2, np.nan)
     C = np.full(shape[:2] + (3, 3), np.nan)
     rho_w = np.full(shape[:2], np.nan)
-    n_disc, n_bond, n_back, seam, median = (np.zeros(shape[:2], int) for _ in range(5))
+    n_disc, n_bond, n_back, seam = (np.zeros(shape[:2], int) for _ in range(4))
+    median = np.zeros(shape[:2])
     cells = {} if cells is None else cells
     for js, seed in enumerate(seeds):
         raw = figs[fig_ids[0]]["assembly"]["random"]
@@ -64,7 +65,7 @@ def dispersion_dataset(figs: dict, seeds, k=None, cells=None, log=print) -> xr.D
         for jf, fig in enumerate(fig_ids):
             cfg = figs[fig]
             rho = float(cfg["material"]["density"])
-            sub, sb, rec = cell_case(cell, cfg["bonds"], rho)
+            sub, sb, rec = cell_case(cell, cfg["bonds"])
             n_disc[jf, js], n_bond[jf, js], n_back[jf, js] = cell.n, rec["n_bonds"], rec["n_backbone"]
             seam[jf, js], median[jf, js] = info["seam_crossings"], info["median_crossings"]
             if not (rec["wraps_x"] and rec["wraps_y"]):

@@ -17,14 +17,27 @@ One philosophy for the DEM, FEM and workflow configs:
 from __future__ import annotations
 
 import copy
+import json
 import math
 import re
+from functools import lru_cache
+from importlib import resources
 from pathlib import Path
 
 import jsonschema
 import yaml
 
 from .errors import ConfigError
+
+
+@lru_cache(maxsize=None)
+def _package_schema_text(package: str) -> str:
+    return resources.files(package).joinpath("schemas/run.json").read_text()
+
+
+def package_schema(package: str) -> dict:
+    """A package's run schema (``<package>/schemas/run.json``) as a fresh dict."""
+    return json.loads(_package_schema_text(package))
 
 __all__ = ["ConfigError", "YamlLoader", "load_yaml", "load_file", "merge", "fill_defaults",
            "defaults", "validate", "check_finite", "field_path", "sub_schema", "parse_override",

@@ -9,9 +9,6 @@ YAML reading, validation and defaults machinery is shared with the DEM (``common
 from __future__ import annotations
 
 import copy
-import json
-from functools import lru_cache
-from importlib import resources
 
 import numpy as np
 
@@ -26,14 +23,9 @@ PARAMETRISATIONS = (("lam", "mu"), ("E", "nu"), ("M", "nu"))
 MAX_STEPS = 2_000_000_000       # ~ days of wall time even on a coarse mesh
 
 
-@lru_cache(maxsize=1)
-def _schema_text() -> str:
-    return resources.files("continuum").joinpath("schemas/run.json").read_text()
-
-
 def schema() -> dict:
     """The run schema as a fresh dict."""
-    return json.loads(_schema_text())
+    return _c.package_schema("continuum")
 
 
 def defaults() -> dict:

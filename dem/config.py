@@ -10,9 +10,6 @@ relative paths against the file's folder, ``--set`` overrides) and resolves it.
 from __future__ import annotations
 
 import copy
-import json
-from functools import lru_cache
-from importlib import resources
 
 from common import config as _c
 from common import warn
@@ -26,14 +23,9 @@ MAX_BYTES_FRACTION = 0.5        # of the physical memory, for the recorded histo
 MAX_CELLS = 50_000_000          # contact cell list (8 bytes a cell): the sample in disc diameters
 
 
-@lru_cache(maxsize=1)
-def _schema_text() -> str:
-    return resources.files("dem").joinpath("schemas/run.json").read_text()
-
-
 def schema() -> dict:
     """The run schema as a fresh dict."""
-    return json.loads(_schema_text())
+    return _c.package_schema("dem")
 
 
 def defaults() -> dict:

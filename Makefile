@@ -5,7 +5,7 @@ BIN     := $(VENV)/bin
 STAMP   := $(VENV)/.installed
 CORES   ?= $(shell nproc 2>/dev/null || echo 2)
 
-.PHONY: run test test-long test-slurm venv bench clean-results sweep report
+.PHONY: run test test-long test-slurm venv bench clean-results sweep report size
 
 $(STAMP): pyproject.toml
 	test -x $(BIN)/python || $(PY) -m venv $(VENV)
@@ -45,3 +45,7 @@ bench: $(STAMP)
 # on localhost, checked against a local run (root; installs slurm-wlm + munge if missing; ~3 min).
 test-slurm: $(STAMP)
 	bash tools/slurm_local.sh
+
+# The full size-convergence study (config/size_full.yaml): results/size_full/ (~ see BENCHMARKS.md).
+size: $(STAMP)
+	$(BIN)/snakemake --cores $(CORES) size_convergence_full --configfile config/config.yaml

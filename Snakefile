@@ -35,6 +35,7 @@ include: "workflow/rules/dem.smk"
 include: "workflow/rules/continuum.smk"
 include: "workflow/rules/sweep.smk"
 include: "workflow/rules/paper.smk"
+include: "workflow/rules/size.smk"
 
 
 rule all:
@@ -42,6 +43,7 @@ rule all:
         paper_outputs(),
         continuum_outputs(),
         sweep_outputs(),
+        list(_SMALL.values()) if SIZE else [],
         f"{RES}/report.md",
         f"{RES}/config_used.yaml",
     default_target: True

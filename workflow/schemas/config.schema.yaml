@@ -50,6 +50,42 @@ properties:
     properties:
       enabled: {type: boolean}
       mesh_size: {type: number, exclusiveMinimum: 0}
+  size_convergence:
+    type: object
+    additionalProperties: false
+    description: size-convergence study (study.size); speeds vs column length, periodic cells
+    properties:
+      figures: {type: array, items: {enum: [4, 6, 8, 10, 11, 12]}, minItems: 1, uniqueItems: true}
+      lengths: {type: array, items: {type: number, exclusiveMinimum: 0.004}, minItems: 1, uniqueItems: true,
+                description: column lengths in m}
+      width_factors: {type: array, items: {type: number, exclusiveMinimum: 0}, minItems: 1, uniqueItems: true,
+                      description: widths as multiples of the paper's (47 mm)}
+      target: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1,
+               description: relative half-width of the 95 % interval at which seeds stop}
+      min_seeds: {type: integer, minimum: 2}
+      max_seeds: {type: integer, minimum: 2}
+      first_seed: {type: integer, minimum: 0}
+      stop_on:
+        type: array
+        items: {enum: [line, modal, tof_threshold, tof_xcorr]}
+        minItems: 1
+        uniqueItems: true
+      tof_min_length: {type: number, minimum: 0, description: shortest L (m) with a time-of-flight run}
+      tof_pulse: {type: number, exclusiveMinimum: 0, description: half-sine duration (s) of those runs}
+      alpha: {type: number, exclusiveMinimum: 0, maximum: 1}
+      density: {type: number, exclusiveMinimum: 0, description: disc density in kg/m^3}
+      cells:
+        type: object
+        additionalProperties: false
+        properties:
+          heights: {type: array, items: {type: number, exclusiveMinimum: 0.008}, minItems: 1, uniqueItems: true}
+          width_factors: {type: array, items: {type: number, exclusiveMinimum: 0}, minItems: 1, uniqueItems: true}
+          min_seeds: {type: integer, minimum: 2}
+          max_seeds: {type: integer, minimum: 2}
+        required: [heights, width_factors, min_seeds, max_seeds]
+      full: {type: string, description: config file with the full study's block (make size)}
+    required: [figures, lengths, width_factors, target, min_seeds, max_seeds, first_seed, stop_on,
+               tof_min_length, tof_pulse, alpha, density, cells]
   include:
     type: [string, array]
     items: {type: string}

@@ -1,0 +1,587 @@
+"""Size convergence: when does the bonded column behave as a continuum?
+
+Columns of the paper's microstructure (``dem.assembly.random_assembly`` at the paper's packing
+density, 270 discs per 32 mm at the paper's width) are made at lengths L and widths W, with
+contacts off (the paper reports none). Per column:
+
+* ``line``  - the headline: 4 L f of the strongest spectral line of the free-surface velocity
+  (``study.modal.line_speed``). The drive is the paper's square pulse with its duration
+  scaled with L (50 us at 32 mm), so that the pulse covers the same share of the
+  fundamental period at every L: a pulse short against the period loads every odd
+  harmonic about equally and the "strongest line" would then be an accident.
+* ``modal`` - the effective-mass-weighted band mean (``study.modal.column_speed``), beside.
+* ``tof_threshold`` / ``tof_xcorr`` - time of flight of a short half-sine pulse in a
+  simulated run (``study.estimators.flight``), from probe bands below the height at which
+  the reflection from the free top overlaps the rising pulse. Only for L >= ``tof_min_length``,
+  where the pulse is short against the transit time.
+
+The material's speed is c_inf = sqrt(C22 / rho_wave) of doubly periodic cells of the same
+generator (``dem.bloch.deposit_cell`` + ``periodic_moduli``; the Bloch k -> 0 P speed). Per
+realisation it scatters, so only seed means with intervals are compared. Seeds are drawn
+until the 95 % Student-t interval of the mean is within +-``target`` (relative) or a cap is
+reached; the achieved half-width is always reported. See docs/size_convergence.md.
+"""
+from __future__ import annotations
+
+import math
+import time
+
+import numpy as np
+
+from common.config import merge
+
+PAPER_LENGTH = 32e-3           # m, Trent's sample
+PAPER_DISCS = 270              # discs per paper length at the paper's width
+PAPER_DRIVEN = 20              # "the lowermost 20 particles" at the paper's width
+PAPER_PULSE = 5e-5             # s, square pulse of the paper's runs (config/paper/base.yaml)
+COLUMN_ESTIMATORS = ("line", "modal", "tof_threshold", "tof_xcorr")
+CELL_ESTIMATOR = "c_inf_cell"
+CSV_COLUMNS = ("figure", "length_m", "width_m", "n_seeds", "estimator", "mean_m_s",
+               "ci_low_m_s", "ci_high_m_s")
+
+
+# --- statistics ------------------------------------------------------------------------------
+def mean_interval(x, level=0.95):
+    """(mean, low, high, n) of the finite values: Student-t interval of the mean.
+
+    n = 0: all NaN; n = 1: the interval is NaN (one value says nothing about its spread)."""
+    from scipy import stats
+    x = np.asarray(x, float)
+    x = x[np.isfinite(x)]
+    n = x.size
+    if not 0.0 < level < 1.0:
+        raise ValueError(f"mean_interval: level = {level!r}; need 0 < level < 1")
+    if n == 0:
+        return math.nan, math.nan, math.nan, 0
+    m = float(x.mean())
+    if n == 1:
+        return m, math.nan, math.nan, 1
+    h = float(stats.t.ppf(0.5 + level / 2, n - 1) * x.std(ddof=1) / math.sqrt(n))
+    return m, m - h, m + h, n
+
+
+def relative_half_width(x, level=0.95):
+    """Half-width of the t-interval over the mean (inf below two finite values)."""
+    m, lo, hi, n = mean_interval(x, level)
+    return math.inf if n < 2 or m == 0 else 0.5 * (hi - lo) / abs(m)
+
+
+def fit_inverse_length(length, mean, se, level=0.95):
+    """Weighted least squares c(L) = c_inf + a / L through seed means (m/s) with standard
+    errors ``se`` (m/s). Returns {"c_inf", "a" (m^2/s), "c_inf_low", "c_inf_high" (t interval
+    with n - 2 degrees of freedom, covariance scaled by the reduced chi^2 when it exceeds 1),
+    "chi2_red", "n"}; NaN when fewer than 3 finite points."""
+    from scipy import stats
+    L, c, s = (np.asarray(v, float) for v in (length, mean, se))
+    ok = np.isfinite(L) & np.isfinite(c) & np.isfinite(s) & (s > 0)
+    L, c, s = L[ok], c[ok], s[ok]
+    nan = {"c_inf": math.nan, "a": math.nan, "c_inf_low": math.nan, "c_inf_high": math.nan,
+           "chi2_red": math.nan, "n": int(L.size)}
+    if L.size < 3:
+        return nan
+    A = np.column_stack([np.ones_like(L), 1.0 / L]) / s[:, None]
+    coef, *_ = np.linalg.lstsq(A, c / s, rcond=None)
+    cov = np.linalg.inv(A.T @ A)
+    chi2 = float(np.sum((A @ coef - c / s) ** 2) / (L.size - 2))
+    cov = cov * max(chi2, 1.0)
+    h = float(stats.t.ppf(0.5 + level / 2, L.size - 2) * math.sqrt(cov[0, 0]))
+    return {"c_inf": float(coef[0]), "a": float(coef[1]), "c_inf_low": float(coef[0] - h),
+            "c_inf_high": float(coef[0] + h), "chi2_red": chi2, "n": int(L.size)}
+
+
+def sequential_seeds(evaluate, stop_on, *, target=0.03, min_seeds=3, max_seeds=20, first=0,
+                     level=0.95, log=print):
+    """Evaluate seeds first, first + 1, ... until every estimator in ``stop_on`` has a
+    relative t half-width <= ``target`` (after at least ``min_seeds``), or ``max_seeds``.
+
+    ``evaluate(seed) -> {estimator: speed}``. Returns (seeds, {estimator: [speeds]}, reached).
+    (A stopping rule that looks at the data makes the interval slightly optimistic; the cap and
+    the achieved half-width are reported beside it.)
+    """
+    if not 0 < target < 1 or not 1 <= int(min_seeds) <= int(max_seeds):
+        raise ValueError(f"sequential_seeds: target = {target!r} must be in (0, 1) and "
+                         f"1 <= min_seeds ({min_seeds}) <= max_seeds ({max_seeds})")
+    seeds, values = [], {}
+    reached = False
+    for seed in range(int(first), int(first) + int(max_seeds)):
+        res = evaluate(seed)
+        seeds.append(seed)
+        for k, v in res.items():
+            values.setdefault(k, []).append(float(v))
+        if len(seeds) >= int(min_seeds):
+            widths = [relative_half_width(values.get(k, []), level) for k in stop_on]
+            if all(w <= target for w in widths):
+                reached = True
+                break
+    return seeds, values, reached
+
+
+# --- columns ---------------------------------------------------------------------------------
+def column_discs(length, width_factor):
+    """Discs of a column of ``length`` (m) at ``width_factor`` x the paper's width, at the
+    paper's packing density (270 per 32 mm at 1x)."""
+    return int(round(PAPER_DISCS * float(length) / PAPER_LENGTH * float(width_factor)))
+
+
+def column_config(raw, length, width_factor, seed, alpha, rho, *, pulse=None, radius=1e-3):
+    """Resolved run config of a contact-free column (raw: a paper figure's config).
+
+    The driven layer is the lowest 20 x width_factor discs (the paper's bottom row); the drive
+    the paper's 10 m/s square pulse of duration ``pulse`` (default 50 us x L / 32 mm)."""
+    from dem.assembly import default_width
+
+    from .cases import case_config
+    if not (length > 0 and width_factor > 0):
+        raise ValueError(f"column_config: length = {length!r} m and width_factor = "
+                         f"{width_factor!r} must be positive")
+    pulse = PAPER_PULSE * length / PAPER_LENGTH if pulse is None else float(pulse)
+    over = {"assembly": {"source": "random",
+                         "random": {"n": column_discs(length, width_factor), "radius": radius,
+                                    "length": float(length),
+                                    "width": default_width() * float(width_factor)}},
+            "contacts": {"enabled": False},
+            "drive": [{"name": "bottom", "select": {"lowest": int(round(PAPER_DRIVEN * width_factor))},
+                       "components": ["vx", "vy", "omega"],
+                       "history": {"shape": "square", "velocity": [0.0, -10.0], "duration": pulse}}],
+            "output": {"progress": False}}
+    return case_config(merge(raw, over), alpha, rho, seed)
+
+
+def column_modes(model, state):
+    """{line, modal, runner_up_ratio, ...} of a built column (speeds m/s, L = sample span)."""
+    from . import modal
+    line = modal.line_speed(model, state)
+    band = modal.column_speed(model, state)
+    return {"line": line["speed"], "modal": band["speed"],
+            "line_runner_up_ratio": line["runner_up_ratio"],
+            "modal_dominant": 4 * line["length"] * band["frequency_dominant"],
+            "span": line["length"]}
+
+
+def tof_bands(y_drive, length, speed, pulse, n=8, thickness=4e-3):
+    """Probe bands (m) for time of flight: from 2 band thicknesses above the driven line up to
+    where the reflection from the free top meets the rising pulse (top - c tau / 2, with a
+    band thickness to spare). Empty when fewer than 3 bands fit."""
+    lo = y_drive + 2 * thickness
+    hi = length - max(0.5 * speed * pulse, thickness) - thickness
+    if hi - lo < 2 * thickness:
+        return np.zeros((0, 2))
+    centres = np.linspace(lo, hi, n)
+    return np.column_stack([centres - thickness / 2, centres + thickness / 2])
+
+
+def column_tof(cfg, speed_guess, pulse=1e-5, n_bands=8, assembly=None):
+    """Time-of-flight speeds (m/s) of a short run of the column ``cfg``: a half-sine of
+    ``pulse`` (s) at the driven layer, recorded until the pulse has passed the highest band.
+
+    Returns {"tof_threshold", "tof_xcorr", "tof_run_time"} (NaN where the estimate failed)."""
+    from dem.simulate import build, run
+
+    from .estimators import base, flight
+    model, state = build(cfg, assembly)
+    y0 = model.pos0[:, 1]
+    span = float((y0 + model.radius).max() - (y0 - model.radius).min())
+    y_drive = float(y0[model.driven >= 0].mean())
+    bands = tof_bands(y_drive, span, speed_guess, pulse, n_bands)
+    nan = {"tof_threshold": math.nan, "tof_xcorr": math.nan, "tof_run_time": 0.0}
+    if bands.shape[0] < 3:
+        return nan
+    t_end = 1.3 * (bands[-1, 1] - y_drive) / speed_guess + 2 * pulse
+    over = {"drive": [merge(cfg["drive"][0], {"history": {"shape": "half_sine",
+                                                          "velocity": [0.0, -1.0],
+                                                          "duration": float(pulse)}})],
+            "time": {"t_end": float(t_end)},
+            "output": {"interval": float(pulse) / 50, "regions": {"bands": bands.tolist()},
+                       "snapshots": [], "progress": False}}
+    t0 = time.perf_counter()
+    model, state = build(merge(cfg, over), assembly)
+    ds = run(model, state)
+    t = ds["time"].values
+    V = ds["vy"].values
+    heights = ds["region_height"].values - y_drive
+    thr = base.safe(flight.tof_threshold, t, V, heights)
+    xc = base.safe(flight.tof_xcorr, t, V, heights)
+    return {"tof_threshold": thr.value, "tof_xcorr": xc.value,
+            "tof_run_time": time.perf_counter() - t0}
+
+
+def column_estimates(raws, length, width_factor, seed, alpha, rho, *, tof=True, tof_pulse=1e-5):
+    """{figure: {estimator or diagnostic: value}} of one realisation (one assembly, each
+    figure's bonds), with the run times (s)."""
+    from dem.simulate import build, make_assembly
+    out = {}
+    asm = None
+    for fig, raw in raws.items():
+        t0 = time.perf_counter()
+        cfg = column_config(raw, length, width_factor, seed, alpha, rho)
+        asm = make_assembly(cfg) if asm is None else asm
+        model, state = build(cfg, asm)
+        t1 = time.perf_counter()
+        res = column_modes(model, state)
+        res.update(n_discs=int(model.radius.size), build_time=t1 - t0,
+                   modes_time=time.perf_counter() - t1)
+        if tof:
+            res.update(column_tof(cfg, res["line"], tof_pulse, assembly=asm))
+        else:
+            res.update(tof_threshold=math.nan, tof_xcorr=math.nan, tof_run_time=0.0)
+        out[fig] = res
+    return out
+
+
+# --- periodic cells --------------------------------------------------------------------------
+def cell_speeds(bonds_by_fig, rho, height, width_factor, seed, radius=1e-3):
+    """{figure: c_inf} (m/s): sqrt(C22 / rho_wave) of one periodic deposit cell
+    (``dem.bloch.deposit_cell``, the column generator's packing) under each figure's bonds,
+    rho_wave the wrapping backbone's mass per cell area; NaN where the network does not wrap."""
+    from dem import bloch
+    from dem.assembly import default_width
+
+    from .dispersion import cell_case
+    cell, _ = bloch.deposit_cell(height=height, width=default_width() * width_factor,
+                                 radius=radius, seed=seed)
+    out = {}
+    for fig, bonds_cfg in bonds_by_fig.items():
+        sub, sb, rec = cell_case(cell, bonds_cfg)
+        if not (rec["wraps_x"] and rec["wraps_y"]):
+            out[fig] = math.nan
+            continue
+        C = bloch.periodic_moduli(sub, sb)
+        rho_w = rho * math.pi * float((sub.radius ** 2).sum()) / sub.area
+        out[fig] = math.sqrt(C[1, 1] / rho_w)
+    return out
+
+
+# --- the study -------------------------------------------------------------------------------
+def _log_default(msg):
+    print(msg, flush=True)
+
+
+def column_study(raws, spec, alpha, rho, log=_log_default):
+    """Every (length, width) of ``spec``: seeds drawn until the 95 % interval of each
+    ``stop_on`` estimator of every figure is within +-target. Returns a list of records
+    {figure, length, width_factor, seeds, values: {key: [per seed]}, reached, wall}."""
+    records = []
+    for wf in spec["width_factors"]:
+        for L in spec["lengths"]:
+            tof = L >= spec["tof_min_length"] * (1 - 1e-9)
+            per_seed = {}
+
+            def evaluate(seed):
+                t0 = time.perf_counter()
+                res = column_estimates(raws, L, wf, seed, alpha, rho, tof=tof,
+                                       tof_pulse=spec["tof_pulse"])
+                per_seed[seed] = res
+                log(f"L = {1e3 * L:.0f} mm, W = {wf}x, seed {seed}: " + "; ".join(
+                    f"fig {f}: line {r['line']:.0f}, modal {r['modal']:.0f}, tof "
+                    f"{r['tof_threshold']:.0f}/{r['tof_xcorr']:.0f} m/s" for f, r in res.items())
+                    + f" ({time.perf_counter() - t0:.1f} s)")
+                return {f"{f}:{k}": r[k] for f, r in res.items() for k in spec["stop_on"]}
+
+            t0 = time.perf_counter()
+            seeds, _, reached = sequential_seeds(
+                evaluate, [f"{f}:{k}" for f in raws for k in spec["stop_on"]],
+                target=spec["target"], min_seeds=spec["min_seeds"], max_seeds=spec["max_seeds"],
+                first=spec["first_seed"], log=log)
+            wall = time.perf_counter() - t0
+            for f in raws:
+                keys = per_seed[seeds[0]][f].keys()
+                records.append({"figure": int(f), "length": float(L), "width_factor": float(wf),
+                                "seeds": seeds, "reached": reached, "wall": wall,
+                                "values": {k: [per_seed[s][f][k] for s in seeds] for k in keys}})
+    return records
+
+
+def cell_study(raws, spec, alpha, rho, log=_log_default):
+    """c_inf of periodic cells per (height, width) of ``spec["cells"]``, seeds until +-target."""
+    c = spec["cells"]
+    bonds = {f: raw_bonds(raw, alpha) for f, raw in raws.items()}
+    records = []
+    for wf in c["width_factors"]:
+        for H in c["heights"]:
+            def evaluate(seed):
+                t0 = time.perf_counter()
+                res = cell_speeds(bonds, rho, H, wf, seed)
+                log(f"cell {1e3 * H:.0f} mm x {wf}x, seed {seed}: " + ", ".join(
+                    f"fig {f} {v:.0f} m/s" for f, v in res.items())
+                    + f" ({time.perf_counter() - t0:.1f} s)")
+                return {str(f): v for f, v in res.items()}
+
+            t0 = time.perf_counter()
+            seeds, vals, reached = sequential_seeds(
+                evaluate, [str(f) for f in raws], target=spec["target"],
+                min_seeds=c["min_seeds"], max_seeds=c["max_seeds"], first=spec["first_seed"],
+                log=log)
+            wall = time.perf_counter() - t0
+            for f in raws:
+                records.append({"figure": int(f), "height": float(H), "width_factor": float(wf),
+                                "seeds": seeds, "reached": reached, "wall": wall,
+                                "values": {CELL_ESTIMATOR: vals[str(f)]}})
+    return records
+
+
+def raw_bonds(raw, alpha):
+    """The resolved bond settings of a figure's raw config with bond half-width ``alpha``."""
+    from dem.config import resolve
+    return resolve(merge(raw, {"bonds": {"alpha": float(alpha)}}))["bonds"]
+
+
+COLUMN_DIAGNOSTICS = {
+    "line_runner_up_ratio": ("1", "amplitude of the second strongest line over the strongest"),
+    "modal_dominant": ("m s-1", "4 L f of the mode of largest effective mass"),
+    "span": ("m", "sample span L used in c = 4 L f"),
+    "n_discs": ("1", "discs in the column"),
+    "build_time": ("s", "wall time: assembly and model build"),
+    "modes_time": ("s", "wall time: modal analysis (line and band mean)"),
+    "tof_run_time": ("s", "wall time: the time-of-flight run (0: not run)"),
+}
+
+
+def study_dataset(columns, cells, spec, alpha, rho, provenance_cfg):
+    """Per-seed values of the column and cell studies as one Dataset (SI units)."""
+    import xarray as xr
+
+    from common import provenance
+    from dem.assembly import default_width
+    figs = sorted({r["figure"] for r in columns} | {r["figure"] for r in cells})
+    Ls = sorted({r["length"] for r in columns})
+    wfs = sorted({r["width_factor"] for r in columns})
+    Hs = sorted({r["height"] for r in cells})
+    cwf = sorted({r["width_factor"] for r in cells})
+    ns = max([len(r["seeds"]) for r in columns] + [1])
+    nc = max([len(r["seeds"]) for r in cells] + [1])
+    shp = (len(figs), len(Ls), len(wfs))
+    speed = np.full(shp + (len(COLUMN_ESTIMATORS), ns), np.nan)
+    seed = np.full(shp + (ns,), -1)
+    diag = {k: np.full(shp + (ns,), np.nan) for k in COLUMN_DIAGNOSTICS}
+    reached = np.zeros(shp, bool)
+    wall = np.full(shp, np.nan)
+    for r in columns:
+        ix = (figs.index(r["figure"]), Ls.index(r["length"]), wfs.index(r["width_factor"]))
+        n = len(r["seeds"])
+        seed[ix][:n] = r["seeds"]
+        for e, name in enumerate(COLUMN_ESTIMATORS):
+            speed[ix + (e,)][:n] = r["values"][name]
+        for k in diag:
+            diag[k][ix][:n] = r["values"][k]
+        reached[ix], wall[ix] = r["reached"], r["wall"]
+    cshp = (len(figs), len(Hs), len(cwf))
+    cspeed = np.full(cshp + (nc,), np.nan)
+    cseed = np.full(cshp + (nc,), -1)
+    creached = np.zeros(cshp, bool)
+    cwall = np.full(cshp, np.nan)
+    for r in cells:
+        ix = (figs.index(r["figure"]), Hs.index(r["height"]), cwf.index(r["width_factor"]))
+        n = len(r["seeds"])
+        cseed[ix][:n] = r["seeds"]
+        cspeed[ix][:n] = r["values"][CELL_ESTIMATOR]
+        creached[ix], cwall[ix] = r["reached"], r["wall"]
+    col = ("figure", "length", "width_factor")
+    cel = ("figure", "cell_height", "cell_width_factor")
+    var = lambda d, x, u, ln: (d, x, {"units": u, "long_name": ln})
+    data = {
+        "speed": var(col + ("estimator", "sample"), speed, "m s-1", "column wave speed per seed"),
+        "seed": var(col + ("sample",), seed, "1", "assembly seed of the sample (-1: not drawn)"),
+        "target_reached": var(col, reached.astype(np.int8), "1",
+                              "1 if every stop_on estimator reached the +-target interval"),
+        "wall_time": var(col, wall, "s", "wall time of the (length, width) column study"),
+        "cell_speed": var(cel + ("cell_sample",), cspeed, "m s-1",
+                          "c_inf = sqrt(C22 / rho_wave) of a periodic deposit cell"),
+        "cell_seed": var(cel + ("cell_sample",), cseed, "1", "seed of the cell (-1: not drawn)"),
+        "cell_target_reached": var(cel, creached.astype(np.int8), "1",
+                                   "1 if c_inf reached the +-target interval"),
+        "cell_wall_time": var(cel, cwall, "s", "wall time of the cell study"),
+    }
+    for k, (u, ln) in COLUMN_DIAGNOSTICS.items():
+        data[k] = var(col + ("sample",), diag[k], u, ln)
+    w0 = default_width()
+    ds = xr.Dataset(data, coords={
+        "figure": ("figure", figs, {"units": "1", "long_name": "Trent (1989) figure"}),
+        "length": ("length", Ls, {"units": "m", "long_name": "column length L (generator target)"}),
+        "width_factor": ("width_factor", wfs, {"units": "1", "long_name": "width / paper width"}),
+        "width": ("width_factor", [w0 * w for w in wfs], {"units": "m", "long_name": "column width"}),
+        "estimator": ("estimator", list(COLUMN_ESTIMATORS), {"units": "1", "long_name": "estimator"}),
+        "sample": ("sample", np.arange(ns), {"units": "1", "long_name": "sample index"}),
+        "cell_height": ("cell_height", Hs, {"units": "m", "long_name": "periodic cell height"}),
+        "cell_width_factor": ("cell_width_factor", cwf,
+                              {"units": "1", "long_name": "cell width / paper width"}),
+        "cell_width": ("cell_width_factor", [w0 * w for w in cwf],
+                       {"units": "m", "long_name": "periodic cell width"}),
+        "cell_sample": ("cell_sample", np.arange(nc), {"units": "1", "long_name": "cell sample index"}),
+    })
+    ds.attrs.update(provenance.attrs(provenance_cfg, method="size convergence (study.size)",
+                                     alpha=float(alpha), density=float(rho),
+                                     target=float(spec["target"])))
+    return ds
+
+
+def summary_rows(ds, level=0.95):
+    """size_convergence.csv rows: every (figure, length, width, estimator) seed mean with
+    its t-interval, and the periodic cells' c_inf (estimator ``c_inf_cell``, length = cell
+    height)."""
+    rows = []
+    for f in ds["figure"].values:
+        for wf in ds["width_factor"].values:
+            w = float(ds["width"].sel(width_factor=wf))
+            for L in ds["length"].values:
+                for e in ds["estimator"].values:
+                    x = ds["speed"].sel(figure=f, length=L, width_factor=wf, estimator=e).values
+                    m, lo, hi, n = mean_interval(x, level)
+                    if n:
+                        rows.append({"figure": int(f), "length_m": float(L), "width_m": w,
+                                     "n_seeds": n, "estimator": str(e), "mean_m_s": m,
+                                     "ci_low_m_s": lo, "ci_high_m_s": hi})
+        for wf in ds["cell_width_factor"].values:
+            w = float(ds["cell_width"].sel(cell_width_factor=wf))
+            for H in ds["cell_height"].values:
+                x = ds["cell_speed"].sel(figure=f, cell_height=H, cell_width_factor=wf).values
+                m, lo, hi, n = mean_interval(x, level)
+                if n:
+                    rows.append({"figure": int(f), "length_m": float(H), "width_m": w,
+                                 "n_seeds": n, "estimator": CELL_ESTIMATOR, "mean_m_s": m,
+                                 "ci_low_m_s": lo, "ci_high_m_s": hi})
+    return rows
+
+
+def extrapolations(ds, level=0.95):
+    """Fits c(L) = c_inf + a / L per (figure, width, estimator) through the seed means,
+    each weighted by its standard error; with the cells' pooled c_inf for comparison."""
+    out = []
+    for f in ds["figure"].values:
+        cell = ds["cell_speed"].sel(figure=f).values.ravel()
+        cm, clo, chi, cn = mean_interval(cell, level)
+        for wf in ds["width_factor"].values:
+            for e in ds["estimator"].values:
+                x = ds["speed"].sel(figure=f, width_factor=wf, estimator=e).values
+                L = ds["length"].values
+                mean = np.array([np.nanmean(r) if np.isfinite(r).any() else np.nan for r in x])
+                n = np.isfinite(x).sum(axis=1)
+                se = np.array([np.nanstd(r, ddof=1) / math.sqrt(k) if k > 1 else np.nan
+                               for r, k in zip(x, n)])
+                fit = fit_inverse_length(L, mean, se, level)
+                have = np.flatnonzero(np.isfinite(mean))
+                first = float(mean[have[0]]) if have.size else math.nan
+                L0 = float(L[have[0]]) if have.size else math.nan
+                out.append({"figure": int(f), "width_factor": float(wf), "estimator": str(e),
+                            **fit, "shortest_length": L0, "shortest_mean": first,
+                            "cell_c_inf": cm, "cell_c_inf_low": clo, "cell_c_inf_high": chi,
+                            "shortest_over_cell": float(first / cm) if cm else math.nan})
+    return out
+
+
+def run_study(spec, paper_configs=None, log=_log_default):
+    """The size-convergence study of a ``size_convergence`` config block: a Dataset."""
+    from .paper import PAPER_CONFIGS, figure_config
+    folder = PAPER_CONFIGS if paper_configs is None else paper_configs
+    raws = {int(f): figure_config(f, folder) for f in spec["figures"]}
+    alpha, rho = float(spec["alpha"]), float(spec["density"])
+    cols = column_study(raws, spec, alpha, rho, log)
+    cells = cell_study(raws, spec, alpha, rho, log)
+    return study_dataset(cols, cells, spec, alpha, rho, {"size_convergence": spec})
+
+
+def extrapolation_markdown(rows):
+    """The L -> inf fits as a Markdown table."""
+    f = lambda v, d=0: "" if not np.isfinite(v) else f"{v:.{d}f}"
+    out = ["| figure | W | estimator | shortest L (mm) | mean there (m/s) | fit c_inf (m/s) | 95 % CI | "
+           "a (m^2/s) | chi2_red | cells c_inf (m/s) | 95 % CI | shortest / cells |",
+           "|---|---|---|---|---|---|---|---|---|---|---|---|"]
+    for r in rows:
+        out.append(f"| {r['figure']} | {r['width_factor']:g}x | {r['estimator']} | "
+                   f"{f(1e3 * r['shortest_length'])} | {f(r['shortest_mean'])} | {f(r['c_inf'])} | "
+                   f"{f(r['c_inf_low'])}..{f(r['c_inf_high'])} | {f(r['a'], 2)} | {f(r['chi2_red'], 2)} | "
+                   f"{f(r['cell_c_inf'])} | {f(r['cell_c_inf_low'])}..{f(r['cell_c_inf_high'])} | "
+                   f"{f(r['shortest_over_cell'], 3)} |")
+    return "\n".join(out) + "\n"
+
+
+# --- figures ---------------------------------------------------------------------------------
+def plot_speed_vs_length(ds, path, level=0.95):
+    """Speed against L per estimator (seed means with 95 % intervals), one panel per figure,
+    with the periodic cells' c_inf band (pooled over cell sizes) and each cell size's mean."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    figs = list(ds["figure"].values)
+    fig, axes = plt.subplots(1, len(figs), figsize=(5.2 * len(figs), 4.2), squeeze=False)
+    marks = {"line": "o", "modal": "s", "tof_threshold": "^", "tof_xcorr": "v"}
+    for ax, f in zip(axes[0], figs):
+        cell = ds["cell_speed"].sel(figure=f)
+        cm, clo, chi, cn = mean_interval(cell.values.ravel(), level)
+        if cn > 1:
+            ax.axhspan(clo, chi, color="0.85", label=f"c_inf cells, all sizes (n = {cn})")
+            ax.axhline(cm, color="0.5", lw=1)
+        for H in ds["cell_height"].values:
+            for wf in ds["cell_width_factor"].values:
+                m, lo, hi, n = mean_interval(cell.sel(cell_height=H, cell_width_factor=wf).values, level)
+                if n > 1:
+                    ax.errorbar([H * 1e3], [m], [[m - lo], [hi - m]], fmt="x", color="k", ms=5,
+                                alpha=0.6)
+        for k, wf in enumerate(ds["width_factor"].values):
+            for e in ds["estimator"].values:
+                sub = ds["speed"].sel(figure=f, width_factor=wf, estimator=e)
+                stats_ = [mean_interval(sub.sel(length=L).values, level) for L in ds["length"].values]
+                L = np.array([1e3 * L for L, s in zip(ds["length"].values, stats_) if s[3] > 0])
+                if not L.size:
+                    continue
+                m = np.array([s[0] for s in stats_ if s[3] > 0])
+                lo = np.array([s[1] for s in stats_ if s[3] > 0])
+                hi = np.array([s[2] for s in stats_ if s[3] > 0])
+                ax.errorbar(L * (1 + 0.03 * k), m, [m - lo, hi - m], marker=marks[str(e)],
+                            ls="-" if k == 0 else "--", capsize=3,
+                            label=f"{e}, W = {wf:g}x")
+        ax.set_xscale("log", base=2)
+        ax.set_xlabel("column length L (mm); cells: height")
+        ax.set_ylabel("speed (m/s)")
+        ax.set_title(f"Fig. {int(f)} microstructure")
+        ax.legend(fontsize=7)
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+
+
+def plot_seed_spread(ds, path):
+    """Seed-to-seed standard deviation (relative) against the number of discs, per estimator,
+    with the 1/sqrt(N) line of independent sub-volumes through the smallest column."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    figs = list(ds["figure"].values)
+    fig, axes = plt.subplots(1, len(figs), figsize=(5.2 * len(figs), 4.2), squeeze=False)
+    for ax, f in zip(axes[0], figs):
+        for e in list(ds["estimator"].values) + [CELL_ESTIMATOR]:
+            N, s = [], []
+            if e == CELL_ESTIMATOR:
+                for H in ds["cell_height"].values:
+                    for wf in ds["cell_width_factor"].values:
+                        x = ds["cell_speed"].sel(figure=f, cell_height=H, cell_width_factor=wf).values
+                        x = x[np.isfinite(x)]
+                        if x.size > 1:
+                            N.append(column_discs(H, wf))
+                            s.append(x.std(ddof=1) / x.mean())
+            else:
+                for L in ds["length"].values:
+                    for wf in ds["width_factor"].values:
+                        x = ds["speed"].sel(figure=f, length=L, width_factor=wf, estimator=e).values
+                        x = x[np.isfinite(x)]
+                        if x.size > 1:
+                            N.append(column_discs(L, wf))
+                            s.append(x.std(ddof=1) / x.mean())
+            if N:
+                o = np.argsort(N)
+                ax.plot(np.array(N)[o], 100 * np.array(s)[o], "o-", label=str(e))
+        Nmin = column_discs(float(ds["length"].values[0]), float(ds["width_factor"].values[0]))
+        x = ds["speed"].sel(figure=f, estimator="line").isel(length=0, width_factor=0).values
+        x = x[np.isfinite(x)]
+        if x.size > 1:
+            NN = np.geomspace(Nmin, 16 * Nmin, 10)
+            ax.plot(NN, 100 * x.std(ddof=1) / x.mean() * np.sqrt(Nmin / NN), "k:",
+                    label="1/sqrt(N) from line at the smallest column")
+        ax.set_xscale("log")
+        ax.set_yscale("log")
+        ax.set_xlabel("discs N (column, or cell of the same size)")
+        ax.set_ylabel("seed spread, std / mean (%)")
+        ax.set_title(f"Fig. {int(f)} microstructure")
+        ax.legend(fontsize=7)
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+    plt.close(fig)

@@ -6,11 +6,11 @@ size_convergence:
   width_factors: [1, 2]
   target: 0.03
   min_seeds: 5
-  max_seeds: 40
+  max_seeds: 16
   first_seed: 0
   stop_on: [line, modal]
   tof_min_length: 0.128
   tof_pulse: 2.0e-5
   alpha: 0.45
   density: 10000.0
-  cells: {heights: [0.032, 0.064], width_factors: [1, 2], min_seeds: 5, max_seeds: 24}
+  cells: {heights: [0.032, 0.064], width_factors: [1, 2], min_seeds: 5, max_seeds: 12}

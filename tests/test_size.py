@@ -1,0 +1,162 @@
+"""Size convergence (study.size): statistics, the lattice oracle, the machinery on a tiny case
+and the output schema."""
+import csv
+import math
+
+import numpy as np
+import pytest
+from scipy import stats
+
+from common.io import read_netcdf, write_netcdf
+from dem import bloch
+from study import modal, size
+from study.paper import figure_config
+from study.tables import write_rows
+
+from helpers import lattice_column
+
+
+# --- statistics ------------------------------------------------------------------------------
+def test_mean_interval_is_the_student_t_interval_and_covers_95_percent():
+    rng = np.random.default_rng(1)
+    x = rng.normal(10.0, 2.0, 7)
+    m, lo, hi, n = size.mean_interval(x)
+    h = stats.t.ppf(0.975, 6) * x.std(ddof=1) / math.sqrt(7)
+    assert n == 7 and m == pytest.approx(x.mean()) and hi - m == pytest.approx(h)
+    assert m - lo == pytest.approx(h)
+    # coverage of the true mean over many normal samples of 5: 95 % within its binomial error
+    hits = 0
+    trials = 4000
+    for _ in range(trials):
+        _, lo, hi, _ = size.mean_interval(rng.normal(3.0, 1.0, 5))
+        hits += lo <= 3.0 <= hi
+    assert abs(hits / trials - 0.95) < 3 * math.sqrt(0.95 * 0.05 / trials)
+    # NaNs are dropped; one value has no interval
+    assert size.mean_interval([np.nan, 2.0])[3] == 1 and math.isnan(size.mean_interval([2.0])[1])
+    assert size.relative_half_width([1.0]) == math.inf
+    with pytest.raises(ValueError, match="level"):
+        size.mean_interval(x, level=1.5)
+
+
+def test_sequential_seeds_stops_when_the_interval_is_reached_and_reports_the_cap():
+    rng = np.random.default_rng(0)
+    vals = 100 + rng.normal(0, 5, 200)
+    seeds, got, reached = size.sequential_seeds(lambda s: {"a": vals[s]}, ["a"], target=0.03,
+                                                min_seeds=3, max_seeds=50)
+    n = len(seeds)
+    assert reached and seeds == list(range(n))
+    assert size.relative_half_width(vals[:n]) <= 0.03 < size.relative_half_width(vals[:n - 1])
+    seeds, _, reached = size.sequential_seeds(lambda s: {"a": vals[s]}, ["a"], target=0.001,
+                                              min_seeds=3, max_seeds=6)
+    assert not reached and len(seeds) == 6
+    with pytest.raises(ValueError, match="min_seeds"):
+        size.sequential_seeds(lambda s: {}, ["a"], min_seeds=5, max_seeds=2)
+
+
+def test_inverse_length_fit_recovers_the_intercept_and_its_interval_covers_it():
+    L = np.array([0.032, 0.064, 0.128, 0.256])
+    exact = 1500.0 + 8.0 / L
+    fit = size.fit_inverse_length(L, exact, np.full(4, 10.0))
+    assert fit["c_inf"] == pytest.approx(1500.0) and fit["a"] == pytest.approx(8.0)
+    rng = np.random.default_rng(3)
+    hits = 0
+    for _ in range(400):
+        fit = size.fit_inverse_length(L, exact + rng.normal(0, 10.0, 4), np.full(4, 10.0))
+        hits += fit["c_inf_low"] <= 1500.0 <= fit["c_inf_high"]
+    assert hits / 400 > 0.9                    # chi2 scaling only widens it: at least nominal-ish
+    assert math.isnan(size.fit_inverse_length(L[:2], exact[:2], [1.0, 1.0])["c_inf"])
+
+
+# --- oracle: the triangular lattice --------------------------------------------------------
+def test_lattice_column_line_speed_converges_to_the_exact_speed_which_is_the_cell_c_inf():
+    """On the triangular lattice the relaxed and the affine moduli coincide (a Bravais lattice
+    has no non-affine relaxation), so the column's only size effect is dispersion of its
+    fundamental, O((a/L)^2): the error of 4 L_a f must fall ~4x per doubling of L and vanish,
+    and the periodic cell's sqrt(C22/rho) must be the exact long-wave speed."""
+    errs = []
+    for ny in (8, 16, 32):
+        model, state, c, La = lattice_column(nx=4, ny=ny)
+        r = size.column_modes(model, state, length=La)
+        errs.append(r["line"] / c - 1)
+    assert all(e < 0 for e in errs)                 # normal dispersion: below c
+    assert abs(errs[-1]) < 2e-4
+    for a, b in zip(errs, errs[1:]):
+        assert 3.5 < a / b < 4.5                    # second order in a / L, not 1/L
+    gap = 1e-4
+    cell = bloch.lattice_cell(4, 8, 1e-3, gap)
+    b = model.cfg["bonds"]
+    bonds_cfg = dict(b, cutoff_gap=2 * gap)
+    rho = float(model.mass[0] / (math.pi * model.radius[0] ** 2))
+    assert size.periodic_speed(cell, bonds_cfg, rho) == pytest.approx(c, rel=1e-6)
+
+
+# --- the machinery on a tiny case -----------------------------------------------------------
+def test_column_config_scales_the_discs_the_driven_layer_and_the_pulse():
+    cfg = size.column_config(figure_config(8), 0.064, 2, 3, 0.45, 1e4)
+    r = cfg["assembly"]["random"]
+    assert r["n"] == 270 * 2 * 2 and r["length"] == 0.064
+    assert r["width"] == pytest.approx(2 * 47e-3, rel=1e-3)
+    assert cfg["contacts"]["enabled"] is False and cfg["bonds"]["alpha"] == 0.45
+    assert cfg["drive"][0]["select"] == {"lowest": 40}
+    assert cfg["drive"][0]["history"]["duration"] == pytest.approx(1e-4)
+    assert cfg["material"]["density"] == 1e4 and cfg["seed"] == 3
+    with pytest.raises(ValueError, match="length"):
+        size.column_config(figure_config(8), -1.0, 1, 0, 0.45, 1e4)
+
+
+def test_tof_bands_stop_below_the_reflection_and_refuse_short_columns():
+    b = size.tof_bands(1e-3, 0.256, 1500.0, 2e-5)
+    assert b.shape == (8, 2) and b[-1, 1] <= 0.256 - 0.5 * 1500 * 2e-5
+    assert size.tof_bands(1e-3, 0.02, 1500.0, 2e-5).shape == (0, 2)
+
+
+@pytest.fixture(scope="module")
+def tiny():
+    spec = {"figures": [8], "lengths": [0.016, 0.032], "width_factors": [1], "target": 0.03,
+            "min_seeds": 2, "max_seeds": 2, "first_seed": 0, "stop_on": ["line"],
+            "tof_min_length": 0.032, "tof_pulse": 5e-6, "alpha": 0.45, "density": 1e4,
+            "cells": {"heights": [0.016], "width_factors": [1], "min_seeds": 2, "max_seeds": 2}}
+    return spec, size.run_study(spec, log=lambda m: None)
+
+
+def test_tiny_study_records_every_estimator_and_the_cells(tiny):
+    spec, ds = tiny
+    sp = ds["speed"]
+    assert sp.sizes == {"figure": 1, "length": 2, "width_factor": 1, "estimator": 4, "sample": 2}
+    assert np.isfinite(sp.sel(estimator=["line", "modal"])).all()
+    assert np.isnan(sp.sel(length=0.016, estimator="tof_threshold")).all()   # below tof_min_length
+    assert np.isfinite(sp.sel(length=0.032, estimator="tof_threshold")).all()
+    assert list(ds["seed"].values.ravel()) == [0, 1, 0, 1]
+    assert np.isfinite(ds["cell_speed"]).all()
+    # speeds are physical: the modal/line speeds of the paper's microstructure at this rho
+    assert (sp.sel(estimator="line") > 500).all() and (sp.sel(estimator="line") < 5000).all()
+    assert ds.attrs["density"] == 1e4 and "config_json" in ds.attrs
+
+
+def test_csv_has_exactly_the_schema_columns_and_the_netcdf_carries_units(tiny, tmp_path):
+    spec, ds = tiny
+    rows = size.summary_rows(ds)
+    path = tmp_path / "size_convergence.csv"
+    write_rows(rows, path, None, size.CSV_COLUMNS)
+    with open(path) as fh:
+        got = list(csv.DictReader(fh))
+    assert tuple(got[0]) == ("figure", "length_m", "width_m", "n_seeds", "estimator", "mean_m_s",
+                             "ci_low_m_s", "ci_high_m_s")
+    est = {r["estimator"] for r in got}
+    assert est == {"line", "modal", "tof_threshold", "tof_xcorr", "c_inf_cell"}
+    for r in got:
+        assert float(r["ci_low_m_s"]) <= float(r["mean_m_s"]) <= float(r["ci_high_m_s"])
+        assert int(r["n_seeds"]) == 2
+    write_netcdf(ds, tmp_path / "s.nc")
+    back = read_netcdf(tmp_path / "s.nc")
+    for v in list(back.data_vars) + list(back.coords):
+        assert back[v].attrs["units"] and back[v].attrs["long_name"]
+    assert back["speed"].attrs["units"] == "m s-1" and back["length"].attrs["units"] == "m"
+
+
+def test_column_speeds_scale_as_one_over_sqrt_density():
+    raw = figure_config(8)
+    a = size.column_estimates({8: raw}, 0.016, 1, 0, 0.45, 1e4, tof=False)[8]
+    b = size.column_estimates({8: raw}, 0.016, 1, 0, 0.45, 4e4, tof=False)[8]
+    assert b["line"] == pytest.approx(a["line"] / 2, rel=1e-9)
+    assert b["modal"] == pytest.approx(a["modal"] / 2, rel=1e-9)

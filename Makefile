@@ -48,4 +48,4 @@ test-slurm: $(STAMP)
 
 # The full size-convergence study (config/size_full.yaml): results/size_full/ (~ see BENCHMARKS.md).
 size: $(STAMP)
-	$(BIN)/snakemake --cores $(CORES) size_convergence_full --configfile config/config.yaml
+	$(BIN)/snakemake --cores $(CORES) size_convergence_full size_mechanisms --configfile config/config.yaml

@@ -616,6 +616,35 @@ def mechanism_study(raws, lengths, seeds, alpha, rho, cell_height=32e-3, log=_lo
     return out
 
 
+MECHANISM_META = {
+    "clamp": ("m s-1", "4 L f, mode of largest effective mass, driven layer held in x, y, rotation"),
+    "roller": ("m s-1", "4 L f, mode of largest effective mass, driven layer held in y only"),
+    "affine": ("m s-1", "4 L f of the Rayleigh quotient of the affine fixed-free shape"),
+    "acoustic_over_span": ("1", "acoustic length (free top to driven line) over sample span"),
+    "base_energy_ratio": ("1", "share of the mode's strain energy within 4 mm of the driven line "
+                               "over the continuum's share"),
+    "dispersion_ratio": ("1", "Bloch P phase speed at k = 2 pi / 4 L over the k -> 0 speed (32 mm cell)"),
+    "line": ("m s-1", "line speed (study.modal.line_speed)"),
+}
+
+
+def mechanism_dataset(mech, lengths, seeds, spec):
+    """The mechanism diagnostics as a Dataset (figure x length x seed)."""
+    import xarray as xr
+
+    from common import provenance
+    figs = sorted(mech)
+    data = {k: (("figure", "length", "seed"), np.stack([mech[f][k] for f in figs]),
+                {"units": u, "long_name": ln}) for k, (u, ln) in MECHANISM_META.items()}
+    ds = xr.Dataset(data, coords={
+        "figure": ("figure", figs, {"units": "1", "long_name": "Trent (1989) figure"}),
+        "length": ("length", list(lengths), {"units": "m", "long_name": "column length L"}),
+        "seed": ("seed", list(seeds), {"units": "1", "long_name": "assembly seed"})})
+    ds.attrs.update(provenance.attrs({"size_convergence": spec},
+                                     method="size-effect mechanisms (study.size.mechanism_study)"))
+    return ds
+
+
 def mechanism_markdown(mech, lengths, level=0.95):
     """Seed means (95 % t-interval half-widths) of the mechanism diagnostics."""
     out = []

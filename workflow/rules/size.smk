@@ -69,3 +69,19 @@ rule size_convergence_full:
         f"{RES}/logs/size_convergence_full.log",
     script:
         "../scripts/size_convergence.py"
+
+
+rule size_mechanisms:
+    """Diagnostics of the size effect (make size): clamp vs roller, affine speed, base energy, dispersion."""
+    output:
+        nc=f"{RES}/size_full/size_mechanisms.nc",
+        md=report(f"{RES}/size_full/size_mechanisms.md", category="Size convergence (full)",
+                  caption="../report/size_mechanisms.rst"),
+    params:
+        spec=_size_spec(SIZE.get("full", "config/size_full.yaml")),
+        code=_SIZE_CODE,
+        paper_configs=PAPER_CFG,
+    log:
+        f"{RES}/logs/size_mechanisms.log",
+    script:
+        "../scripts/size_mechanisms.py"

@@ -84,6 +84,13 @@ properties:
           max_seeds: {type: integer, minimum: 2}
         required: [heights, width_factors, min_seeds, max_seeds]
       full: {type: string, description: config file with the full study's block (make size)}
+      mechanisms:
+        type: object
+        additionalProperties: false
+        description: size-effect diagnostics (rule size_mechanisms)
+        properties:
+          lengths: {type: array, items: {type: number, exclusiveMinimum: 0.004}, minItems: 1}
+          seeds: {type: integer, minimum: 2}
     required: [figures, lengths, width_factors, target, min_seeds, max_seeds, first_seed, stop_on,
                tof_min_length, tof_pulse, alpha, density, cells]
   include:

@@ -14,4 +14,4 @@ size_convergence:
   alpha: 0.45
   density: 10000.0
   cells: {heights: [0.032, 0.064], width_factors: [1, 2], min_seeds: 5, max_seeds: 12}
-  mechanisms: {lengths: [0.032, 0.064, 0.128], seeds: 8}   # size_mechanisms rule
+  mechanisms: {lengths: [0.032, 0.064, 0.128], seeds: 12}   # size_mechanisms rule

@@ -31,7 +31,9 @@ def _assembly(cfg):
 
 def _run(args) -> int:
     from .simulate import build, run
-    cfg = load(args.config, args.set)
+    # --threads is the config field `threads` (the schema and check_threads validate it)
+    extra = [] if args.threads is None else [f"threads={args.threads}"]
+    cfg = load(args.config, list(args.set) + extra)
     if args.quiet:
         cfg["output"]["progress"] = False
     check_target(args.output, args.force)          # fail before the (long) run
@@ -93,6 +95,9 @@ def parser() -> argparse.ArgumentParser:
     p.add_argument("-o", "--output", type=Path, required=True, help="netCDF file to write")
     p.add_argument("--force", action="store_true", help="replace an existing output file")
     p.add_argument("-q", "--quiet", action="store_true", help="no progress bar")
+    p.add_argument("--threads", metavar="N", default=None,
+                   help="numba threads of the engine (config field `threads`; 1 .. NUMBA_NUM_THREADS; "
+                        "results do not depend on it); recorded as the output attribute `threads`")
     p.set_defaults(func=_run)
     h = sub.add_parser("homogenise", help="quasi-static effective moduli of an assembly")
     _common(h)

@@ -16,7 +16,7 @@ from common import warn
 from common.errors import ConfigError
 
 __all__ = ["ConfigError", "schema", "defaults", "resolve", "load_raw", "load", "budget",
-           "check_extent"]
+           "check_extent", "check_threads"]
 
 MAX_STEPS = 2_000_000_000       # ~ days of wall time even for a few discs
 MAX_BYTES_FRACTION = 0.5        # of the physical memory, for the recorded histories and snapshots
@@ -113,6 +113,22 @@ def load_raw(path, overrides=()) -> dict:
 def load(path, overrides=()) -> dict:
     """Read a YAML config file (following ``include``, then ``overrides``) and resolve it."""
     return resolve(load_raw(path, overrides))
+
+
+def check_threads(k):
+    """``threads`` (already a positive integer or None by the schema) against numba's pool.
+
+    The pool size (NUMBA_NUM_THREADS, default: the cores) is fixed when numba starts, so
+    the upper bound is this process's, not the schema's. Returns ``k``."""
+    if k is None:
+        return None
+    import numba
+    top = int(numba.config.NUMBA_NUM_THREADS)
+    if isinstance(k, bool) or not isinstance(k, int) or not 1 <= k <= top:
+        raise ConfigError("threads", k, f"an integer in [1, {top}]: numba's thread pool has "
+                          f"NUMBA_NUM_THREADS = {top} threads in this process (set that environment "
+                          "variable before starting Python to allow more; null = all of them)")
+    return k
 
 
 def _physical_memory() -> int | None:

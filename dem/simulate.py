@@ -26,7 +26,7 @@ from . import kernels as _k
 from . import model as _m
 from . import regions
 from . import system as _sys
-from .config import resolve
+from .config import check_threads, resolve
 from .drive import select
 
 COMPONENTS = ("vx", "vy", "omega")
@@ -77,6 +77,8 @@ class Model:
     threads: int | None = None
     parallel_min: int = 4096
     dt_method: str = "exact"     # how dt_critical was found: "exact" eigenvalue or "gershgorin" bound
+    threads_used: int = 0        # numba threads of the last run (provenance)
+    parallel_used: bool = False  # whether that run used the parallel kernels
 
 
 @dataclass
@@ -140,6 +142,7 @@ def damping_coefficients(d: dict):
 def build(cfg: dict | None = None, assembly=None):
     """Resolve the config and make (Model, State)."""
     cfg = resolve(cfg)
+    check_threads(cfg["threads"])          # before the (long) assembly and build
     asm = assembly if assembly is not None else make_assembly(cfg)
     pos = np.array(asm.pos, dtype=float)
     radius = np.array(asm.radius, dtype=float)
@@ -282,15 +285,17 @@ def schedule(t_end, dt, interval, snapshots):
 
 
 def _threads(model: Model):
-    """Set numba's thread count from the model (None: leave NUMBA_NUM_THREADS); True if parallel."""
+    """Set numba's thread count from the model (None: leave NUMBA_NUM_THREADS); True if parallel.
+
+    Records the count used and whether the parallel kernels run (model.threads_used,
+    model.parallel_used) for the run's provenance."""
     import numba
-    k = model.threads
+    k = check_threads(model.threads)
     if k is not None:
-        if k > numba.config.NUMBA_NUM_THREADS:
-            raise ConfigError(f"config field threads = {k}: more than the {numba.config.NUMBA_NUM_THREADS} "
-                              "threads numba was started with (set NUMBA_NUM_THREADS)")
         numba.set_num_threads(k)
-    return numba.get_num_threads() > 1 and model.radius.size >= model.parallel_min
+    model.threads_used = int(numba.get_num_threads())
+    model.parallel_used = model.threads_used > 1 and model.radius.size >= model.parallel_min
+    return model.parallel_used
 
 
 def _steps(model: Model, state: State, n_steps: int, rec: _m.Recorder, parallel: bool):
@@ -482,6 +487,7 @@ def _dataset(model: Model, state: State, out_steps, hist_v, energies, snap_steps
                                n_bonds=int(tb.n), width=model.width,
                                alpha_m=model.alpha_m, beta_k=model.beta_k,
                                dt_critical_method=model.dt_method,
+                               threads=model.threads_used, parallel_kernels=int(model.parallel_used),
                                drive_sets=", ".join(model.set_names)),
     )
     for k, name in enumerate(_int.ENERGY_NAMES):

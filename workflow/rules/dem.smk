@@ -31,6 +31,7 @@ rule dem_run:
     params:
         code=code("dem", "cases"),
         seeds=SEEDS,
+    threads: 1      # reaches the engine as the config field `threads` (dem_run.py)
     log:
         f"{RES}/logs/runs/{{cal}}_fig{{fig}}.log",
     script:

@@ -13,6 +13,7 @@ raw = load_raw(snakemake.input.config)
 for seed, asm, out in zip(snakemake.params.seeds, snakemake.input.assemblies, snakemake.output):
     cfg = case_config(raw, cal["alpha"], cal["density"], int(seed), asm)
     cfg["output"]["progress"] = False
+    cfg["threads"] = int(snakemake.threads)       # the rule's threads reach numba
     ds = run_case(cfg)
     ds.attrs.update(calibration=w.cal, figure=int(w.fig), seed=int(seed))
     write_netcdf(ds, out, overwrite=True)

@@ -23,6 +23,7 @@ packings = {int(Path(p).stem[4:]): p for p in snakemake.input.assemblies}
 out = []
 for row in snakemake.params.rows:
     raw = sweeps.point_config(sweep, row, alpha, rho)      # swept alpha or rho win
+    raw["threads"] = int(snakemake.threads)                # the rule's threads reach numba
     if cfg["paper_assemblies"]:
         raw["assembly"] = {"source": "csv", "csv": {"path": str(packings[int(row["seed"])])}}
     ds = run_point(raw, cfg["validity"]["min_rigid_fraction"], cfg["fem"], cfg["estimator"],

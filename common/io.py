@@ -5,6 +5,13 @@ disk itself), checks the free space with ``os.statvfs``, writes the bytes to a t
 file beside the target, checks the write, ``fsync``s it and only then publishes it under
 its final name: ``os.link`` (atomic, refuses a file that appeared meanwhile) or
 ``os.replace`` when overwriting. On any failure or interrupt the temporary file is removed.
+
+``StreamedNetCDF`` gives the same guarantees to a file written while a run goes: its
+skeleton (every variable, the growing dimensions at length 0, chunked) is written under
+a temporary name beside the target, the series are appended chunk by chunk, and only
+``finish`` (which writes the final values and attributes, checks the lengths and
+``fsync``s) publishes it under its final name. An exception or interrupt before then
+removes the temporary file; a killed process leaves only a hidden ``.NAME.*.tmp``.
 """
 from __future__ import annotations
 
@@ -13,12 +20,13 @@ import os
 import tempfile
 from pathlib import Path
 
+import numpy as np
 import xarray as xr
 
 from .errors import DiskFullError, OutputError, OutputExistsError
 
 __all__ = ["OutputError", "OutputExistsError", "DiskFullError", "check_target",
-           "write_netcdf", "write_bytes_atomic", "read_netcdf"]
+           "write_netcdf", "write_bytes_atomic", "read_netcdf", "StreamedNetCDF"]
 
 _MARGIN = 64 * 1024          # bytes kept free beyond the file (filesystem metadata)
 
@@ -82,32 +90,41 @@ def write_bytes_atomic(data: bytes, path, overwrite=False) -> Path:
             os.close(fd)
         if os.path.getsize(tmp) != need:
             raise OutputError(f"output {path}: wrote {os.path.getsize(tmp)} of {need} bytes; nothing was written")
-        os.chmod(tmp, 0o666 & ~_umask())     # mkstemp makes 0600; a result is an ordinary file
-        if overwrite:
-            os.replace(tmp, path)
-        else:
-            try:
-                os.link(tmp, path)
-            except FileExistsError:
-                raise OutputExistsError(path) from None
-            except OSError:                 # pragma: no cover - filesystems without hard links
-                if path.exists():
-                    raise OutputExistsError(path) from None
-                os.replace(tmp, path)
+        _publish(tmp, path, overwrite)
     finally:
         if os.path.exists(tmp):
             os.unlink(tmp)
     return path
 
 
-def write_netcdf(ds: xr.Dataset, path, overwrite=False) -> Path:
-    """Write ``ds`` to ``path`` atomically (h5netcdf); every variable and coordinate must
-    carry ``units`` and ``long_name``. See the module docstring for the guarantees."""
-    path = check_target(path, overwrite)
+def _check_units(ds: xr.Dataset):
     missing = [v for v in list(ds.data_vars) + list(ds.coords)
                if "units" not in ds[v].attrs or "long_name" not in ds[v].attrs]
     if missing:
         raise ValueError(f"variables without units/long_name: {missing}")
+
+
+def _publish(tmp: str, path: Path, overwrite: bool):
+    """Give the finished temporary file ``tmp`` its final name (atomic; no silent overwrite)."""
+    os.chmod(tmp, 0o666 & ~_umask())     # mkstemp makes 0600; a result is an ordinary file
+    if overwrite:
+        os.replace(tmp, path)
+        return
+    try:
+        os.link(tmp, path)
+    except FileExistsError:
+        raise OutputExistsError(path) from None
+    except OSError:                 # pragma: no cover - filesystems without hard links
+        if path.exists():
+            raise OutputExistsError(path) from None
+        os.replace(tmp, path)
+
+
+def write_netcdf(ds: xr.Dataset, path, overwrite=False) -> Path:
+    """Write ``ds`` to ``path`` atomically (h5netcdf); every variable and coordinate must
+    carry ``units`` and ``long_name``. See the module docstring for the guarantees."""
+    path = check_target(path, overwrite)
+    _check_units(ds)
     data = ds.to_netcdf(engine="h5netcdf", invalid_netcdf=False)
     return write_bytes_atomic(data, path, overwrite)
 
@@ -115,3 +132,119 @@ def write_netcdf(ds: xr.Dataset, path, overwrite=False) -> Path:
 def read_netcdf(path) -> xr.Dataset:
     with xr.open_dataset(path, engine="h5netcdf") as ds:
         return ds.load()
+
+
+class StreamedNetCDF:
+    """A netCDF file written as a run goes, published atomically by ``finish``.
+
+    ``skeleton``: the Dataset with every variable, the ``grow`` dimensions at length 0;
+    ``grow`` maps each dimension appended to during the run (``append``) to its chunk
+    length, ``late`` each dimension whose length is known only at ``finish`` (the other
+    dimensions of such variables are chunked at most ``row_chunk`` long).
+    ``need``: the expected size in bytes (checked against the free space). Use as a
+    context manager: leaving it without ``finish`` (an exception, an interrupt) removes
+    the temporary file.
+    """
+
+    def __init__(self, path, skeleton: xr.Dataset, grow: dict, late: dict | None = None,
+                 overwrite=False, need=0, row_chunk=1 << 17):
+        import h5netcdf
+        self.path, self.overwrite = check_target(path, overwrite), overwrite
+        _check_units(skeleton)
+        avail = free_bytes(self.path.parent)
+        if avail is not None and need + _MARGIN > avail:
+            raise DiskFullError(self.path, int(need), avail)
+        self.grow = dict(grow)
+        chunk = {**(late or {}), **self.grow}
+        enc = {}
+        for name, v in skeleton.variables.items():
+            if any(d in chunk for d in v.dims):
+                enc[name] = {"chunksizes": tuple(chunk[d] if d in chunk else
+                                                 max(1, min(v.sizes[d], row_chunk)) for d in v.dims)}
+        fd, self.tmp = tempfile.mkstemp(prefix=f".{self.path.name}.", suffix=".tmp",
+                                        dir=self.path.parent)
+        os.close(fd)
+        self._f = None
+        try:
+            skeleton.to_netcdf(self.tmp, engine="h5netcdf", unlimited_dims=list(chunk),
+                               encoding=enc)
+            self._f = h5netcdf.File(self.tmp, "a")
+        except BaseException:
+            self._discard()
+            raise
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, kind, exc, tb):
+        if self._f is not None or os.path.exists(self.tmp):
+            self._discard()
+        return False
+
+    def _discard(self):
+        if self._f is not None:
+            try:
+                self._f.close()
+            except Exception:           # pragma: no cover - the file is removed anyway
+                pass
+            self._f = None
+        if os.path.exists(self.tmp):
+            os.unlink(self.tmp)
+
+    def _write(self, name, start, values):
+        v = self._f.variables[name]
+        values = np.asarray(values)
+        dim = v.dimensions[0]
+        end = start + values.shape[0]
+        if dim in self.grow and self._f.dimensions[dim].size < end:
+            self._f.resize_dimension(dim, end)
+        try:
+            v[start:end] = values
+        except OSError as exc:
+            if getattr(exc, "errno", None) in (errno.ENOSPC, errno.EFBIG, errno.EDQUOT):
+                raise DiskFullError(self.path, 0, free_bytes(self.path.parent),
+                                    f" ({exc.strerror})") from None
+            raise
+
+    def append(self, start: dict, data: dict):
+        """Write ``data`` {name: array} at ``start[dim]`` along each variable's first
+        (growing) dimension."""
+        for name, values in data.items():
+            self._write(name, start[self._f.variables[name].dimensions[0]], values)
+
+    def finish(self, final: xr.Dataset, sizes: dict) -> Path:
+        """Write ``final``'s variables that do not grow and its attributes, check that each
+        growing dimension reached ``sizes[dim]``, fsync and publish. Returns the path."""
+        _check_units(final)
+        f = self._f
+        for dim, n in sizes.items():
+            if f.dimensions[dim].size != n:
+                raise OutputError(f"output {self.path}: {dim} has {f.dimensions[dim].size} of "
+                                  f"{n} entries; nothing was written")
+        for name, v in final.variables.items():
+            if any(d in self.grow for d in v.dims):
+                continue
+            for d in v.dims:               # e.g. fracture events: known only at the end
+                if f.dimensions[d].size != v.sizes[d]:
+                    if f.dimensions[d].isunlimited():
+                        f.resize_dimension(d, v.sizes[d])
+                    else:
+                        raise OutputError(f"output {self.path}: {name} changed its shape; nothing "
+                                          "was written")
+            f.variables[name][...] = v.values
+        for key in list(f.attrs):
+            if key not in final.attrs and not key.startswith("_"):
+                del f.attrs[key]
+        for key, val in final.attrs.items():
+            f.attrs[key] = val
+        f.close()
+        self._f = None
+        fd = os.open(self.tmp, os.O_RDONLY)
+        try:
+            os.fsync(fd)
+        finally:
+            os.close(fd)
+        _publish(self.tmp, self.path, self.overwrite)
+        if os.path.exists(self.tmp):
+            os.unlink(self.tmp)
+        return self.path

@@ -11,7 +11,7 @@ from common.cli import EXIT_INT, Interrupted, guard
 from common.errors import ConfigError
 from common.io import check_target, write_netcdf
 
-from .config import budget, check_extent, load, schema
+from .config import check_extent, load, schema
 
 
 def _assembly(cfg):
@@ -30,7 +30,8 @@ def _assembly(cfg):
 
 
 def _run(args) -> int:
-    from .simulate import build, run
+    from .simulate import build, n_steps
+    from .stream import run_to_file
     # --threads is the config field `threads` (the schema and check_threads validate it)
     extra = [] if args.threads is None else [f"threads={args.threads}"]
     cfg = load(args.config, list(args.set) + extra)
@@ -38,19 +39,18 @@ def _run(args) -> int:
         cfg["output"]["progress"] = False
     check_target(args.output, args.force)          # fail before the (long) run
     model, state = build(cfg, _assembly(cfg))
-    plan = budget(model.cfg, model.dt, model.radius.size, model.bonds.n)
     try:
-        ds = run(model, state)
+        attrs = run_to_file(model, state, args.output, overwrite=args.force)
     except (KeyboardInterrupt, Interrupted) as exc:
         if model.cfg["output"]["progress"]:
             sys.stderr.write("\n")                   # end the progress bar's line
         t = state.step * model.dt
-        raise Interrupted(f"at step {state.step} of {plan['n_steps']} (t = {t:.4g} s of "
-                          f"time.t_end = {model.cfg['time']['t_end']:.4g} s)",
+        t_end = model.cfg["time"]["t_end"]
+        raise Interrupted(f"at step {state.step} of {n_steps(t_end, model.dt)} (t = {t:.4g} s of "
+                          f"time.t_end = {t_end:.4g} s)",
                           getattr(exc, "status", EXIT_INT)) from None
-    write_netcdf(ds, args.output, overwrite=args.force)
-    print(f"wrote {args.output}: {ds.attrs['n_particles']} discs, {ds.attrs['n_bonds']} bonds, "
-          f"{ds.attrs['n_steps']} steps of {ds.attrs['dt']:.4g} s")
+    print(f"wrote {args.output}: {attrs['n_particles']} discs, {attrs['n_bonds']} bonds, "
+          f"{attrs['n_steps']} steps of {attrs['dt']:.4g} s")
     return 0
 
 

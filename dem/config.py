@@ -16,7 +16,7 @@ from common import warn
 from common.errors import ConfigError
 
 __all__ = ["ConfigError", "schema", "defaults", "resolve", "load_raw", "load", "budget",
-           "check_extent", "check_threads"]
+           "check_extent", "check_threads", "output_bytes"]
 
 MAX_STEPS = 2_000_000_000       # ~ days of wall time even for a few discs
 MAX_BYTES_FRACTION = 0.5        # of the physical memory, for the recorded histories and snapshots
@@ -139,11 +139,24 @@ def _physical_memory() -> int | None:
         return None
 
 
-def budget(cfg: dict, dt: float, n_particles: int, n_bonds: int) -> dict:
+def output_bytes(cfg: dict, n_particles: int, n_bonds: int) -> int:
+    """Bytes of the recorded output: history samples (region velocities and energies),
+    snapshots and, under crack growth, the event log (as dem.simulate.new_state sizes it)."""
+    n_out = cfg["time"]["t_end"] / cfg["output"]["interval"] + 1
+    n_reg = cfg["output"]["regions"]["n"] if cfg["output"]["regions"]["bands"] is None \
+        else len(cfg["output"]["regions"]["bands"])
+    events = 64 * 7 * n_bonds if cfg["bonds"]["fracture"] == "grow" else 0
+    return int(8.0 * (n_out * (2 * n_reg + 16) + len(cfg["output"]["snapshots"]) * 5 * n_particles
+                      + events))
+
+
+def budget(cfg: dict, dt: float, n_particles: int, n_bonds: int, streamed: bool = False) -> dict:
     """Refuse a run whose step count or recorded output would be absurd, with the figures.
 
     Returns {"n_steps", "bytes"}: the steps of ``time.t_end`` at ``dt`` and the bytes of
-    the history, energy and snapshot arrays the run keeps in memory.
+    the recorded output (``output_bytes``). Held in memory (``streamed`` false), those
+    may take at most MAX_BYTES_FRACTION of the machine's memory; streamed to a file, only
+    its buffers are in memory (the free disk space is checked by the writer).
     """
     import math
     t_end = cfg["time"]["t_end"]
@@ -156,16 +169,14 @@ def budget(cfg: dict, dt: float, n_particles: int, n_bonds: int) -> dict:
                           f"dt = {dt:.4g} s it needs {steps:.4g} steps (check bonds.modulus, "
                           "material.density, time.dt and time.t_end)")
     n_out = t_end / cfg["output"]["interval"] + 1
-    n_reg = cfg["output"]["regions"]["n"] if cfg["output"]["regions"]["bands"] is None \
-        else len(cfg["output"]["regions"]["bands"])
-    need = 8.0 * (n_out * (2 * n_reg + 16) + len(cfg["output"]["snapshots"]) * 5 * n_particles
-                  + 64 * 7 * n_bonds)
+    need = output_bytes(cfg, n_particles, n_bonds)
     mem = _physical_memory()
-    if mem is not None and need > MAX_BYTES_FRACTION * mem:
+    if not streamed and mem is not None and need > MAX_BYTES_FRACTION * mem:
         raise ConfigError("output.interval", cfg["output"]["interval"],
                           f"coarse enough for the outputs to fit in memory: {n_out:.4g} samples and "
                           f"{len(cfg['output']['snapshots'])} snapshots need {need / 1e9:.3g} GB, "
-                          f"more than half of the {mem / 1e9:.3g} GB of this machine")
+                          f"more than half of the {mem / 1e9:.3g} GB of this machine (or set "
+                          "output.stream: true to write them to the file as the run goes)")
     return {"n_steps": int(math.ceil(steps - 1e-9)), "bytes": int(need)}
 
 

@@ -16,7 +16,6 @@ import numpy as np
 import xarray as xr
 
 from common import history as _drive
-from common import provenance
 from common.errors import ConfigError
 
 from . import bonds as _bonds
@@ -26,7 +25,8 @@ from . import kernels as _k
 from . import model as _m
 from . import regions
 from . import system as _sys
-from .config import check_threads, resolve
+from . import output as _out
+from .config import budget, check_threads, resolve
 from .drive import select
 
 COMPONENTS = ("vx", "vy", "omega")
@@ -268,18 +268,33 @@ def new_state(model: Model, asm) -> State:
 
 
 # --- running ----------------------------------------------------------------------------
+def n_steps(t_end, dt) -> int:
+    """The last step of a run: ceil(t_end / dt) (the run reaches t_end even when the output
+    interval does not divide it)."""
+    return int(math.ceil(t_end / dt - 1e-9))
+
+
+def history_every(interval, dt) -> int:
+    """Steps between history samples."""
+    return max(1, int(round(interval / dt)))
+
+
+def snapshot_steps(snapshots, dt, n_total):
+    snaps = np.array([int(round(t / dt)) for t in snapshots], dtype=np.int64)
+    if snaps.size and snaps.max() > n_total:
+        raise ConfigError(f"config field output.snapshots: {max(snapshots)} s is after time.t_end")
+    return snaps
+
+
 def schedule(t_end, dt, interval, snapshots):
     """Output steps (history) and snapshot steps; chunk ends = their union and the last step.
 
     The run always reaches step ceil(t_end / dt), even when the output interval does not
     divide t_end (it used to stop at the last output sample).
     """
-    n_total = int(math.ceil(t_end / dt - 1e-9))
-    every = max(1, int(round(interval / dt)))
-    out = np.arange(0, n_total + 1, every)
-    snaps = np.array([int(round(t / dt)) for t in snapshots], dtype=np.int64)
-    if snaps.size and snaps.max() > n_total:
-        raise ConfigError(f"config field output.snapshots: {max(snapshots)} s is after time.t_end")
+    n_total = n_steps(t_end, dt)
+    out = np.arange(0, n_total + 1, history_every(interval, dt))
+    snaps = snapshot_steps(snapshots, dt, n_total)
     ends = np.union1d(np.union1d(out, snaps), [n_total])
     return out, snaps, ends
 
@@ -378,121 +393,49 @@ class _Progress:
             sys.stderr.write("\n")
 
 
+def advance_to(model: Model, state: State, end: int, rec: _m.Recorder, parallel: bool,
+               progress, chunk: int = 1) -> int:
+    """Run the steps up to and including ``end``, recording into ``rec``, in chunks of about
+    0.5 s (for the progress bar only: the state lives in arrays, so chunking changes
+    nothing). Returns the chunk length reached, to carry into the next call."""
+    while state.step <= end:
+        k = min(chunk, end + 1 - state.step)
+        t0 = _time.perf_counter()
+        _steps(model, state, k, rec, parallel)
+        progress(state.step)
+        took = _time.perf_counter() - t0
+        chunk = max(1, int(k * min(4.0, 0.5 / max(took, 1e-6))))
+    return chunk
+
+
+def start_progress(model: Model, total: int) -> _Progress:
+    progress = _Progress(total, model.cfg["output"]["progress"])
+    if not _int.run_steps.signatures:
+        progress.compiling()
+    return progress
+
+
 def run(model: Model, state: State) -> xr.Dataset:
-    """Advance through the whole output schedule in a few large compiled chunks; the results Dataset."""
+    """Advance through the whole output schedule in a few large compiled chunks; the results
+    Dataset, held in memory (``dem.stream.run_to_file`` writes large runs as they go).
+
+    Refuses first (ConfigError, dem.config.budget) a run whose step count or in-memory
+    output would be absurd."""
     cfg = model.cfg
+    budget(cfg, model.dt, model.radius.size, model.bonds.n)
     out_steps, snap_steps, ends = schedule(cfg["time"]["t_end"], model.dt,
                                            cfg["output"]["interval"], cfg["output"]["snapshots"])
     n = model.radius.size
     rec = _m.recorder(out_steps, snap_steps, model.members, n, _int.N_ENERGY)
     parallel = _threads(model)
     last = int(ends[-1])
-    progress = _Progress(last + 1, cfg["output"]["progress"])
-    if not _int.run_steps.signatures:
-        progress.compiling()
-    # chunks only for the progress bar: the state lives in arrays, so chunking changes nothing
-    chunk = 1
-    while state.step <= last:
-        k = min(chunk, last + 1 - state.step)
-        t0 = _time.perf_counter()
-        _steps(model, state, k, rec, parallel)
-        progress(state.step)
-        took = _time.perf_counter() - t0
-        chunk = max(1, int(k * min(4.0, 0.5 / max(took, 1e-6))))
+    progress = start_progress(model, last + 1)
+    advance_to(model, state, last, rec, parallel, progress)
     progress.close()
-    return _dataset(model, state, out_steps, rec.hist_v, rec.energy, snap_steps, rec.snaps)
+    return _out.dataset(model, state, out_steps, rec.hist_v, rec.energy, snap_steps, rec.snaps)
 
 
 def simulate(cfg: dict | None = None, assembly=None) -> xr.Dataset:
     """Python API: build and run one simulation; returns the results Dataset."""
     model, state = build(cfg, assembly)
     return run(model, state)
-
-
-# --- output -----------------------------------------------------------------------------
-def _var(dims, data, units, long_name, **extra):
-    return (dims, np.asarray(data), {"units": units, "long_name": long_name, **extra})
-
-
-def _dataset(model: Model, state: State, out_steps, hist_v, energies, snap_steps, snaps):
-    cfg = model.cfg
-    tb = model.bonds
-    bp0, bp = tb.bp, state.bp
-    ne = int(state.acc.n_events[0])
-    ev = state.acc.events[:ne]
-    members = model.members
-    pos0 = model.pos0
-    with np.errstate(invalid="ignore"):
-        heights = (members * pos0[:, 1]).sum(axis=1) / members.sum(axis=1)
-    ds = xr.Dataset(
-        data_vars={
-            "x0": _var("particle", pos0[:, 0], "m", "initial x position"),
-            "y0": _var("particle", pos0[:, 1], "m", "initial y position"),
-            "radius": _var("particle", model.radius, "m", "disc radius"),
-            "mass": _var("particle", model.mass, "kg m-1", "disc mass per unit depth"),
-            "driven_set": _var("particle", model.driven, "1", "index of the driven set (-1: free)"),
-            "final_x": _var("particle", state.pos[:, 0], "m", "final x position"),
-            "final_y": _var("particle", state.pos[:, 1], "m", "final y position"),
-            "final_theta": _var("particle", state.theta, "rad", "final rotation"),
-            "bond_i": _var("bond", tb.i, "1", "first disc of the bond"),
-            "bond_j": _var("bond", tb.j, "1", "second disc of the bond"),
-            "bond_gap": _var("bond", bp0[:, _k.GAP], "m", "initial surface gap 2 delta R"),
-            "bond_length": _var("bond", bp0[:, _k.L0], "m", "initial centre distance"),
-            "bond_alpha": _var("bond", bp0[:, _k.ALPHA], "1", "dimensionless bond half-width alpha"),
-            "bond_beta": _var("bond", bp0[:, _k.BETA], "1", "initial dimensionless crack half-length beta"),
-            "bond_beta_final": _var("bond", bp[:, _k.BETA], "1", "final beta"),
-            "bond_kn": _var("bond", bp0[:, _k.KN], "N m-2", "initial tension stiffness k_n per unit depth"),
-            "bond_ks": _var("bond", tb.ks, "N m-2",
-                            "initial tangential stiffness k_s per unit depth (rotations held)"),
-            "bond_kr": _var("bond", bp0[:, _k.KR], "N rad-1",
-                            "initial rolling-torsion stiffness k_r (moment per relative rotation) per unit depth"),
-            "bond_ksh": _var("bond", bp0[:, _k.A11], "N rad-1",
-                             "initial shearing-torsion stiffness A11 per unit depth"),
-            "bond_peak_ratio": _var("bond", state.peak, "1", "peak Griffith criterion ratio (Eq. 2 LHS/RHS)"),
-            "bond_intact": _var("bond", state.active, "1", "1 if the bond is unbroken at the end"),
-            "region_y_lo": _var("region", model.bands[:, 0], "m", "lower bound of the probe band"),
-            "region_y_hi": _var("region", model.bands[:, 1], "m", "upper bound of the probe band"),
-            "region_height": _var("region", heights, "m", "mean initial height of the region's particles"),
-            "region_count": _var("region", members.sum(axis=1), "1", "particles in the region"),
-            "region_members": _var(("region", "particle"), members.astype(np.int8), "1",
-                                   "1 if the particle belongs to the region"),
-            "vy": _var(("time", "region"), hist_v[:, :, 1], "m s-1",
-                       "region-averaged vertical velocity"),
-            "vx": _var(("time", "region"), hist_v[:, :, 0], "m s-1",
-                       "region-averaged horizontal velocity"),
-            "snapshot_x": _var(("snapshot", "particle"), snaps[:, :, 0], "m", "x position at snapshot"),
-            "snapshot_y": _var(("snapshot", "particle"), snaps[:, :, 1], "m", "y position at snapshot"),
-            "snapshot_vx": _var(("snapshot", "particle"), snaps[:, :, 2], "m s-1", "particle vx at snapshot"),
-            "snapshot_vy": _var(("snapshot", "particle"), snaps[:, :, 3], "m s-1", "particle vy at snapshot"),
-            "snapshot_omega": _var(("snapshot", "particle"), snaps[:, :, 4], "rad s-1",
-                                   "particle angular velocity at snapshot"),
-            "event_time": _var("event", ev[:, 0], "s", "time of crack growth or break"),
-            "event_bond": _var("event", ev[:, 1].astype(np.int64), "1", "bond index"),
-            "event_x": _var("event", ev[:, 2], "m", "bond midpoint x"),
-            "event_y": _var("event", ev[:, 3], "m", "bond midpoint y"),
-            "event_mode": _var("event", ev[:, 4].astype(np.int8), "1",
-                               "trigger mode: 0 tension, 1 shear, 2 mixed"),
-            "event_beta": _var("event", ev[:, 5], "1", "beta after the event"),
-            "event_broke": _var("event", ev[:, 6].astype(np.int8), "1", "1 if the bond broke"),
-        },
-        coords={
-            "time": ("time", out_steps * model.dt, {"units": "s", "long_name": "time"}),
-            "region": ("region", np.arange(1, members.shape[0] + 1),
-                       {"units": "1", "long_name": "probe region number (1 = driven bottom)"}),
-            "snapshot_time": ("snapshot", snap_steps * model.dt,
-                              {"units": "s", "long_name": "snapshot time"}),
-        },
-        attrs=provenance.attrs(cfg, dt=model.dt, dt_critical=model.dt_critical,
-                               n_steps=int(state.step), n_particles=int(model.radius.size),
-                               n_bonds=int(tb.n), width=model.width,
-                               alpha_m=model.alpha_m, beta_k=model.beta_k,
-                               dt_critical_method=model.dt_method,
-                               threads=model.threads_used, parallel_kernels=int(model.parallel_used),
-                               drive_sets=", ".join(model.set_names)),
-    )
-    for k, name in enumerate(_int.ENERGY_NAMES):
-        ds[f"energy_{name}"] = _var("time", energies[:, k], "J m-1",
-                                    name.replace("_", " ") + " per unit depth")
-    ds["energy_total"] = _var("time", _int.total_energy(energies), "J m-1",
-                              "energy balance KE + U - work in + dissipated (constant if correct)")
-    return ds

@@ -1,0 +1,113 @@
+"""A run written to its netCDF file: in memory then atomically, or streamed as it goes.
+
+``run_to_file`` decides by ``output.stream`` (dem/schemas/run.json): ``auto`` streams when
+the recorded output (``dem.config.output_bytes``) exceeds ``output.stream_threshold``.
+Streamed, the schedule is cut into segments of at most ``buffer`` bytes of history and
+``snapshot_buffer`` bytes of snapshots (at least one sample and one snapshot each); each
+segment is run into its own small recorder and appended to the file
+(``common.io.StreamedNetCDF``: chunked, temporary name, published only at the end). The
+file holds the same variables, values and attributes as the in-memory result written
+by ``common.io.write_netcdf`` (tests/test_dem_stream.py); only the storage differs
+(chunked, ``time``, ``snapshot`` and ``event`` unlimited).
+"""
+from __future__ import annotations
+
+import numpy as np
+import xarray as xr
+
+from common.io import StreamedNetCDF, write_netcdf
+
+from . import integrate as _int
+from . import model as _m
+from . import output as _out
+from . import simulate as _sim
+from .config import ConfigError, budget
+
+BUFFER = 16 << 20             # bytes of history samples held between two writes
+SNAPSHOT_BUFFER = 64 << 20    # bytes of snapshots held between two writes (>= 1 snapshot)
+TIME_CHUNK = 4096             # history samples per HDF5 chunk
+ROW_CHUNK = 1 << 17           # discs per HDF5 chunk of a snapshot (1 MiB of float64)
+
+
+def streams(cfg: dict, n_particles: int, n_bonds: int) -> bool:
+    """Whether a run of this config writes its output as it goes (output.stream)."""
+    from .config import output_bytes
+    mode = cfg["output"]["stream"]
+    if mode == "auto":
+        return output_bytes(cfg, n_particles, n_bonds) > cfg["output"]["stream_threshold"]
+    return bool(mode)
+
+
+def run_to_file(model, state, path, overwrite=False, stream=None, buffer=BUFFER,
+                snapshot_buffer=SNAPSHOT_BUFFER) -> dict:
+    """Run ``model`` from ``state`` and write the results to ``path`` atomically, in memory
+    or streamed (``stream``; None: as ``output.stream`` says); returns the file's global
+    attributes. ``buffer``, ``snapshot_buffer``: bytes held between writes."""
+    n, nb = model.radius.size, model.bonds.n
+    if stream is None:
+        stream = streams(model.cfg, n, nb)
+    if not stream:
+        ds = _sim.run(model, state)
+        write_netcdf(ds, path, overwrite=overwrite)
+        return dict(ds.attrs)
+    plan = budget(model.cfg, model.dt, n, nb, streamed=True)
+    _check_disk(model.cfg, plan["bytes"], path)
+    return _streamed(model, state, path, overwrite, plan["bytes"], buffer, snapshot_buffer)
+
+
+def _check_disk(cfg, need, path):
+    """Refuse by name a streamed output that cannot fit on the target's filesystem."""
+    from pathlib import Path
+
+    from common.io import free_bytes
+    avail = free_bytes(Path(path).resolve().parent)
+    if avail is not None and need > avail:
+        iv = cfg["output"]["interval"]
+        n_out = cfg["time"]["t_end"] / iv + 1
+        raise ConfigError("output.interval", iv, f"coarse enough for the streamed outputs to fit on "
+                          f"the disk: {n_out:.4g} samples and {len(cfg['output']['snapshots'])} "
+                          f"snapshots need {need / 1e9:.3g} GB, {avail / 1e9:.3g} GB are free in "
+                          f"{Path(path).resolve().parent}")
+
+
+def _streamed(model, state, path, overwrite, need, buffer, snapshot_buffer) -> dict:
+    cfg = model.cfg
+    dt = model.dt
+    last = _sim.n_steps(cfg["time"]["t_end"], dt)
+    every = _sim.history_every(cfg["output"]["interval"], dt)
+    n_hist = last // every + 1                  # = len(arange(0, last + 1, every))
+    snaps = _sim.snapshot_steps(cfg["output"]["snapshots"], dt, last)
+    n = model.radius.size
+    n_reg = model.members.shape[0]
+    h_seg = max(1, buffer // (8 * (2 * n_reg + _int.N_ENERGY)))
+    p_seg = max(1, snapshot_buffer // (8 * 5 * n))
+    parallel = _sim._threads(model)
+
+    data, coords, _ = _out.static(model, state, with_attrs=False)
+    s_data, s_coords = _out.series(dt, *_out.empty_series(model))
+    skeleton = xr.Dataset({**data, **s_data}, coords={**coords, **s_coords})
+    grow = {"time": min(h_seg, TIME_CHUNK), "snapshot": 1}
+    with StreamedNetCDF(path, skeleton, grow, {"event": 1024}, overwrite=overwrite, need=need,
+                        row_chunk=ROW_CHUNK) as out:
+        progress = _sim.start_progress(model, last + 1)
+        a = c = 0                                # next history sample, next snapshot
+        chunk = 1
+        while state.step <= last:
+            end = last
+            if a + h_seg < n_hist:
+                end = min(end, (a + h_seg - 1) * every)
+            if c + p_seg < snaps.size:
+                end = min(end, int(snaps[c + p_seg - 1]))
+            b = min(n_hist, end // every + 1)
+            d = int(np.searchsorted(snaps, end, side="right"))
+            hist = np.arange(a, b, dtype=np.int64) * every
+            rec = _m.recorder(hist, snaps[c:d], model.members, n, _int.N_ENERGY)
+            chunk = _sim.advance_to(model, state, end, rec, parallel, progress, chunk)
+            seg, seg_coords = _out.series(dt, hist, rec.hist_v, rec.energy, snaps[c:d], rec.snaps)
+            out.append({"time": a, "snapshot": c},
+                       {k: v[1] for k, v in {**seg, **seg_coords}.items()})
+            a, c = b, d
+        progress.close()
+        final = _out.dataset(model, state, *_out.empty_series(model))
+        out.finish(final, {"time": n_hist, "snapshot": snaps.size})
+    return dict(final.attrs)

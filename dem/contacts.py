@@ -3,8 +3,8 @@
 Three parts, each its own function:
 
 * neighbour search: a Verlet list of candidate pairs closer than R_i + R_j + skin, from
-  a cell list (periodic in x); rebuilt only when some disc has moved more than half
-  the skin since the last build, so no touching pair is ever missed;
+  a cell list (periodic in x); rebuilt only when the two largest displacements since
+  the last build add up to more than the skin, so no touching pair is ever missed;
 * shear-history carry-over: a candidate keeps its shear force while it stays in
   contact; on a rebuild the forces move to the new list by the sorted pair key;
 * the Cundall-Strack law: F_n = k_n * overlap (repulsive only), F_s <- F_s - k_s v_t dt
@@ -141,13 +141,27 @@ def search(pos, radius, width, skin, out_i, out_j):
 
 @njit(cache=True)
 def moved_too_far(pos, x_ref, width, skin):
-    """True if some disc moved more than skin / 2 since the last rebuild."""
-    lim = 0.25 * skin * skin
+    """True if the two largest displacements since the last rebuild add up to more than the skin.
+
+    A pair's separation changes by at most |u_i| + |u_j| <= d_1 + d_2 (the two largest),
+    so while d_1 + d_2 < skin no pair outside the list (surface gap >= skin at the
+    rebuild) can touch. One fast disc (a rattler) alone no longer forces a rebuild, as
+    the cruder "some disc moved more than skin / 2" did.
+    """
+    d1 = d2 = 0.0                    # the two largest squared displacements
+    lim = skin * skin
     for p in range(pos.shape[0]):
         dx = min_image(pos[p, 0] - x_ref[p, 0], width)
         dy = pos[p, 1] - x_ref[p, 1]
-        if dx * dx + dy * dy > lim:
-            return True
+        d = dx * dx + dy * dy
+        if d > d2:
+            if d > d1:
+                d2 = d1
+                d1 = d
+            else:
+                d2 = d
+            if d1 + d2 + 2.0 * math.sqrt(d1 * d2) > lim:    # (sqrt d1 + sqrt d2)^2 > skin^2
+                return True
     return False
 
 
@@ -221,13 +235,19 @@ def cundall_strack(fs, overlap, vt, dt, kn, ks, mu):
 
 def _loads(pos, vel, omega, radius, width, dt, kn, ks, mu, m, nb_i, nb_j, nb_fs, load, energy, slip,
            ptr, idx, role, force, moment):
-    """The law on every candidate, then each disc's sums in key order (same numbers serial or parallel)."""
+    """The law on every candidate, then each disc's sums in key order (same numbers serial or parallel).
+
+    Returns the number of touching pairs; with none, every load is zero and the per-disc
+    sums are skipped (adding zeros would change nothing: a sum that starts at +0.0 never
+    becomes -0.0)."""
+    touching = 0
     for k in prange(m):
         i = nb_i[k]
         j = nb_j[k]
         dx, dy = pair_branch(pos, i, j, width)
         rs = radius[i] + radius[j]
         if dx * dx + dy * dy < rs * rs:
+            touching += 1
             _, _, L, nx, ny = pair_frame(pos, i, j, width)
             tx = -ny
             ty = nx
@@ -248,6 +268,8 @@ def _loads(pos, vel, omega, radius, width, dt, kn, ks, mu, m, nb_i, nb_j, nb_fs,
             load[k, 2] = 0.0
             energy[k] = 0.0
             slip[k] = 0.0
+    if touching == 0:
+        return 0
     for p in prange(radius.size):
         fx = force[p, 0]
         fy = force[p, 1]
@@ -264,6 +286,7 @@ def _loads(pos, vel, omega, radius, width, dt, kn, ks, mu, m, nb_i, nb_j, nb_fs,
         force[p, 0] = fx
         force[p, 1] = fy
         moment[p] = mz
+    return touching
 
 
 # plain arrays, not the struct: writes through namedtuple fields inside prange were lost
@@ -282,12 +305,20 @@ def update(pos, vel, omega, radius, width, dt, kn, ks, mu, skin, cl, force, mome
         if rebuild(pos, radius, width, skin, cl) < 0:
             return -1
     m = cl.n_nb[0]
+    if m == 0:                     # nothing near: no loads, nothing stored or dissipated
+        if energy:
+            acc[C_ENERGY] = 0.0
+        return 0
     if parallel:
-        _loads_parallel(pos, vel, omega, radius, width, dt, kn, ks, mu, m, cl.nb_i, cl.nb_j,
+        touching = _loads_parallel(pos, vel, omega, radius, width, dt, kn, ks, mu, m, cl.nb_i, cl.nb_j,
                         cl.nb_fs, cl.load, cl.energy, cl.slip, cl.ptr, cl.idx, cl.role, force, moment)
     else:
-        _loads_serial(pos, vel, omega, radius, width, dt, kn, ks, mu, m, cl.nb_i, cl.nb_j,
+        touching = _loads_serial(pos, vel, omega, radius, width, dt, kn, ks, mu, m, cl.nb_i, cl.nb_j,
                       cl.nb_fs, cl.load, cl.energy, cl.slip, cl.ptr, cl.idx, cl.role, force, moment)
+    if touching == 0:              # every energy and slip term is zero (see _loads)
+        if energy:
+            acc[C_ENERGY] = 0.0
+        return 0
     for k in range(m):
         if cl.slip[k] != 0.0:
             acc[C_SLIP] += cl.slip[k]

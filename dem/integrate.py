@@ -187,21 +187,23 @@ def run_steps(n_steps, step0, dt, width, parallel, P, B, mat, law, cl, drv, damp
                   or (ks < rec.snap_steps.size and rec.snap_steps[ks] == step))
         # --- forces at x_n (damping from v_{n-1/2}) ---
         track = nb > 0 and not mat.grow       # fracture off: peak ratios tracked in the bond loop
+        # q feeds the fracture pass and, in parallel, the energies (serial: summed in the bond loop)
+        keep_q = mat.grow or (record and parallel)
         if parallel:
             _k.bond_loads_par(P.pos, P.theta, P.vel, P.omega, B.i, B.j, B.bp, B.active, width,
-                              damp.beta_k, W.f_el, W.m_el, W.f_db, W.m_db, W.q,
-                              track, mat.E, mat.nu, mat.T, B.peak)
+                              damp.beta_k, W.f_el, W.m_el, W.f_db, W.m_db, W.q, keep_q,
+                              track, mat.E, mat.nu, mat.T, B.peak, False, W.e_bond)
             _k.gather_par(B.adj_ptr, B.adj_bond, B.adj_role, W.f_el, W.m_el, W.force, W.moment)
             if damp.beta_k > 0.0:      # fdamp, mdamp stay zero otherwise
                 _k.gather_par(B.adj_ptr, B.adj_bond, B.adj_role, W.f_db, W.m_db, W.fdamp, W.mdamp)
         else:
             _k.bond_loads(P.pos, P.theta, P.vel, P.omega, B.i, B.j, B.bp, B.active, width,
-                          damp.beta_k, W.f_el, W.m_el, W.f_db, W.m_db, W.q,
-                          track, mat.E, mat.nu, mat.T, B.peak)
+                          damp.beta_k, W.f_el, W.m_el, W.f_db, W.m_db, W.q, keep_q,
+                          track, mat.E, mat.nu, mat.T, B.peak, record, W.e_bond)
             _k.gather(B.adj_ptr, B.adj_bond, B.adj_role, W.f_el, W.m_el, W.force, W.moment)
             if damp.beta_k > 0.0:
                 _k.gather(B.adj_ptr, B.adj_bond, B.adj_role, W.f_db, W.m_db, W.fdamp, W.mdamp)
-        if record:
+        if record and parallel:
             _k.strain_energies(B.bp, B.active, W.q, W.e_bond)
         if law.on:
             if _contacts.update(P.pos, P.vel, P.omega, P.radius, width, dt, law.kn, law.ks, law.mu,

@@ -40,18 +40,20 @@ pair_frame = _geo.pair_frame
 
 # --- the bond law -----------------------------------------------------------------------
 @njit(cache=True)
-def bond_law(p, scale, dl, roll, psi_i, psi_j):
+def bond_law(bp, b, scale, dl, roll, psi_i, psi_j):
     """Generalised forces of one bond from its generalised displacements (the one bond law).
 
-    p: the bond's row of ``bp``. In: stretch dl (m), roll = psi_i - psi_j (rad), and the
+    bp, b: the bond table and the bond's row (the row is indexed, not sliced: a slice
+    costs reference counting in the hot loop). In: stretch dl (m), roll = psi_i - psi_j (rad), and the
     rotations psi_i, psi_j of each disc relative to the line of centres (rad). Out:
     (F_n tension force N/m, M_r rolling moment N, g_i, g_j shearing moments N), the
     derivatives of U = (k_n dl^2 + k_r roll^2 + [psi_i psi_j] A [psi_i psi_j]^T) / 2,
     times ``scale``: 1 for the elastic law; beta_k, with the rates of the displacements,
     for the stiffness-proportional damping.
     """
-    return (scale * p[KN] * dl, scale * p[KR] * roll, scale * (p[A11] * psi_i + p[A12] * psi_j),
-            scale * (p[A12] * psi_i + p[A22] * psi_j))
+    return (scale * bp[b, KN] * dl, scale * bp[b, KR] * roll,
+            scale * (bp[b, A11] * psi_i + bp[b, A12] * psi_j),
+            scale * (bp[b, A12] * psi_i + bp[b, A22] * psi_j))
 
 
 @njit(cache=True)
@@ -62,20 +64,25 @@ def disc_loads(fn, mr, gi, gj, L, nx, ny):
 
 
 @njit(cache=True)
-def bond_energy(p, q_b):
-    """Strain energy of one bond (J/m) from its generalised displacements q_b (4,)."""
-    fn, mr, gi, gj = bond_law(p, 1.0, q_b[Q_DL], q_b[Q_ROLL], q_b[Q_PSI_I], q_b[Q_PSI_J])
-    return 0.5 * (fn * q_b[Q_DL] + mr * q_b[Q_ROLL] + gi * q_b[Q_PSI_I] + gj * q_b[Q_PSI_J])
+def bond_energy(bp, b, q):
+    """Strain energy of bond b (J/m) from its generalised displacements q[b] (4,)."""
+    fn, mr, gi, gj = bond_law(bp, b, 1.0, q[b, Q_DL], q[b, Q_ROLL], q[b, Q_PSI_I], q[b, Q_PSI_J])
+    return 0.5 * (fn * q[b, Q_DL] + mr * q[b, Q_ROLL] + gi * q[b, Q_PSI_I] + gj * q[b, Q_PSI_J])
 
 
 def _bond_loads(pos, theta, vel, omega, bi, bj, bp, active, width, beta_k, f_el, m_el, f_d, m_d, q,
-                track, E, nu, T, peak):
+                keep_q, track, E, nu, T, peak, sum_energy, energy):
     """Per-bond loads of every bond into row b of the per-bond arrays (each bond writes only its row).
 
     Elastic: the bond law on the generalised displacements; if beta_k > 0 also the damping:
-    the same law on their rates, times beta_k (f_d, m_d). If ``track`` (fracture off), the
-    bond's peak Griffith ratio is updated here too, while its row is in cache.
+    the same law on their rates, times beta_k (f_d, m_d). The displacements go to ``q``
+    only if ``keep_q`` (crack growth, or energies summed by ``strain_energies``). If
+    ``track`` (fracture off), the bond's peak Griffith ratio is updated here too, while
+    its row is in cache. If ``sum_energy`` (the serial variant only: the sum runs in bond
+    order), ``energy`` gets the strain energies as ``strain_energies`` would sum them.
     """
+    if sum_energy:
+        energy[:] = 0.0
     for b in prange(bi.size):
         fx = fy = mi = mj = 0.0
         dfx = dfy = dmi = dmj = 0.0
@@ -83,32 +90,38 @@ def _bond_loads(pos, theta, vel, omega, bi, bj, bp, active, width, beta_k, f_el,
         if active[b]:
             i = bi[b]
             j = bj[b]
-            p = bp[b]
             dx, dy, L, nx, ny = pair_frame(pos, i, j, width)
-            dphi = wrap_angle(math.atan2(dy, dx) - p[PHI0])
-            dl = L - p[L0]
+            dphi = wrap_angle(math.atan2(dy, dx) - bp[b, PHI0])
+            dl = L - bp[b, L0]
             # rotations of each disc relative to the line of centres (objective)
-            psi_i = wrap_angle(theta[i] - p[THI0] - dphi)
-            psi_j = wrap_angle(theta[j] - p[THJ0] - dphi)
-            roll = (theta[i] - p[THI0]) - (theta[j] - p[THJ0])
-            fn, mr, gi, gj = bond_law(p, 1.0, dl, roll, psi_i, psi_j)
+            ti = theta[i] - bp[b, THI0]
+            tj = theta[j] - bp[b, THJ0]
+            psi_i = wrap_angle(ti - dphi)
+            psi_j = wrap_angle(tj - dphi)
+            roll = ti - tj
+            fn, mr, gi, gj = bond_law(bp, b, 1.0, dl, roll, psi_i, psi_j)
+            if sum_energy:
+                energy[E_TENSION] += 0.5 * fn * dl
+                energy[E_ROLLING] += 0.5 * mr * roll
+                energy[E_SHEARING] += 0.5 * (gi * psi_i + gj * psi_j)
             fx, fy, mi, mj = disc_loads(fn, mr, gi, gj, L, nx, ny)
             if beta_k > 0.0:
                 dvx = vel[j, 0] - vel[i, 0]
                 dvy = vel[j, 1] - vel[i, 1]
                 rate_l = dvx * nx + dvy * ny
                 rate_phi = (dvx * -ny + dvy * nx) / L
-                fn, mr, gi, gj = bond_law(p, beta_k, rate_l, omega[i] - omega[j],
+                fn, mr, gi, gj = bond_law(bp, b, beta_k, rate_l, omega[i] - omega[j],
                                           omega[i] - rate_phi, omega[j] - rate_phi)
                 dfx, dfy, dmi, dmj = disc_loads(fn, mr, gi, gj, L, nx, ny)
-        q[b, Q_DL] = dl
-        q[b, Q_ROLL] = roll
-        q[b, Q_PSI_I] = psi_i
-        q[b, Q_PSI_J] = psi_j
-        if track and active[b]:
-            ratio, _ = criterion(bp[b], q[b], E, nu, T)
-            if ratio > peak[b]:
-                peak[b] = ratio
+            if track:
+                ratio, _ = criterion(bp, b, dl, roll, psi_i, psi_j, E, nu, T)
+                if ratio > peak[b]:
+                    peak[b] = ratio
+        if keep_q:
+            q[b, Q_DL] = dl
+            q[b, Q_ROLL] = roll
+            q[b, Q_PSI_I] = psi_i
+            q[b, Q_PSI_J] = psi_j
         f_el[b, 0] = fx
         f_el[b, 1] = fy
         m_el[b, 0] = mi
@@ -134,7 +147,7 @@ def strain_energies(bp, active, q, energy):
         roll = q[b, Q_ROLL]
         psi_i = q[b, Q_PSI_I]
         psi_j = q[b, Q_PSI_J]
-        fn, mr, gi, gj = bond_law(bp[b], 1.0, dl, roll, psi_i, psi_j)
+        fn, mr, gi, gj = bond_law(bp, b, 1.0, dl, roll, psi_i, psi_j)
         energy[E_TENSION] += 0.5 * fn * dl
         energy[E_ROLLING] += 0.5 * mr * roll
         energy[E_SHEARING] += 0.5 * (gi * psi_i + gj * psi_j)
@@ -153,7 +166,7 @@ def bond_forces(pos, theta, vel, omega, bi, bj, bp, active, width, beta_k,
         f_d[:] = 0.0
         m_d[:] = 0.0
     bond_loads(pos, theta, vel, omega, bi, bj, bp, active, width, beta_k, f_el, m_el, f_d, m_d, q,
-               False, 1.0, 0.0, 1.0, np.zeros(0))
+               True, False, 1.0, 0.0, 1.0, np.zeros(0), False, energy)
     strain_energies(bp, active, q, energy)
 
 
@@ -161,7 +174,7 @@ def bond_forces(pos, theta, vel, omega, bi, bj, bp, active, width, beta_k,
 def generalised_forces(bp, q, out):
     """out (nb, 4) = the bond law applied row by row to q (nb, 4) (homogenisation, stiffness)."""
     for b in range(q.shape[0]):
-        out[b, 0], out[b, 1], out[b, 2], out[b, 3] = bond_law(bp[b], 1.0, q[b, 0], q[b, 1], q[b, 2],
+        out[b, 0], out[b, 1], out[b, 2], out[b, 3] = bond_law(bp, b, 1.0, q[b, 0], q[b, 1], q[b, 2],
                                                               q[b, 3])
     return out
 
@@ -202,24 +215,26 @@ gather, gather_par = parallel_pair(_gather)
 
 
 @njit(cache=True)
-def criterion(p, q_b, E, nu, T):
-    """Eq. 2 ratio LHS/RHS at the worse crack tip, and the tension share of the LHS.
+def criterion(bp, b, dl, roll, psi_i, psi_j, E, nu, T):
+    """Eq. 2 ratio LHS/RHS at the worse crack tip of bond b, and the tension share of the LHS.
 
-    Normal stress counts in tension only (a closed crack does not open); sigma_s is
-    the fibre shear stress at the tip. c = beta * R_min is the crack half-length.
+    dl, roll, psi_i, psi_j: the bond's generalised displacements. Normal stress counts
+    in tension only (a closed crack does not open); sigma_s is the fibre shear stress at
+    the tip. c = beta * R_min is the crack half-length.
     """
-    if p[BETA] <= 0.0:
+    beta = bp[b, BETA]
+    if beta <= 0.0:
         return 0.0, 1.0
     G = E / (2.0 * (1.0 + nu))
-    yt = p[YT]
-    ht = p[HT]
-    s_up = E * (q_b[Q_DL] + yt * q_b[Q_ROLL]) / ht
-    s_dn = E * (q_b[Q_DL] - yt * q_b[Q_ROLL]) / ht
+    yt = bp[b, YT]
+    ht = bp[b, HT]
+    s_up = E * (dl + yt * roll) / ht
+    s_dn = E * (dl - yt * roll) / ht
     sn = max(s_up, s_dn, 0.0)
-    ss = G * (q_b[Q_PSI_I] * p[X1T] + q_b[Q_PSI_J] * p[X2T]) / ht
+    ss = G * (psi_i * bp[b, X1T] + psi_j * bp[b, X2T]) / ht
     lhs_n = sn * sn
     lhs = lhs_n + ss * ss / (2.0 * (1.0 + nu))
-    c = p[BETA] * min(p[R1], p[R2])
+    c = beta * min(bp[b, R1], bp[b, R2])
     rhs = math.pi * T * E / (2.0 * (1.0 - nu * nu) * c)
     share = lhs_n / lhs if lhs > 0.0 else 1.0
     return lhs / rhs, share
@@ -259,7 +274,8 @@ def fracture(t, pos, bi, bj, bp, active, q, width, E, nu, T, grow, dbeta, gl_x, 
         if not active[b]:
             continue
         p = bp[b]
-        ratio, share = criterion(p, q[b], E, nu, T)
+        qb = q[b]
+        ratio, share = criterion(bp, b, qb[Q_DL], qb[Q_ROLL], qb[Q_PSI_I], qb[Q_PSI_J], E, nu, T)
         if ratio > peak[b]:
             peak[b] = ratio
         if not grow or ratio < 1.0:
@@ -269,7 +285,7 @@ def fracture(t, pos, bi, bj, bp, active, q, width, E, nu, T, grow, dbeta, gl_x, 
             mode = MODE_TENSION
         elif share <= 0.1:
             mode = MODE_SHEAR
-        u_old = bond_energy(p, q[b])
+        u_old = bond_energy(bp, b, q)
         beta = p[BETA]
         broke = False
         step = dbeta * p[ALPHA]
@@ -279,13 +295,13 @@ def fracture(t, pos, bi, bj, bp, active, q, width, E, nu, T, grow, dbeta, gl_x, 
                 broke = True
                 break
             set_geometry(p, beta, E, nu, gl_x, gl_w)
-            ratio, share = criterion(p, q[b], E, nu, T)
+            ratio, share = criterion(bp, b, qb[Q_DL], qb[Q_ROLL], qb[Q_PSI_I], qb[Q_PSI_J], E, nu, T)
         if broke:
             active[b] = 0
             p[BETA] = p[ALPHA]
             released[0] += u_old
         else:
-            released[0] += u_old - bond_energy(p, q[b])
+            released[0] += u_old - bond_energy(bp, b, q)
         i = bi[b]
         j = bj[b]
         k = n_events[0]

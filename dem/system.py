@@ -221,7 +221,7 @@ def _gershgorin_rows(pos, width, bi, bj, bp, active, minv, rows):
         B[2, 2] = 1.0
         B[3, 5] = 1.0
         for k in range(4):
-            D[:, k] = _k.bond_law(bp[b], 1.0, 1.0 if k == 0 else 0.0, 1.0 if k == 1 else 0.0,
+            D[:, k] = _k.bond_law(bp, b, 1.0, 1.0 if k == 0 else 0.0, 1.0 if k == 1 else 0.0,
                                   1.0 if k == 2 else 0.0, 1.0 if k == 3 else 0.0)
         Ke = B.T @ (D @ B)
         for c in range(3):

@@ -51,3 +51,26 @@ def test_list_grows_on_demand_without_changing_results(monkeypatch):
 def test_overflow_beyond_capacity_is_a_named_error():
     with pytest.raises(simulate.SimulationError, match="contacts.capacity"):
         _run(capacity=1, skin=5e-3)     # a huge skin: every disc is everyone's candidate
+
+
+def test_rebuild_rule_is_the_two_largest_displacements():
+    """No pair outside the list can touch while d_1 + d_2 < skin (|u_i| + |u_j| bounds the
+    change of any separation); one fast disc alone does not force a rebuild."""
+    from dem.contacts import moved_too_far
+    skin = 1e-4
+    ref = np.zeros((5, 2))
+    x = ref.copy()
+    x[2, 0] = 0.9 * skin                     # one disc: 0.9 skin (the old rule rebuilt at 0.5)
+    x[4, 1] = 0.09 * skin
+    assert not moved_too_far(x, ref, 0.0, skin)
+    x[4, 1] = 0.11 * skin                    # 0.9 + 0.11 > 1: two discs could now meet
+    assert moved_too_far(x, ref, 0.0, skin)
+    y = ref.copy()
+    y[0] = [0.3 * skin, 0.4 * skin]          # 0.5 skin each: exactly the skin, no rebuild yet
+    y[1] = [-0.4 * skin, 0.3 * skin]
+    assert not moved_too_far(y, ref, 0.0, skin * (1 + 1e-9))
+    assert moved_too_far(y, ref, 0.0, skin * (1 - 1e-9))
+    # the periodic image counts: a wrap by the width is no displacement
+    z = ref.copy()
+    z[3, 0] = 0.01 - 0.2 * skin
+    assert not moved_too_far(z, ref, 0.01, skin)

@@ -32,11 +32,11 @@ C_ENERGY, C_SLIP = 0, 1
 SKIN_FRACTION = 0.1
 
 ContactList = namedtuple("ContactList", [
-    "nb_i", "nb_j",     # (cap,) int64: candidate pairs i < j, sorted by key i * N + j
+    "nb_i", "nb_j",     # (cap,) int32: candidate pairs i < j, sorted by key i * N + j (int64)
     "nb_fs",            # (cap,) float64: shear force of each candidate, N/m (0 if not touching)
     "n_nb",             # (1,) int64: number of candidates
     "x_ref",            # (N, 2) float64: positions at the last rebuild, m
-    "ptr", "idx", "role",  # CSR per disc of its candidates (N+1,), (2 cap,), (2 cap,) int8 (1 = disc j)
+    "ptr", "idx", "role",  # CSR per disc of its candidates (N+1,) int64, (2 cap,) int32, (2 cap,) int8 (1 = disc j)
     "load",             # (cap, 3) float64: fx, fy on disc j (N/m) and shear force fs this step
     "energy",           # (cap,) float64: stored energy of each candidate, J/m
     "slip",             # (cap,) float64: work dissipated by sliding this step, J/m
@@ -47,8 +47,9 @@ ContactList = namedtuple("ContactList", [
 def make_list(n: int, capacity: int) -> ContactList:
     """An empty candidate list for n discs with room for ``capacity`` pairs."""
     i64 = lambda k: np.zeros(k, np.int64)
-    return ContactList(i64(capacity), i64(capacity), np.zeros(capacity), i64(1), np.zeros((n, 2)),
-                       i64(n + 1), i64(2 * capacity), np.zeros(2 * capacity, np.int8),
+    i32 = lambda k: np.zeros(k, np.int32)        # indices of discs and candidates: half the bytes
+    return ContactList(i32(capacity), i32(capacity), np.zeros(capacity), i64(1), np.zeros((n, 2)),
+                       i64(n + 1), i32(2 * capacity), np.zeros(2 * capacity, np.int8),
                        np.zeros((capacity, 3)), np.zeros(capacity), np.zeros(capacity),
                        np.array([1, 0], np.int64))
 

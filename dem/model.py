@@ -29,7 +29,7 @@ Bonds = namedtuple("Bonds", [
     "active",     # (nb,) int8: 1 while intact
     "peak",       # (nb,) float64: largest Griffith ratio (Eq. 2 LHS/RHS) seen, 1
     "adj_ptr",    # (N + 1,) int64: CSR row pointers, bonds of disc p at adj_ptr[p]:adj_ptr[p+1]
-    "adj_bond",   # (2 nb,) int64: bond index, ordered by disc then bond (fixed sum order)
+    "adj_bond",   # (2 nb,) int32: bond index, ordered by disc then bond (fixed sum order)
     "adj_role",   # (2 nb,) int8: 1 if the disc is disc j of that bond
 ])
 
@@ -76,7 +76,8 @@ Accumulators = namedtuple("Accumulators", [
 Workspace = namedtuple("Workspace", [
     "f_el", "m_el",  # (nb, 2): elastic force on disc j (N/m) and moments on i, j (N) per bond
     "f_db", "m_db",  # (nb, 2) or (0, 2) without stiffness damping: the same for the damping law
-    "q",             # (nb, 4): generalised displacements dl (m), roll, psi_i, psi_j (rad)
+    "q",             # (nb, 4) or (0, 4): generalised displacements dl (m), roll, psi_i, psi_j (rad);
+                     # only for crack growth and parallel energy sums (dem.simulate allocates it then)
     "e_bond",        # (3,) J/m: strain energy in tension, rolling, shearing
     "force", "moment",    # (N, 2) N/m, (N,) N: summed loads per disc
     "fdamp", "mdamp",     # (N, 2), (N,): summed stiffness-damping loads per disc
@@ -104,12 +105,12 @@ Recorder = namedtuple("Recorder", [
 BLOCK = 4096
 
 
-def workspace(n, nb, n_sets, stiffness_damping, n_energy) -> Workspace:
-    """Work arrays, allocated once per model."""
+def workspace(n, nb, n_sets, stiffness_damping, n_energy, keep_q=True) -> Workspace:
+    """Work arrays, allocated once per model (q with 0 rows unless ``keep_q``)."""
     nd = nb if stiffness_damping else 0
     n_blocks = max(1, -(-n // BLOCK))
     return Workspace(np.zeros((nb, 2)), np.zeros((nb, 2)), np.zeros((nd, 2)), np.zeros((nd, 2)),
-                     np.zeros((nb, 4)), np.zeros(3), np.zeros((n, 2)), np.zeros(n),
+                     np.zeros((nb if keep_q else 0, 4)), np.zeros(3), np.zeros((n, 2)), np.zeros(n),
                      np.zeros((n, 2)), np.zeros(n), np.zeros((n_sets, 3)),
                      np.zeros((n_blocks, 8)), np.zeros((n, 2)), np.zeros(n), np.zeros((n, 2)),
                      np.zeros(n_energy))

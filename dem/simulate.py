@@ -263,7 +263,9 @@ def new_state(model: Model, asm) -> State:
     n_ev = max(1024, 64 * tb.n) if model.material.grow else 1
     acc = _m.Accumulators(np.zeros(4), np.zeros(2), np.zeros(1), np.zeros((n_ev, 7)),
                           np.zeros(1, np.int64))
-    work = _m.workspace(n, tb.n, model.drive.n.size, model.beta_k > 0, _int.N_ENERGY)
+    # q (32 B a bond) only where it is read: the fracture pass; the parallel runs add it (_steps)
+    work = _m.workspace(n, tb.n, model.drive.n.size, model.beta_k > 0, _int.N_ENERGY,
+                        keep_q=model.material.grow)
     return State(particles, bonds, _contacts.make_list(n, cap), acc, work)
 
 
@@ -315,6 +317,9 @@ def _threads(model: Model):
 
 def _steps(model: Model, state: State, n_steps: int, rec: _m.Recorder, parallel: bool):
     """n_steps compiled steps from state.step, recording into ``rec``; raises on failure."""
+    if parallel and state.work.q.shape[0] != state.bonds.i.size:
+        # the parallel energy sum reads q (the serial one sums in the bond loop)
+        state.work = state.work._replace(q=np.zeros((state.bonds.i.size, 4)))
     while True:
         status, dropped, at = _int.run_steps(
             n_steps, state.step, model.dt, model.width, parallel, state.particles, state.bonds,

@@ -89,7 +89,9 @@ def make_bonds(pos, radius, width, i, j, alpha, beta, E, nu, theta=None) -> Bond
 
 
 def adjacency(n, i, j):
-    """CSR lists of the bonds at each particle: (ptr, bond, role), role 1 = disc j."""
+    """CSR lists of the bonds at each particle: (ptr, bond, role), role 1 = disc j.
+
+    Bond indices are int32 (half the memory of int64; 2^31 bonds is beyond any run)."""
     i = np.asarray(i, dtype=np.int64)
     j = np.asarray(j, dtype=np.int64)
     owner = np.concatenate([i, j])
@@ -98,7 +100,7 @@ def adjacency(n, i, j):
     order = np.lexsort((bond, owner))   # by particle, then by bond index: fixed order
     ptr = np.zeros(n + 1, dtype=np.int64)
     np.add.at(ptr, owner + 1, 1)
-    return np.cumsum(ptr), bond[order].astype(np.int64), role[order]
+    return np.cumsum(ptr), bond[order].astype(np.int32), role[order]    # int32: half the bytes
 
 
 def bond_matrices(pos, width, table: BondTable, active_only=True):

@@ -35,6 +35,8 @@ include: "workflow/rules/dem.smk"
 include: "workflow/rules/continuum.smk"
 include: "workflow/rules/sweep.smk"
 include: "workflow/rules/paper.smk"
+include: "workflow/rules/dispersion.smk"
+include: "workflow/rules/effective_medium.smk"
 
 
 rule all:
@@ -42,6 +44,8 @@ rule all:
         paper_outputs(),
         continuum_outputs(),
         sweep_outputs(),
+        dispersion_outputs(),
+        effective_medium_outputs(),
         f"{RES}/report.md",
         f"{RES}/config_used.yaml",
     default_target: True

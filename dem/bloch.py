@@ -27,6 +27,7 @@ from dataclasses import dataclass
 import numpy as np
 import scipy.linalg as sla
 from scipy.sparse import coo_matrix
+from scipy.sparse.linalg import splu
 from scipy.sparse.csgraph import connected_components
 from scipy.spatial import cKDTree
 
@@ -214,22 +215,30 @@ def subcell(cell: Cell, bonds: CellBonds, keep):
 
 
 # --- quasi-static periodic homogenisation ----------------------------------------------------
-def periodic_moduli(cell: Cell, bonds: CellBonds, eps=1e-6):
+def periodic_moduli(cell: Cell, bonds: CellBonds, eps=1e-6, relax=True):
     """Relaxed Voigt stiffness C (3 x 3, Pa) of the periodic network.
 
     A homogeneous strain E acts on every branch vector (affine part E . d_b); the
     fluctuations of all discs, rotations included, are periodic and relax to static
     equilibrium (one disc's translation is pinned against the rigid translation).
+    ``relax=False``: no fluctuation (every disc follows the strain, no rotation), the
+    affine (Voigt) bound of the same bonds; relaxing can only lower the energy, so
+    relaxed <= affine in every quadratic form.
     Stress: Love-Weber sum of bond force (x) branch vector over the cell area.
     [sxx, syy, sxy] = C [exx, eyy, 2 exy].
     """
     Ke, d, B, D = _element_matrices(cell, bonds)
-    K = dynamical_matrix(cell, bonds, (0.0, 0.0), Ke).real
     n = cell.n
     dofs = np.column_stack([3 * bonds.i[:, None] + np.arange(3),
                             3 * bonds.j[:, None] + np.arange(3)])
     free = np.ones(3 * n, bool)
     free[:2] = False                                   # pin disc 0's translation
+    if relax:   # K(0), sparse: every bond couples its two discs with phase 1
+        rows = np.repeat(dofs, 6, axis=1).ravel()
+        cols = np.tile(dofs, (1, 6)).ravel()
+        K = coo_matrix((Ke.ravel(), (rows, cols)), shape=(3 * n, 3 * n)).tocsc()
+        idx = np.flatnonzero(free)
+        lu = splu(K[idx][:, idx])
     cases = {"exx": [[eps, 0], [0, 0]], "eyy": [[0, 0], [0, eps]],
              "exy": [[0, eps / 2], [eps / 2, 0]]}
     C = np.zeros((3, 3))
@@ -243,7 +252,8 @@ def periodic_moduli(cell: Cell, bonds: CellBonds, eps=1e-6):
         f = np.zeros(3 * n)
         np.add.at(f, dofs.ravel(), np.einsum("bij,bj->bi", Ke, ue_aff).ravel())
         u = np.zeros(3 * n)
-        u[free] = np.linalg.solve(K[np.ix_(free, free)], -f[free])
+        if relax:
+            u[free] = lu.solve(-f[free])
         ue = u[dofs] + ue_aff
         g = np.einsum("bkl,bli,bi->bk", D, B, ue)       # (F_n, M_r, g_i, g_j)
         f_j = -g[:, 0:1] * nvec + ((g[:, 2] + g[:, 3]) / L)[:, None] * tvec
@@ -446,15 +456,26 @@ def plane_wave_branch(cell, bonds, density, direction, k_values, polarisation="P
     frequency, rad/s). ``max_speed`` (m/s): only modes with omega <= max_speed k are
     computed (much faster; the weights are then shares of the computed part).
     """
+    return plane_wave_branches(cell, bonds, density, direction, k_values, (polarisation,),
+                               max_speed)[polarisation]
+
+
+def plane_wave_branches(cell, bonds, density, direction, k_values, polarisations=("P", "S"),
+                        max_speed=None, Ke=None):
+    """:func:`plane_wave_branch` for several polarisations from one eigen-decomposition per k
+    (P and S plane waves along the same direction see the same K(k)): {polarisation: dict}."""
     e = np.asarray(direction, float) / np.linalg.norm(direction)
-    pol = e if polarisation == "P" else np.array([-e[1], e[0]])
-    if polarisation not in ("P", "S"):
-        raise ValueError(f"plane_wave_branch: polarisation {polarisation!r}; allowed 'P' or 'S'")
+    pols = {}
+    for p in polarisations:
+        if p not in ("P", "S"):
+            raise ValueError(f"plane_wave_branch: polarisation {p!r}; allowed 'P' or 'S'")
+        pols[p] = e if p == "P" else np.array([-e[1], e[0]])
     mass = mass_diagonal(cell, density)
     s = 1.0 / np.sqrt(mass)
     m = mass.reshape(cell.n, 3)[:, 0]
-    Ke = _element_matrices(cell, bonds)[0]
-    out = {name: np.full(len(k_values), np.nan) for name in ("omega", "group", "weight", "omega_mean")}
+    Ke = _element_matrices(cell, bonds)[0] if Ke is None else Ke
+    out = {p: {name: np.full(len(k_values), np.nan) for name in ("omega", "group", "weight", "omega_mean")}
+           for p in pols}
     for a, kk in enumerate(k_values):
         K, dK = dynamical_matrix(cell, bonds, kk * e, Ke, derivative=e)
         S = s[:, None] * K * s[None, :]
@@ -467,13 +488,16 @@ def plane_wave_branch(cell, bonds, density, direction, k_values, polarisation="P
         w = np.sqrt(np.clip(lam, 0.0, None))
         U = (s[:, None] * V).reshape(cell.n, 3, -1)
         phase = np.exp(1j * kk * (cell.pos @ e))
-        amp = np.einsum("p,p,pn->n", m, phase, pol[0] * U[:, 0].conj() + pol[1] * U[:, 1].conj())
-        weight = np.abs(amp) ** 2 / m.sum()
-        top = int(np.argmax(weight))
-        v = V[:, top]
-        dlam = float(np.real(v.conj() @ ((s[:, None] * dK * s[None, :]) @ v)))
-        out["omega"][a] = w[top]
-        out["group"][a] = dlam / (2 * w[top]) if w[top] > 0 else np.nan
-        out["weight"][a] = weight[top] / weight.sum()
-        out["omega_mean"][a] = float((weight * w).sum() / weight.sum())
+        dS = s[:, None] * dK * s[None, :]
+        for p, pol in pols.items():
+            amp = np.einsum("p,p,pn->n", m, phase, pol[0] * U[:, 0].conj() + pol[1] * U[:, 1].conj())
+            weight = np.abs(amp) ** 2 / m.sum()
+            top = int(np.argmax(weight))
+            v = V[:, top]
+            dlam = float(np.real(v.conj() @ (dS @ v)))
+            o = out[p]
+            o["omega"][a] = w[top]
+            o["group"][a] = dlam / (2 * w[top]) if w[top] > 0 else np.nan
+            o["weight"][a] = weight[top] / weight.sum()
+            o["omega_mean"][a] = float((weight * w).sum() / weight.sum())
     return out

@@ -11,6 +11,7 @@ import math
 
 import numpy as np
 from matplotlib.figure import Figure
+from matplotlib.ticker import NullFormatter
 
 SIZE = (4.6, 3.2)
 
@@ -111,3 +112,93 @@ def modulus_vs_coordination(frame):
 
 FIGURES = {"speed_vs_coordination": ("rows", speed_vs_coordination), "collapse": ("rows", collapse),
            "dem_fem_eq3": ("frame", dem_fem_eq3), "modulus_vs_coordination": ("frame", modulus_vs_coordination)}
+
+
+# --- dispersion (study/dispersion.py) -------------------------------------------------------
+def dispersion(ds, figure):
+    """Phase speed and omega against k for P and S along y (sample axis) and x, one figure:
+    the median over seeds with the seed range as a band, the continuum line omega = c k of the
+    Christoffel speeds of the relaxed moduli (seed mean), and the column's fundamental."""
+    sub = ds.sel(figure=figure)
+    k = ds["k"].values
+    k0 = float(sub["fundamental_k"])
+    fig = Figure(figsize=(7.0, 5.0), layout="constrained")
+    axes = fig.subplots(2, 2, sharex=True)
+    colours = {"P": "C0", "S": "C3"}
+    for col, d in enumerate(ds["direction"].values):
+        for b in ds["branch"].values:
+            sel = sub.sel(direction=d, branch=b)
+            c_cont = float(np.nanmean(sel["speed_christoffel"].values))
+            for row, var in enumerate(("phase_velocity", "omega")):
+                ax = axes[row, col]
+                v = sel[var].values                               # seed x k
+                if not np.isfinite(v).any():
+                    continue
+                ax.fill_between(k, np.nanmin(v, axis=0), np.nanmax(v, axis=0), color=colours[b],
+                                alpha=0.25, lw=0, label=f"{b}: seed range ({v.shape[0]} seeds)")
+                med = np.nanmedian(v, axis=0)
+                mixed = np.nanmedian(sel["plane_wave_weight"].values, axis=0) < 0.5
+                ax.plot(k, med, "-", color=colours[b], lw=1)
+                ax.plot(k[~mixed], med[~mixed], "o", color=colours[b], ms=2.5,
+                        label=f"{b}: Bloch, median over seeds")
+                ax.plot(k[mixed], med[mixed], "o", mfc="none", color=colours[b], ms=2.5,
+                        label=f"{b}: plane wave spread over modes (weight < 0.5)")
+                cont = np.full_like(k, c_cont) if row == 0 else c_cont * k
+                ax.plot(k, cont, "--", color=colours[b], lw=0.8,
+                        label=f"{b}: continuum, c = {c_cont:.0f} m/s (relaxed moduli)")
+        for row in range(2):
+            ax = axes[row, col]
+            ax.axvline(k0, color="k", lw=0.6, ls=":", label="column fundamental 2 pi / 4L")
+            ax.set_xscale("log")
+            ax.xaxis.set_minor_formatter(NullFormatter())
+            ax.tick_params(which="both", labelsize=6)
+        axes[1, col].set_yscale("log")
+        axes[0, col].set_title(f"Fig. {int(figure)}: waves along {d}"
+                               + (" (sample axis)" if d == "y" else " (across)"), fontsize=8)
+        axes[1, col].set_xlabel("k (rad/m)", fontsize=7)
+    axes[0, 0].set_ylabel("phase speed omega / k (m/s)", fontsize=7)
+    axes[1, 0].set_ylabel("omega (rad/s)", fontsize=7)
+    axes[0, 0].set_ylim(bottom=0)
+    axes[0, 1].set_ylim(bottom=0)
+    axes[1, 1].legend(fontsize=5, frameon=False, loc="upper left")
+    return fig
+
+
+# --- effective medium (study/emt.py) ---------------------------------------------------------
+def effective_medium(rows, fit_rows, modulus):
+    """C22 / E and G / E against z_mech (relaxed: filled, affine: open), the fitted threshold
+    law per intact fraction, and the relaxed / affine ratio."""
+    fig = Figure(figsize=(7.0, 3.0), layout="constrained")
+    ax, ax2 = fig.subplots(1, 2)
+    fracs = sorted({r["intact_fraction"] for r in rows}, reverse=True)
+    for kd, f in enumerate(fracs):
+        sub = [r for r in rows if r["intact_fraction"] == f]
+        z = np.array([r["z_mech"] for r in sub])
+        for name, mk in (("C22", "o"), ("G", "s")):
+            m = np.array([r[name] for r in sub]) / modulus
+            a = np.array([r[f"{name}_affine"] for r in sub]) / modulus
+            ax.plot(z, m, mk, color=f"C{kd}", ms=2.5, label=f"{name} relaxed, intact {f:g}")
+            ax.plot(z, a, mk, mfc="none", color=f"C{kd}", ms=2.5, alpha=0.6,
+                    label=f"{name} affine" if kd == 0 else None)
+            fit = [q for q in fit_rows if q["intact_fraction"] == f and q["modulus"] == f"{name}/E"
+                   and q["coordination"] == "z_mech"]
+            if fit and math.isfinite(fit[0]["z_c"]):
+                zz = np.linspace(fit[0]["z_c"], np.nanmax(z), 20)
+                ax.plot(zz, fit[0]["slope"] * (zz - fit[0]["z_c"]), "-", color=f"C{kd}", lw=0.7)
+        ax2.plot(z, [r["ratio_C22"] for r in sub], "o", color=f"C{kd}", ms=2.5, label=f"C22, intact {f:g}")
+        ax2.plot(z, [r["ratio_G"] for r in sub], "s", mfc="none", color=f"C{kd}", ms=2.5,
+                 label=f"G, intact {f:g}")
+    for a_, ttl, yl in ((ax, "moduli against coordination (lines: M/E = s (z - z_c))", "modulus / E"),
+                        (ax2, "non-affinity: relaxed / affine", "relaxed / affine")):
+        a_.axvline(2.0, color="k", ls=":", lw=0.6)
+        a_.axvline(4.0, color="k", ls="--", lw=0.6)
+        a_.set_title(ttl, fontsize=8)
+        a_.set_xlabel("mechanical coordination z_mech (dotted: 2, Maxwell count of the bonds; "
+                      "dashed: 4, central forces)", fontsize=6)
+        a_.set_ylabel(yl, fontsize=7)
+        a_.tick_params(labelsize=6)
+    ax.set_ylim(bottom=0)
+    ax2.set_ylim(0, 1)
+    ax.legend(fontsize=4.5, frameon=False, ncol=2)
+    ax2.legend(fontsize=4.5, frameon=False, ncol=2)
+    return fig

@@ -3,6 +3,7 @@ import subprocess
 import sys
 from pathlib import Path
 
+import numpy as np
 import yaml
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -52,6 +53,18 @@ def test_tiny_study_end_to_end(tmp_path):
     assert len(table) == 1 + 3 * 1 * paper.sizes["estimator"]
     assert (res / "report.md").read_text().startswith("# bondwave study report")
     assert (res / "paper" / "figures" / "fig08_histories.svg").exists()
+    # the dispersion of the periodic cells, one figure per case (the tiny packing is too
+    # sparse to wrap its cell: NaN and a failed oracle flag, never a number)
+    disp = read_netcdf(res / "paper" / "dispersion.nc")
+    assert disp.omega.dims == ("figure", "seed", "direction", "branch", "k")
+    assert set(disp["figure"].values) == {8, 11, 12} and list(disp["seed"].values) == [0]
+    for v in list(disp.data_vars) + list(disp.coords):
+        assert "units" in disp[v].attrs and "long_name" in disp[v].attrs, v
+    ok = disp.oracle_pass.values == 1
+    assert np.all(np.abs(disp.oracle_rel_error.values[ok]) <= 0.005)
+    assert np.all(np.isnan(disp.speed_k0.values[~ok]))
+    for f in ("08", "11", "12"):
+        assert (res / "paper" / "figures" / f"dispersion_fig{f}.png").stat().st_size > 0
     # a rerun has nothing to do
     r = _snakemake("--configfile", str(p), "-n")
     assert "Nothing to be done" in r.stdout + r.stderr

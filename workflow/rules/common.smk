@@ -36,6 +36,8 @@ _LAYERS = {
     "figures": (["study/figures.py", "study/tables.py"], ()),
     "sensitivity": (["study/sensitivity.py"], ()),
     "sweep_point": (["study/point.py", "study/validity.py", "study/sweeps.py"], ()),
+    "dispersion": (["study/dispersion.py"], ()),
+    "emt": (["study/emt.py"], ()),
 }
 _HASH = {k: layer_hash(BASEDIR, pats, excl) for k, (pats, excl) in _LAYERS.items()}
 

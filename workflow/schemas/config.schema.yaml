@@ -50,6 +50,70 @@ properties:
     properties:
       enabled: {type: boolean}
       mesh_size: {type: number, exclusiveMinimum: 0}
+  dispersion:
+    type: object
+    additionalProperties: false
+    default: {}
+    description: Bloch dispersion of doubly periodic cells of the paper's packings (docs/dispersion.md)
+    properties:
+      enabled: {type: boolean, default: true, description: "make run builds results/paper/dispersion.nc and its figures"}
+      figures:
+        type: array
+        items: {enum: [4, 6, 8, 10, 11, 12]}
+        minItems: 1
+        uniqueItems: true
+        default: [8, 11, 12]
+        description: >-
+          paper figures whose bonds are analysed; 4, 6 and 10 share Fig. 8's network and differ only
+          in E (speeds scale as sqrt(E)), so the default leaves them out
+      seeds:
+        type: [array, "null"]
+        items: {type: integer, minimum: 0}
+        minItems: 1
+        uniqueItems: true
+        default: null
+        description: cell seeds (null = the study's seeds)
+      calibration:
+        type: [string, "null"]
+        default: null
+        description: route of results/paper/calibration.json giving alpha and rho (null = the first of calibrations)
+      n_k:
+        type: integer
+        minimum: 2
+        default: 6
+        description: geometric wavenumbers from 1/4 to 8 times the column's fundamental (plus it and its 3rd harmonic)
+  effective_medium:
+    type: object
+    additionalProperties: false
+    default: {}
+    description: moduli and P speed against coordination with the affine bound and a threshold-law fit (docs/effective_medium.md)
+    properties:
+      enabled: {type: boolean, default: true}
+      figure: {enum: [4, 6, 8, 10, 11, 12], default: 11, description: paper figure giving E and nu of the bonds}
+      cutoffs:
+        type: array
+        items: {type: number, exclusiveMinimum: 0, maximum: 1.5}
+        minItems: 2
+        uniqueItems: true
+        default: [0.125, 0.25, 0.375, 0.5, 0.75]
+        description: bond cut-off gaps in disc radii
+      intact_fractions:
+        type: array
+        items: {type: number, exclusiveMinimum: 0, maximum: 1}
+        minItems: 1
+        uniqueItems: true
+        default: [1.0, 0.95, 0.8, 0.6]
+      seeds:
+        type: [array, "null"]
+        items: {type: integer, minimum: 0}
+        minItems: 2
+        uniqueItems: true
+        default: null
+        description: cell seeds (null = the study's seeds; at least 2 for the intervals)
+      calibration:
+        type: [string, "null"]
+        default: null
+        description: route of results/paper/calibration.json giving alpha and rho (null = the first of calibrations)
   include:
     type: [string, array]
     items: {type: string}

@@ -1,0 +1,44 @@
+"""Snakemake: moduli and P speed against coordination on the periodic cells, the affine bound,
+the threshold-law fit (study/emt.py) -> effective_medium.csv/.md, fit CSV and figure."""
+import json
+import os
+import sys
+from pathlib import Path
+
+from common.io import read_netcdf
+from dem import plots
+from dem.config import resolve
+from study import dispersion, emt, paper
+from study.figures import effective_medium
+from study.tables import write_rows
+
+sys.stdout = sys.stderr = open(snakemake.log[0], "w")
+p = snakemake.params
+cal = json.load(open(snakemake.input.cal))
+if p.route not in cal or not isinstance(cal[p.route], dict):
+    routes = [k for k, v in cal.items() if isinstance(v, dict) and "alpha" in v]
+    raise ValueError(f"config field effective_medium.calibration = {p.route!r}: no such route in "
+                     f"{snakemake.input.cal}; allowed: {routes}")
+alpha, rho = float(cal[p.route]["alpha"]), float(cal[p.route]["density"])
+cfg = resolve(paper.figure_config(int(p.figure), p.folder))
+E, nu = float(cfg["bonds"]["modulus"]), float(cfg["bonds"]["poisson"])
+radius = float(cfg["assembly"]["random"]["radius"])
+cells = {}
+for f in snakemake.input.cells:
+    ds = read_netcdf(f)
+    cells[int(ds.attrs["seed"])] = dispersion.cell_from_dataset(ds)[0]
+rows = emt.cases(cells, alpha, rho, E, nu, radius, p.cutoffs, p.intact, log=lambda m: print(m, flush=True))
+summ = emt.summary(rows, E)
+fit_rows = emt.fits(rows, E, "z_mech") + emt.fits(rows, E, "z")
+effect = emt.bond_count_effect(rows, intact=max(p.intact))
+o = snakemake.output
+write_rows(summ, o.csv)
+write_rows(fit_rows, o.fit)
+text = emt.markdown(summ, fit_rows, effect, {"seeds": sorted(cells), "figure": int(p.figure), "modulus": E,
+                                              "poisson": nu, "alpha": alpha, "density": rho, "route": p.route})
+tmp = o.md + ".tmp"
+with open(tmp, "w") as fh:
+    fh.write(text)
+os.replace(tmp, o.md)
+plots.save(effective_medium(rows, fit_rows, E), str(Path(o.png).with_suffix("")))
+print(text)

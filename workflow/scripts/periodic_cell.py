@@ -1,0 +1,15 @@
+"""Snakemake: the doubly periodic cell of one seed (dem.bloch.deposit_cell), for the
+dispersion and effective-medium rules."""
+import sys
+
+from common.io import write_netcdf
+from dem.config import load_raw
+from study.dispersion import cell_dataset, make_cell
+
+sys.stdout = sys.stderr = open(snakemake.log[0], "w")
+raw = dict(load_raw(snakemake.input.base)["assembly"].get("random") or {})
+seed = int(snakemake.wildcards.seed)
+cell, info = make_cell(raw, seed)
+write_netcdf(cell_dataset(cell, info, seed, {"assembly.random": raw, "seed": seed}),
+             snakemake.output[0], overwrite=True)
+print(f"seed {seed}: {cell.n} discs, cell {cell.size[0]:.4g} x {cell.size[1]:.4g} m, {info}")

@@ -35,26 +35,56 @@ def _finite(rows, *keys):
     return [r for r in rows if all(math.isfinite(r[k]) for k in keys)]
 
 
+def _ylim_from(values_lo, values_hi, floor=None, pad=0.05):
+    """(low, high) bracketing the finite values with ``pad`` of their span either side;
+    ``floor``: values below it are clipped to it first (a speed is not negative)."""
+    lo = np.asarray([v for v in values_lo if math.isfinite(v)], float)
+    hi = np.asarray([v for v in values_hi if math.isfinite(v)], float)
+    if not lo.size or not hi.size:
+        return None
+    a, b = float(lo.min()), float(hi.max())
+    if floor is not None:
+        a = max(a, floor)
+    span = b - a if b > a else max(abs(b), 1.0)
+    return (a - pad * span if floor is None else max(floor, a - pad * span)), b + pad * span
+
+
 def speed_vs_coordination(rows):
-    """c against mechanical coordination: one band (95 % interval) per intact fraction and E."""
+    """c against mechanical coordination: one series per E and intact fraction (own colour,
+    marker per E), mean with its 95 % interval over seeds as error bars and a band. The interval
+    is clipped at 0 (a speed is not negative; with 2-3 seeds Student's t makes it wide), and the
+    y-range brackets the means and the clipped intervals."""
     fig, ax = _fig("wave speed against mechanical coordination", "mechanical coordination z_mech",
                    "c (m/s), mean and 95 % interval over seeds")
-    styles = ("-", "--", ":", "-.")
+    markers, styles = "os^Dv", ("-", "--", ":", "-.")
+    k = 0
+    all_lo, all_hi = [], []
     for ke, (E, byE) in enumerate(_groups(rows, "modulus")):
-        for kd, (frac, sub) in enumerate(_groups(byE, "intact_fraction")):
+        for frac, sub in _groups(byE, "intact_fraction"):
             sub = sorted(_finite(sub, "mechanical_coordination", "c_mean_m_s"),
                          key=lambda r: r["mechanical_coordination"])
             if not sub:
                 continue
-            z = [r["mechanical_coordination"] for r in sub]
-            m = [r["c_mean_m_s"] for r in sub]
-            lo = [r["c_ci_low_m_s"] if math.isfinite(r["c_ci_low_m_s"]) else r["c_mean_m_s"] for r in sub]
-            hi = [r["c_ci_high_m_s"] if math.isfinite(r["c_ci_high_m_s"]) else r["c_mean_m_s"] for r in sub]
-            label = (f"E {E / 1e9:g} GPa, " if E is not None else "") + \
-                    (f"intact {frac:g}" if frac is not None else "")
-            ax.plot(z, m, styles[ke % 4], color=f"C{kd}", marker="o", ms=3, lw=1, label=label)
-            ax.fill_between(z, lo, hi, color=f"C{kd}", alpha=0.2, lw=0)
-    ax.legend(fontsize=5, frameon=False)
+            z = np.array([r["mechanical_coordination"] for r in sub])
+            m = np.array([r["c_mean_m_s"] for r in sub])
+            lo = np.array([max(0.0, r["c_ci_low_m_s"]) if math.isfinite(r["c_ci_low_m_s"]) else r["c_mean_m_s"]
+                           for r in sub])
+            hi = np.array([r["c_ci_high_m_s"] if math.isfinite(r["c_ci_high_m_s"]) else r["c_mean_m_s"]
+                           for r in sub])
+            label = ", ".join(([f"E {E / 1e9:g} GPa"] if E is not None else []) +
+                              ([f"intact {frac:g}"] if frac is not None else [])) or "all points"
+            colour = f"C{k % 10}"
+            ax.errorbar(z, m, yerr=[m - lo, hi - m], fmt=markers[ke % 5], ls=styles[ke % 4], color=colour,
+                        ms=3.5, lw=1, elinewidth=0.9, capsize=2.5, label=label)
+            ax.fill_between(z, lo, hi, color=colour, alpha=0.15, lw=0)
+            all_lo += list(lo) + list(m)
+            all_hi += list(hi) + list(m)
+            k += 1
+    lim = _ylim_from(all_lo, all_hi, floor=0.0)
+    if lim is not None:
+        ax.set_ylim(*lim)
+    if k:
+        ax.legend(fontsize=5, frameon=False)
     return fig
 
 

@@ -7,7 +7,7 @@ import os
 import yaml
 from snakemake.utils import min_version, validate
 
-from common.config import with_includes
+from common.config import resolve_paths, workflow_config
 from study.sweeps import coerce_cli
 
 min_version("8.0")
@@ -18,13 +18,25 @@ min_version("8.0")
 BASEDIR = str(workflow.current_basedir)
 
 configfile: f"{BASEDIR}/config/config.yaml"
-# include: in a workflow config (common.config: the same rule as the DEM and FEM configs)
-_cfg = with_includes(config, workflow.configfiles)
-config.clear()
-config.update(_cfg)
 _SCHEMA = os.path.join(BASEDIR, "workflow", "schemas", "config.schema.yaml")
 with open(_SCHEMA) as _fh:
-    coerce_cli(config, yaml.safe_load(_fh))      # --config seeds=[0,1,2] gives strings
+    _SCHEMA_DICT = yaml.safe_load(_fh)
+# A relative path in a workflow config (results, paper_configs, sweep lists: `format: path` in
+# the schema) means relative to the folder of the config file that gave it, and `include:`
+# works, as for the DEM, FEM and sweep configs (common.config). Snakemake merges the files
+# itself without either, so the config is rebuilt from them: the Snakefile's configfile, then
+# the --configfile files, then the --config values (relative to the working directory).
+if workflow.modifier.skip_configfile:
+    # used as a module with `config:` handed over by the host: its paths are the host's,
+    # relative to the working directory
+    _cfg = resolve_paths(dict(config), _SCHEMA_DICT, os.getcwd())
+else:
+    _cli_files = [str(f) for f in workflow.config_settings.configfiles]
+    _files = [str(f) for f in workflow.configfiles if str(f) not in _cli_files] + _cli_files
+    _cfg = workflow_config(_files, workflow.config_settings.config, _SCHEMA_DICT, os.getcwd())
+config.clear()
+config.update(_cfg)
+coerce_cli(config, _SCHEMA_DICT)      # --config seeds=[0,1,2] gives strings
 validate(config, _SCHEMA)
 
 report: "workflow/report/workflow.rst"

@@ -41,7 +41,7 @@ def package_schema(package: str) -> dict:
 
 __all__ = ["ConfigError", "YamlLoader", "load_yaml", "load_file", "merge", "fill_defaults",
            "defaults", "validate", "check_finite", "field_path", "sub_schema", "parse_override",
-           "set_dotted", "apply_overrides", "markdown_table"]
+           "set_dotted", "apply_overrides", "markdown_table", "resolve_paths", "workflow_config"]
 
 
 # --------------------------------------------------------------------------- YAML
@@ -137,8 +137,20 @@ def _resolve_paths(node, sch: dict, root: dict, folder: Path):
             elif isinstance(val, (dict, list)):
                 _resolve_paths(val, sub, root, folder)
     elif isinstance(node, list) and isinstance(sch.get("items"), dict):
-        for item in node:
-            _resolve_paths(item, sch["items"], root, folder)
+        items = _deref(sch["items"], root)
+        for k, item in enumerate(node):
+            if isinstance(item, str) and items.get("format") == "path":
+                p = Path(item).expanduser()
+                node[k] = str(p if p.is_absolute() else (folder / p))
+            else:
+                _resolve_paths(item, items, root, folder)
+
+
+def resolve_paths(cfg: dict, schema: dict, folder) -> dict:
+    """``cfg`` (in place) with the relative strings of its ``"format": "path"`` fields made
+    relative to ``folder``; returns ``cfg``."""
+    _resolve_paths(cfg, schema, schema, Path(folder))
+    return cfg
 
 
 def load_file(path, schema: dict | None = None, _seen=()) -> dict:
@@ -431,6 +443,23 @@ def markdown_table(sch: dict) -> str:
 
 
 # --------------------------------------------------------------------------- workflow
+def workflow_config(configfiles, overrides: dict | None, schema: dict, cwd) -> dict:
+    """The workflow config rebuilt with every relative path resolved where it was written.
+
+    ``configfiles`` in precedence order (lowest first): each is read with its ``include:``
+    (:func:`load_file`), its ``"format": "path"`` fields made relative to its own folder;
+    ``overrides`` (Snakemake's ``--config`` values) win over them and their relative paths
+    are taken from the working directory ``cwd``. So ``--configfile some/dir/cfg.yaml`` with
+    ``results: out`` means some/dir/out, as for the DEM, FEM and sweep configs.
+    """
+    out: dict = {}
+    for f in configfiles:
+        out = merge(out, load_file(Path(f), schema))
+    over = copy.deepcopy(dict(overrides or {}))
+    over.pop("include", None)
+    return merge(out, resolve_paths(over, schema, cwd))
+
+
 def with_includes(config: dict, configfiles, schema: dict | None = None) -> dict:
     """A Snakemake ``config`` with the ``include:`` of its config files applied.
 

@@ -1,23 +1,23 @@
 # The default study: Trent (1989) reproduced and linked to the continuum.
 # Validated against workflow/schemas/config.schema.yaml. SI units.
-results: results                 # output folder
+results: ../results              # output folder (relative paths: to this file's folder)
 seeds: [0, 1, 2, 3, 4]           # assemblies (one random packing per seed)
 estimator: modal                 # resonance 4 L f of the linearised column, used for calibration (docs/calibration.md)
 figures: [4, 6, 8, 10, 11, 12]   # paper experiments to run (config/paper/figNN.yaml)
 calibrations: [two_parameter, one_parameter]
 calibration:
   alpha_bounds: [0.02, 1.0]      # search interval for the bond half-width
-paper_configs: config/paper      # where figNN.yaml live
+paper_configs: paper             # where figNN.yaml live
 snapshot_seed: 0                 # the seed drawn in the figures
 paper_sweeps:                    # the paper study's sweeps: sensitivity to unstated choices, alpha scan
-  - config/sweeps/sensitivity_pulse.yaml
-  - config/sweeps/sensitivity_regions.yaml
-  - config/sweeps/sensitivity_damping04.yaml
-  - config/sweeps/sensitivity_damping06.yaml
-  - config/sweeps/alpha_scan_fig08.yaml
-  - config/sweeps/alpha_scan_fig11.yaml
-  - config/sweeps/alpha_scan_fig12.yaml
-sweeps: []                       # further sweep files, e.g. [config/sweeps/microstructure.yaml] (make sweep)
+  - sweeps/sensitivity_pulse.yaml
+  - sweeps/sensitivity_regions.yaml
+  - sweeps/sensitivity_damping04.yaml
+  - sweeps/sensitivity_damping06.yaml
+  - sweeps/alpha_scan_fig08.yaml
+  - sweeps/alpha_scan_fig11.yaml
+  - sweeps/alpha_scan_fig12.yaml
+sweeps: []                       # further sweep files, e.g. [sweeps/microstructure.yaml] (make sweep)
 continuum:
   enabled: true
   mesh_size: 5.0e-4              # m, P1 triangles

@@ -33,6 +33,7 @@ def tiny(tmp_path_factory):
     folder = tmp_path_factory.mktemp("report")
     cfg = yaml.safe_load((ROOT / "tests" / "data" / "tiny" / "config.yaml").read_text())
     cfg["results"] = "results"
+    cfg["paper_configs"] = str(ROOT / "tests" / "data" / "tiny" / "paper")   # the copy moved
     cfg["sweeps"] = [str(ROOT / "tests" / "data" / "tiny" / "sweeps" / "tiny.yaml")]
     (folder / "tiny.yaml").write_text(yaml.safe_dump(cfg))
     _snakemake(folder)

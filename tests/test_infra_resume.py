@@ -30,6 +30,7 @@ def _study_folder(folder: Path) -> Path:
     folder.mkdir(parents=True)
     cfg = yaml.safe_load((ROOT / "tests" / "data" / "tiny" / "config.yaml").read_text())
     cfg["results"] = "results"
+    cfg["paper_configs"] = str(ROOT / "tests" / "data" / "tiny" / "paper")   # the copy moved
     cfg["sweeps"] = [str(ROOT / "tests" / "data" / "tiny" / "sweeps" / "tiny.yaml")]
     (folder / "tiny.yaml").write_text(yaml.safe_dump(cfg))
     return folder

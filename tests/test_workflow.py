@@ -36,6 +36,7 @@ def test_bad_study_config_names_the_field(tmp_path):
 def test_tiny_study_end_to_end(tmp_path):
     cfg = yaml.safe_load((ROOT / "tests" / "data" / "tiny" / "config.yaml").read_text())
     cfg["results"] = str(tmp_path / "results")
+    cfg["paper_configs"] = str(ROOT / "tests" / "data" / "tiny" / "paper")   # the copy moved
     p = tmp_path / "tiny.yaml"
     p.write_text(yaml.safe_dump(cfg))
     r = _snakemake("--configfile", str(p))

@@ -142,7 +142,8 @@ say "cluster up in $((ds / 10)).$((ds % 10)) s: node $HOST idle; slurmctld pid $
 # ---- the same tiny study, on SLURM and locally ------------------------------------------------
 config_for() {   # config_for NAME -> the tiny config with the tiny sweep, writing to $WORK/NAME/results
     mkdir -p "$WORK/$1"
-    sed "s#^results:.*#results: $WORK/$1/results#" "$TINY_CONFIG" >"$WORK/$1/config.yaml"
+    sed -e "s#^results:.*#results: $WORK/$1/results#" \
+        -e "s#^paper_configs:.*#paper_configs: $ROOT/tests/data/tiny/paper#" "$TINY_CONFIG" >"$WORK/$1/config.yaml"
     echo "sweeps: [\"$TINY_SWEEP\"]" >>"$WORK/$1/config.yaml"
     echo "$WORK/$1/config.yaml"
 }

@@ -4,13 +4,16 @@ import os
 from study.codehash import layer_hash
 
 # BASEDIR (the workflow's folder, also in module use) comes from the Snakefile.
-RES = config["results"]
+# Relative paths of the config were resolved against the folder of the file that gave them
+# (Snakefile); the results folder is written relative to the working directory when it lies
+# inside it, so that targets on the command line (results/...) name the rules' outputs.
+RES = os.path.normpath(config["results"])
+if os.path.isabs(RES) and not os.path.relpath(RES, os.getcwd()).startswith(".."):
+    RES = os.path.relpath(RES, os.getcwd())
 SEEDS = [int(s) for s in config["seeds"]]
 FIGS = [f"{int(f):02d}" for f in config["figures"]]
 CALS = list(config["calibrations"])
-PAPER_CFG = config["paper_configs"]
-if not os.path.isabs(PAPER_CFG):
-    PAPER_CFG = os.path.join(BASEDIR, PAPER_CFG)
+PAPER_CFG = os.path.normpath(config["paper_configs"])
 SNAP_SEED = int(config.get("snapshot_seed", SEEDS[0]))
 if SNAP_SEED not in SEEDS:
     raise ValueError(f"config field snapshot_seed = {SNAP_SEED}: must be one of seeds {SEEDS}")

@@ -46,7 +46,6 @@ rule dispersion_seed:
         figures=[int(f) for f in DISP_FIGS],
         route=DISP_ROUTE,
         n_k=DISP["n_k"],
-        folder=PAPER_CFG,
     threads: 1
     resources:
         mem_mb=800,

@@ -32,7 +32,6 @@ rule effective_medium:
         cutoffs=[float(c) for c in EMT["cutoffs"]],
         intact=[float(f) for f in EMT["intact_fractions"]],
         route=EMT_ROUTE,
-        folder=PAPER_CFG,
     threads: 1
     resources:
         mem_mb=800,

@@ -1,10 +1,10 @@
 # Sweeps declared in config files (config/sweeps/*.yaml, study/sweeps.py): every file listed in
-# config["sweeps"] is validated here, before any job starts. One job per batch of points.
+# config["sweeps"] (and paper_sweeps) is validated here, before any job starts. One job per batch of points.
 from study import sweeps as _sweeps
 
 SWEEPS = {}
 for _f in list(config.get("paper_sweeps", [])) + list(config.get("sweeps", [])):
-    _s = _sweeps.load(_f if os.path.isabs(_f) else os.path.join(BASEDIR, _f))
+    _s = _sweeps.load(_f)            # relative to its config file's folder (Snakefile)
     if _s["name"] in SWEEPS:
         raise ValueError(f"config field sweeps: two sweep files are named {_s['name']!r}")
     SWEEPS[_s["name"]] = _s

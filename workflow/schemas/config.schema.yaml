@@ -3,7 +3,7 @@ description: bondwave study configuration (config/config.yaml)
 type: object
 additionalProperties: false
 properties:
-  results: {type: string, description: output folder}
+  results: {type: string, format: path, description: "output folder (relative: to this config file's folder)"}
   seeds:
     type: array
     items: {type: integer, minimum: 0}
@@ -30,20 +30,20 @@ properties:
         items: {type: number, exclusiveMinimum: 0, maximum: 1}
         minItems: 2
         maxItems: 2
-  paper_configs: {type: string}
+  paper_configs: {type: string, format: path, description: "folder of the paper's figNN.yaml (relative: to this config file's folder)"}
   snapshot_seed: {type: integer, minimum: 0}
   paper_sweeps:
     type: array
-    items: {type: string}
+    items: {type: string, format: path}
     uniqueItems: true
     default: []
     description: the paper study's own sweeps (sensitivity, alpha scan), run by make run
   sweeps:
     type: array
-    items: {type: string}
+    items: {type: string, format: path}
     uniqueItems: true
     default: []
-    description: sweep files (config/sweeps/*.yaml, relative to the repository) to run and collect
+    description: sweep files (config/sweeps/*.yaml) to run and collect, relative to this config file's folder (on the command line, --config, to the working directory)
   continuum:
     type: object
     additionalProperties: false

@@ -5,8 +5,8 @@ import sys
 
 from common.config import set_dotted
 from common.io import read_netcdf, write_netcdf
-from dem.config import resolve
-from study import dispersion, paper
+from dem.config import load_raw, resolve
+from study import dispersion
 
 sys.stdout = sys.stderr = open(snakemake.log[0], "w")
 p = snakemake.params
@@ -17,8 +17,8 @@ if p.route not in cal or not isinstance(cal[p.route], dict):
                      f"{snakemake.input.cal}; allowed: {routes}")
 alpha, rho = float(cal[p.route]["alpha"]), float(cal[p.route]["density"])
 figs = {}
-for f in p.figures:
-    raw = paper.figure_config(int(f), p.folder)
+for f, path in zip(p.figures, snakemake.input.configs):       # figNN.yaml, in figure order
+    raw = load_raw(path)
     set_dotted(raw, "bonds.alpha", alpha)
     set_dotted(raw, "material.density", rho)
     figs[int(f)] = resolve(raw)        # the schema's defaults (poisson...) filled in

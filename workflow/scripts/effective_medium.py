@@ -7,8 +7,8 @@ from pathlib import Path
 
 from common.io import read_netcdf
 from dem import plots
-from dem.config import resolve
-from study import dispersion, emt, paper
+from dem.config import load_raw, resolve
+from study import dispersion, emt
 from study.figures import effective_medium
 from study.tables import write_rows
 
@@ -20,7 +20,7 @@ if p.route not in cal or not isinstance(cal[p.route], dict):
     raise ValueError(f"config field effective_medium.calibration = {p.route!r}: no such route in "
                      f"{snakemake.input.cal}; allowed: {routes}")
 alpha, rho = float(cal[p.route]["alpha"]), float(cal[p.route]["density"])
-cfg = resolve(paper.figure_config(int(p.figure), p.folder))
+cfg = resolve(load_raw(snakemake.input.config))
 E, nu = float(cfg["bonds"]["modulus"]), float(cfg["bonds"]["poisson"])
 radius = float(cfg["assembly"]["random"]["radius"])
 cells = {}

@@ -5,7 +5,7 @@ estimator: modal
 figures: [8, 11, 12]
 calibrations: [two_parameter]
 calibration: {alpha_bounds: [0.2, 1.0]}
-paper_configs: tests/data/tiny/paper
+paper_configs: paper           # relative to this file's folder
 snapshot_seed: 0
 continuum: {enabled: false}
 paper_sweeps: []              # the paper sweeps (config/config.yaml) are too long for a test

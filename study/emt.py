@@ -207,10 +207,16 @@ def markdown(summ, fit_rows, effect, params: dict) -> str:
                    f"{human(f['z_c'])} [{human(f['z_c_ci_low'])}, {human(f['z_c_ci_high'])}] | "
                    f"{human(f['slope'])} [{human(f['slope_ci_low'])}, {human(f['slope_ci_high'])}] | "
                    f"{human(f['r2'])} | {f['n_points']} |")
-    out += ["", "## The bond-count effect is non-affine", "",
-            f"From {human(effect['from_R'])} R to {human(effect['to_R'])} R bonds (intact "
-            f"{human(effect['intact_fraction'])}), C22 grows by x{human(effect['relaxed'])} relaxed but "
-            f"only x{human(effect['affine'])} affinely (speed x{human(effect['speed_relaxed'])} against "
-            f"x{human(effect['speed_affine'])}): the added bonds stiffen the network mostly by "
-            "suppressing non-affine relaxation, not by their own stiffness.", ""]
+    out += ["", "## The bond-count effect is non-affine", ""]
+    if math.isfinite(effect["relaxed"]):
+        out.append(f"From {human(effect['from_R'])} R to {human(effect['to_R'])} R bonds (intact "
+                   f"{human(effect['intact_fraction'])}), C22 grows by x{human(effect['relaxed'])} relaxed but "
+                   f"only x{human(effect['affine'])} affinely (speed x{human(effect['speed_relaxed'])} against "
+                   f"x{human(effect['speed_affine'])}): the added bonds stiffen the network mostly by "
+                   "suppressing non-affine relaxation, not by their own stiffness.")
+    else:
+        out.append(f"No relaxed C22 at {human(effect['from_R'])} R or {human(effect['to_R'])} R (the bonds "
+                   "do not wrap the cells): no comparison with the affine x"
+                   f"{human(effect['affine'])}.")
+    out.append("")
     return "\n".join(out) + "\n"

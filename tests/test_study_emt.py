@@ -110,3 +110,13 @@ def test_summary_and_markdown(deposit):
                                                           "poisson": NU, "alpha": 0.5, "density": 2400.0,
                                                           "route": "two_parameter"})
     assert "z_c" in text and "e+" not in text
+
+
+def test_markdown_says_so_when_no_network_wraps(deposit):
+    rows = emt.cases({3: deposit}, 0.5, 2400.0, E, NU, R, cutoffs_r=(0.02, 0.04), intact=(1.0,),
+                     log=lambda m: None)
+    effect = emt.bond_count_effect(rows, a=0.02, b=0.04)
+    text = emt.markdown(emt.summary(rows, E), emt.fits(rows, E), effect,
+                        {"seeds": [3], "figure": 11, "modulus": E, "poisson": NU, "alpha": 0.5,
+                         "density": 2400.0, "route": "r"})
+    assert "No relaxed C22" in text and "grows by" not in text

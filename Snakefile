@@ -49,6 +49,7 @@ include: "workflow/rules/sweep.smk"
 include: "workflow/rules/paper.smk"
 include: "workflow/rules/dispersion.smk"
 include: "workflow/rules/effective_medium.smk"
+include: "workflow/rules/size.smk"
 
 
 rule all:
@@ -58,6 +59,7 @@ rule all:
         sweep_outputs(),
         dispersion_outputs(),
         effective_medium_outputs(),
+        list(_SMALL.values()) if SIZE else [],
         f"{RES}/report.md",
         f"{RES}/config_used.yaml",
     default_target: True

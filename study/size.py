@@ -665,7 +665,8 @@ def mechanism_markdown(mech, lengths, level=0.95):
 # --- figures ---------------------------------------------------------------------------------
 def plot_speed_vs_length(ds, path, level=0.95):
     """Speed against L per estimator (seed means with 95 % intervals), one panel per figure,
-    with the periodic cells' c_inf band (pooled over cell sizes) and each cell size's mean."""
+    with the c_inf band of the largest periodic cell (c_inf itself falls with the cell size),
+    each cell size's mean (crosses, at its height) and the line's 1/L extrapolation."""
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
@@ -674,10 +675,19 @@ def plot_speed_vs_length(ds, path, level=0.95):
     marks = {"line": "o", "modal": "s", "tof_threshold": "^", "tof_xcorr": "v"}
     for ax, f in zip(axes[0], figs):
         cell = ds["cell_speed"].sel(figure=f)
-        cm, clo, chi, cn = mean_interval(cell.values.ravel(), level)
+        Hb, wb = ds["cell_height"].values[-1], ds["cell_width_factor"].values[-1]
+        cm, clo, chi, cn = mean_interval(cell.sel(cell_height=Hb, cell_width_factor=wb).values, level)
         if cn > 1:
-            ax.axhspan(clo, chi, color="0.85", label=f"c_inf cells, all sizes (n = {cn})")
+            ax.axhspan(clo, chi, color="0.85",
+                       label=f"c_inf, {1e3 * Hb:.0f} mm x {wb:g}W cells (n = {cn})")
             ax.axhline(cm, color="0.5", lw=1)
+        for r in extrapolations(ds.sel(figure=[f]), level):
+            if r["estimator"] == "line" and np.isfinite(r["c_inf"]):
+                x = 1e3 * float(ds["length"].values[-1]) * 1.6 * (1 + 0.05 * r["width_factor"])
+                ax.errorbar([x], [r["c_inf"]], [[r["c_inf"] - r["c_inf_low"]],
+                                                [r["c_inf_high"] - r["c_inf"]]],
+                            fmt="*", ms=9, capsize=3, color="k" if r["width_factor"] > 1 else "0.4",
+                            label=f"line: c_inf + a/L fit, W = {r['width_factor']:g}x (at right)")
         for H in ds["cell_height"].values:
             for wf in ds["cell_width_factor"].values:
                 m, lo, hi, n = mean_interval(cell.sel(cell_height=H, cell_width_factor=wf).values, level)

@@ -718,48 +718,50 @@ def plot_speed_vs_length(ds, path, level=0.95):
 
 
 def plot_seed_spread(ds, path):
-    """Seed-to-seed standard deviation (relative) against the number of discs, per estimator,
-    with the 1/sqrt(N) line of independent sub-volumes through the smallest column."""
+    """Seed-to-seed standard deviation (relative) against the number of discs, per estimator
+    and width (solid: paper width, dashed: 2x; cells: squares), with the 1/sqrt(N) line of
+    independent sub-volumes through the smallest column."""
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
+    from matplotlib.ticker import ScalarFormatter
     figs = list(ds["figure"].values)
     fig, axes = plt.subplots(1, len(figs), figsize=(5.2 * len(figs), 4.2), squeeze=False)
-    for ax, f in zip(axes[0], figs):
-        for e in list(ds["estimator"].values) + [CELL_ESTIMATOR]:
-            N, s = [], []
-            if e == CELL_ESTIMATOR:
-                for H in ds["cell_height"].values:
-                    for wf in ds["cell_width_factor"].values:
-                        x = ds["cell_speed"].sel(figure=f, cell_height=H, cell_width_factor=wf).values
-                        x = x[np.isfinite(x)]
-                        if x.size > 1:
-                            N.append(column_discs(H, wf))
-                            s.append(x.std(ddof=1) / x.mean())
-            else:
-                for L in ds["length"].values:
-                    for wf in ds["width_factor"].values:
-                        x = ds["speed"].sel(figure=f, length=L, width_factor=wf, estimator=e).values
-                        x = x[np.isfinite(x)]
-                        if x.size > 1:
-                            N.append(column_discs(L, wf))
-                            s.append(x.std(ddof=1) / x.mean())
-            if N:
-                o = np.argsort(N)
-                ax.plot(np.array(N)[o], 100 * np.array(s)[o], "o-", label=str(e))
-        Nmin = column_discs(float(ds["length"].values[0]), float(ds["width_factor"].values[0]))
-        x = ds["speed"].sel(figure=f, estimator="line").isel(length=0, width_factor=0).values
+    colours = dict(zip(list(ds["estimator"].values) + [CELL_ESTIMATOR], plt.rcParams["axes.prop_cycle"].by_key()["color"]))
+
+    def spread(x):
         x = x[np.isfinite(x)]
-        if x.size > 1:
+        return x.std(ddof=1) / x.mean() if x.size > 1 else np.nan
+
+    for ax, f in zip(axes[0], figs):
+        for k, wf in enumerate(ds["width_factor"].values):
+            for e in ds["estimator"].values:
+                N = [column_discs(L, wf) for L in ds["length"].values]
+                s = [spread(ds["speed"].sel(figure=f, length=L, width_factor=wf, estimator=e).values)
+                     for L in ds["length"].values]
+                ax.plot(N, 100 * np.array(s), "o" + ("-" if k == 0 else "--"), color=colours[str(e)],
+                        label=f"{e}, W = {wf:g}x")
+        for k, wf in enumerate(ds["cell_width_factor"].values):
+            N = [column_discs(H, wf) for H in ds["cell_height"].values]
+            s = [spread(ds["cell_speed"].sel(figure=f, cell_height=H, cell_width_factor=wf).values)
+                 for H in ds["cell_height"].values]
+            ax.plot(N, 100 * np.array(s), "s" + ("-" if k == 0 else "--"),
+                    color=colours[CELL_ESTIMATOR], label=f"c_inf cells, W = {wf:g}x")
+        Nmin = column_discs(float(ds["length"].values[0]), float(ds["width_factor"].values[0]))
+        s0 = spread(ds["speed"].sel(figure=f, estimator="line").isel(length=0, width_factor=0).values)
+        if np.isfinite(s0):
             NN = np.geomspace(Nmin, 16 * Nmin, 10)
-            ax.plot(NN, 100 * x.std(ddof=1) / x.mean() * np.sqrt(Nmin / NN), "k:",
-                    label="1/sqrt(N) from line at the smallest column")
+            ax.plot(NN, 100 * s0 * np.sqrt(Nmin / NN), "k:", label="1/sqrt(N) through line, smallest")
         ax.set_xscale("log")
         ax.set_yscale("log")
+        for axis in (ax.xaxis, ax.yaxis):
+            axis.set_major_formatter(ScalarFormatter())
+            axis.set_minor_formatter(ScalarFormatter())
+        ax.tick_params(which="minor", labelsize=6)
         ax.set_xlabel("discs N (column, or cell of the same size)")
         ax.set_ylabel("seed spread, std / mean (%)")
         ax.set_title(f"Fig. {int(f)} microstructure")
-        ax.legend(fontsize=7)
+        ax.legend(fontsize=6, ncol=2)
     fig.tight_layout()
     fig.savefig(path, dpi=120)
     plt.close(fig)

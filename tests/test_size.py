@@ -160,3 +160,14 @@ def test_column_speeds_scale_as_one_over_sqrt_density():
     b = size.column_estimates({8: raw}, 0.016, 1, 0, 0.45, 4e4, tof=False)[8]
     assert b["line"] == pytest.approx(a["line"] / 2, rel=1e-9)
     assert b["modal"] == pytest.approx(a["modal"] / 2, rel=1e-9)
+
+
+def test_figures_and_extrapolation_table_from_the_tiny_study(tiny, tmp_path):
+    _, ds = tiny
+    size.plot_speed_vs_length(ds, tmp_path / "a.png")
+    size.plot_seed_spread(ds, tmp_path / "b.png")
+    assert (tmp_path / "a.png").stat().st_size > 10_000 and (tmp_path / "b.png").stat().st_size > 10_000
+    rows = size.extrapolations(ds)
+    assert {r["estimator"] for r in rows} == set(size.COLUMN_ESTIMATORS)
+    assert all(math.isnan(r["c_inf"]) for r in rows)          # two lengths: no 1/L fit claimed
+    assert "| 8 | 1x | line |" in size.extrapolation_markdown(rows)

@@ -29,11 +29,21 @@ def measure(ds, names=estimators.ESTIMATORS, options=None) -> dict:
 
 
 def speed_dataset(run) -> "xr.Dataset":
-    """Wave speeds (every estimator) and topology of one run, as a small Dataset."""
+    """Wave speeds (every estimator) and topology of one run, as a small Dataset.
+
+    Estimators: ESTIMATORS (record-based; ``line`` = dominant_line on the free-surface record),
+    then, if the run carries them, ``line_modes`` (the headline: study.modal.line_speed) and
+    ``modal`` (the band mean); ``line_runner_up_ratio`` flags split fundamentals."""
     import xarray as xr
 
     from dem import topology
     est = measure(run)
+    # mode-based speeds of the same column (study.cases.run_case): "line_modes" is the headline
+    # dominant line from the modes; "line" (in ESTIMATORS) is the same line read off the record
+    if "line_speed" in run:
+        est["line_modes"] = estimators.Estimate(
+            float(run["line_speed"]), float(run["line_speed_uncertainty"]), "line_modes",
+            {"runner_up_ratio": float(run["line_runner_up_ratio"])})
     if "modal_speed" in run:
         est["modal"] = estimators.Estimate(float(run["modal_speed"]), float(run["modal_speed_uncertainty"]),
                                           "modal", {"mass_fraction": float(run["modal_mass_fraction"])})
@@ -50,6 +60,9 @@ def speed_dataset(run) -> "xr.Dataset":
                         {"units": "m s-1", "long_name": "macroscopic longitudinal wave speed"}),
          "wave_speed_uncertainty": ("estimator", [est[k].uncertainty for k in names],
                                     {"units": "m s-1", "long_name": "one-sigma uncertainty of the wave speed"}),
+         "line_runner_up_ratio": scalar(float(run["line_runner_up_ratio"]) if "line_runner_up_ratio" in run
+                                        else math.nan, "1",
+                                        "second-strongest / dominant free-surface line amplitude (modes)"),
          "bond_count": scalar(len(i), "1", "number of bonds"),
          "coordination": scalar(2.0 * len(i) / n, "1", "mean coordination number 2 B / N"),
          "detached": scalar(len(topo["detached"]), "1", "particles with no bond"),

@@ -44,7 +44,9 @@ def _dense_modes(K, m, keep):
 
 def _sparse_modes(Ks, m, keep, weight, cover, n_modes=None):
     """Lowest modes of the free system by shift-invert Lanczos, enough to hold every mode up
-    to ``cover`` x the frequency of the mode of largest ``weight(w2, phi)`` (or ``n_modes``)."""
+    to ``cover`` x the frequency of the mode of largest ``weight(w2, phi)`` (or ``n_modes``).
+    Needing more than a quarter of all modes, it solves the dense problem instead (Lanczos
+    is then slower than a full solve)."""
     Kf = Ks[keep][:, keep].tocsc()
     mf = m[keep]
     M = sp.diags(mf).tocsc()
@@ -54,17 +56,19 @@ def _sparse_modes(Ks, m, keep, weight, cover, n_modes=None):
     v0 = np.ones(n)          # fixed start vector: the same modes in every process
     k = min(n - 2, n_modes if n_modes is not None else 60)
     while True:
+        if 4 * k > n:
+            return _dense_modes(Kf.toarray(), mf, np.ones(n, bool))
         w2, phi = eigsh(Kf, k=k, M=M, sigma=sigma, which="LM", v0=v0, tol=0.0)
         order = np.argsort(w2)
         w2, phi = w2[order], phi[:, order]
         phi = phi / np.sqrt(np.einsum("ik,i,ik->k", phi, mf, phi))[None, :]
-        if n_modes is not None or k >= n - 2:
+        if n_modes is not None:
             return w2, phi
         f = np.sqrt(np.clip(w2, 0.0, None))
         j = int(np.argmax(weight(w2, phi)))
         if f[-1] > cover * f[j]:
             return w2, phi
-        k = min(n - 2, 2 * k)
+        k = 2 * k
 
 
 def _use_sparse(sparse, n_free):
@@ -118,6 +122,12 @@ def fundamental(pos, width, table, mass, inertia, fixed, band=1.5, *, sparse=Non
     """(f, sigma_f, mass_fraction, f_dominant) of the base-excited fundamental, Hz."""
     f, meff, total = base_modes(pos, width, table, mass, inertia, fixed, sparse=sparse,
                                 cover=1.05 * band)
+    return band_mean(f, meff, total, band)
+
+
+def band_mean(f, meff, total, band=1.5):
+    """(f, sigma_f, mass_fraction, f_dominant): effective-mass-weighted mean and spread of the
+    modes in [0, band x f_dom] (f_dom: largest effective mass), from :func:`base_modes`."""
     ok = f > 1e-6 * f.max()
     k = int(np.argmax(np.where(ok, meff, -1.0)))
     sel = ok & (f <= band * f[k])
@@ -225,7 +235,9 @@ def line_spectrum(model, state=None, *, band=None, sparse=None, n_modes=None, co
     y_hi) m overrides it). Line amplitudes (m/s): A_k = |b^T phi_k| |C_k|.
 
     Returns {"frequency" (Hz), "amplitude" (m/s), "complex" (the complex coefficient
-    -(b^T phi_k) C_k, only with ``phases``), "n_modes", "f_max_computed" (Hz), "sparse"}, all
+    -(b^T phi_k) C_k, only with ``phases``), "effective_mass" (Gamma_ky^2, kg/m), "total_mass"
+    (free vertical mass, kg/m; with the two, :func:`band_mean` gives the modal band mean),
+    "n_modes", "f_max_computed" (Hz), "sparse"}, all
     modes with f > 1e-6 f_max (zero modes of floating clusters carry no ringing: P(0) = 0).
     Sparse path: modes up to at least ``cover`` x the strongest line's frequency.
     """
@@ -253,27 +265,41 @@ def line_spectrum(model, state=None, *, band=None, sparse=None, n_modes=None, co
     z = coefficients(w2, phi, m, keep)
     f = np.sqrt(np.clip(w2, 0.0, None)) / (2 * np.pi)
     ok = f > 1e-6 * f.max()
+    gy = phi.T @ (m[keep] * np.tile([0.0, 1.0, 0.0], m.size // 3)[keep])
     out = {"frequency": f[ok], "amplitude": np.abs(z[ok]), "n_modes": int(f.size),
+           "effective_mass": gy[ok] ** 2, "total_mass": float(m[1::3][keep[1::3]].sum()),
            "f_max_computed": float(f.max()), "sparse": bool(_use_sparse(sparse, int(keep.sum())))}
     if phases:
         out["complex"] = z[ok]
     return out
 
 
-def line_record(model, t, state=None, **kw):
+def line_record(model, t, state=None, spectrum=None, **kw):
     """Free-surface (top-band) vertical velocity (m/s) at times ``t`` (s) after the drive,
     synthesised from the modes: sum_k Re[z_k e^{i w_k t}] (see :func:`line_spectrum`).
-    Exact for the linear undamped contact-free column; not valid during the drive."""
-    s = line_spectrum(model, state, phases=True, **kw)
-    w = 2 * np.pi * s["frequency"]
-    t = np.asarray(t, dtype=float)
-    out = np.empty(t.shape)
-    for a in range(0, t.size, 2048):      # chunks: the (n_time x n_modes) phase table stays small
-        out.flat[a:a + 2048] = np.real(np.exp(1j * np.outer(t.ravel()[a:a + 2048], w)) @ s["complex"])
-    return out
+    Exact for the linear undamped contact-free column; not valid during the drive.
+    ``spectrum``: a line_spectrum(..., phases=True) result to reuse."""
+    s = line_spectrum(model, state, phases=True, **kw) if spectrum is None else spectrum
+    return _synthesise(np.asarray(t, dtype=float), 2 * np.pi * s["frequency"], s["complex"])
 
 
-def line_speed(model, state=None, length=None, *, share=COMPETITOR_SHARE, **kw):
+def _synthesise(t, w, z, block=512):
+    """sum_k Re[z_k e^{i w_k t}] at times t; on a uniform grid by blocks that share one phase table."""
+    flat = t.ravel()
+    out = np.empty(flat.size)
+    d = np.diff(flat)
+    if flat.size > block and np.allclose(d, d[0], rtol=1e-9, atol=0):
+        base = np.exp(1j * np.outer(np.arange(block) * d[0], w))
+        for a in range(0, flat.size, block):
+            n = min(block, flat.size - a)
+            out[a:a + n] = np.real(base[:n] @ (z * np.exp(1j * w * flat[a])))
+    else:
+        for a in range(0, flat.size, 2048):
+            out[a:a + 2048] = np.real(np.exp(1j * np.outer(flat[a:a + 2048], w)) @ z)
+    return out.reshape(t.shape)
+
+
+def line_speed(model, state=None, length=None, *, share=COMPETITOR_SHARE, spectrum=None, **kw):
     """Headline speed c = 4 L f_line (m/s) from the strongest line of :func:`line_spectrum`.
 
     ``length`` defaults to the sample length (as :func:`column_speed`). Uncertainty (m/s):
@@ -284,14 +310,15 @@ def line_speed(model, state=None, length=None, *, share=COMPETITOR_SHARE, **kw):
     fundamental (two lines of near-equal amplitude) is visible.
     Returns {"speed", "uncertainty", "frequency", "amplitude", "runner_up_ratio",
     "runner_up_frequency", "runner_up_speed", "competitors" (Hz, amplitude >= share),
-    "length", "n_modes", "f_max_computed", "sparse"}.
+    "length", "n_modes", "f_max_computed", "sparse"}. ``spectrum``: a :func:`line_spectrum`
+    result of the same model to reuse (then ``kw`` is ignored).
     """
     if not 0.0 < share <= 1.0:
         raise ValueError(f"line_speed: share = {share!r}: must be in (0, 1]")
     pos = model.pos0 if state is None else state.pos
     if length is None:
         length = _sys.span(pos[:, 1], model.radius)
-    s = line_spectrum(model, state, **kw)
+    s = line_spectrum(model, state, **kw) if spectrum is None else spectrum
     f, a = s["frequency"], s["amplitude"]
     if f.size == 0 or not a.max() > 0:
         raise ValueError("line_speed: no mode of the column is excited at the top band")

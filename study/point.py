@@ -20,7 +20,9 @@ import numpy as np
 
 from .estimators import ESTIMATORS
 
-DEM_ESTIMATORS = ("modal",) + ESTIMATORS
+# mode-based first: "line_modes" (the headline dominant line, study.modal.line_speed) and
+# "modal" (the band mean); then the record-based ESTIMATORS ("line" = the same line off the record)
+DEM_ESTIMATORS = ("line_modes", "modal") + ESTIMATORS
 
 
 def _scalar(v, units, long_name):
@@ -31,8 +33,9 @@ def run_point(raw: dict, min_rigid_fraction=0.9, fem=None, headline="modal", log
               modal_speed=True, moduli=True):
     """Everything measured at one point; ``raw`` is the point's (unresolved) run config,
     ``fem`` = {"enabled", "mesh_size"}. ``dynamics=False``: no time integration (only the
-    modal speed, the moduli and validity; the FEM twin needs the DEM run and is skipped);
-    ``modal_speed``, ``moduli``: whether to compute those (the FEM twin needs the moduli)."""
+    mode-based speeds, the moduli and validity; the FEM twin needs the DEM run and is skipped);
+    ``modal_speed``: whether to compute the mode-based speeds (line_modes and modal),
+    ``moduli``: the moduli (the FEM twin needs them)."""
     import xarray as xr
 
     from continuum.elastic import eq3_speed
@@ -66,6 +69,7 @@ def run_point(raw: dict, min_rigid_fraction=0.9, fem=None, headline="modal", log
            "misfit_first_transit": nan, "c_dem_acoustic": nan}
     E_bond = float(cfg["bonds"]["modulus"])
     dissipated = nan
+    runner_up = nan
     if not rec["valid"]:
         log(f"WARNING {cfg['name']}: not a rigid network, speeds are NaN: {rec['reason']}")
     else:
@@ -73,6 +77,12 @@ def run_point(raw: dict, min_rigid_fraction=0.9, fem=None, headline="modal", log
         if modal_speed:
             m = modal.column_speed(model, state)
             speed["modal"], unc["modal"] = m["speed"], m["uncertainty"]
+            try:
+                ln = modal.line_speed(model, state)
+                speed["line_modes"], unc["line_modes"] = ln["speed"], ln["uncertainty"]
+                runner_up = ln["runner_up_ratio"]
+            except ValueError as exc:
+                errors["line_modes"] = str(exc)
         if moduli:
             r = homogenise.effective_moduli(state.pos, model.radius, model.width, model.bonds, model.mass)
             aff = homogenise.effective_moduli(state.pos, model.radius, model.width, model.bonds,
@@ -113,6 +123,8 @@ def run_point(raw: dict, min_rigid_fraction=0.9, fem=None, headline="modal", log
                         {"units": "m s-1", "long_name": "DEM longitudinal wave speed (paper's length convention)"}),
          "wave_speed_uncertainty": ("estimator", [unc[k] for k in DEM_ESTIMATORS],
                                     {"units": "m s-1", "long_name": "one-sigma uncertainty of the wave speed"}),
+         "line_runner_up_ratio": _scalar(runner_up, "1",
+                                         "second-strongest / dominant free-surface line amplitude (modes)"),
          "C11": _scalar(mod["C11"], "Pa", "quasi-static stiffness C11 (across the column)"),
          "C22": _scalar(mod["C22"], "Pa", "quasi-static stiffness C22 (along the column, P-wave modulus M)"),
          "C33": _scalar(mod["C33"], "Pa", "quasi-static shear stiffness C33"),

@@ -205,10 +205,15 @@ def test_time_of_flight_matches_linear_regression():
 def test_all_estimates_dem_layout(c):
     V = dalembert_fixed_free(T, DEM_HEIGHTS, c, L, half_sine())
     V[:, -1] = dalembert_fixed_free(T, L, c, L, half_sine())[:, 0]   # top band at the free surface
+    # the 400 us record holds 3-5 periods: far too short for the line estimator (it needs 20,
+    # tests/test_line_record.py), which refuses it
     out = ws.all_estimates(T, V, DEM_HEIGHTS, L)
     assert tuple(out) == ws.ESTIMATORS
+    assert not out["line"].ok and "record too short" in out["line"].info["error"]
     for name, est in out.items():
         assert est.method == name
+        if name == "line":
+            continue
         assert_recovers(est, c, 0.03 if name.startswith("tof") else 0.01)
     assert out["tof_threshold"].info["regions_used"] == [0, 1, 2, 3, 4]
 

@@ -7,6 +7,8 @@ in horizontal bands at mean heights ``heights[k]`` (m) above the driven layer.
 
 Estimators (all return :class:`Estimate`, value and uncertainty in m/s):
 
+* :func:`dominant_line` -- c = 4 L f, f the strongest spectral line of a long free-surface
+  record (name ``line``; the record-based twin of the headline ``study.modal.line_speed``).
 * :func:`resonance`     -- c = 4 L f, f the fundamental of the free-surface velocity.
 * :func:`cycle_count`   -- c = 2 L n / (t_last - t_first), Trent's method.
 * :func:`tof_threshold` -- time of flight, threshold picks vs height, c = 1/slope.
@@ -14,29 +16,31 @@ Estimators (all return :class:`Estimate`, value and uncertainty in m/s):
 
 Estimators raise ``ValueError`` naming what is missing (flat or short signal, too
 few extrema, ...); :func:`safe` turns that into a NaN estimate carrying the reason,
-and :func:`all_estimates` runs all four that way. The exact 1-D solution they are
+and :func:`all_estimates` runs all of ESTIMATORS that way. The exact 1-D solution they are
 verified against is :func:`common.exact.dalembert_fixed_free`.
 See docs/wavespeed.md for formulas, defaults and the uncertainty definitions.
 """
 from __future__ import annotations
 
 import math
+from dataclasses import replace
 
 import numpy as np
 
 from .base import Estimate, safe
 from .cycles import cycle_count
+from .line import LEAK_FLOOR, MIN_PERIODS, dominant_line
 from .flight import (arrival_times_threshold, arrival_times_xcorr, time_of_flight, tof_threshold,
                      tof_xcorr)
 from .resonance import LEAKAGE_FRACTION, NOISE_COEFFICIENT, resonance
 
 __all__ = [
-    "ESTIMATORS", "Estimate", "safe", "resonance", "cycle_count",
+    "ESTIMATORS", "Estimate", "safe", "dominant_line", "resonance", "cycle_count",
     "arrival_times_threshold", "arrival_times_xcorr", "time_of_flight", "tof_threshold",
-    "tof_xcorr", "all_estimates", "LEAKAGE_FRACTION", "NOISE_COEFFICIENT",
+    "tof_xcorr", "all_estimates", "LEAKAGE_FRACTION", "NOISE_COEFFICIENT", "LEAK_FLOOR", "MIN_PERIODS",
 ]
 
-ESTIMATORS = ("resonance", "cycle_count", "tof_threshold", "tof_xcorr")
+ESTIMATORS = ("line", "resonance", "cycle_count", "tof_threshold", "tof_xcorr")
 
 
 def all_estimates(t, V, heights, length, free_surface_index=-1, *, tof_exclude_free_surface=True,
@@ -44,7 +48,7 @@ def all_estimates(t, V, heights, length, free_surface_index=-1, *, tof_exclude_f
     """Run every estimator in ESTIMATORS; returns {name: Estimate}, NaN + info["error"] on failure.
 
     t: (n_time,) s; V: (n_time, n_regions) m/s; heights: (n_regions,) m; length: L in m;
-    free_surface_index: column of V used by resonance and cycle_count. The time-of-flight
+    free_surface_index: column of V used by line, resonance and cycle_count. The time-of-flight
     fits leave that region out when ``tof_exclude_free_surface`` (default; its first pulse
     overlaps its own reflection) and at least 3 regions remain. ``options`` maps an
     estimator name to extra keyword arguments for it.
@@ -64,9 +68,11 @@ def all_estimates(t, V, heights, length, free_surface_index=-1, *, tof_exclude_f
         vs = V[:, free_surface_index]
     except IndexError:
         msg = f"free_surface_index = {free_surface_index!r}: no such region (have {nreg})"
+        out["line"] = Estimate(math.nan, math.nan, "line", {"error": msg})
         out["resonance"] = Estimate(math.nan, math.nan, "resonance", {"error": msg})
         out["cycle_count"] = Estimate(math.nan, math.nan, "cycle_count", {"error": msg})
     else:
+        out["line"] = replace(safe(dominant_line, t, vs, length, **options.get("line", {})), method="line")
         out["resonance"] = safe(resonance, t, vs, length, **options.get("resonance", {}))
         out["cycle_count"] = safe(cycle_count, t, vs, length, **options.get("cycle_count", {}))
     tof_kw = {}

@@ -89,7 +89,9 @@ def make_bonds(pos, radius, width, i, j, alpha, beta, E, nu, theta=None) -> Bond
 
 
 def adjacency(n, i, j):
-    """CSR lists of the bonds at each particle: (ptr, bond, role), role 1 = disc j."""
+    """CSR lists of the bonds at each particle: (ptr, bond, role), role 1 = disc j.
+
+    Bond indices are int32 (half the memory of int64; 2^31 bonds is beyond any run)."""
     i = np.asarray(i, dtype=np.int64)
     j = np.asarray(j, dtype=np.int64)
     owner = np.concatenate([i, j])
@@ -98,7 +100,7 @@ def adjacency(n, i, j):
     order = np.lexsort((bond, owner))   # by particle, then by bond index: fixed order
     ptr = np.zeros(n + 1, dtype=np.int64)
     np.add.at(ptr, owner + 1, 1)
-    return np.cumsum(ptr), bond[order].astype(np.int64), role[order]
+    return np.cumsum(ptr), bond[order].astype(np.int32), role[order]    # int32: half the bytes
 
 
 def bond_matrices(pos, width, table: BondTable, active_only=True):
@@ -221,7 +223,7 @@ def _gershgorin_rows(pos, width, bi, bj, bp, active, minv, rows):
         B[2, 2] = 1.0
         B[3, 5] = 1.0
         for k in range(4):
-            D[:, k] = _k.bond_law(bp[b], 1.0, 1.0 if k == 0 else 0.0, 1.0 if k == 1 else 0.0,
+            D[:, k] = _k.bond_law(bp, b, 1.0, 1.0 if k == 0 else 0.0, 1.0 if k == 1 else 0.0,
                                   1.0 if k == 2 else 0.0, 1.0 if k == 3 else 0.0)
         Ke = B.T @ (D @ B)
         for c in range(3):

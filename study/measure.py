@@ -59,7 +59,7 @@ def speed_dataset(run) -> "xr.Dataset":
         {"wave_speed": ("estimator", [est[k].value for k in names],
                         {"units": "m s-1", "long_name": "macroscopic longitudinal wave speed"}),
          "wave_speed_uncertainty": ("estimator", [est[k].uncertainty for k in names],
-                                    {"units": "m s-1", "long_name": "one-sigma uncertainty of the wave speed"}),
+                                    {"units": "m s-1", "long_name": "uncertainty of the wave speed: one sigma; line_modes: identification range (docs/wavespeed.md)"}),
          "line_runner_up_ratio": scalar(float(run["line_runner_up_ratio"]) if "line_runner_up_ratio" in run
                                         else math.nan, "1",
                                         "second-strongest / dominant free-surface line amplitude (modes)"),

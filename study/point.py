@@ -122,7 +122,7 @@ def run_point(raw: dict, min_rigid_fraction=0.9, fem=None, headline="modal", log
         {"wave_speed": ("estimator", [speed[k] for k in DEM_ESTIMATORS],
                         {"units": "m s-1", "long_name": "DEM longitudinal wave speed (paper's length convention)"}),
          "wave_speed_uncertainty": ("estimator", [unc[k] for k in DEM_ESTIMATORS],
-                                    {"units": "m s-1", "long_name": "one-sigma uncertainty of the wave speed"}),
+                                    {"units": "m s-1", "long_name": "uncertainty of the wave speed: one sigma; line_modes: identification range (docs/wavespeed.md)"}),
          "line_runner_up_ratio": _scalar(runner_up, "1",
                                          "second-strongest / dominant free-surface line amplitude (modes)"),
          "C11": _scalar(mod["C11"], "Pa", "quasi-static stiffness C11 (across the column)"),

@@ -83,7 +83,7 @@ def test_line_is_registered_and_measured():
 @pytest.fixture(scope="module")
 def paper_records():
     out = {}
-    for fig, seed, vel in ((8, 0, 10.0), (11, 0, 10.0), (8, 0, 1.0)):
+    for fig, seed, vel in ((8, 0, 10.0), (8, 0, 1.0)):   # Fig. 11 seed 1: test_estimator_robustness
         raw = merge(figure_config(fig), {
             "contacts": {"enabled": False}, "output": {"snapshots": []},
             # 50 us = 400 whole steps: the engine's pulse then lasts exactly the modes' pulse
@@ -121,3 +121,23 @@ def test_mode_line_amplitude_is_the_record_amplitude_in_the_linear_regime(paper_
     # few per cent (frequencies stay): measured, not asserted away
     m10, e10, s10 = paper_records[(8, 0, 10.0)]
     assert abs(e10.info["amplitude"] / s10.info["amplitude"] - 1) < 0.05
+
+
+def test_run_case_and_speed_dataset_carry_the_line():
+    from study.cases import run_case
+    from study.measure import speed_dataset
+    raw = merge(figure_config(8), {"contacts": {"enabled": False}, "time": {"t_end": 2e-5},
+                                   "output": {"snapshots": []}})
+    cfg = case_config(raw, 0.45, 10000.0, 0)
+    cfg["output"]["progress"] = False
+    ds = run_case(cfg)
+    m = modal.line_speed(*build(cfg))
+    for var in ("line_speed", "line_speed_uncertainty", "line_frequency", "line_runner_up_ratio"):
+        assert {"units", "long_name"} <= set(ds[var].attrs), var
+    assert float(ds["line_speed"]) == pytest.approx(m["speed"], rel=1e-12)
+    assert float(ds["line_runner_up_ratio"]) == pytest.approx(m["runner_up_ratio"], rel=1e-12)
+    sp = speed_dataset(ds)
+    assert float(sp["wave_speed"].sel(estimator="line_modes")) == pytest.approx(m["speed"], rel=1e-12)
+    # the 20 us record is far too short for the record-based line: NaN with the reason
+    assert np.isnan(float(sp["wave_speed"].sel(estimator="line")))
+    assert "line: dominant_line: record too short" in sp.attrs["estimator_errors"]

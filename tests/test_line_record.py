@@ -38,6 +38,7 @@ def test_exact_record_smooth_pulse_within_the_stated_bound():
     a = 4 / math.pi * abs(modal.drive_spectrum(h.t, h.values[:, 1], [2 * math.pi * f])[0])
     assert e.info["amplitude"] == pytest.approx(a, rel=1e-3)
     assert e.info["runner_up_frequency"] == pytest.approx(3 * f, rel=1e-6)
+    assert e.info["width_ratio"] == pytest.approx(1.0, abs=0.01)       # one line, not merged ones
 
 
 def test_exact_record_square_pulse_within_resolution():

@@ -49,6 +49,20 @@ def _refine(S, freqs, k):
     return (k + d) * freqs[1], amp
 
 
+def _halfwidth(S, k):
+    """-6 dB full width of the peak at bin k, in bins (linear interpolation)."""
+    half = 0.5 * S[k]
+    a = k
+    while a > 0 and S[a] > half:
+        a -= 1
+    b = k
+    while b < S.size - 1 and S[b] > half:
+        b += 1
+    lo = a + (half - S[a]) / (S[a + 1] - S[a]) if S[a + 1] != S[a] else a
+    hi = b - (half - S[b]) / (S[b - 1] - S[b]) if S[b - 1] != S[b] else b
+    return hi - lo
+
+
 def _strongest(S, freqs, band):
     peaks, _ = _signal.find_peaks(S)
     peaks = peaks[band[peaks]]
@@ -78,7 +92,9 @@ def dominant_line(t, v, length, *, window="blackmanharris", pad=16, f_min=None, 
     pull sum_j (A_j / A) |W'(f - f_j)| / |W''(0)| of every other peak j >= LEAK_FLOOR x A
     and of the images at -f_j (W: the window's transfer function). ``info["resolution"]``
     = 1/T_record (Rayleigh) and ``info["mainlobe_halfwidth"]``: lines closer than that are
-    not separated. The strongest other peak is reported (``runner_up_*``): a split fundamental
+    not separated; ``info["width_ratio"]``: the peak's -6 dB width over a pure tone's (1 for
+    one line; above ~1.1 the peak holds unresolved lines and its position then depends on
+    the record length). The strongest other peak is reported (``runner_up_*``): a split fundamental
     shows as a runner-up ratio near 1.
     """
     t, v, dt = _series(t, v, what="dominant_line: v", min_samples=16)
@@ -130,6 +146,8 @@ def dominant_line(t, v, length, *, window="blackmanharris", pad=16, f_min=None, 
         St, _ = _spectrum(np.cos(2 * np.pi * f * (t - t[0]) + ph), w, dt, pad)
         kt = k - 2 + int(np.argmax(St[k - 2:k + 3]))
         e.append(_refine(St, freqs, kt)[0] - f)
+        if ph == 0.0:
+            width_ratio = _halfwidth(S, k) / _halfwidth(St, kt)   # 1: one line; > 1: merged lines
     u_interp = abs(float(np.mean(e))) + math.hypot(0.5 * (e[0] - e[2]), 0.5 * (e[1] - e[3]))
     # leakage of the other peaks (and of all images) on the line's position
     allp, _ = _signal.find_peaks(S)
@@ -152,7 +170,7 @@ def dominant_line(t, v, length, *, window="blackmanharris", pad=16, f_min=None, 
     top = peaks[np.argsort(S[peaks])[::-1][:6]]
     info = {
         "f": f, "amplitude": amp, "u_f": u_f, "u_f_interp": u_interp, "u_f_leakage": u_leak,
-        "resolution": 1.0 / T, "mainlobe_halfwidth": lobe, "t_record": T, "n_periods": f * T,
+        "resolution": 1.0 / T, "mainlobe_halfwidth": lobe, "width_ratio": width_ratio, "t_record": T, "n_periods": f * T,
         "min_periods": min_periods, "band": (lo, hi), "window": window, "pad": pad,
         "runner_up_frequency": f2, "runner_up_ratio": a2 / amp, "runner_up_speed": 4.0 * length * f2,
         "peaks": [(float(freqs[p]), float(S[p])) for p in top], "length": length,

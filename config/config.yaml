@@ -21,18 +21,6 @@ sweeps: []                       # further sweep files, e.g. [sweeps/microstruct
 continuum:
   enabled: true
   mesh_size: 5.0e-4              # m, P1 triangles
-size_convergence:                # study.size, docs/size_convergence.md; small version for make run
-  figures: [8, 11]
-  lengths: [0.032, 0.064, 0.128] # m; the full study (make size): config/size_full.yaml
-  width_factors: [1]             # x the paper's width (47 mm)
-  target: 0.03                   # relative half-width of the 95 % interval that stops the seeds
-  min_seeds: 3
-  max_seeds: 4                   # cap; the achieved interval is reported
-  first_seed: 0
-  stop_on: [line, modal]
-  tof_min_length: 0.128          # m; time of flight only where the pulse is short against the transit
-  tof_pulse: 2.0e-5              # s, half-sine of the time-of-flight runs
-  alpha: 0.45                    # bond half-width (cement-admissible; docs/dispersion.md)
-  density: 10000.0               # kg/m^3; speeds scale exactly as 1/sqrt(density)
-  cells: {heights: [0.032], width_factors: [1], min_seeds: 3, max_seeds: 4}
-  full: config/size_full.yaml
+size_convergence:                # study.size, docs/size_convergence.md; defaults (the schema): the small
+  figures: [8, 11]               # version of make run (L = 32, 64, 128 mm at 1x width, 3-4 seeds, 32 mm cells).
+  full: config/size_full.yaml    # the full study (make size)

@@ -8,7 +8,7 @@ size_convergence:
   min_seeds: 5
   max_seeds: 16
   first_seed: 0
-  stop_on: [line, modal]
+  stop_on: [line_modes, modal]
   tof_min_length: 0.128
   tof_pulse: 2.0e-5
   alpha: 0.45

@@ -4,7 +4,7 @@ Columns of the paper's microstructure (``dem.assembly.random_assembly`` at the p
 density, 270 discs per 32 mm at the paper's width) are made at lengths L and widths W, with
 contacts off (the paper reports none). Per column:
 
-* ``line``  - the headline: 4 L f of the strongest spectral line of the free-surface velocity
+* ``line_modes`` - the headline: 4 L f of the strongest spectral line of the free-surface velocity
   (``study.modal.line_speed``). The drive is the paper's square pulse with its duration
   scaled with L (50 us at 32 mm), so that the pulse covers the same share of the
   fundamental period at every L: a pulse short against the period loads every odd
@@ -34,7 +34,7 @@ PAPER_LENGTH = 32e-3           # m, Trent's sample
 PAPER_DISCS = 270              # discs per paper length at the paper's width
 PAPER_DRIVEN = 20              # "the lowermost 20 particles" at the paper's width
 PAPER_PULSE = 5e-5             # s, square pulse of the paper's runs (config/paper/base.yaml)
-COLUMN_ESTIMATORS = ("line", "modal", "tof_threshold", "tof_xcorr")
+COLUMN_ESTIMATORS = ("line_modes", "modal", "tof_threshold", "tof_xcorr")
 CELL_ESTIMATOR = "c_inf_cell"
 CSV_COLUMNS = ("figure", "length_m", "width_m", "n_seeds", "estimator", "mean_m_s",
                "ci_low_m_s", "ci_high_m_s")
@@ -153,7 +153,7 @@ def column_modes(model, state, length=None):
     from . import modal
     line = modal.line_speed(model, state, length)
     band = modal.column_speed(model, state, length)
-    return {"line": line["speed"], "modal": band["speed"],
+    return {"line_modes": line["speed"], "modal": band["speed"],
             "line_runner_up_ratio": line["runner_up_ratio"],
             "modal_dominant": 4 * line["length"] * band["frequency_dominant"],
             "span": line["length"]}
@@ -222,7 +222,7 @@ def column_estimates(raws, length, width_factor, seed, alpha, rho, *, tof=True, 
         res.update(n_discs=int(model.radius.size), build_time=t1 - t0,
                    modes_time=time.perf_counter() - t1)
         if tof:
-            res.update(column_tof(cfg, res["line"], tof_pulse, assembly=asm))
+            res.update(column_tof(cfg, res["line_modes"], tof_pulse, assembly=asm))
         else:
             res.update(tof_threshold=math.nan, tof_xcorr=math.nan, tof_run_time=0.0)
         out[fig] = res
@@ -276,7 +276,7 @@ def column_study(raws, spec, alpha, rho, log=_log_default):
                                        tof_pulse=spec["tof_pulse"])
                 per_seed[seed] = res
                 log(f"L = {1e3 * L:.0f} mm, W = {wf}x, seed {seed}: " + "; ".join(
-                    f"fig {f}: line {r['line']:.0f}, modal {r['modal']:.0f}, tof "
+                    f"fig {f}: line_modes {r['line_modes']:.0f}, modal {r['modal']:.0f}, tof "
                     f"{r['tof_threshold']:.0f}/{r['tof_xcorr']:.0f} m/s" for f, r in res.items())
                     + f" ({time.perf_counter() - t0:.1f} s)")
                 return {f"{f}:{k}": r[k] for f, r in res.items() for k in spec["stop_on"]}
@@ -330,7 +330,7 @@ def raw_bonds(raw, alpha):
 
 
 COLUMN_DIAGNOSTICS = {
-    "line_runner_up_ratio": ("1", "amplitude of the second strongest line over the strongest"),
+    "line_runner_up_ratio": ("1", "line_modes: amplitude of the second strongest line over the strongest"),
     "modal_dominant": ("m s-1", "4 L f of the mode of largest effective mass"),
     "span": ("m", "sample span L used in c = 4 L f"),
     "n_discs": ("1", "discs in the column"),
@@ -588,7 +588,7 @@ def dispersion_ratios(bonds_cfg, rho, lengths, cell):
 
 
 MECHANISM_KEYS = ("clamp", "roller", "affine", "acoustic_over_span", "base_energy_ratio",
-                  "dispersion_ratio", "line")
+                  "dispersion_ratio", "line_modes")
 
 
 def mechanism_study(raws, lengths, seeds, alpha, rho, cell_height=32e-3, log=_log_default):
@@ -607,7 +607,7 @@ def mechanism_study(raws, lengths, seeds, alpha, rho, cell_height=32e-3, log=_lo
                 cfg = column_config(raw, L, 1, seed, alpha, rho)
                 model, state = build(cfg, make_assembly(cfg))
                 res = column_mechanics(model, state)
-                res["line"] = column_modes(model, state)["line"]
+                res["line_modes"] = column_modes(model, state)["line_modes"]
                 res["dispersion_ratio"] = ratio[a]
                 for k in MECHANISM_KEYS:
                     out[f][k][a, b] = res[k]
@@ -624,7 +624,7 @@ MECHANISM_META = {
     "base_energy_ratio": ("1", "share of the mode's strain energy within 4 mm of the driven line "
                                "over the continuum's share"),
     "dispersion_ratio": ("1", "Bloch P phase speed at k = 2 pi / 4 L over the k -> 0 speed (32 mm cell)"),
-    "line": ("m s-1", "line speed (study.modal.line_speed)"),
+    "line_modes": ("m s-1", "line speed from the modes (study.modal.line_speed)"),
 }
 
 
@@ -672,7 +672,7 @@ def plot_speed_vs_length(ds, path, level=0.95):
     import matplotlib.pyplot as plt
     figs = list(ds["figure"].values)
     fig, axes = plt.subplots(1, len(figs), figsize=(5.2 * len(figs), 4.2), squeeze=False)
-    marks = {"line": "o", "modal": "s", "tof_threshold": "^", "tof_xcorr": "v"}
+    marks = {"line_modes": "o", "modal": "s", "tof_threshold": "^", "tof_xcorr": "v"}
     for ax, f in zip(axes[0], figs):
         cell = ds["cell_speed"].sel(figure=f)
         Hb, wb = ds["cell_height"].values[-1], ds["cell_width_factor"].values[-1]
@@ -682,12 +682,12 @@ def plot_speed_vs_length(ds, path, level=0.95):
                        label=f"c_inf, {1e3 * Hb:.0f} mm x {wb:g}W cells (n = {cn})")
             ax.axhline(cm, color="0.5", lw=1)
         for r in extrapolations(ds.sel(figure=[f]), level):
-            if r["estimator"] == "line" and np.isfinite(r["c_inf"]):
+            if r["estimator"] == "line_modes" and np.isfinite(r["c_inf"]):
                 x = 1e3 * float(ds["length"].values[-1]) * 1.6 * (1 + 0.05 * r["width_factor"])
                 ax.errorbar([x], [r["c_inf"]], [[r["c_inf"] - r["c_inf_low"]],
                                                 [r["c_inf_high"] - r["c_inf"]]],
                             fmt="*", ms=9, capsize=3, color="k" if r["width_factor"] > 1 else "0.4",
-                            label=f"line: c_inf + a/L fit, W = {r['width_factor']:g}x (at right)")
+                            label=f"line_modes: c_inf + a/L fit, W = {r['width_factor']:g}x (at right)")
         for H in ds["cell_height"].values:
             for wf in ds["cell_width_factor"].values:
                 m, lo, hi, n = mean_interval(cell.sel(cell_height=H, cell_width_factor=wf).values, level)
@@ -748,10 +748,10 @@ def plot_seed_spread(ds, path):
             ax.plot(N, 100 * np.array(s), "s" + ("-" if k == 0 else "--"),
                     color=colours[CELL_ESTIMATOR], label=f"c_inf cells, W = {wf:g}x")
         Nmin = column_discs(float(ds["length"].values[0]), float(ds["width_factor"].values[0]))
-        s0 = spread(ds["speed"].sel(figure=f, estimator="line").isel(length=0, width_factor=0).values)
+        s0 = spread(ds["speed"].sel(figure=f, estimator="line_modes").isel(length=0, width_factor=0).values)
         if np.isfinite(s0):
             NN = np.geomspace(Nmin, 16 * Nmin, 10)
-            ax.plot(NN, 100 * s0 * np.sqrt(Nmin / NN), "k:", label="1/sqrt(N) through line, smallest")
+            ax.plot(NN, 100 * s0 * np.sqrt(Nmin / NN), "k:", label="1/sqrt(N) through line_modes, smallest")
         ax.set_xscale("log")
         ax.set_yscale("log")
         for axis in (ax.xaxis, ax.yaxis):

@@ -77,7 +77,7 @@ def test_lattice_column_line_speed_converges_to_the_exact_speed_which_is_the_cel
     for ny in (8, 16, 32):
         model, state, c, La = lattice_column(nx=4, ny=ny)
         r = size.column_modes(model, state, length=La)
-        errs.append(r["line"] / c - 1)
+        errs.append(r["line_modes"] / c - 1)
     assert all(e < 0 for e in errs)                 # normal dispersion: below c
     assert abs(errs[-1]) < 2e-4
     for a, b in zip(errs, errs[1:]):
@@ -113,7 +113,7 @@ def test_tof_bands_stop_below_the_reflection_and_refuse_short_columns():
 @pytest.fixture(scope="module")
 def tiny():
     spec = {"figures": [8], "lengths": [0.016, 0.032], "width_factors": [1], "target": 0.03,
-            "min_seeds": 2, "max_seeds": 2, "first_seed": 0, "stop_on": ["line"],
+            "min_seeds": 2, "max_seeds": 2, "first_seed": 0, "stop_on": ["line_modes"],
             "tof_min_length": 0.032, "tof_pulse": 5e-6, "alpha": 0.45, "density": 1e4,
             "cells": {"heights": [0.016], "width_factors": [1], "min_seeds": 2, "max_seeds": 2}}
     return spec, size.run_study(spec, log=lambda m: None)
@@ -123,13 +123,13 @@ def test_tiny_study_records_every_estimator_and_the_cells(tiny):
     spec, ds = tiny
     sp = ds["speed"]
     assert sp.sizes == {"figure": 1, "length": 2, "width_factor": 1, "estimator": 4, "sample": 2}
-    assert np.isfinite(sp.sel(estimator=["line", "modal"])).all()
+    assert np.isfinite(sp.sel(estimator=["line_modes", "modal"])).all()
     assert np.isnan(sp.sel(length=0.016, estimator="tof_threshold")).all()   # below tof_min_length
     assert np.isfinite(sp.sel(length=0.032, estimator="tof_threshold")).all()
     assert list(ds["seed"].values.ravel()) == [0, 1, 0, 1]
     assert np.isfinite(ds["cell_speed"]).all()
     # speeds are physical: the modal/line speeds of the paper's microstructure at this rho
-    assert (sp.sel(estimator="line") > 500).all() and (sp.sel(estimator="line") < 5000).all()
+    assert (sp.sel(estimator="line_modes") > 500).all() and (sp.sel(estimator="line_modes") < 5000).all()
     assert ds.attrs["density"] == 1e4 and "config_json" in ds.attrs
 
 
@@ -143,7 +143,7 @@ def test_csv_has_exactly_the_schema_columns_and_the_netcdf_carries_units(tiny, t
     assert tuple(got[0]) == ("figure", "length_m", "width_m", "n_seeds", "estimator", "mean_m_s",
                              "ci_low_m_s", "ci_high_m_s")
     est = {r["estimator"] for r in got}
-    assert est == {"line", "modal", "tof_threshold", "tof_xcorr", "c_inf_cell"}
+    assert est == {"line_modes", "modal", "tof_threshold", "tof_xcorr", "c_inf_cell"}
     for r in got:
         assert float(r["ci_low_m_s"]) <= float(r["mean_m_s"]) <= float(r["ci_high_m_s"])
         assert int(r["n_seeds"]) == 2
@@ -158,7 +158,7 @@ def test_column_speeds_scale_as_one_over_sqrt_density():
     raw = figure_config(8)
     a = size.column_estimates({8: raw}, 0.016, 1, 0, 0.45, 1e4, tof=False)[8]
     b = size.column_estimates({8: raw}, 0.016, 1, 0, 0.45, 4e4, tof=False)[8]
-    assert b["line"] == pytest.approx(a["line"] / 2, rel=1e-9)
+    assert b["line_modes"] == pytest.approx(a["line_modes"] / 2, rel=1e-9)
     assert b["modal"] == pytest.approx(a["modal"] / 2, rel=1e-9)
 
 
@@ -170,4 +170,4 @@ def test_figures_and_extrapolation_table_from_the_tiny_study(tiny, tmp_path):
     rows = size.extrapolations(ds)
     assert {r["estimator"] for r in rows} == set(size.COLUMN_ESTIMATORS)
     assert all(math.isnan(r["c_inf"]) for r in rows)          # two lengths: no 1/L fit claimed
-    assert "| 8 | 1x | line |" in size.extrapolation_markdown(rows)
+    assert "| 8 | 1x | line_modes |" in size.extrapolation_markdown(rows)

@@ -15,8 +15,11 @@ def _size_spec(path=None):
     if path is None:
         return {k: v for k, v in SIZE.items() if k != "full"}
     import yaml
+
+    from common.config import merge
     with open(path if os.path.isabs(path) else os.path.join(BASEDIR, path)) as fh:
-        return yaml.safe_load(fh)["size_convergence"]
+        block = yaml.safe_load(fh)["size_convergence"]
+    return merge(_size_spec(), block)       # the file's values over this config's (and defaults)
 
 
 def size_outputs(folder):

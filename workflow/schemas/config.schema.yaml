@@ -117,46 +117,53 @@ properties:
   size_convergence:
     type: object
     additionalProperties: false
-    description: size-convergence study (study.size); speeds vs column length, periodic cells
+    default: {}
+    description: size-convergence study (study.size, docs/size_convergence.md); the defaults are the small version of make run
     properties:
-      figures: {type: array, items: {enum: [4, 6, 8, 10, 11, 12]}, minItems: 1, uniqueItems: true}
+      figures: {type: array, items: {enum: [4, 6, 8, 10, 11, 12]}, minItems: 1, uniqueItems: true, default: [8, 11]}
       lengths: {type: array, items: {type: number, exclusiveMinimum: 0.004}, minItems: 1, uniqueItems: true,
-                description: column lengths in m}
+                default: [0.032, 0.064, 0.128], description: column lengths in m}
       width_factors: {type: array, items: {type: number, exclusiveMinimum: 0}, minItems: 1, uniqueItems: true,
-                      description: widths as multiples of the paper's (47 mm)}
-      target: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1,
+                      default: [1], description: widths as multiples of the paper's (47 mm)}
+      target: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1, default: 0.03,
                description: relative half-width of the 95 % interval at which seeds stop}
-      min_seeds: {type: integer, minimum: 2}
-      max_seeds: {type: integer, minimum: 2}
-      first_seed: {type: integer, minimum: 0}
+      min_seeds: {type: integer, minimum: 2, default: 3}
+      max_seeds: {type: integer, minimum: 2, default: 4, description: cap on seeds; the achieved interval is reported}
+      first_seed: {type: integer, minimum: 0, default: 0}
       stop_on:
         type: array
-        items: {enum: [line, modal, tof_threshold, tof_xcorr]}
+        items: {enum: [line_modes, modal, tof_threshold, tof_xcorr]}
         minItems: 1
         uniqueItems: true
-      tof_min_length: {type: number, minimum: 0, description: shortest L (m) with a time-of-flight run}
-      tof_pulse: {type: number, exclusiveMinimum: 0, description: half-sine duration (s) of those runs}
-      alpha: {type: number, exclusiveMinimum: 0, maximum: 1}
-      density: {type: number, exclusiveMinimum: 0, description: disc density in kg/m^3}
+        default: [line_modes, modal]
+        description: estimators whose intervals stop the seeds
+      tof_min_length: {type: number, minimum: 0, default: 0.128, description: shortest L (m) with a time-of-flight run}
+      tof_pulse: {type: number, exclusiveMinimum: 0, default: 2.0e-5, description: half-sine duration (s) of those runs}
+      alpha: {type: number, exclusiveMinimum: 0, maximum: 1, default: 0.45, description: bond half-width}
+      density: {type: number, exclusiveMinimum: 0, default: 10000.0,
+                description: disc density in kg/m^3 (speeds scale as 1/sqrt(density))}
       cells:
         type: object
         additionalProperties: false
+        default: {}
+        description: periodic cells for c_inf
         properties:
-          heights: {type: array, items: {type: number, exclusiveMinimum: 0.008}, minItems: 1, uniqueItems: true}
-          width_factors: {type: array, items: {type: number, exclusiveMinimum: 0}, minItems: 1, uniqueItems: true}
-          min_seeds: {type: integer, minimum: 2}
-          max_seeds: {type: integer, minimum: 2}
-        required: [heights, width_factors, min_seeds, max_seeds]
-      full: {type: string, description: config file with the full study's block (make size)}
+          heights: {type: array, items: {type: number, exclusiveMinimum: 0.008}, minItems: 1, uniqueItems: true,
+                    default: [0.032], description: cell heights in m}
+          width_factors: {type: array, items: {type: number, exclusiveMinimum: 0}, minItems: 1, uniqueItems: true,
+                          default: [1]}
+          min_seeds: {type: integer, minimum: 2, default: 3}
+          max_seeds: {type: integer, minimum: 2, default: 4}
+      full: {type: string, default: config/size_full.yaml,
+             description: config file whose size_convergence block (over these values) is the full study (make size)}
       mechanisms:
         type: object
         additionalProperties: false
+        default: {}
         description: size-effect diagnostics (rule size_mechanisms)
         properties:
-          lengths: {type: array, items: {type: number, exclusiveMinimum: 0.004}, minItems: 1}
-          seeds: {type: integer, minimum: 2}
-    required: [figures, lengths, width_factors, target, min_seeds, max_seeds, first_seed, stop_on,
-               tof_min_length, tof_pulse, alpha, density, cells]
+          lengths: {type: array, items: {type: number, exclusiveMinimum: 0.004}, minItems: 1, default: [0.032, 0.064]}
+          seeds: {type: integer, minimum: 2, default: 4}
   include:
     type: [string, array]
     items: {type: string}

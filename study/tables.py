@@ -104,19 +104,34 @@ def _ci95(x):
     return m, m - h, m + h, n
 
 
-def sweep_frame(ds, estimator="modal"):
-    """One row per (point, seed) of a sweep Dataset, swept parameters as columns (pandas)."""
-    sub = ds.sel(estimator=estimator)
+def headline(ds=None) -> str:
+    """The estimator a sweep's tables and figures use by default: the Dataset's
+    ``headline_estimator`` attribute if it has one, else the default of the sweep schema's
+    ``estimator:`` (workflow/schemas/sweep.schema.yaml, the one home of that default)."""
+    if ds is not None and ds.attrs.get("headline_estimator"):
+        return str(ds.attrs["headline_estimator"])
+    from .sweeps import _sweep_schema
+    return str(_sweep_schema()["properties"]["estimator"]["default"])
+
+
+def sweep_frame(ds, estimator=None):
+    """One row per (point, seed) of a sweep Dataset, swept parameters as columns (pandas);
+    ``estimator`` default: :func:`headline`."""
+    sub = ds.sel(estimator=estimator or headline(ds))
     keep = [v for v in sub.data_vars if sub[v].dtype.kind in "fiub" and set(sub[v].dims) == set(sub["valid"].dims)]
     df = sub[keep].to_dataframe().reset_index()
     return df
 
 
-def sweep_rows(ds, estimator="modal") -> list:
+def sweep_rows(ds, estimator=None) -> list:
     """Speed against microstructure: one row per parameter point, mean and 95 % interval over
     seeds of the valid runs; sorted by the swept parameters other than the cut-off, then by
-    the mechanical coordination. Normalised by sqrt(E / rho) and by Eq. 3 of the bond material."""
+    the mechanical coordination. Normalised by sqrt(E / rho) and by Eq. 3 of the bond material.
+    ``estimator`` (default :func:`headline`) gives ``c_*``; the modal band mean is kept beside
+    it as ``c_modal_*`` (the same numbers as ``c_*`` when the headline is modal)."""
+    estimator = estimator or headline(ds)
     df = sweep_frame(ds, estimator)
+    modal = sweep_frame(ds, "modal") if "modal" in ds["estimator"].values else None
     params = [c for c in ds.coords if ds[c].attrs.get("config_path")]
     rows = []
     for key, g in df.groupby(params, sort=True):
@@ -137,7 +152,14 @@ def sweep_rows(ds, estimator="modal") -> list:
             "c_over_sqrt_E_rho": n_m, "c_over_sqrt_E_rho_ci_low": n_lo, "c_over_sqrt_E_rho_ci_high": n_hi,
             "c_over_c_eq3": q_m, "c_over_c_eq3_ci_low": q_lo, "c_over_c_eq3_ci_high": q_hi,
             "c_fem_m_s": _ci95(ok["fem_speed"])[0], "misfit": _ci95(ok["misfit"])[0],
-            "why_invalid": "; ".join(sorted({str(r) for r in _reasons(ds, g)}))})
+            "why_invalid": "; ".join(sorted({str(r) for r in _reasons(ds, g)})), "estimator": estimator})
+        if modal is not None:
+            sel = np.ones(len(modal), bool)
+            for p, v in zip(params, key):
+                sel &= (modal[p] == v).to_numpy()
+            mg = modal[sel]
+            mm, mlo, mhi, _ = _ci95(mg.loc[mg["valid"] == 1, "wave_speed"].to_numpy())
+            row.update({"c_modal_m_s": mm, "c_modal_ci_low_m_s": mlo, "c_modal_ci_high_m_s": mhi})
         rows.append(row)
     others = [p for p in params if p != "cutoff_gap"]
     rows.sort(key=lambda r: tuple(r[p] for p in others) + (
@@ -174,7 +196,10 @@ def sweep_markdown(rows, params, radius=1e-3) -> list:
         o["z_mech"] = human(r["mechanical_coordination"])
         ci = lambda m, lo, hi: "" if not math.isfinite(m) else (
             human(m) if not math.isfinite(lo) else f"{human(m)} [{human(lo)}, {human(hi)}]")
+        o["estimator"] = r.get("estimator", "")
         o["c (m/s), 95 % interval"] = ci(r["c_mean_m_s"], r["c_ci_low_m_s"], r["c_ci_high_m_s"])
+        if "c_modal_m_s" in r and r.get("estimator") != "modal":
+            o["c modal band mean (m/s)"] = ci(r["c_modal_m_s"], r["c_modal_ci_low_m_s"], r["c_modal_ci_high_m_s"])
         o["c / sqrt(E/rho)"] = ci(r["c_over_sqrt_E_rho"], r["c_over_sqrt_E_rho_ci_low"],
                                   r["c_over_sqrt_E_rho_ci_high"])
         o["c / c_Eq3"] = ci(r["c_over_c_eq3"], r["c_over_c_eq3_ci_low"], r["c_over_c_eq3_ci_high"])

@@ -51,3 +51,37 @@ def test_speed_vs_coordination_y_range_brackets_the_data_tightly():
     assert lo <= data_lo and hi >= data_hi
     assert (hi - lo) <= 1.12 * (data_hi - data_lo)
     assert np.isfinite([lo, hi]).all()
+
+
+def test_sweep_rows_default_to_the_headline_estimator_with_modal_beside():
+    """sweep_rows / sweep_frame use the sweep schema's default estimator unless told, and keep
+    the modal band mean beside the headline."""
+    import xarray as xr
+    from study import tables
+    est = ["modal", "resonance"]
+    cut = [2.5e-4, 5e-4]
+    speed = np.array([[[1000.0, 1010.0], [1500.0, 1490.0]],       # cutoff x seed x estimator
+                      [[1300.0, 1320.0], [1800.0, 1820.0]]]).transpose(0, 2, 1)
+    shape = (2, 2)
+    var = lambda x: (("cutoff_gap", "seed"), np.asarray(x, float), {"units": "1", "long_name": "x"})
+    ds = xr.Dataset({"wave_speed": (("cutoff_gap", "estimator", "seed"), speed.transpose(0, 1, 2)),
+                     "valid": var(np.ones(shape)), "bond_modulus": var(np.full(shape, 1e10)),
+                     "density": var(np.full(shape, 2400.0)), "eq3_speed_bond": var(np.full(shape, 2000.0)),
+                     "bond_count": var(np.full(shape, 400.0)), "coordination": var(np.full(shape, 3.0)),
+                     "mechanical_coordination": var([[3.0, 3.1], [3.6, 3.7]]), "fem_speed": var(np.full(shape, 1.0)),
+                     "misfit": var(np.zeros(shape))},
+                    coords={"cutoff_gap": ("cutoff_gap", cut, {"config_path": "bonds.cutoff_gap"}),
+                            "estimator": est, "seed": [0, 1]})
+    rows = tables.sweep_rows(ds)
+    head = tables.headline(ds)
+    assert rows[0]["estimator"] == head
+    j = est.index(head)
+    assert rows[0]["c_mean_m_s"] == float(np.mean(speed[0, j]))
+    assert rows[0]["c_modal_m_s"] == float(np.mean(speed[0, 0]))
+    ds.attrs["headline_estimator"] = "resonance"
+    rows = tables.sweep_rows(ds)
+    assert rows[1]["estimator"] == "resonance" and rows[1]["c_mean_m_s"] == float(np.mean(speed[1, 1]))
+    assert rows[1]["c_modal_m_s"] == float(np.mean(speed[1, 0]))
+    md = tables.sweep_markdown(rows, ["cutoff_gap"])
+    assert "c modal band mean (m/s)" in md[0] and md[0]["estimator"] == "resonance"
+    assert set(tables.sweep_frame(ds)["estimator"]) == {"resonance"}

@@ -197,9 +197,9 @@ def dispersion(ds, figure):
 # --- effective medium (study/emt.py) ---------------------------------------------------------
 def effective_medium(rows, fit_rows, modulus):
     """C22 / E and G / E against z_mech (relaxed: filled, affine: open), the fitted threshold
-    law per intact fraction, and the relaxed / affine ratio."""
-    fig = Figure(figsize=(7.0, 3.0), layout="constrained")
-    ax, ax2 = fig.subplots(1, 2)
+    law per intact fraction, the relaxed / affine ratio, and the P speed (relaxed and affine)."""
+    fig = Figure(figsize=(9.5, 3.0), layout="constrained")
+    ax, ax2, ax3 = fig.subplots(1, 3)
     fracs = sorted({r["intact_fraction"] for r in rows}, reverse=True)
     for kd, f in enumerate(fracs):
         sub = [r for r in rows if r["intact_fraction"] == f]
@@ -218,8 +218,12 @@ def effective_medium(rows, fit_rows, modulus):
         ax2.plot(z, [r["ratio_C22"] for r in sub], "o", color=f"C{kd}", ms=2.5, label=f"C22, intact {f:g}")
         ax2.plot(z, [r["ratio_G"] for r in sub], "s", mfc="none", color=f"C{kd}", ms=2.5,
                  label=f"G, intact {f:g}")
+        ax3.plot(z, [r["c_P"] for r in sub], "o", color=f"C{kd}", ms=2.5, label=f"relaxed, intact {f:g}")
+        ax3.plot(z, [r["c_P_affine"] for r in sub], "^", mfc="none", color=f"C{kd}", ms=2.5,
+                 label=f"affine, intact {f:g}")
     for a_, ttl, yl in ((ax, "moduli against coordination (lines: M/E = s (z - z_c))", "modulus / E"),
-                        (ax2, "non-affinity: relaxed / affine", "relaxed / affine")):
+                        (ax2, "non-affinity: relaxed / affine", "relaxed / affine"),
+                        (ax3, "P speed sqrt(C22 / rho_cell)", "c_P (m/s)")):
         a_.axvline(2.0, color="k", ls=":", lw=0.6)
         a_.axvline(4.0, color="k", ls="--", lw=0.6)
         a_.set_title(ttl, fontsize=8)
@@ -231,4 +235,6 @@ def effective_medium(rows, fit_rows, modulus):
     ax2.set_ylim(0, 1)
     ax.legend(fontsize=4.5, frameon=False, ncol=2)
     ax2.legend(fontsize=4.5, frameon=False, ncol=2)
+    ax3.set_ylim(bottom=0)
+    ax3.legend(fontsize=4.5, frameon=False, ncol=2)
     return fig

@@ -120,3 +120,13 @@ def test_markdown_says_so_when_no_network_wraps(deposit):
                         {"seeds": [3], "figure": 11, "modulus": E, "poisson": NU, "alpha": 0.5,
                          "density": 2400.0, "route": "r"})
     assert "No relaxed C22" in text and "grows by" not in text
+
+
+def test_effective_medium_figure_draws_moduli_ratio_and_speed(deposit):
+    from study.figures import effective_medium
+    rows = emt.cases({3: deposit, 4: deposit}, 0.5, 2400.0, E, NU, R, cutoffs_r=(0.25, 0.5, 0.75),
+                     intact=(1.0,), log=lambda m: None)
+    fig = effective_medium(rows, emt.fits(rows, E), E)
+    assert len(fig.axes) == 3
+    speeds = [l for l in fig.axes[2].get_lines() if l.get_label().startswith("relaxed")]
+    np.testing.assert_allclose(sorted(speeds[0].get_ydata()), sorted(r["c_P"] for r in rows))

@@ -58,13 +58,13 @@ def test_sweep_rows_default_to_the_headline_estimator_with_modal_beside():
     the modal band mean beside the headline."""
     import xarray as xr
     from study import tables
-    est = ["modal", "resonance"]
+    est = ["line_modes", "modal", "resonance"]
     cut = [2.5e-4, 5e-4]
-    speed = np.array([[[1000.0, 1010.0], [1500.0, 1490.0]],       # cutoff x seed x estimator
-                      [[1300.0, 1320.0], [1800.0, 1820.0]]]).transpose(0, 2, 1)
+    speed = np.array([[[1000.0, 1010.0], [1500.0, 1490.0], [1100.0, 1120.0]],    # cutoff x estimator x seed
+                      [[1300.0, 1320.0], [1800.0, 1820.0], [1400.0, 1390.0]]])
     shape = (2, 2)
     var = lambda x: (("cutoff_gap", "seed"), np.asarray(x, float), {"units": "1", "long_name": "x"})
-    ds = xr.Dataset({"wave_speed": (("cutoff_gap", "estimator", "seed"), speed.transpose(0, 1, 2)),
+    ds = xr.Dataset({"wave_speed": (("cutoff_gap", "estimator", "seed"), speed),
                      "valid": var(np.ones(shape)), "bond_modulus": var(np.full(shape, 1e10)),
                      "density": var(np.full(shape, 2400.0)), "eq3_speed_bond": var(np.full(shape, 2000.0)),
                      "bond_count": var(np.full(shape, 400.0)), "coordination": var(np.full(shape, 3.0)),
@@ -77,11 +77,12 @@ def test_sweep_rows_default_to_the_headline_estimator_with_modal_beside():
     assert rows[0]["estimator"] == head
     j = est.index(head)
     assert rows[0]["c_mean_m_s"] == float(np.mean(speed[0, j]))
-    assert rows[0]["c_modal_m_s"] == float(np.mean(speed[0, 0]))
+    assert head == "line_modes"                   # the sweep schema's default: the headline
+    assert rows[0]["c_modal_m_s"] == float(np.mean(speed[0, 1]))
     ds.attrs["headline_estimator"] = "resonance"
     rows = tables.sweep_rows(ds)
-    assert rows[1]["estimator"] == "resonance" and rows[1]["c_mean_m_s"] == float(np.mean(speed[1, 1]))
-    assert rows[1]["c_modal_m_s"] == float(np.mean(speed[1, 0]))
+    assert rows[1]["estimator"] == "resonance" and rows[1]["c_mean_m_s"] == float(np.mean(speed[1, 2]))
+    assert rows[1]["c_modal_m_s"] == float(np.mean(speed[1, 1]))
     md = tables.sweep_markdown(rows, ["cutoff_gap"])
     assert "c modal band mean (m/s)" in md[0] and md[0]["estimator"] == "resonance"
     assert set(tables.sweep_frame(ds)["estimator"]) == {"resonance"}

@@ -39,7 +39,7 @@ def test_defaults_come_from_the_schema(tmp_path):
     s = sweeps.load(_write(tmp_path, fem=None, validity=None, batch=None))
     assert s["fem"] == {"enabled": True, "mesh_size": 1e-3}
     assert s["validity"]["min_rigid_fraction"] == 0.9
-    assert s["batch"] == 10 and s["estimator"] == "modal"
+    assert s["batch"] == 10 and s["estimator"] == "line_modes"    # the headline (docs/wavespeed.md)
 
 
 def test_misspelled_path_is_named_with_the_allowed_ones(tmp_path):

@@ -79,6 +79,10 @@ def test_tables_are_for_people(tiny):
     csv = (tiny / "tiny_sweep" / "speed_vs_coordination.csv").read_text().splitlines()
     assert csv[0].startswith("cutoff_gap,intact_fraction,modulus,n_seeds,n_valid")
     assert len(csv) == 1 + 4
+    # the headline estimator (the sweep schema's default, line_modes), the modal band mean beside
+    head = csv[0].split(",")
+    assert "c_modal_m_s" in head and {r.split(",")[head.index("estimator")] for r in csv[1:]} == {"line_modes"}
+    assert "c modal band mean (m/s)" in md
 
 
 def test_readme_sweep_snippet_runs_on_the_tiny_sweep(tiny, monkeypatch):

@@ -13,5 +13,5 @@ seeds: [0, 1, 2, 3, 4]
 alpha_rho: {source: fixed, alpha: 0.98, density: 27400.0}          # the paper calibration (docs/calibration.md)
 fem: {enabled: true, mesh_size: 1.0e-3}                            # coarse on purpose (study/point.py)
 validity: {min_rigid_fraction: 0.9}
-estimator: modal
+estimator: line_modes             # the headline (docs/wavespeed.md); the modal band mean beside it
 batch: 10

@@ -96,9 +96,13 @@ properties:
     default: true
     description: run the DEM in time (every estimator); false keeps only the modal speed and the moduli
   estimator:
-    enum: [modal, resonance, cycle_count, tof_threshold, tof_xcorr]
-    default: modal
-    description: the headline estimator of the tables and figures (every estimator is in sweep.nc)
+    enum: [line_modes, modal, line, resonance, cycle_count, tof_threshold, tof_xcorr]
+    default: line_modes
+    description: >-
+      the headline estimator of the tables and figures (every estimator is in sweep.nc; the modal
+      band mean is kept beside the headline in the tables): line_modes, the dominant line of the
+      free-surface velocity from the modes (the headline, docs/wavespeed.md; also without dynamics);
+      line, the same line read off the DEM record
   batch:
     type: integer
     minimum: 1

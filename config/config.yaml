@@ -1,12 +1,16 @@
 # The default study: Trent (1989) reproduced and linked to the continuum.
 # Validated against workflow/schemas/config.schema.yaml. SI units.
 results: results                 # output folder
-seeds: [0, 1, 2, 3, 4]           # assemblies (one random packing per seed)
-estimator: modal                 # resonance 4 L f of the linearised column, used for calibration (docs/calibration.md)
+calibration_seeds: [0, 1, 2, 3, 4, 5, 6, 7, 8, 9]             # alpha and rho are fitted on these
+validation_seeds: [10, 11, 12, 13, 14, 15, 16, 17, 18, 19]     # predictions are checked on these (disjoint)
+seeds: [0, 1, 2, 10, 11, 12]     # seeds with full DEM dynamics runs (histories, figures, FEM twin); from the two lists above
+estimator: modal                 # headline estimator of the calibration and the tables (docs/calibration.md)
 figures: [4, 6, 8, 10, 11, 12]   # paper experiments to run (config/paper/figNN.yaml)
-calibrations: [two_parameter, one_parameter]
+calibrations: [admissible, one_parameter, two_parameter]   # the first is the headline route
 calibration:
   alpha_bounds: [0.02, 1.0]      # search interval for the bond half-width
+  bootstrap: 2000                # resamples of the seeds for the 95 % intervals
+  bootstrap_seed: 0              # RNG seed of the bootstrap
 paper_configs: config/paper      # where figNN.yaml live
 snapshot_seed: 0                 # the seed drawn in the figures
 paper_sweeps:                    # the paper study's sweeps: sensitivity to unstated choices, alpha scan
@@ -14,6 +18,7 @@ paper_sweeps:                    # the paper study's sweeps: sensitivity to unst
   - config/sweeps/sensitivity_regions.yaml
   - config/sweeps/sensitivity_damping04.yaml
   - config/sweeps/sensitivity_damping06.yaml
+  - config/sweeps/sensitivity_contacts.yaml
   - config/sweeps/alpha_scan_fig08.yaml
   - config/sweeps/alpha_scan_fig11.yaml
   - config/sweeps/alpha_scan_fig12.yaml

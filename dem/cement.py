@@ -89,3 +89,16 @@ def alpha_max(i, j, d, radius) -> float:
         lo = np.where(fits, mid, lo)
         hi = np.where(fits, hi, mid)
     return float(np.min(np.where(ok1, 1.0, lo)))
+
+
+def network_alpha_max(pos, width, i, j, radius) -> float:
+    """:func:`alpha_max` of a built bond network (positions, periodic width; 0: not periodic)."""
+    from .geometry import branch
+    return alpha_max(i, j, branch(np.asarray(pos, float), float(width), np.asarray(i), np.asarray(j)), radius)
+
+
+def network_overlap_fraction(pos, width, i, j, radius, alpha) -> float:
+    """:func:`overlap_fraction` of a built bond network at half-width ``alpha``."""
+    from .geometry import branch
+    d = branch(np.asarray(pos, float), float(width), np.asarray(i), np.asarray(j))
+    return overlap_fraction(i, j, d, radius, alpha)

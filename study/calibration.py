@@ -1,8 +1,18 @@
-"""Identification of the two parameters the paper does not give: bond half-width alpha and
-particle density rho (docs/calibration.md).
+"""Identification of the parameters the paper does not give: bond half-width alpha and particle
+density rho, three routes (docs/calibration.md), fitted on the calibration seeds only.
 
-The DEM is linear in the paper's runs (no fracture, small strains), so c scales exactly as
-sqrt(E / rho): rho is identified from one set of runs by c(rho) = c(rho_ref) sqrt(rho_ref / rho).
+* ``admissible`` (the headline): alpha = the admissibility bound, the smallest alpha_max
+  (dem.cement: no cement shared by neighbouring bonds of a disc) over the calibration
+  assemblies of every bond network of the study (R/4 and R/2). A rule, not a fit. rho is
+  then fitted so that the Fig. 8 mean over the calibration seeds is 1460 m/s: one free parameter.
+* ``one_parameter``: rho = 2400 kg/m^3 (Eq. 3) and alpha fitted to the Fig. 8 mean.
+* ``two_parameter`` (reference, inadmissible): alpha from c(Fig 12)/c(Fig 11) = 1150/1440,
+  then rho from Fig. 8.
+
+Speeds come from the modes of the linearised column (no time integration): the paper's runs
+are linear, so c scales as sqrt(E / rho) for the modal estimator; the ``line`` estimator reads
+the dominant line of the top-band velocity, whose pulse weighting is fixed in seconds, so rho is
+iterated to a fixed point instead of one scaling step.
 """
 from __future__ import annotations
 
@@ -10,90 +20,189 @@ import numpy as np
 from scipy.optimize import brentq
 
 from .cases import case_config
-from .measure import measure
-from .paper import RHO_EQ3, paper_table
+from .paper import CALIBRATIONS, RHO_EQ3, paper_table
+
+ROUTES = CALIBRATIONS
+HEADLINE_ROUTE = ROUTES[0]
+MODE_ESTIMATORS = ("line", "modal")          # computed from the modes, no time integration
 
 
-def _speeds(raw, alpha, rho, seeds, estimator, assemblies):
-    """Seed speeds of one case. ``modal`` needs no time integration (linear model)."""
-    from dem.simulate import build, simulate
+class SeedSplitError(ValueError):
+    """Calibration and validation seeds that are not two disjoint, non-empty lists."""
 
+
+def check_seed_split(calibration_seeds, validation_seeds, run_seeds=None):
+    """The seed lists as (calibration, validation) lists; raises :class:`SeedSplitError` naming
+    the config field when they overlap or when a dynamics seed is in neither."""
+    cal = [int(s) for s in calibration_seeds]
+    val = [int(s) for s in validation_seeds]
+    for name, seeds in (("calibration_seeds", cal), ("validation_seeds", val)):
+        if not seeds:
+            raise SeedSplitError(f"config field {name} = []: at least one seed is needed")
+    both = sorted(set(cal) & set(val))
+    if both:
+        raise SeedSplitError(f"config fields calibration_seeds = {cal} and validation_seeds = {val} share "
+                             f"seeds {both}: calibration and validation must use disjoint seeds")
+    if run_seeds is not None:
+        stray = sorted(set(int(s) for s in run_seeds) - set(cal) - set(val))
+        if stray:
+            raise SeedSplitError(f"config field seeds = {list(run_seeds)}: seeds {stray} are neither "
+                                 f"calibration_seeds {cal} nor validation_seeds {val}")
+    return cal, val
+
+
+def speed_function(estimator: str):
+    """The mode-based speed estimator ``f(model, state) -> dict(speed, ...)`` named ``estimator``."""
     from . import modal
-    out = []
+    if estimator == "modal":
+        return modal.column_speed
+    if estimator == "line":
+        fn = getattr(modal, "line_speed", None)
+        if fn is None:
+            raise ValueError("estimator = 'line': study.modal.line_speed is not available in this "
+                             "version of the code; allowed here: 'modal'")
+        return fn
+    raise ValueError(f"estimator = {estimator!r}: a mode-based estimator is needed, one of {MODE_ESTIMATORS}")
+
+
+def build_case(raw, alpha, rho, seed, assemblies=None):
+    """(model, state) of one figure at (alpha, rho) on a seed's assembly."""
+    from dem.simulate import build
+    cfg = case_config(raw, alpha, rho, seed, (assemblies or {}).get(seed))
+    cfg["output"]["progress"] = False
+    return build(cfg)
+
+
+def seed_speeds(raw, alpha, rho, seeds, estimator, assemblies=None) -> np.ndarray:
+    """Per-seed speed (m/s) of one figure; NaN where the estimator returns none."""
+    fn = speed_function(estimator)
+    return np.array([float(fn(*build_case(raw, alpha, rho, s, assemblies))["speed"]) for s in seeds])
+
+
+def admissibility(raw, seeds, assemblies=None, alpha=None) -> dict:
+    """Per seed: alpha_max of the figure's bond network and (if ``alpha``) its overlap fraction."""
+    from dem import cement
+    out = {}
     for s in seeds:
-        cfg = case_config(raw, alpha, rho, s, assemblies.get(s) if assemblies else None)
-        cfg["output"]["progress"] = False
-        if estimator == "modal":
-            out.append(modal.column_speed(*build(cfg))["speed"])
-        else:
-            out.append(measure(simulate(cfg), (estimator,))[estimator].value)
-    return np.array(out)
+        model, state = build_case(raw, None, None, s, assemblies)
+        b = model.bonds
+        row = {"alpha_max": cement.network_alpha_max(state.pos, model.width, b.i, b.j, model.radius)}
+        if alpha is not None:
+            row["overlap_fraction"] = cement.network_overlap_fraction(state.pos, model.width, b.i, b.j,
+                                                                      model.radius, alpha)
+        out[int(s)] = row
+    return out
+
+
+def fit_density(raw8, alpha, seeds, estimator, assemblies, target, rho0=RHO_EQ3, log=print,
+                tol=1e-4, max_iter=8):
+    """rho such that the Fig. 8 seed mean is ``target``: the update rho <- rho (c / target)^2 is
+    exact for c ~ rho^-1/2 (modal) and a fixed-point iteration for the line estimator (whose
+    dominant line can change with rho: then the best iterate is returned, not matched).
+    Returns (rho, mean speed, iterations, matched)."""
+    rho = float(rho0)
+    best = None
+    for k in range(1, max_iter + 1):
+        c = float(np.nanmean(seed_speeds(raw8, alpha, rho, seeds, estimator, assemblies)))
+        if not np.isfinite(c):
+            raise RuntimeError(f"calibration: every seed's {estimator} speed failed for Fig. 8 at "
+                               f"alpha = {alpha}, rho = {rho}")
+        log(f"    rho = {rho:.1f} kg/m^3: c(Fig 8) = {c:.1f} m/s")
+        if best is None or abs(c / target - 1) < abs(best[1] / target - 1):
+            best = (rho, c)
+        if abs(c / target - 1) <= tol:
+            return rho, c, k, True
+        rho *= (c / target) ** 2
+    return best[0], best[1], max_iter, False
 
 
 def _root(fn, lo, hi):
     """brentq on [lo, hi], or the better end when the target is not bracketed."""
-    f_lo, f_hi = fn(lo), fn(hi)
+    seen = {}
+
+    def f(x):
+        if x not in seen:
+            seen[x] = fn(x)
+        return seen[x]
+    f_lo, f_hi = f(lo), f(hi)
     if f_lo * f_hi > 0:
         return (lo if abs(f_lo) < abs(f_hi) else hi), False
-    return brentq(fn, lo, hi, xtol=1e-3), True
+    return brentq(f, lo, hi, xtol=1e-4), True
 
 
-def calibrate(figs: dict, seeds, estimator="modal", assemblies=None,
-              alpha_bounds=(0.05, 1.0), alpha0=0.9, log=print) -> dict:
-    """Both calibrations of the paper's missing parameters; ``figs`` = {8, 11, 12: raw config}.
-
-    two_parameter: alpha from c(Fig 12)/c(Fig 11) = 1150/1440, then rho so that Fig 8
-    averages 1460 m/s. The ratio does not depend on rho for a linear model, but the
-    pulse length and record are fixed in seconds, so the ratio is evaluated at a density
-    that already gives paper-like speeds (one Fig 8 pass at ``alpha0``).
-    one_parameter: rho = 2400 kg/m^3 and alpha so that Fig 8 averages 1460 m/s.
-    Seed averages skip estimates that failed (NaN); c ~ rho^-1/2 exactly, so each rho
-    step is one evaluation. The alpha scan of both targets is a sweep of its own
-    (config/sweeps/alpha_scan_fig*.yaml).
-    """
+def calibrate(figs: dict, seeds, estimator="modal", assemblies=None, routes=ROUTES,
+              alpha_bounds=(0.02, 1.0), log=print) -> dict:
+    """The routes' (alpha, rho) from the calibration ``seeds``; ``figs`` = {8, 11, 12: raw config}."""
     table = paper_table()
-    target_ratio = table[12]["paper_m_s"] / table[11]["paper_m_s"]
     target8 = table[8]["paper_m_s"]
-    history = []
-
-    def mean_speed(fig, alpha, rho):
-        c = _speeds(figs[fig], alpha, rho, seeds, estimator, assemblies)
-        if not np.isfinite(c).any():
-            raise RuntimeError(f"calibration: every seed's {estimator} estimate failed for "
-                               f"Fig. {fig} at alpha = {alpha}, rho = {rho}")
-        return float(np.nanmean(c)), c
-
-    c8, _ = mean_speed(8, alpha0, RHO_EQ3)
-    rho_ref = RHO_EQ3 * (c8 / target8) ** 2
-    history.append({"what": "fig8_speed", "alpha": alpha0, "density": RHO_EQ3, "value": c8})
-    log(f"  alpha0 = {alpha0}: c(Fig 8, rho = 2400) = {c8:.1f} m/s -> reference rho {rho_ref:.0f}")
-
-    def ratio(alpha):
-        _, c11 = mean_speed(11, alpha, rho_ref)
-        _, c12 = mean_speed(12, alpha, rho_ref)
-        r = float(np.nanmean(c12 / c11))
-        history.append({"what": "ratio_12_11", "alpha": alpha, "density": rho_ref, "value": r})
-        log(f"  alpha = {alpha:.4f}: c12/c11 = {r:.4f} (target {target_ratio:.4f})")
-        return r - target_ratio
-
-    def speed8(alpha):
-        c, _ = mean_speed(8, alpha, RHO_EQ3)
-        history.append({"what": "fig8_speed", "alpha": alpha, "density": RHO_EQ3, "value": c})
-        log(f"  alpha = {alpha:.4f}: c(Fig 8, rho = 2400) = {c:.1f} m/s (target {target8:.0f})")
-        return c - target8
-
+    target_ratio = table[12]["paper_m_s"] / table[11]["paper_m_s"]
+    seeds = [int(s) for s in seeds]
+    out = {"estimator": estimator, "calibration_seeds": seeds, "targets": {
+        "fig8_m_s": target8, "ratio_12_11": target_ratio}}
     lo, hi = alpha_bounds
-    alpha2, matched2 = _root(ratio, lo, hi)
-    c8b, _ = mean_speed(8, alpha2, rho_ref)
-    rho2 = rho_ref * (c8b / target8) ** 2
-    log(f"  two_parameter: alpha = {alpha2:.4f}, rho = {rho2:.0f} kg/m^3")
-    alpha1, matched1 = _root(speed8, lo, hi)
-    log(f"  one_parameter: alpha = {alpha1:.4f}, rho = 2400 kg/m^3")
-    return {
-        "estimator": estimator, "seeds": [int(s) for s in seeds],
-        "two_parameter": {"alpha": float(alpha2), "density": float(rho2),
-                          "ratio_target": target_ratio, "matched": matched2,
-                          "reference_density": float(rho_ref)},
-        "one_parameter": {"alpha": float(alpha1), "density": RHO_EQ3, "matched": matched1},
-        "history": history,
-    }
+
+    adm = {f"fig{f:02d}": admissibility(figs[f], seeds, assemblies) for f in (8, 11)}
+    per_seed = {net: {s: r["alpha_max"] for s, r in v.items()} for net, v in adm.items()}
+    bound = min(min(v.values()) for v in per_seed.values())
+    out["admissibility"] = {
+        "alpha_bound": bound,
+        "rule": "smallest alpha_max over the calibration seeds' R/4 (Fig. 8) and R/2 (Fig. 11) networks",
+        "alpha_max": {"R/4 (fig08)": per_seed["fig08"], "R/2 (fig11)": per_seed["fig11"]},
+        "spread": {net: {"min": min(v.values()), "max": max(v.values()),
+                         "mean": float(np.mean(list(v.values())))} for net, v in
+                   (("R/4 (fig08)", per_seed["fig08"]), ("R/2 (fig11)", per_seed["fig11"]))}}
+    log(f"  admissibility bound alpha = {bound:.4f}")
+
+    def overlap(alpha):
+        return {net: float(np.mean([r["overlap_fraction"] for r in
+                                    admissibility(figs[f], seeds, assemblies, alpha).values()]))
+                for net, f in (("R/4 (fig08)", 8), ("R/2 (fig11)", 11))}
+
+    if "admissible" in routes:
+        log("  admissible: rho from Fig. 8")
+        rho, c8, it, ok = fit_density(figs[8], bound, seeds, estimator, assemblies, target8, log=log)
+        out["admissible"] = {"alpha": bound, "density": rho, "fitted": ["density"], "matched": ok,
+                             "fig8_mean_m_s": c8, "iterations": it, "admissible": True,
+                             "overlap_fraction": overlap(bound)}
+
+        # the cycle-convention readings (study.cycle_convention): a "complete cycle" of 2L/c
+        # means our 4 L f is the paper's speed; one of 4L/c means it is twice the paper's
+        rho_b, c_b, _, ok_b = fit_density(figs[8], bound, seeds, estimator, assemblies, 2 * target8,
+                                          rho / 4, log=log)
+        out["cycle_readings"] = {
+            "2L/c": {"alpha": bound, "density": rho, "speed_4Lf_m_s": c8, "matched": ok},
+            "4L/c": {"alpha": bound, "density": rho_b, "speed_4Lf_m_s": c_b, "matched": ok_b}}
+
+    if "one_parameter" in routes:
+        def speed8(alpha):
+            c = float(np.nanmean(seed_speeds(figs[8], alpha, RHO_EQ3, seeds, estimator, assemblies)))
+            log(f"  one_parameter: alpha = {alpha:.4f}: c(Fig 8, rho = 2400) = {c:.1f} m/s")
+            return c - target8
+        a1, ok1 = _root(speed8, lo, hi)
+        out["one_parameter"] = {"alpha": float(a1), "density": RHO_EQ3, "fitted": ["alpha"], "matched": ok1,
+                                "fig8_mean_m_s": float(np.nanmean(seed_speeds(figs[8], a1, RHO_EQ3, seeds,
+                                                                              estimator, assemblies))),
+                                "admissible": bool(a1 <= bound), "overlap_fraction": overlap(a1)}
+
+    if "two_parameter" in routes:
+        # the ratio is independent of rho for the modal estimator; evaluate it at a density that
+        # gives paper-like speeds (the line estimator's pulse weighting is fixed in seconds)
+        rho_ref = out.get("admissible", {}).get("density") or fit_density(
+            figs[8], 0.9, seeds, estimator, assemblies, target8, log=log)[0]
+
+        def ratio(alpha):
+            c11 = seed_speeds(figs[11], alpha, rho_ref, seeds, estimator, assemblies)
+            c12 = seed_speeds(figs[12], alpha, rho_ref, seeds, estimator, assemblies)
+            r = float(np.nanmean(c12 / c11))
+            log(f"  two_parameter: alpha = {alpha:.4f}: c12/c11 = {r:.4f} (target {target_ratio:.4f})")
+            return r - target_ratio
+        a2, ok2 = _root(ratio, lo, hi)
+        log("  two_parameter: rho from Fig. 8")
+        rho2, c8, it, okr = fit_density(figs[8], a2, seeds, estimator, assemblies, target8, rho_ref, log=log)
+        out["two_parameter"] = {"alpha": float(a2), "density": rho2, "fitted": ["alpha", "density"],
+                                "matched": bool(ok2 and okr), "fig8_mean_m_s": c8,
+                                "ratio_12_11": float(np.nanmean(
+                                    seed_speeds(figs[12], a2, rho_ref, seeds, estimator, assemblies)
+                                    / seed_speeds(figs[11], a2, rho_ref, seeds, estimator, assemblies))),
+                                "admissible": bool(a2 <= bound), "overlap_fraction": overlap(a2)}
+    return out

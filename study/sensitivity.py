@@ -4,7 +4,7 @@ their sweeps (config/sweeps/sensitivity_*.yaml, alpha_scan_fig*.yaml; one job pe
 Rows are (choice, value, unit, quantity, mean, std, n, quantity_unit): pulse length (Fig. 8,
 the resonance, cycle-count and threshold time-of-flight speeds), probe band thickness (Fig. 8,
 time of flight), damping ratio (Figs. 4 and 6: share of the input work dissipated by t_end),
-each over the seeds.
+contacts off/on (Fig. 8, the signal estimators), each over the seeds.
 """
 from __future__ import annotations
 
@@ -22,6 +22,9 @@ SENSITIVITY = {
                               [("dissipated_fraction", "dissipated_fraction", None, "1")]),
     "sensitivity_damping06": ("damping_ratio_fig06", "ratio", "1",
                               [("dissipated_fraction", "dissipated_fraction", None, "1")]),
+    "sensitivity_contacts": ("contacts_fig08", "enabled", "1 = on",
+                             [(f"c_{e}", "wave_speed", e, "m/s")
+                              for e in ("resonance", "cycle_count", "tof_threshold", "tof_xcorr")]),
 }
 
 
@@ -33,9 +36,11 @@ def _stats(vals):
 
 
 def rows(datasets: dict) -> list:
-    """Sensitivity rows from {sweep name: sweep Dataset}."""
+    """Sensitivity rows from {sweep name: sweep Dataset} (the sweeps given)."""
     out = []
     for name, (choice, dim, unit, quantities) in SENSITIVITY.items():
+        if name not in datasets:
+            continue
         ds = datasets[name]
         for value in ds[dim].values:
             sub = ds.sel({dim: value})
@@ -48,7 +53,8 @@ def rows(datasets: dict) -> list:
 
 
 def alpha_scan(fig8, fig11, fig12, estimator="modal") -> list:
-    """Seed means of c12/c11 (the two-parameter target) and of c(Fig. 8) at 2400 kg/m3 over alpha."""
+    """Seed means of c12/c11 (the two-parameter target; rho-free) and of c(Fig. 8) at 2400 kg/m3
+    (the one-parameter target) over alpha."""
     out = []
     for a in fig8["alpha"].values:
         c = {k: d["wave_speed"].sel(alpha=a, estimator=estimator).values for k, d in

@@ -9,7 +9,9 @@ import numpy as np
 
 
 def human(v) -> str:
-    """A number as a person writes it: 1460, 27400, 3.49, 0.848, 0.00025; NaN -> ''."""
+    """A number as a person writes it: 1460, 27400, 3.49, 0.848, 0.00025; NaN -> ''.
+    Three significant digits below 100; values that are zero to within rounding noise
+    (|v| < 1e-12, e.g. a relative error of -2e-14) print as 0."""
     if isinstance(v, (bool, np.bool_)):
         return "yes" if v else "no"
     if isinstance(v, (int, np.integer)):
@@ -19,18 +21,29 @@ def human(v) -> str:
     if not math.isfinite(v):
         return ""
     a = abs(v)
+    if a < 1e-12:
+        return "0"
     if a >= 100:
         return f"{v:.0f}"
     if a < 1e-4:
-        return f"{v:.3g}" if a else "0"
+        return f"{v:.3g}"
     digits = max(0, 2 - int(math.floor(math.log10(a))))        # three significant digits
     text = f"{v:.{digits}f}"
     return text.rstrip("0").rstrip(".") if "." in text else text
 
 
+def percent(v) -> str:
+    """A relative quantity as a signed percentage with one decimal: -0.0081 -> '-0.8 %'."""
+    if not isinstance(v, (float, np.floating, int, np.integer)) or not math.isfinite(v):
+        return ""
+    p = round(100 * float(v), 1)
+    return "0.0 %" if p == 0 else f"{p:+.1f} %"
+
+
 def write_rows(rows, csv_path, md_path=None, columns=None, fmt=None):
     """Any list of flat dicts as CSV and (unless ``md_path`` is None) Markdown, atomically.
-    CSV keeps 6 significant digits; Markdown uses ``fmt`` (default :func:`human`)."""
+    CSV keeps 6 significant digits; Markdown uses ``fmt`` (default :func:`human`; a dict
+    {column: formatter} sets some columns, the others use :func:`human`)."""
     columns = list(columns or rows[0])
     fmt = fmt or human
     plain = lambda v: ("" if isinstance(v, float) and math.isnan(v) else
@@ -44,48 +57,117 @@ def write_rows(rows, csv_path, md_path=None, columns=None, fmt=None):
     os.replace(tmp, csv_path)
     if md_path is None:
         return
-    lines = ["| " + " | ".join(columns) + " |", "|" + "---|" * len(columns)]
-    lines += ["| " + " | ".join(fmt(r.get(k, math.nan)) for k in columns) + " |" for r in rows]
     tmp = str(md_path) + ".tmp"
     with open(tmp, "w") as fh:
-        fh.write("\n".join(lines) + "\n")
+        fh.write(markdown(rows, columns, fmt))
     os.replace(tmp, md_path)
 
 
-TABLE_COLUMNS = ("figure", "calibration", "estimator", "paper_m_s", "mean_m_s", "std_m_s",
-                 "n_seeds", "rel_error", "bond_count", "coordination", "detached",
-                 "eq3_bond_m_s", "eq3_over_mean", "alpha", "density_kg_m3")
+def markdown(rows, columns=None, fmt=None) -> str:
+    """Flat dicts as a Markdown table; ``fmt`` as in :func:`write_rows`."""
+    columns = list(columns or rows[0])
+    fmt = fmt or human
+    cell = lambda k, v: (fmt[k] if isinstance(fmt, dict) and k in fmt else
+                         human if isinstance(fmt, dict) else fmt)(v)
+    lines = ["| " + " | ".join(columns) + " |", "|" + "---|" * len(columns)]
+    lines += ["| " + " | ".join(cell(k, r.get(k, math.nan)) for k in columns) + " |" for r in rows]
+    return "\n".join(lines) + "\n"
 
 
-def table_rows(ds) -> list:
-    """One row per figure x calibration x estimator, as in wave_speeds.csv."""
+TABLE_COLUMNS = ("figure", "route", "estimator", "role", "paper_m_s", "mean_m_s", "ci_low_m_s",
+                 "ci_high_m_s", "std_m_s", "n_seeds", "rel_error", "alpha", "alpha_ci_low", "alpha_ci_high",
+                 "density_kg_m3", "density_ci_low", "density_ci_high", "bond_count", "coordination",
+                 "detached", "eq3_bond_m_s", "eq3_over_mean")
+TABLE_FORMATS = {"rel_error": percent}
+ROLES = ("calibration", "validation")
+
+
+def mode_rows(cal: dict, speeds: dict, n_boot=2000, seed=0) -> list:
+    """Rows of the mode-based speeds: ``speeds`` = {route: {fig: mode_speeds Dataset}}; every
+    mean with the joint bootstrap interval of its route (study.validation.bootstrap)."""
+    from continuum.elastic import eq3_speed
+
+    from .paper import NU_EQ3, RHO_EQ3, paper_table
+    from .validation import bootstrap, interval
+    table = paper_table()
     rows = []
+    for route, figs in speeds.items():
+        for est in next(iter(figs.values()))["estimator"].values:
+            b = bootstrap(cal, figs, route, str(est), n_boot, seed)
+            a, a_lo, a_hi = interval(b["alpha"])
+            r, r_lo, r_hi = interval(b["density"])
+            fitted = cal[route].get("fitted", [])
+            for f, ds in figs.items():
+                for role in ROLES:
+                    pick = np.asarray(ds["role"].values).astype(str) == role
+                    v = ds["wave_speed"].sel(estimator=est).values[pick]
+                    ok = v[np.isfinite(v)]
+                    m, lo, hi = interval(b["mean"][(f, role)])
+                    paper = table[f]["paper_m_s"]
+                    eq3 = eq3_speed(table[f]["modulus"], NU_EQ3, RHO_EQ3)
+                    rows.append({
+                        "figure": int(f), "route": route, "estimator": str(est), "role": role,
+                        "paper_m_s": paper, "mean_m_s": m, "ci_low_m_s": lo, "ci_high_m_s": hi,
+                        "std_m_s": float(ok.std(ddof=1)) if ok.size > 1 else math.nan,
+                        "n_seeds": int(ok.size), "rel_error": m / paper - 1 if np.isfinite(paper) else math.nan,
+                        "alpha": a, "alpha_ci_low": a_lo if "alpha" in fitted else math.nan,
+                        "alpha_ci_high": a_hi if "alpha" in fitted else math.nan,
+                        "density_kg_m3": r, "density_ci_low": r_lo if "density" in fitted else math.nan,
+                        "density_ci_high": r_hi if "density" in fitted else math.nan,
+                        "bond_count": float(ds["bond_count"].values[pick].mean()),
+                        "coordination": float(ds["coordination"].values[pick].mean()),
+                        "eq3_bond_m_s": eq3, "eq3_over_mean": eq3 / m if m else math.nan})
+    return rows
+
+
+def dynamics_rows(ds, cal: dict, scale_draws, roles: dict, n_boot=2000, seed=0) -> list:
+    """Rows of the signal estimators of the DEM runs (``paper.nc``, one route): per role, the
+    mean over that role's dynamics seeds with a bootstrap interval over those seeds times the
+    route's density draws (``scale_draws`` = c(rho_b) / c(rho_hat), identity draw first)."""
+    from .calibration import MODE_ESTIMATORS
+    from .validation import interval
+    rng = np.random.default_rng(seed)
+    rows = []
+    seeds = [int(s) for s in ds["seed"].values]
+    scale_draws = np.asarray(scale_draws, float)
     for c in ds["calibration"].values:
+        r = cal[str(c)]
         for f in ds["figure"].values:
+            sub = ds.sel(calibration=c, figure=f)
             for e in ds["estimator"].values:
-                v = ds["wave_speed"].sel(calibration=c, figure=f, estimator=e).values
-                ok = v[np.isfinite(v)]
-                sub = ds.sel(calibration=c, figure=f)
-                mean = float(ok.mean()) if ok.size else math.nan
-                paper = float(sub["paper_speed"])
-                eq3 = float(sub["eq3_speed"])
-                rows.append({
-                    "figure": int(f), "calibration": str(c), "estimator": str(e),
-                    "paper_m_s": paper, "mean_m_s": mean,
-                    "std_m_s": float(ok.std(ddof=1)) if ok.size > 1 else math.nan,
-                    "n_seeds": int(ok.size),
-                    "rel_error": mean / paper - 1 if np.isfinite(paper) else math.nan,
-                    "bond_count": float(sub["bond_count"].mean()),
-                    "coordination": float(sub["coordination"].mean()),
-                    "detached": float(sub["detached"].mean()),
-                    "eq3_bond_m_s": eq3, "eq3_over_mean": eq3 / mean if mean else math.nan,
-                    "alpha": float(sub["alpha"].mean()), "density_kg_m3": float(sub["density"].mean())})
+                if str(e) in MODE_ESTIMATORS:      # reported from the modes, on every seed
+                    continue
+                for role in ROLES:
+                    pick = [k for k, s in enumerate(seeds) if roles.get(s) == role]
+                    if not pick:
+                        continue
+                    v = sub["wave_speed"].sel(estimator=e).values[pick]
+                    ok = v[np.isfinite(v)]
+                    if ok.size:
+                        I = rng.integers(0, ok.size, size=(scale_draws.size - 1, ok.size))
+                        draws = np.r_[ok.mean(), ok[I].mean(axis=1)] * scale_draws
+                        m, lo, hi = interval(draws)
+                    else:
+                        m = lo = hi = math.nan
+                    paper = float(sub["paper_speed"])
+                    eq3 = float(sub["eq3_speed"])
+                    rows.append({
+                        "figure": int(f), "route": str(c), "estimator": str(e), "role": role,
+                        "paper_m_s": paper, "mean_m_s": m, "ci_low_m_s": lo, "ci_high_m_s": hi,
+                        "std_m_s": float(ok.std(ddof=1)) if ok.size > 1 else math.nan,
+                        "n_seeds": int(ok.size),
+                        "rel_error": m / paper - 1 if np.isfinite(paper) else math.nan,
+                        "alpha": float(r["alpha"]), "density_kg_m3": float(r["density"]),
+                        "bond_count": float(sub["bond_count"].values[pick].mean()),
+                        "coordination": float(sub["coordination"].values[pick].mean()),
+                        "detached": float(sub["detached"].values[pick].mean()),
+                        "eq3_bond_m_s": eq3, "eq3_over_mean": eq3 / m if m else math.nan})
     return rows
 
 
 def write_table(rows, csv_path, md_path):
     """wave_speeds.csv and its Markdown twin; written to temporary files and renamed."""
-    write_rows(rows, csv_path, md_path, TABLE_COLUMNS)
+    write_rows(rows, csv_path, md_path, TABLE_COLUMNS, TABLE_FORMATS)
 
 
 # --- sweeps ---------------------------------------------------------------------------

@@ -49,3 +49,30 @@ def test_a_disc_with_one_bond_sets_no_limit():
     i, j, d, r = _star([45])
     assert cement.alpha_max(i, j, d, r) == 1.0
     assert math.isnan(cement.overlap_fraction(i, j, d, r, 0.9))
+
+
+def test_network_bound_uses_the_periodic_image_of_each_bond():
+    # a 6-wide periodic lattice: the discs at the seam have neighbours through the boundary;
+    # with raw (non-minimum-image) branch vectors their bond directions would be wrong
+    asm = hex_lattice(6, 4, 1e-3, 1e-4)
+    i, j, _ = find_pairs(asm, 1.5e-4)
+    assert cement.network_alpha_max(asm.pos, asm.width, i, j, asm.radius) == pytest.approx(0.5, rel=1e-9)
+    shifted = asm.pos.copy()
+    shifted[:, 0] = (shifted[:, 0] + 0.37 * asm.width) % asm.width     # move the seam
+    assert cement.network_alpha_max(shifted, asm.width, i, j, asm.radius) == pytest.approx(0.5, rel=1e-9)
+    assert cement.network_overlap_fraction(shifted, asm.width, i, j, asm.radius, 0.49) == 0.0
+    bad = asm.pos[j] - asm.pos[i]                                        # no minimum image
+    assert cement.alpha_max(i, j, bad, asm.radius) < 0.5
+
+
+def test_the_paper_networks_are_admissible_only_below_one_half():
+    """The random paper packing (seed 0): R/2 bonds limit alpha more than R/4 bonds, and the
+    overlap share grows from 0 at the bound to most pairs near alpha = 1 (docs/calibration.md)."""
+    from study import paper
+    from study.calibration import admissibility
+    r4 = admissibility(paper.figure_config(8), [0], alpha=0.98)[0]
+    r2 = admissibility(paper.figure_config(11), [0], alpha=0.98)[0]
+    assert 0.3 < r2["alpha_max"] < r4["alpha_max"] < 0.5
+    assert r4["overlap_fraction"] > 0.5 and r2["overlap_fraction"] > 0.5
+    at_bound = admissibility(paper.figure_config(11), [0], alpha=r2["alpha_max"] * (1 - 1e-9))[0]
+    assert at_bound["overlap_fraction"] == 0.0

@@ -4,13 +4,13 @@ assembly:
   source: random          # dem.assembly.random_assembly: 270 discs, R = 1 mm, 32 mm long
   random: {n: 270, radius: 1.0e-3, length: 32.0e-3}
 material:
-  density: 27400.0        # kg/m^3, two-parameter calibration (make run: results/paper/calibration.json); the workflow sets its own
+  density: 27400.0        # kg/m^3, a placeholder: the workflow sets the calibrated one (results/paper/calibration.json)
 bonds:
-  alpha: 0.98             # bond half-width, two-parameter calibration; the workflow sets its own
+  alpha: 0.42             # bond half-width, a placeholder near the admissibility bound; the workflow sets its own
   poisson: 0.18
   fracture: "off"         # the paper's runs: initial damage only, no growth
 contacts:
-  enabled: true
+  enabled: false          # the paper reports no contacts; effect of the other choice: config/sweeps/sensitivity_contacts.yaml
 drive:
   - name: bottom
     select: {lowest: 20}  # "the lowermost 20 particles"

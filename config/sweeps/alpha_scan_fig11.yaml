@@ -3,9 +3,9 @@
 name: alpha_scan_fig11
 base: ../paper/fig11.yaml
 grid:
-  bonds.alpha: [0.02, 0.16, 0.30, 0.44, 0.58, 0.72, 0.86, 1.0]
+  bonds.alpha: [0.02, 0.16, 0.30, 0.41, 0.44, 0.58, 0.72, 0.86, 1.0]   # 0.41: about the admissibility bound
 seeds: [0, 1, 2, 3, 4]
-alpha_rho: {source: calibration, route: two_parameter}   # alpha is swept, rho calibrated
+alpha_rho: {source: calibration, route: admissible}   # alpha is swept at the headline (admissible) rho
 paper_assemblies: true
 dynamics: false
 moduli: false

@@ -10,7 +10,7 @@ grid:
   bonds.intact_fraction: [1.0, 0.95, 0.8, 0.6]
   bonds.modulus: [1.0e10, 2.0e10]                                  # Pa
 seeds: [0, 1, 2, 3, 4]
-alpha_rho: {source: fixed, alpha: 0.98, density: 27400.0}          # the paper calibration (docs/calibration.md)
+alpha_rho: {source: calibration, route: admissible}                 # the headline calibration (docs/calibration.md)
 fem: {enabled: true, mesh_size: 1.0e-3}                            # coarse on purpose (study/point.py)
 validity: {min_rigid_fraction: 0.9}
 estimator: modal

@@ -5,7 +5,7 @@ base: ../paper/fig06.yaml
 grid:
   damping.ratio: [0.05, 0.1, 0.2]
 seeds: [0, 1, 2, 3, 4]
-alpha_rho: {source: calibration, route: two_parameter}
+alpha_rho: {source: calibration, route: admissible}
 paper_assemblies: true
 modal: false
 moduli: false

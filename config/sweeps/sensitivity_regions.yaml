@@ -5,7 +5,7 @@ base: ../paper/fig08.yaml
 grid:
   output.regions.thickness: [2.0e-3, 4.0e-3, 5.0e-3]             # m, the six probe bands
 seeds: [0, 1, 2, 3, 4]
-alpha_rho: {source: calibration, route: two_parameter}
+alpha_rho: {source: calibration, route: admissible}
 paper_assemblies: true
 modal: false
 moduli: false

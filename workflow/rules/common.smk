@@ -28,7 +28,8 @@ _LAYERS = {
     "fem": (["continuum/*.py", "continuum/schemas/*.json"] + _COMMON, ()),
     "cases": (["study/cases.py", "study/modal.py", "study/paper.py", "config/paper_results.csv"], ()),
     "estimators": (["study/estimators/*.py", "study/measure.py", "study/runschema.py"], ()),
-    "calibration": (["study/calibration.py"], ()),
+    "calibration": (["study/calibration.py", "study/validation.py", "study/cycle_convention.py",
+                     "study/predictions.py", "dem/cement.py"], ()),
     "link": (["study/link.py"], ()),
     "compare": (["study/compare.py"], ()),
     "collect": (["study/collect.py", "study/sweeps.py", "workflow/schemas/sweep.schema.yaml"], ()),
@@ -71,7 +72,7 @@ rule config_used:
 wildcard_constraints:
     fig=r"\d\d",
     seed=r"\d+",
-    cal="two_parameter|one_parameter",
+    cal="admissible|one_parameter|two_parameter",
     sweep=r"[A-Za-z0-9_-]+",
     batch=r"\d+",
 

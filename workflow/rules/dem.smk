@@ -1,24 +1,3 @@
-rule calibrate:
-    """Identify alpha and rho from the paper's own speeds (docs/calibration.md)."""
-    input:
-        assemblies=expand(f"{RES}/assemblies/seed{{seed}}.csv", seed=SEEDS),
-        configs=expand(f"{PAPER_CFG}/fig{{fig}}.yaml", fig=["08", "11", "12"]),
-    output:
-        report(f"{RES}/paper/calibration.json", category=PAPER_CATEGORY, subcategory="Calibration",
-               caption="../report/paper_calibration.rst"),
-    params:
-        # the modal speed (study/modal.py, "cases") needs no time-domain estimator
-        code=code("dem", "cases", "calibration", *(["estimators"] if config["estimator"] != "modal" else [])),
-        seeds=SEEDS,
-        estimator=config["estimator"],
-        bounds=config.get("calibration", {}).get("alpha_bounds", [0.05, 1.0]),
-        folder=PAPER_CFG,
-    log:
-        f"{RES}/logs/calibrate.log",
-    script:
-        "../scripts/calibrate.py"
-
-
 rule dem_run:
     """The DEM runs of one paper figure and calibration, one file per seed (one process for
     all seeds, so the interpreter and compiled kernels load once)."""

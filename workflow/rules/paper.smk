@@ -1,6 +1,26 @@
+# The paper study: calibration on the calibration seeds, mode-based speeds of every route on
+# both seed sets, DEM runs of the headline route, tables with bootstrap intervals, the checks
+# that could have failed (predictions), the cycle convention, figures and the report.
+from study.calibration import HEADLINE_ROUTE, check_seed_split
+
+CAL_SEEDS, VAL_SEEDS = check_seed_split(config["calibration_seeds"], config["validation_seeds"], SEEDS)
+ALL_SEEDS = CAL_SEEDS + VAL_SEEDS
+HEAD = HEADLINE_ROUTE
+if HEAD not in CALS:
+    raise ValueError(f"config field calibrations = {CALS}: must contain the headline route {HEAD!r}")
+MODE_FIGS = [f for f in FIGS if f in ("08", "10", "11", "12")]
+if not {"08", "11", "12"} <= set(MODE_FIGS):
+    raise ValueError(f"config field figures = {config['figures']}: the calibration needs figures 8, 11 and 12")
+BOOT = config.get("calibration", {})
+CYCLE = {"04", "06", "08"} <= set(FIGS)      # the cycle-convention study needs Figs. 4, 6 and 8
+
+
 def paper_outputs():
     out = [f"{RES}/paper/paper.nc", f"{RES}/paper/wave_speeds.csv", f"{RES}/paper/wave_speeds.md",
+           f"{RES}/paper/predictions.csv", f"{RES}/paper/predictions.md",
            f"{RES}/paper/figures/fig02_assembly.png"]
+    if CYCLE:
+        out += [f"{RES}/paper/cycle_convention.csv", f"{RES}/paper/cycle_convention.md"]
     out += expand(f"{RES}/paper/figures/fig{{fig}}_histories.png", fig=FIGS)
     if "04" in FIGS:
         out.append(f"{RES}/paper/figures/fig05_snapshots.png")
@@ -15,20 +35,112 @@ def paper_outputs():
     return out
 
 
-SENSITIVITY = {"sensitivity_pulse", "sensitivity_regions", "sensitivity_damping04", "sensitivity_damping06"}
+SENSITIVITY = {"sensitivity_pulse", "sensitivity_regions", "sensitivity_damping04", "sensitivity_damping06",
+               "sensitivity_contacts"}
+
+
+def modes(cals=None, figs=None):
+    """Mode-based speed files, route x figure."""
+    return expand(f"{RES}/paper/modes/{{cal}}/fig{{fig}}.nc", cal=cals or CALS, fig=figs or MODE_FIGS)
+
+
+rule calibrate:
+    """alpha and rho of every route from the calibration seeds (docs/calibration.md)."""
+    input:
+        assemblies=expand(f"{RES}/assemblies/seed{{seed}}.csv", seed=CAL_SEEDS),
+        configs=expand(f"{PAPER_CFG}/fig{{fig}}.yaml", fig=["08", "11", "12"]),
+    output:
+        report(f"{RES}/paper/calibration.json", category=PAPER_CATEGORY, subcategory="Calibration",
+               caption="../report/paper_calibration.rst"),
+    params:
+        code=code("dem", "cases", "calibration"),
+        seeds=CAL_SEEDS,
+        routes=CALS,
+        estimator=config["estimator"],
+        bounds=config.get("calibration", {}).get("alpha_bounds", [0.02, 1.0]),
+        folder=PAPER_CFG,
+    log:
+        f"{RES}/logs/calibrate.log",
+    script:
+        "../scripts/calibrate.py"
+
+
+rule mode_speeds:
+    """Mode-based speeds (no time integration) of one route and figure on every calibration and
+    validation seed, with dc/dalpha and the cement admissibility."""
+    input:
+        cal=f"{RES}/paper/calibration.json",
+        assemblies=expand(f"{RES}/assemblies/seed{{seed}}.csv", seed=ALL_SEEDS),
+        config=f"{PAPER_CFG}/fig{{fig}}.yaml",
+    output:
+        f"{RES}/paper/modes/{{cal}}/fig{{fig}}.nc",
+    params:
+        code=code("dem", "cases", "calibration"),
+        cal_seeds=CAL_SEEDS,
+        val_seeds=VAL_SEEDS,
+        estimator=config["estimator"],
+    log:
+        f"{RES}/logs/modes/{{cal}}_fig{{fig}}.log",
+    script:
+        "../scripts/mode_speeds.py"
+
+
+rule predictions:
+    """The checks that could have failed, each with its interval, target and outcome."""
+    input:
+        cal=f"{RES}/paper/calibration.json",
+        modes=modes(cals=[HEAD]),
+        runs=runs(cal=HEAD, figs=[f for f in ("04", "06", "08") if f in FIGS]),
+        cycle=[f"{RES}/paper/cycle_convention.csv"] if CYCLE else [],
+    output:
+        csv=report(f"{RES}/paper/predictions.csv", category=PAPER_CATEGORY, subcategory="Tables",
+                   caption="../report/paper_predictions.rst"),
+        md=f"{RES}/paper/predictions.md",
+    params:
+        code=code("calibration", "tables"),
+        figs=MODE_FIGS,
+        run_figs=[f for f in ("04", "06", "08") if f in FIGS],
+        seeds=SEEDS,
+        cal_seeds=CAL_SEEDS,
+        estimator=config["estimator"],
+        n_boot=BOOT.get("bootstrap", 2000),
+        boot_seed=BOOT.get("bootstrap_seed", 0),
+    log:
+        f"{RES}/logs/predictions.log",
+    script:
+        "../scripts/predictions.py"
+
+
+rule cycle_convention:
+    """Which cycle convention (2L/c or 4L/c per cycle) fits the paper's absolute times."""
+    input:
+        cal=f"{RES}/paper/calibration.json",
+        assemblies=expand(f"{RES}/assemblies/seed{{seed}}.csv", seed=SEEDS),
+    output:
+        csv=report(f"{RES}/paper/cycle_convention.csv", category=PAPER_CATEGORY, subcategory="Calibration",
+                   caption="../report/paper_cycle_convention.rst"),
+        md=f"{RES}/paper/cycle_convention.md",
+    params:
+        code=code("dem", "cases", "calibration"),
+        seeds=SEEDS,
+        folder=PAPER_CFG,
+    log:
+        f"{RES}/logs/cycle_convention.log",
+    script:
+        "../scripts/cycle_convention.py"
 ALPHA_SCAN = {"alpha_scan_fig08", "alpha_scan_fig11", "alpha_scan_fig12"}
 
 
 rule collect:
     """Every run's speeds and topology in one Dataset: calibration x figure x seed x estimator."""
     input:
-        speeds=speeds(),
+        speeds=speeds(cals=[HEAD]),
         cal=f"{RES}/paper/calibration.json",
     output:
         f"{RES}/paper/paper.nc",
     params:
         code=code("collect", "cases"),
-        cals=CALS,
+        cals=[HEAD],
         figs=FIGS,
         seeds=SEEDS,
     log:
@@ -38,15 +150,25 @@ rule collect:
 
 
 rule table:
-    """wave_speeds.csv and its Markdown twin, made from paper.nc."""
+    """wave_speeds.csv and its Markdown twin: the mode-based speeds of every route and the
+    signal estimators of the headline runs, per role, with bootstrap 95 % intervals."""
     input:
-        f"{RES}/paper/paper.nc",
+        paper=f"{RES}/paper/paper.nc",
+        cal=f"{RES}/paper/calibration.json",
+        modes=modes(),
     output:
         csv=report(f"{RES}/paper/wave_speeds.csv", category=PAPER_CATEGORY, subcategory="Tables",
                    caption="../report/paper_wave_speeds.rst"),
         md=f"{RES}/paper/wave_speeds.md",
     params:
-        code=code("tables"),
+        code=code("tables", "calibration"),
+        cals=CALS,
+        figs=MODE_FIGS,
+        cal_seeds=CAL_SEEDS,
+        val_seeds=VAL_SEEDS,
+        estimator=config["estimator"],
+        n_boot=BOOT.get("bootstrap", 2000),
+        boot_seed=BOOT.get("bootstrap_seed", 0),
     log:
         f"{RES}/logs/table.log",
     script:
@@ -56,7 +178,7 @@ rule table:
 rule history_figure:
     """Six-region velocity histories in the style of Figs. 4, 6, 8, 10, 11, 12."""
     input:
-        f"{RES}/runs/two_parameter/fig{{fig}}/seed{SNAP_SEED}.nc",
+        f"{RES}/runs/{HEAD}/fig{{fig}}/seed{SNAP_SEED}.nc",
     output:
         report(f"{RES}/paper/figures/fig{{fig}}_histories.png", category=PAPER_CATEGORY,
                subcategory="Figures", caption="../report/paper_histories.rst"),
@@ -71,7 +193,7 @@ rule history_figure:
 rule snapshot_figure:
     """Figs. 5a-f and 7a-f: vertical velocity of every particle at six times (+ VTU series)."""
     input:
-        lambda w: f"{RES}/runs/two_parameter/fig{'04' if w.num == '05' else '06'}/seed{SNAP_SEED}.nc",
+        lambda w: f"{RES}/runs/{HEAD}/fig{'04' if w.num == '05' else '06'}/seed{SNAP_SEED}.nc",
     output:
         report(f"{RES}/paper/figures/fig{{num}}_snapshots.png", category=PAPER_CATEGORY,
                subcategory="Figures", caption="../report/paper_snapshots.rst"),
@@ -88,7 +210,7 @@ rule snapshot_figure:
 rule energy_figure:
     """Fig. 9: energy terms of the undamped 20 GPa run, with the boundary work."""
     input:
-        f"{RES}/runs/two_parameter/fig08/seed{SNAP_SEED}.nc",
+        f"{RES}/runs/{HEAD}/fig08/seed{SNAP_SEED}.nc",
     output:
         report(f"{RES}/paper/figures/fig09_energy.png", category=PAPER_CATEGORY,
                subcategory="Figures", caption="../report/paper_energy.rst"),
@@ -107,6 +229,8 @@ rule report:
         continuum_outputs(),
         cal=f"{RES}/paper/calibration.json",
         table=f"{RES}/paper/wave_speeds.md",
+        predictions=f"{RES}/paper/predictions.md",
+        cycle=[f"{RES}/paper/cycle_convention.md"] if CYCLE else [],
         topology=f"{RES}/paper/topology.json",
     output:
         f"{RES}/report.md",

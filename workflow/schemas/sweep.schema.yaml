@@ -55,7 +55,7 @@ properties:
         required: [source, route]
         properties:
           source: {const: calibration}
-          route: {enum: [two_parameter, one_parameter]}
+          route: {enum: [admissible, one_parameter, two_parameter]}
   fem:
     type: object
     additionalProperties: false

@@ -3,8 +3,8 @@ import json
 import sys
 from pathlib import Path
 
-from study.paper import CALIBRATIONS, targets, targets_markdown
 from common.io import read_netcdf
+from study.calibration import HEADLINE_ROUTE, ROUTES
 
 sys.stdout = sys.stderr = open(snakemake.log[0], "w")
 res = Path(snakemake.output[0]).parent
@@ -12,27 +12,32 @@ cal = json.load(open(snakemake.input.cal))
 topo = json.load(open(snakemake.input.topology))
 paper = read_netcdf(res / "paper" / "paper.nc")
 est = cal["estimator"]
+adm = cal["admissibility"]
+fmt_ov = lambda r: ", ".join(f"{k} {100 * v:.0f} %" for k, v in r.get("overlap_fraction", {}).items())
 parts = [
     "# bondwave study report",
-    f"Code version: `{paper.attrs.get('code_version', 'unknown')}`. Seeds: {cal['seeds']}. "
-    f"Calibration estimator: `{est}` (docs/calibration.md).",
+    f"Code version: `{paper.attrs.get('code_version', 'unknown')}`. Calibration seeds: "
+    f"{cal['calibration_seeds']}. Estimator: `{est}` (docs/calibration.md). Headline route: "
+    f"`{HEADLINE_ROUTE}`.",
     "## Calibration of the parameters the paper does not give",
-    "\n".join(["| route | alpha | density (kg/m^3) | target matched inside the bounds |",
-               "|---|---|---|---|"]
-              + [f"| {r} | {cal[r]['alpha']:.4f} | {cal[r]['density']:.0f} | {cal[r]['matched']} |"
-                 for r in CALIBRATIONS if r in cal]),
-    "The Eq. 3 density of the paper is 2400 kg/m^3; see docs/calibration.md for the discussion.",
-    "Sensitivity to alpha (seed means): the 12/11 ratio is the two-parameter target "
-    f"({cal['two_parameter']['ratio_target']:.4f}), the Fig. 8 speed at 2400 kg/m^3 the one-parameter one.",
+    f"Admissibility bound (smallest alpha_max over the calibration seeds' networks): "
+    f"alpha = {adm['alpha_bound']:.4f}; per network: "
+    + "; ".join(f"{k} {v['min']:.3f}-{v['max']:.3f}" for k, v in adm["spread"].items()) + ".",
+    "\n".join(["| route | alpha | density (kg/m^3) | fitted | target matched | admissible | cement overlap |",
+               "|---|---|---|---|---|---|---|"]
+              + [f"| {r} | {cal[r]['alpha']:.4f} | {cal[r]['density']:.0f} | {', '.join(cal[r]['fitted'])} | "
+                 f"{cal[r]['matched']} | {cal[r]['admissible']} | {fmt_ov(cal[r])} |" for r in ROUTES if r in cal]),
+    "## Predictions: the checks that could have failed",
+    Path(snakemake.input.predictions).read_text(),
+    *([Path(snakemake.input.cycle[0]).read_text()] if snakemake.input.cycle else []),
+    "## Sensitivity to alpha (seed means)",
     *([(res / "paper" / "alpha_scan.md").read_text()] if (res / "paper" / "alpha_scan.md").exists() else
       ["(no alpha scan: its sweeps are not in paper_sweeps)"]),
-    *[part for c in paper["calibration"].values
-      for part in (f"## Targets ({c} calibration)", targets_markdown(targets(paper, est, c)))],
-    "## Wave speeds (mean and spread over seeds)",
+    "## Wave speeds (mean and bootstrap 95 % interval, per seed role)",
     "Eq. 3 speeds use the bond material (nu = 0.18, rho = 2400 kg/m^3): 3008 m/s at 20 GPa, "
     "2.06 times the paper's 1460 m/s.",
     Path(snakemake.input.table).read_text(),
-    *([("## Sensitivity to the unstated choices (two-parameter calibration)"),
+    *([(f"## Sensitivity to the unstated choices ({HEADLINE_ROUTE} calibration)"),
        (res / "paper" / "sensitivity.md").read_text()] if (res / "paper" / "sensitivity.md").exists() else []),
     "## Assembly of the figure seed",
     "\n".join(["| figure | cutoff (m) | bonds | coordination | detached | small clusters |",

@@ -1,9 +1,22 @@
-"""Snakemake: paper.nc -> wave_speeds.csv and wave_speeds.md."""
+"""Snakemake: wave_speeds.csv and wave_speeds.md (mode-based speeds of every route and the
+signal estimators of the headline runs, per seed role, with bootstrap 95 % intervals)."""
+import json
 import sys
 
 from common.io import read_netcdf
-from study.tables import table_rows, write_table
+from study.calibration import HEADLINE_ROUTE
+from study.tables import dynamics_rows, mode_rows, write_table
+from study.validation import bootstrap
 
 sys.stdout = sys.stderr = open(snakemake.log[0], "w")
-rows = table_rows(read_netcdf(snakemake.input[0]))
+p = snakemake.params
+cal = json.load(open(snakemake.input.cal))
+files = iter(snakemake.input.modes)
+speeds = {c: {int(f): read_netcdf(next(files)) for f in p.figs} for c in p.cals}
+rows = mode_rows(cal, speeds, p.n_boot, p.boot_seed)
+scale = bootstrap(cal, speeds[HEADLINE_ROUTE], HEADLINE_ROUTE, p.estimator, p.n_boot, p.boot_seed)["scale"]
+roles = {**{int(s): "calibration" for s in p.cal_seeds}, **{int(s): "validation" for s in p.val_seeds}}
+rows += dynamics_rows(read_netcdf(snakemake.input.paper), cal, scale, roles, p.n_boot, p.boot_seed)
+rows.sort(key=lambda r: (r["route"] != HEADLINE_ROUTE, r["route"], r["figure"], r["estimator"] != p.estimator,
+                         r["estimator"], r["role"]))
 write_table(rows, snakemake.output.csv, snakemake.output.md)

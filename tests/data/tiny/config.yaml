@@ -1,9 +1,11 @@
 # A tiny study for the end-to-end workflow test: 40 discs, one seed, one calibration.
 results: RESULTS              # replaced by the test with a temporary folder
 seeds: [0]
+calibration_seeds: [0]
+validation_seeds: [1]
 estimator: modal
 figures: [8, 11, 12]
-calibrations: [two_parameter]
+calibrations: [admissible]
 calibration: {alpha_bounds: [0.2, 1.0]}
 paper_configs: tests/data/tiny/paper
 snapshot_seed: 0

@@ -1,0 +1,89 @@
+"""The calibration's seed split and its joint bootstrap, on synthetic per-seed speeds whose
+exact answers are known (c ~ rho^-1/2; c linear in alpha)."""
+import math
+
+import numpy as np
+import pytest
+import xarray as xr
+
+from study.calibration import SeedSplitError, check_seed_split
+from study.validation import bootstrap, interval
+
+CAL, VAL = list(range(10)), list(range(10, 20))
+
+
+def test_disjoint_seeds_are_required_and_named():
+    assert check_seed_split(CAL, VAL, [0, 10]) == (CAL, VAL)
+    with pytest.raises(SeedSplitError, match=r"calibration_seeds .* validation_seeds .* share seeds \[3\]"):
+        check_seed_split([1, 2, 3], [3, 4])
+    with pytest.raises(SeedSplitError, match=r"config field seeds .* \[7\] are neither"):
+        check_seed_split([0, 1], [2, 3], [0, 7])
+    with pytest.raises(SeedSplitError, match="validation_seeds = \\[\\]"):
+        check_seed_split([0], [])
+
+
+def _speeds(c_by_fig, dc_by_fig=None):
+    roles = ["calibration"] * len(CAL) + ["validation"] * len(VAL)
+    out = {}
+    for f, c in c_by_fig.items():
+        dc = np.zeros_like(c) if dc_by_fig is None else dc_by_fig[f]
+        out[f] = xr.Dataset({"wave_speed": (("seed", "estimator"), c[:, None]),
+                             "dspeed_dalpha": (("seed", "estimator"), dc[:, None])},
+                            coords={"seed": CAL + VAL, "estimator": ["modal"], "role": ("seed", roles)})
+    return out
+
+
+def test_admissible_route_scales_rho_exactly_and_propagates_it():
+    rng = np.random.default_rng(1)
+    rho0 = 5000.0
+    c8 = 1460.0 * (1 + 0.1 * rng.standard_normal(20))
+    c8 *= 1460.0 / c8[:10].mean()                      # rho0 is the exact fit on the calibration seeds
+    c11 = 1.3 * c8
+    cal = {"admissible": {"alpha": 0.41, "density": rho0, "fitted": ["density"]}}
+    b = bootstrap(cal, _speeds({8: c8, 11: c11, 12: 0.9 * c11}), "admissible", "modal", 500, 0)
+    # identity draw = the point estimate
+    assert b["density"][0] == pytest.approx(rho0, rel=1e-12)
+    assert b["mean"][(8, "calibration")][0] == pytest.approx(1460.0, rel=1e-12)
+    assert b["mean"][(11, "validation")][0] == pytest.approx(c11[10:].mean(), rel=1e-12)
+    # every resample refits rho: its calibration-seed Fig. 8 mean is the target again
+    assert np.allclose(b["mean"][(8, "calibration")], 1460.0, rtol=1e-12)
+    # rho_b = rho0 (mean c8_b / 1460)^2, resample by resample
+    scale = b["scale"]
+    assert np.allclose(b["density"], rho0 / scale ** 2)
+    # the validation prediction carries the density's spread: wider than the seed spread alone
+    _, lo, hi = interval(b["mean"][(11, "validation")])
+    own = c11[10:].std(ddof=1) / math.sqrt(10)
+    assert hi - lo > 2 * 1.96 * own * 0.9
+    # ratios are rho-free
+    assert np.allclose(b["ratio"]["validation"], 0.9)
+
+
+def test_one_parameter_alpha_is_recovered_on_a_linear_model():
+    # c_s(alpha) = k_s (1 + 2 alpha): the Fig. 8 mean is 1460 at alpha* exactly
+    rng = np.random.default_rng(2)
+    k = 800 * (1 + 0.05 * rng.standard_normal(20))
+    a_star = 1460.0 / k[:10].mean() / 2 - 0.5
+    a0 = a_star * 1.02                                 # a slightly wrong point estimate
+    c = k * (1 + 2 * a0)
+    dc = 2 * k
+    cal = {"one_parameter": {"alpha": a0, "density": 2400.0, "fitted": ["alpha"]}}
+    b = bootstrap(cal, _speeds({8: c, 11: c, 12: c}, {8: dc, 11: dc, 12: dc}), "one_parameter", "modal", 200, 0)
+    assert b["alpha"][0] == pytest.approx(a_star, rel=1e-10)   # a Newton step is exact here
+    assert np.all(b["density"] == 2400.0)
+    boot_alpha = 1460.0 / np.array([k[:10][i].mean() for i in
+                                    np.random.default_rng(0).integers(0, 10, (200, 10))]) / 2 - 0.5
+    assert np.allclose(np.sort(b["alpha"][1:]), np.sort(boot_alpha))
+
+
+def test_two_parameter_ratio_is_matched_on_every_resample():
+    # c12/c11 = 1 - 0.2 alpha on every seed: the ratio target 0.7986 gives alpha = 1.007
+    rng = np.random.default_rng(3)
+    c11 = 1400 * (1 + 0.04 * rng.standard_normal(20))
+    a0 = 0.9
+    c12 = c11 * (1 - 0.2 * a0)
+    dc12 = -0.2 * c11
+    cal = {"two_parameter": {"alpha": a0, "density": 27000.0, "fitted": ["alpha", "density"]}}
+    b = bootstrap(cal, _speeds({8: c11, 11: c11, 12: c12}, {8: 0 * c11, 11: 0 * c11, 12: dc12}),
+                  "two_parameter", "modal", 100, 0)
+    assert np.allclose(b["alpha"], (1 - 1150 / 1440) / 0.2)
+    assert np.allclose(b["ratio"]["calibration"], 1150 / 1440)

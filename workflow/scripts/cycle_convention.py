@@ -1,0 +1,21 @@
+"""Snakemake: the cycle-convention decision (study.cycle_convention) as CSV and Markdown."""
+import json
+import os
+import sys
+
+from study import cycle_convention as cc
+from study.tables import markdown, percent, write_rows
+
+sys.stdout = sys.stderr = open(snakemake.log[0], "w")
+p = snakemake.params
+cal = json.load(open(snakemake.input.cal))
+seeds = [int(s) for s in p.seeds]
+rows = cc.study(cal, seeds, p.folder, dict(zip(seeds, snakemake.input.assemblies)),
+                log=lambda m: print(m, flush=True))
+summ = cc.summary(rows)
+write_rows(rows, snakemake.output.csv, None)
+tmp = snakemake.output.md + ".tmp"
+with open(tmp, "w") as fh:
+    fh.write("# Cycle convention\n\n" + cc.verdict(summ) + "\n\n"
+             + markdown(summ, fmt={"fig8_vs_paper_26us": percent}) + "\nPer seed: cycle_convention.csv.\n")
+os.replace(tmp, snakemake.output.md)

@@ -1,0 +1,22 @@
+"""Snakemake: mode-based speeds of one route and figure on the calibration and validation seeds."""
+import json
+import sys
+
+from common import provenance
+from common.io import write_netcdf
+from dem.config import load_raw
+from study.validation import available_estimators, mode_speeds
+
+sys.stdout = sys.stderr = open(snakemake.log[0], "w")
+p, w = snakemake.params, snakemake.wildcards
+cal = json.load(open(snakemake.input.cal))
+seeds = [int(s) for s in p.cal_seeds] + [int(s) for s in p.val_seeds]
+assemblies = dict(zip(seeds, snakemake.input.assemblies))
+# the headline estimator first, the other mode-based one beside it
+ests = [p.estimator] + [e for e in available_estimators() if e != p.estimator]
+ds = mode_speeds(load_raw(snakemake.input.config), int(w.fig), w.cal, cal, p.cal_seeds, p.val_seeds,
+                 ests, assemblies)
+ds.attrs["code_version"] = provenance.code_version()
+ds.attrs["calibration_json"] = json.dumps({k: cal[k] for k in ("estimator", w.cal)})
+write_netcdf(ds, snakemake.output[0], overwrite=True)
+print(ds["wave_speed"].to_pandas())

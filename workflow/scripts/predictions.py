@@ -1,0 +1,33 @@
+"""Snakemake: predictions.csv and predictions.md, the checks that could have failed."""
+import csv
+import json
+import os
+import sys
+
+from common.io import read_netcdf
+from study import predictions as pr
+from study.calibration import HEADLINE_ROUTE
+from study.cycle_convention import summary
+from study.tables import markdown, write_rows
+
+sys.stdout = sys.stderr = open(snakemake.log[0], "w")
+p = snakemake.params
+cal = json.load(open(snakemake.input.cal))
+speeds = {int(f): read_netcdf(path) for f, path in zip(p.figs, snakemake.input.modes)}
+runs = iter(snakemake.input.runs)
+per_fig = {f: [read_netcdf(next(runs)) for _ in p.seeds] for f in p.run_figs}
+cycle = []
+if snakemake.input.cycle:
+    with open(snakemake.input.cycle[0]) as fh:
+        cycle = [{k: (v if k == "reading" else float(v) if v else float("nan")) for k, v in r.items()} for r in csv.DictReader(fh)]
+rows = pr.speed_checks(cal, speeds, HEADLINE_ROUTE, p.estimator, p.n_boot, p.boot_seed)
+rows += pr.damped_checks(per_fig.get("04"), per_fig.get("06"), n_boot=p.n_boot, seed=p.boot_seed)
+rows += pr.time_checks(per_fig.get("08"), summary(cycle) if cycle else None, p.n_boot, p.boot_seed)
+line = pr.count(rows, cal[HEADLINE_ROUTE]["fitted"])
+write_rows(rows, snakemake.output.csv, None)
+tmp = snakemake.output.md + ".tmp"
+with open(tmp, "w") as fh:
+    fh.write(f"# Predictions of the paper study ({HEADLINE_ROUTE} route, {p.estimator} estimator)\n\n"
+             f"{line}\n\n" + markdown(rows) + "\n")
+os.replace(tmp, snakemake.output.md)
+print(line)

@@ -73,10 +73,30 @@ def build_case(raw, alpha, rho, seed, assemblies=None):
     return build(cfg)
 
 
+def _one_speed(args):
+    raw, alpha, rho, seed, estimator, assemblies = args
+    return float(speed_function(estimator)(*build_case(raw, alpha, rho, seed, assemblies))["speed"])
+
+
+_POOL = None
+
+
+def parallel(workers: int):
+    """Evaluate :func:`seed_speeds` on ``workers`` processes from now on (1: in this process).
+    The numbers do not depend on it: each seed is computed on its own."""
+    global _POOL
+    if _POOL is not None:
+        _POOL.shutdown()
+        _POOL = None
+    if workers > 1:
+        from concurrent.futures import ProcessPoolExecutor
+        _POOL = ProcessPoolExecutor(max_workers=int(workers))
+
+
 def seed_speeds(raw, alpha, rho, seeds, estimator, assemblies=None) -> np.ndarray:
     """Per-seed speed (m/s) of one figure; NaN where the estimator returns none."""
-    fn = speed_function(estimator)
-    return np.array([float(fn(*build_case(raw, alpha, rho, s, assemblies))["speed"]) for s in seeds])
+    args = [(raw, alpha, rho, int(s), estimator, assemblies) for s in seeds]
+    return np.array(list(_POOL.map(_one_speed, args)) if _POOL else [_one_speed(a) for a in args])
 
 
 def admissibility(raw, seeds, assemblies=None, alpha=None) -> dict:
@@ -127,7 +147,7 @@ def _root(fn, lo, hi):
     f_lo, f_hi = f(lo), f(hi)
     if f_lo * f_hi > 0:
         return (lo if abs(f_lo) < abs(f_hi) else hi), False
-    return brentq(f, lo, hi, xtol=1e-4), True
+    return brentq(f, lo, hi, xtol=2e-4), True
 
 
 def calibrate(figs: dict, seeds, estimator="modal", assemblies=None, routes=ROUTES,
@@ -180,6 +200,7 @@ def calibrate(figs: dict, seeds, estimator="modal", assemblies=None, routes=ROUT
             return c - target8
         a1, ok1 = _root(speed8, lo, hi)
         out["one_parameter"] = {"alpha": float(a1), "density": RHO_EQ3, "fitted": ["alpha"], "matched": ok1,
+                                "alpha_bounds": [lo, hi],
                                 "fig8_mean_m_s": float(np.nanmean(seed_speeds(figs[8], a1, RHO_EQ3, seeds,
                                                                               estimator, assemblies))),
                                 "admissible": bool(a1 <= bound), "overlap_fraction": overlap(a1)}
@@ -200,7 +221,7 @@ def calibrate(figs: dict, seeds, estimator="modal", assemblies=None, routes=ROUT
         log("  two_parameter: rho from Fig. 8")
         rho2, c8, it, okr = fit_density(figs[8], a2, seeds, estimator, assemblies, target8, rho_ref, log=log)
         out["two_parameter"] = {"alpha": float(a2), "density": rho2, "fitted": ["alpha", "density"],
-                                "matched": bool(ok2 and okr), "fig8_mean_m_s": c8,
+                                "matched": bool(ok2 and okr), "alpha_bounds": [lo, hi], "fig8_mean_m_s": c8,
                                 "ratio_12_11": float(np.nanmean(
                                     seed_speeds(figs[12], a2, rho_ref, seeds, estimator, assemblies)
                                     / seed_speeds(figs[11], a2, rho_ref, seeds, estimator, assemblies))),

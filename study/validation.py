@@ -8,7 +8,9 @@ and the cement admissibility of the network at the route's alpha.
 validation seeds, so that every predicted mean carries the uncertainty of the fitted parameters.
 rho enters as c ~ rho^-1/2 (exact for the modal estimator, a first-order statement for the line
 estimator, whose pulse weighting is fixed in seconds); a fitted alpha enters through the per-seed
-derivative dc/dalpha (first order about the fitted value).
+derivative dc/dalpha: first order about the fitted value, with the median of the calibration
+seeds' derivatives (a mean moves by the mean slope; the median ignores a seed whose dominant line
+jumps inside the difference step), and clipped to the fit's alpha bounds.
 """
 from __future__ import annotations
 
@@ -48,19 +50,23 @@ def mode_speeds(raw, fig, route, cal, cal_seeds, val_seeds, estimators, assembli
         nb[k], z[k] = model.bonds.n, 2.0 * model.bonds.n / model.radius.size
         for m, fn in enumerate(fns.values()):
             c[k, m] = fn(model, state)["speed"]
-        if fitted_alpha:
+        if fitted_alpha and k < len(cal_seeds):
             a_up, a_dn = min(alpha + h, 1.0), alpha - h          # alpha <= 1 (the schema)
             up = build_case(raw, a_up, rho, s, assemblies)
             dn = build_case(raw, a_dn, rho, s, assemblies)
             for m, fn in enumerate(fns.values()):
                 dc[k, m] = (fn(*up)["speed"] - fn(*dn)["speed"]) / (a_up - a_dn)
+    if fitted_alpha:
+        # validation seeds: the calibration seeds' mean derivative (the bootstrap moves means by it)
+        dc[len(cal_seeds):] = np.nanmean(dc[:len(cal_seeds)], axis=0)
     adm = admissibility(raw, seeds, assemblies, alpha)
     role = ["calibration"] * len(cal_seeds) + ["validation"] * len(val_seeds)
     ds = xr.Dataset(
         {"wave_speed": (("seed", "estimator"), c, {"units": "m s-1", "long_name": "mode-based wave speed"}),
          "dspeed_dalpha": (("seed", "estimator"), dc,
                            {"units": "m s-1", "long_name": "derivative of the speed in alpha (central "
-                            "difference, one-sided at alpha = 1; 0 where alpha is not fitted)"}),
+                            "difference, one-sided at alpha = 1, on each calibration seed; their mean on the "
+                            "validation seeds; 0 where alpha is not fitted)"}),
          "bond_count": ("seed", nb, {"units": "1", "long_name": "number of bonds"}),
          "coordination": ("seed", z, {"units": "1", "long_name": "mean coordination number 2 B / N"}),
          "alpha_max": ("seed", [adm[s]["alpha_max"] for s in seeds],
@@ -92,7 +98,10 @@ def bootstrap(cal: dict, speeds: dict, route: str, estimator: str, n_boot=2000, 
     roles = np.asarray(any_ds["role"].values).astype(str)
     idx = {k: np.flatnonzero(roles == k) for k in ("calibration", "validation")}
     c = {f: d["wave_speed"].sel(estimator=estimator).values for f, d in speeds.items()}
-    dc = {f: d["dspeed_dalpha"].sel(estimator=estimator).values for f, d in speeds.items()}
+    # the median derivative over the calibration seeds: robust to a seed whose dominant line
+    # switches inside the difference step (a jump, not a slope)
+    dc = {f: np.nanmedian(d["dspeed_dalpha"].sel(estimator=estimator).values[idx["calibration"]])
+          for f, d in speeds.items()}
     rng = np.random.default_rng(seed)
     draws = {k: idx[k][_resample(rng, idx[k].size, n_boot)] for k in idx}
     # the identity draw first: the point estimate goes through the same formulas
@@ -100,14 +109,20 @@ def bootstrap(cal: dict, speeds: dict, route: str, estimator: str, n_boot=2000, 
     C = draws["calibration"]
     mean = lambda x, I: np.nanmean(x[I], axis=1)
     if "alpha" in fitted and route == "one_parameter":
-        d_alpha = (target8 - mean(c[8], C)) / mean(dc[8], C)
+        d_alpha = (target8 - mean(c[8], C)) / dc[8]
     elif "alpha" in fitted:
-        ratio_s = c[12] / c[11]
-        dratio_s = (dc[12] * c[11] - c[12] * dc[11]) / c[11] ** 2
-        d_alpha = (target_ratio - mean(ratio_s, C)) / mean(dratio_s, C)
+        ratio = mean(c[12] / c[11], C)
+        dratio = (dc[12] * mean(c[11], C) - mean(c[12], C) * dc[11]) / mean(c[11], C) ** 2
+        d_alpha = (target_ratio - ratio) / dratio
     else:
         d_alpha = np.zeros(C.shape[0])
-    at = lambda f, I: np.nanmean(c[f][I] + dc[f][I] * d_alpha[:, None], axis=1)
+    if "alpha" in fitted:
+        # the fit's own bounds: a resample whose target lies beyond them gets the bound (as the fit)
+        lo, hi = r.get("alpha_bounds", (0.0, 1.0))
+        d_alpha = np.clip(a0 + d_alpha, lo, hi) - a0
+        if not r.get("matched", True):
+            d_alpha[0] = 0.0                     # the point estimate is the fit's bound itself
+    at = lambda f, I: np.nanmean(c[f][I], axis=1) + dc[f] * d_alpha
     scale = target8 / at(8, C) if "density" in fitted else np.ones(C.shape[0])
     rho = rho0 / scale ** 2 if "density" in fitted else np.full(C.shape[0], RHO_EQ3)
     out = {"alpha": a0 + d_alpha, "density": rho, "scale": scale, "mean": {}, "ratio": {}}
@@ -116,8 +131,9 @@ def bootstrap(cal: dict, speeds: dict, route: str, estimator: str, n_boot=2000, 
             out["mean"][(f, k)] = at(f, I) * scale
     if 11 in speeds and 12 in speeds:
         for k, I in draws.items():
-            out["ratio"][k] = (np.nanmean((c[12][I] + dc[12][I] * d_alpha[:, None])
-                                          / (c[11][I] + dc[11][I] * d_alpha[:, None]), axis=1))
+            out["ratio"][k] = (np.nanmean(c[12][I] / c[11][I], axis=1)
+                               + (dc[12] * mean(c[11], I) - mean(c[12], I) * dc[11]) / mean(c[11], I) ** 2
+                               * d_alpha)
     return out
 
 

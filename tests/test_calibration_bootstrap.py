@@ -59,31 +59,47 @@ def test_admissible_route_scales_rho_exactly_and_propagates_it():
 
 
 def test_one_parameter_alpha_is_recovered_on_a_linear_model():
-    # c_s(alpha) = k_s (1 + 2 alpha): the Fig. 8 mean is 1460 at alpha* exactly
+    # c_s(alpha) = k_s + 1600 alpha: the Fig. 8 mean is 1460 at alpha* exactly
     rng = np.random.default_rng(2)
-    k = 800 * (1 + 0.05 * rng.standard_normal(20))
-    a_star = 1460.0 / k[:10].mean() / 2 - 0.5
+    k = 1300 * (1 + 0.05 * rng.standard_normal(20))
+    a_star = (1460.0 - k[:10].mean()) / 1600
     a0 = a_star * 1.02                                 # a slightly wrong point estimate
-    c = k * (1 + 2 * a0)
-    dc = 2 * k
-    cal = {"one_parameter": {"alpha": a0, "density": 2400.0, "fitted": ["alpha"]}}
+    c = k + 1600 * a0
+    dc = np.full(20, 1600.0)
+    dc[3] = 1e6                                        # one seed's line jumps inside the step: ignored
+    cal = {"one_parameter": {"alpha": a0, "density": 2400.0, "fitted": ["alpha"], "alpha_bounds": [0.02, 1.0]}}
     b = bootstrap(cal, _speeds({8: c, 11: c, 12: c}, {8: dc, 11: dc, 12: dc}), "one_parameter", "modal", 200, 0)
     assert b["alpha"][0] == pytest.approx(a_star, rel=1e-10)   # a Newton step is exact here
     assert np.all(b["density"] == 2400.0)
-    boot_alpha = 1460.0 / np.array([k[:10][i].mean() for i in
-                                    np.random.default_rng(0).integers(0, 10, (200, 10))]) / 2 - 0.5
-    assert np.allclose(np.sort(b["alpha"][1:]), np.sort(boot_alpha))
+    boot_alpha = (1460.0 - np.array([k[:10][i].mean() for i in
+                                     np.random.default_rng(0).integers(0, 10, (200, 10))])) / 1600
+    assert np.allclose(np.sort(b["alpha"][1:]), np.sort(np.clip(boot_alpha, 0.02, 1.0)))
+    assert np.allclose(b["mean"][(8, "calibration")], 1460.0)
+
+
+def test_a_fit_that_hit_its_bound_stays_there():
+    # c12/c11 = 1 - 0.1 alpha cannot reach 0.7986 for alpha <= 1: the fit stops at 1
+    c11 = np.full(20, 1400.0)
+    cal = {"two_parameter": {"alpha": 1.0, "density": 27000.0, "fitted": ["alpha", "density"],
+                             "alpha_bounds": [0.02, 1.0], "matched": False}}
+    b = bootstrap(cal, _speeds({8: c11, 11: c11, 12: 0.9 * c11}, {8: 0 * c11, 11: 0 * c11, 12: -0.1 * c11}),
+                  "two_parameter", "modal", 100, 0)
+    assert np.all(b["alpha"] == 1.0)
+    assert np.allclose(b["ratio"]["validation"], 0.9)
 
 
 def test_two_parameter_ratio_is_matched_on_every_resample():
-    # c12/c11 = 1 - 0.2 alpha on every seed: the ratio target 0.7986 gives alpha = 1.007
+    # c12 = c11 - 280 alpha on every seed (one slope); the mean ratio 1 - 280 alpha mean(1/c11)
+    # reaches 0.7986 near alpha = 1.007, inside bounds that reach 1.1
     rng = np.random.default_rng(3)
     c11 = 1400 * (1 + 0.04 * rng.standard_normal(20))
     a0 = 0.9
-    c12 = c11 * (1 - 0.2 * a0)
-    dc12 = -0.2 * c11
-    cal = {"two_parameter": {"alpha": a0, "density": 27000.0, "fitted": ["alpha", "density"]}}
-    b = bootstrap(cal, _speeds({8: c11, 11: c11, 12: c12}, {8: 0 * c11, 11: 0 * c11, 12: dc12}),
+    c12 = c11 - 280 * a0
+    cal = {"two_parameter": {"alpha": a0, "density": 27000.0, "fitted": ["alpha", "density"],
+                             "alpha_bounds": [0.02, 1.1]}}
+    b = bootstrap(cal, _speeds({8: c11, 11: c11, 12: c12}, {8: 0 * c11, 11: 0 * c11, 12: np.full(20, -280.0)}),
                   "two_parameter", "modal", 100, 0)
-    assert np.allclose(b["alpha"], (1 - 1150 / 1440) / 0.2)
-    assert np.allclose(b["ratio"]["calibration"], 1150 / 1440)
+    exact = (1 - 1150 / 1440) / 280 / np.mean(1 / c11[:10])
+    assert b["alpha"][0] == pytest.approx(exact, rel=1e-3)     # first order: Jensen's gap only
+    assert np.allclose(b["ratio"]["calibration"], 1150 / 1440, rtol=1e-3)
+    assert b["alpha"][1:].std() > 0                            # the resamples move it

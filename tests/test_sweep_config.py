@@ -30,7 +30,7 @@ def test_shipped_microstructure_sweep_is_valid_and_as_specified():
     assert g["bonds.intact_fraction"] == [1.0, 0.95, 0.8, 0.6]
     assert g["bonds.modulus"] == [1e10, 2e10]
     assert len(s["seeds"]) >= 5
-    assert s["alpha_rho"]["source"] == "fixed"
+    assert s["alpha_rho"] == {"source": "calibration", "route": "admissible"}   # the headline calibration
     assert len(s["rows"]) == 5 * 4 * 2 * len(s["seeds"]) >= 200
     assert len({r["point"] for r in s["rows"]}) == len(s["rows"])
 

@@ -48,8 +48,13 @@ def test_tiny_study_end_to_end(tmp_path):
     speeds = paper["wave_speed"].sel(estimator="modal").values
     assert (speeds > 0).all()
     table = (res / "paper" / "wave_speeds.csv").read_text().splitlines()
-    assert table[0].startswith("figure,calibration,estimator,paper_m_s,mean_m_s,std_m_s,n_seeds")
-    assert len(table) == 1 + 3 * 1 * paper.sizes["estimator"]
+    assert table[0].startswith("figure,route,estimator,role,paper_m_s,mean_m_s,ci_low_m_s,ci_high_m_s")
+    from study.calibration import MODE_ESTIMATORS
+    from study.validation import available_estimators
+    signal = [e for e in paper["estimator"].values if e not in MODE_ESTIMATORS]
+    # mode-based: 3 figures x both roles; signal estimators: the one dynamics seed is a calibration seed
+    assert len(table) == 1 + 3 * 2 * len(available_estimators()) + 3 * len(signal)
+    assert "free parameters fitted: 1 (density)" in (res / "paper" / "predictions.md").read_text()
     assert (res / "report.md").read_text().startswith("# bondwave study report")
     assert (res / "paper" / "figures" / "fig08_histories.svg").exists()
     # a rerun has nothing to do

@@ -59,6 +59,7 @@ rule calibrate:
         estimator=config["estimator"],
         bounds=config.get("calibration", {}).get("alpha_bounds", [0.02, 1.0]),
         folder=PAPER_CFG,
+    threads: 2                   # seeds in parallel (study.calibration.parallel); the result does not depend on it
     log:
         f"{RES}/logs/calibrate.log",
     script:

@@ -1,6 +1,9 @@
 """Snakemake: the cycle-convention decision (study.cycle_convention) as CSV and Markdown."""
-import json
 import os
+
+os.environ.setdefault("OMP_NUM_THREADS", "1")         # one core per job: the scheduler counts them
+os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
+import json
 import sys
 
 from study import cycle_convention as cc

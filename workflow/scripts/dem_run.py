@@ -1,4 +1,8 @@
 """Snakemake: the DEM runs of one paper figure with a calibration, one file per seed."""
+import os
+
+os.environ.setdefault("OMP_NUM_THREADS", "1")         # one core per job: the scheduler counts them
+os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 import json
 import sys
 

@@ -1,7 +1,10 @@
 """Snakemake: predictions.csv and predictions.md, the checks that could have failed."""
+import os
+
+os.environ.setdefault("OMP_NUM_THREADS", "1")         # one core per job: the scheduler counts them
+os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 import csv
 import json
-import os
 import sys
 
 from common.io import read_netcdf

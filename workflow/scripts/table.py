@@ -1,5 +1,9 @@
 """Snakemake: wave_speeds.csv and wave_speeds.md (mode-based speeds of every route and the
 signal estimators of the headline runs, per seed role, with bootstrap 95 % intervals)."""
+import os
+
+os.environ.setdefault("OMP_NUM_THREADS", "1")         # one core per job: the scheduler counts them
+os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 import json
 import sys
 

@@ -57,9 +57,9 @@ def speed_checks(cal, speeds, route, estimator, n_boot=2000, seed=0) -> list:
                              f"{paper:.0f}", abs(m / paper - 1) <= 1e-3, "m/s"))
         else:
             rows.append(_row(f"Fig. {f} speed, validation seeds", "yes",
-                             "new seeds" if f == 8 else "not used by the fit",
+                             "new seeds, the same paper datum as the fit" if f == 8 else "not used by the fit",
                              m, lo, hi, f"{paper:.0f} ± {100 * SPEED_TOLERANCE:.0f} %",
-                             abs(m / paper - 1) <= SPEED_TOLERANCE, "m/s"))
+                             abs(m / paper - 1) <= SPEED_TOLERANCE, "m/s", independent=f != 8))
     if 10 in speeds:
         r = b["mean"][(8, "validation")] / b["mean"][(10, "validation")]
         m, lo, hi = interval(r)
@@ -124,7 +124,9 @@ def time_checks(fig8, cycle_summary=None, n_boot=2000, seed=0) -> list:
 
 
 def count(rows, fitted) -> str:
-    """'free parameters fitted: N against M independent data', with the outcome of the checks."""
+    """'free parameters fitted: N against M independent data', with the outcome of the checks.
+    M counts the paper's data: the ones the fit used and the independent checks (a check of the
+    same datum on new seeds, or a combination of two checked data, is not a datum of its own)."""
     counted = [r for r in rows if r["independent"]]
     passed = sum(r["passed"] for r in counted)
     failing = [r["check"] for r in rows if r["could_fail"] != "no" and not r["passed"]]

@@ -37,8 +37,9 @@ def test_fitted_and_identity_values_are_not_counted():
     assert rows["Fig. 11 speed, validation seeds"]["independent"]
     assert not rows["crack sensitivity c12/c11, validation seeds"]["independent"]   # Figs. 11 and 12 again
     text = pr.count(list(rows.values()), ["density"])
-    # Fig. 8 (fitted) + Fig. 8, 11, 12 on the validation seeds
-    assert text.startswith("free parameters fitted: 1 (density) against 4 independent data")
+    # Fig. 8 (fitted) + Figs. 11 and 12; Fig. 8 on new seeds is the same paper datum
+    assert not rows["Fig. 8 speed, validation seeds"]["independent"]
+    assert text.startswith("free parameters fitted: 1 (density) against 3 independent data")
     assert "Failed checks: none" in text
 
 

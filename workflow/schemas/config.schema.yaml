@@ -3,7 +3,7 @@ description: bondwave study configuration (config/config.yaml)
 type: object
 additionalProperties: false
 properties:
-  results: {type: string, description: output folder}
+  results: {type: string, format: path, description: "output folder (relative: to this config file's folder)"}
   seeds:
     type: array
     items: {type: integer, minimum: 0}
@@ -50,26 +50,133 @@ properties:
         maxItems: 2
       bootstrap: {type: integer, minimum: 100, default: 2000, description: bootstrap resamples of the seeds}
       bootstrap_seed: {type: integer, minimum: 0, default: 0, description: seed of the bootstrap RNG}
-  paper_configs: {type: string}
+  paper_configs: {type: string, format: path, description: "folder of the paper's figNN.yaml (relative: to this config file's folder)"}
   snapshot_seed: {type: integer, minimum: 0}
   paper_sweeps:
     type: array
-    items: {type: string}
+    items: {type: string, format: path}
     uniqueItems: true
     default: []
     description: the paper study's own sweeps (sensitivity, alpha scan), run by make run
   sweeps:
     type: array
-    items: {type: string}
+    items: {type: string, format: path}
     uniqueItems: true
     default: []
-    description: sweep files (config/sweeps/*.yaml, relative to the repository) to run and collect
+    description: sweep files (config/sweeps/*.yaml) to run and collect, relative to this config file's folder (on the command line, --config, to the working directory)
   continuum:
     type: object
     additionalProperties: false
     properties:
       enabled: {type: boolean}
       mesh_size: {type: number, exclusiveMinimum: 0}
+  dispersion:
+    type: object
+    additionalProperties: false
+    default: {}
+    description: Bloch dispersion of doubly periodic cells of the paper's packings (docs/dispersion.md)
+    properties:
+      enabled: {type: boolean, default: true, description: "make run builds results/paper/dispersion.nc and its figures"}
+      figures:
+        type: array
+        items: {enum: [4, 6, 8, 10, 11, 12]}
+        minItems: 1
+        uniqueItems: true
+        default: [8, 11, 12]
+        description: >-
+          paper figures whose bonds are analysed; 4, 6 and 10 share Fig. 8's network and differ only
+          in E (speeds scale as sqrt(E)), so the default leaves them out
+      seeds:
+        type: [array, "null"]
+        items: {type: integer, minimum: 0}
+        minItems: 1
+        uniqueItems: true
+        default: null
+        description: cell seeds (null = the study's seeds)
+      calibration:
+        type: [string, "null"]
+        default: null
+        description: route of results/paper/calibration.json giving alpha and rho (null = the first of calibrations)
+      n_k:
+        type: integer
+        minimum: 2
+        default: 6
+        description: geometric wavenumbers from 1/4 to 8 times the column's fundamental (plus it and its 3rd harmonic)
+  effective_medium:
+    type: object
+    additionalProperties: false
+    default: {}
+    description: moduli and P speed against coordination with the affine bound and a threshold-law fit (docs/effective_medium.md)
+    properties:
+      enabled: {type: boolean, default: true}
+      figure: {enum: [4, 6, 8, 10, 11, 12], default: 11, description: paper figure giving E and nu of the bonds}
+      cutoffs:
+        type: array
+        items: {type: number, exclusiveMinimum: 0, maximum: 1.5}
+        minItems: 2
+        uniqueItems: true
+        default: [0.125, 0.25, 0.375, 0.5, 0.75]
+        description: bond cut-off gaps in disc radii
+      intact_fractions:
+        type: array
+        items: {type: number, exclusiveMinimum: 0, maximum: 1}
+        minItems: 1
+        uniqueItems: true
+        default: [1.0, 0.95, 0.8, 0.6]
+      seeds:
+        type: [array, "null"]
+        items: {type: integer, minimum: 0}
+        minItems: 2
+        uniqueItems: true
+        default: null
+        description: cell seeds (null = the study's seeds; at least 2 for the intervals)
+      calibration:
+        type: [string, "null"]
+        default: null
+        description: route of results/paper/calibration.json giving alpha and rho (null = the first of calibrations)
+  size_convergence:
+    type: object
+    additionalProperties: false
+    description: size-convergence study (study.size); speeds vs column length, periodic cells
+    properties:
+      figures: {type: array, items: {enum: [4, 6, 8, 10, 11, 12]}, minItems: 1, uniqueItems: true}
+      lengths: {type: array, items: {type: number, exclusiveMinimum: 0.004}, minItems: 1, uniqueItems: true,
+                description: column lengths in m}
+      width_factors: {type: array, items: {type: number, exclusiveMinimum: 0}, minItems: 1, uniqueItems: true,
+                      description: widths as multiples of the paper's (47 mm)}
+      target: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1,
+               description: relative half-width of the 95 % interval at which seeds stop}
+      min_seeds: {type: integer, minimum: 2}
+      max_seeds: {type: integer, minimum: 2}
+      first_seed: {type: integer, minimum: 0}
+      stop_on:
+        type: array
+        items: {enum: [line, modal, tof_threshold, tof_xcorr]}
+        minItems: 1
+        uniqueItems: true
+      tof_min_length: {type: number, minimum: 0, description: shortest L (m) with a time-of-flight run}
+      tof_pulse: {type: number, exclusiveMinimum: 0, description: half-sine duration (s) of those runs}
+      alpha: {type: number, exclusiveMinimum: 0, maximum: 1}
+      density: {type: number, exclusiveMinimum: 0, description: disc density in kg/m^3}
+      cells:
+        type: object
+        additionalProperties: false
+        properties:
+          heights: {type: array, items: {type: number, exclusiveMinimum: 0.008}, minItems: 1, uniqueItems: true}
+          width_factors: {type: array, items: {type: number, exclusiveMinimum: 0}, minItems: 1, uniqueItems: true}
+          min_seeds: {type: integer, minimum: 2}
+          max_seeds: {type: integer, minimum: 2}
+        required: [heights, width_factors, min_seeds, max_seeds]
+      full: {type: string, description: config file with the full study's block (make size)}
+      mechanisms:
+        type: object
+        additionalProperties: false
+        description: size-effect diagnostics (rule size_mechanisms)
+        properties:
+          lengths: {type: array, items: {type: number, exclusiveMinimum: 0.004}, minItems: 1}
+          seeds: {type: integer, minimum: 2}
+    required: [figures, lengths, width_factors, target, min_seeds, max_seeds, first_seed, stop_on,
+               tof_min_length, tof_pulse, alpha, density, cells]
   include:
     type: [string, array]
     items: {type: string}

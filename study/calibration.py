@@ -73,9 +73,18 @@ def build_case(raw, alpha, rho, seed, assemblies=None):
     return build(cfg)
 
 
+def safe_speed(fn, model, state):
+    """(speed, error): the estimator's speed, or NaN and its reason when it has none for this
+    column (e.g. no disc in the top band: a seed's NaN, not a failed study)."""
+    try:
+        return float(fn(model, state)["speed"]), ""
+    except ValueError as exc:
+        return float("nan"), str(exc)
+
+
 def _one_speed(args):
     raw, alpha, rho, seed, estimator, assemblies = args
-    return float(speed_function(estimator)(*build_case(raw, alpha, rho, seed, assemblies))["speed"])
+    return safe_speed(speed_function(estimator), *build_case(raw, alpha, rho, seed, assemblies))[0]
 
 
 _POOL = None

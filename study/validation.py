@@ -18,7 +18,7 @@ import math
 
 import numpy as np
 
-from .calibration import MODE_ESTIMATORS, admissibility, build_case, speed_function
+from .calibration import MODE_ESTIMATORS, admissibility, build_case, safe_speed, speed_function
 from .paper import RHO_EQ3, paper_table
 
 
@@ -45,17 +45,20 @@ def mode_speeds(raw, fig, route, cal, cal_seeds, val_seeds, estimators, assembli
     h = rel_step * alpha
     nb = np.zeros(len(seeds))
     z = np.zeros(len(seeds))
+    errors = []
     for k, s in enumerate(seeds):
         model, state = build_case(raw, alpha, rho, s, assemblies)
         nb[k], z[k] = model.bonds.n, 2.0 * model.bonds.n / model.radius.size
-        for m, fn in enumerate(fns.values()):
-            c[k, m] = fn(model, state)["speed"]
+        for m, (name, fn) in enumerate(fns.items()):
+            c[k, m], err = safe_speed(fn, model, state)
+            if err:
+                errors.append(f"seed {s} {name}: {err}")
         if fitted_alpha and k < len(cal_seeds):
             a_up, a_dn = min(alpha + h, 1.0), alpha - h          # alpha <= 1 (the schema)
             up = build_case(raw, a_up, rho, s, assemblies)
             dn = build_case(raw, a_dn, rho, s, assemblies)
             for m, fn in enumerate(fns.values()):
-                dc[k, m] = (fn(*up)["speed"] - fn(*dn)["speed"]) / (a_up - a_dn)
+                dc[k, m] = (safe_speed(fn, *up)[0] - safe_speed(fn, *dn)[0]) / (a_up - a_dn)
     if fitted_alpha:
         # validation seeds: the calibration seeds' mean derivative (the bootstrap moves means by it)
         dc[len(cal_seeds):] = np.nanmean(dc[:len(cal_seeds)], axis=0)
@@ -77,7 +80,7 @@ def mode_speeds(raw, fig, route, cal, cal_seeds, val_seeds, estimators, assembli
                 "estimator": ("estimator", list(fns), {"units": "1", "long_name": "wave-speed estimator"}),
                 "role": ("seed", role, {"units": "1", "long_name": "calibration or validation seed"})})
     ds.attrs = {"figure": int(fig), "route": route, "alpha": alpha, "density": rho,
-                "alpha_step": h if fitted_alpha else 0.0}
+                "alpha_step": h if fitted_alpha else 0.0, "estimator_errors": "; ".join(errors)}
     return ds
 
 

@@ -203,15 +203,17 @@ def calibrate(figs: dict, seeds, estimator="modal", assemblies=None, routes=ROUT
             "4L/c": {"alpha": bound, "density": rho_b, "speed_4Lf_m_s": c_b, "matched": ok_b}}
 
     if "one_parameter" in routes:
+        seen8 = {}
+
         def speed8(alpha):
             c = float(np.nanmean(seed_speeds(figs[8], alpha, RHO_EQ3, seeds, estimator, assemblies)))
+            seen8[alpha] = c
             log(f"  one_parameter: alpha = {alpha:.4f}: c(Fig 8, rho = 2400) = {c:.1f} m/s")
             return c - target8
         a1, ok1 = _root(speed8, lo, hi)
         out["one_parameter"] = {"alpha": float(a1), "density": RHO_EQ3, "fitted": ["alpha"], "matched": ok1,
                                 "alpha_bounds": [lo, hi],
-                                "fig8_mean_m_s": float(np.nanmean(seed_speeds(figs[8], a1, RHO_EQ3, seeds,
-                                                                              estimator, assemblies))),
+                                "fig8_mean_m_s": seen8[a1] if a1 in seen8 else float(speed8(a1) + target8),
                                 "admissible": bool(a1 <= bound), "overlap_fraction": overlap(a1)}
 
     if "two_parameter" in routes:
@@ -220,10 +222,12 @@ def calibrate(figs: dict, seeds, estimator="modal", assemblies=None, routes=ROUT
         rho_ref = out.get("admissible", {}).get("density") or fit_density(
             figs[8], 0.9, seeds, estimator, assemblies, target8, log=log)[0]
 
+        seen_r = {}
+
         def ratio(alpha):
             c11 = seed_speeds(figs[11], alpha, rho_ref, seeds, estimator, assemblies)
             c12 = seed_speeds(figs[12], alpha, rho_ref, seeds, estimator, assemblies)
-            r = float(np.nanmean(c12 / c11))
+            r = seen_r[alpha] = float(np.nanmean(c12 / c11))
             log(f"  two_parameter: alpha = {alpha:.4f}: c12/c11 = {r:.4f} (target {target_ratio:.4f})")
             return r - target_ratio
         a2, ok2 = _root(ratio, lo, hi)
@@ -231,8 +235,6 @@ def calibrate(figs: dict, seeds, estimator="modal", assemblies=None, routes=ROUT
         rho2, c8, it, okr = fit_density(figs[8], a2, seeds, estimator, assemblies, target8, rho_ref, log=log)
         out["two_parameter"] = {"alpha": float(a2), "density": rho2, "fitted": ["alpha", "density"],
                                 "matched": bool(ok2 and okr), "alpha_bounds": [lo, hi], "fig8_mean_m_s": c8,
-                                "ratio_12_11": float(np.nanmean(
-                                    seed_speeds(figs[12], a2, rho_ref, seeds, estimator, assemblies)
-                                    / seed_speeds(figs[11], a2, rho_ref, seeds, estimator, assemblies))),
+                                "ratio_12_11": seen_r[a2] if a2 in seen_r else float(ratio(a2) + target_ratio),
                                 "admissible": bool(a2 <= bound), "overlap_fraction": overlap(a2)}
     return out

@@ -4,7 +4,7 @@ results: ../results              # output folder (relative paths: to this file's
 calibration_seeds: [0, 1, 2, 3, 4, 5, 6, 7, 8, 9]             # alpha and rho are fitted on these
 validation_seeds: [10, 11, 12, 13, 14, 15, 16, 17, 18, 19]     # predictions are checked on these (disjoint)
 seeds: [0, 1, 2, 10, 11, 12]     # seeds with full DEM dynamics runs (histories, figures, FEM twin); from the two lists above
-estimator: line                  # headline estimator of the calibration and the tables (docs/calibration.md)
+estimator: line_modes            # headline estimator of the calibration and the tables (docs/calibration.md)
 figures: [4, 6, 8, 10, 11, 12]   # paper experiments to run (config/paper/figNN.yaml)
 calibrations: [admissible, one_parameter, two_parameter]   # the first is the headline route
 calibration:

@@ -10,7 +10,7 @@ density rho, three routes (docs/calibration.md), fitted on the calibration seeds
   then rho from Fig. 8.
 
 Speeds come from the modes of the linearised column (no time integration): the paper's runs
-are linear, so c scales as sqrt(E / rho) for the modal estimator; the ``line`` estimator reads
+are linear, so c scales as sqrt(E / rho) for the modal estimator; the ``line_modes`` estimator reads
 the dominant line of the top-band velocity, whose pulse weighting is fixed in seconds, so rho is
 iterated to a fixed point instead of one scaling step.
 """
@@ -24,7 +24,7 @@ from .paper import CALIBRATIONS, RHO_EQ3, paper_table
 
 ROUTES = CALIBRATIONS
 HEADLINE_ROUTE = ROUTES[0]
-MODE_ESTIMATORS = ("line", "modal")          # computed from the modes, no time integration
+MODE_ESTIMATORS = ("line_modes", "modal")    # computed from the modes, no time integration
 
 
 class SeedSplitError(ValueError):
@@ -56,10 +56,10 @@ def speed_function(estimator: str):
     from . import modal
     if estimator == "modal":
         return modal.column_speed
-    if estimator == "line":
+    if estimator == "line_modes":
         fn = getattr(modal, "line_speed", None)
         if fn is None:
-            raise ValueError("estimator = 'line': study.modal.line_speed is not available in this "
+            raise ValueError("estimator = 'line_modes': study.modal.line_speed is not available in this "
                              "version of the code; allowed here: 'modal'")
         return fn
     raise ValueError(f"estimator = {estimator!r}: a mode-based estimator is needed, one of {MODE_ESTIMATORS}")

@@ -25,7 +25,7 @@ properties:
     default: [10, 11, 12, 13, 14, 15, 16, 17, 18, 19]
     description: assembly seeds on which the predictions are checked (disjoint from calibration_seeds)
   estimator:
-    enum: [line, modal]
+    enum: [line_modes, modal]
     description: headline estimator of the calibration and the tables (computed from the modes, no time integration)
   figures:
     type: array

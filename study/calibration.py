@@ -51,6 +51,18 @@ def check_seed_split(calibration_seeds, validation_seeds, run_seeds=None):
     return cal, val
 
 
+def route_parameters(path, route: str, field: str) -> tuple:
+    """(alpha, rho) of calibration ``route`` in the calibration.json at ``path``; a named error
+    (the config ``field`` that chose the route, its value and the routes there are) otherwise."""
+    import json
+    with open(path) as fh:
+        cal = json.load(fh)
+    if route not in cal or not isinstance(cal[route], dict):
+        routes = [k for k, v in cal.items() if isinstance(v, dict) and "alpha" in v]
+        raise ValueError(f"config field {field} = {route!r}: no such route in {path}; allowed: {routes}")
+    return float(cal[route]["alpha"]), float(cal[route]["density"])
+
+
 def speed_function(estimator: str):
     """The mode-based speed estimator ``f(model, state) -> dict(speed, ...)`` named ``estimator``."""
     from . import modal

@@ -1,6 +1,5 @@
 """Snakemake: moduli and P speed against coordination on the periodic cells, the affine bound,
 the threshold-law fit (study/emt.py) -> effective_medium.csv/.md, fit CSV and figure."""
-import json
 import os
 import sys
 from pathlib import Path
@@ -8,18 +7,14 @@ from pathlib import Path
 from common.io import read_netcdf
 from dem import plots
 from dem.config import load_raw, resolve
+from study.calibration import route_parameters
 from study import dispersion, emt
 from study.figures import effective_medium
 from study.tables import write_rows
 
 sys.stdout = sys.stderr = open(snakemake.log[0], "w")
 p = snakemake.params
-cal = json.load(open(snakemake.input.cal))
-if p.route not in cal or not isinstance(cal[p.route], dict):
-    routes = [k for k, v in cal.items() if isinstance(v, dict) and "alpha" in v]
-    raise ValueError(f"config field effective_medium.calibration = {p.route!r}: no such route in "
-                     f"{snakemake.input.cal}; allowed: {routes}")
-alpha, rho = float(cal[p.route]["alpha"]), float(cal[p.route]["density"])
+alpha, rho = route_parameters(snakemake.input.cal, p.route, "effective_medium.calibration")
 cfg = resolve(load_raw(snakemake.input.config))
 E, nu = float(cfg["bonds"]["modulus"]), float(cfg["bonds"]["poisson"])
 radius = float(cfg["assembly"]["random"]["radius"])

@@ -3,6 +3,8 @@
     python -m benchmarks.dem                       # 272, 1e4, 1e5 hex; 272, 1e4 random; JSON + BENCHMARKS.md
     python -m benchmarks.dem --sizes 1e6 --steps 1000 --packing hex
     python -m benchmarks.dem --threads 2 --no-markdown
+    python -m benchmarks.dem --full-run 1e6:1000      # one complete streamed run: build, steps, file
+    python -m benchmarks.dem --stream-memory          # peak memory vs history samples, streamed or not
 
 Each case runs in its own process (clean peak memory): build (assembly, bond table,
 critical step), one short run that compiles the kernels or loads them from the cache
@@ -27,9 +29,10 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
 # bytes moved per bond-step and per particle-step (reads + writes of the arrays each kernel
-# streams: bond table row 144 B, q 32, loads 32, pairs 17, gather 2 x (17 + 32); particle
-# state r/w 96, masses/driven 24, summed loads 48; contact candidates ~3 per disc x 90)
-BYTES_PER_BOND = 144 + 32 + 32 + 17 + 2 * (17 + 32)
+# streams: bond table row 144 B, loads 32, pairs and state 17, peak ratio 8, gather
+# 2 x (int32 bond + role 5 + loads 32); particle state r/w 96, masses/driven 24, summed
+# loads 48; contact candidates ~3 per disc x 90)
+BYTES_PER_BOND = 144 + 32 + 17 + 8 + 2 * (5 + 32)
 BYTES_PER_DISC = 96 + 24 + 48
 BYTES_PER_DISC_CONTACTS = 3 * 90
 
@@ -155,6 +158,72 @@ def paper_case(repeats=3):
             "history_samples": int(ds.time.size), "wall_s": best, "load_average": os.getloadavg()}
 
 
+def full_run(n, steps, threads=1):
+    """One complete run of an n-disc hex lattice (contacts on) for ``steps`` steps through
+    ``dem.stream.run_to_file`` (streamed: history every 10 steps, 3 snapshots), into a
+    temporary folder; wall times of the build, the run with its writing, and peak memory."""
+    import tempfile
+    base_rss = _rss_mib()
+    from dem import simulate, stream
+    t0 = time.perf_counter()
+    asm = _assembly("hex", n)
+    cfg = {"threads": threads, "bonds": {"cutoff_gap": 1.5e-4}, "contacts": {"enabled": True},
+           "damping": {"type": "none"},
+           "drive": [{"name": "bottom", "select": {"y_below": float(asm.pos[:, 1].min()) + 1e-4},
+                      "components": ["vx", "vy", "omega"],
+                      "history": {"shape": "square", "velocity": [0.0, -1.0], "duration": 1e-5}}],
+           "time": {"t_end": 1.0}, "output": {"progress": False, "stream": True}}
+    model, state = simulate.build(cfg, asm)
+    t_build = time.perf_counter() - t0
+    # the schedule from the step found by the build: t_end = (steps - 1.5) dt -> `steps` steps
+    dt = model.dt
+    t_end = (steps - 1.5) * dt
+    model.cfg["time"]["t_end"] = t_end
+    model.cfg["output"].update(interval=10 * dt, snapshots=[0.0, 0.5 * t_end, t_end])
+    with tempfile.TemporaryDirectory(dir=ROOT / "results" if (ROOT / "results").is_dir() else None) as d:
+        out = Path(d) / "run.nc"
+        t0 = time.perf_counter()
+        attrs = stream.run_to_file(model, state, out)
+        t_run = time.perf_counter() - t0
+        size = out.stat().st_size
+    peak = _rss_mib()
+    import numba
+    return {"n_discs": int(model.radius.size), "n_bonds": int(model.bonds.n), "steps": int(attrs["n_steps"]),
+            "threads": numba.get_num_threads(), "build_s": t_build, "run_and_write_s": t_run,
+            "s_per_step": t_run / int(attrs["n_steps"]), "file_mb": size / 1e6,
+            "peak_rss_mib": peak, "bytes_per_disc_peak": (peak - base_rss) * 2 ** 20 / model.radius.size,
+            "load_average": os.getloadavg()}
+
+
+def stream_memory_case(samples, streamed):
+    """Peak memory of a 272-disc run writing ``samples`` history samples (one per step)."""
+    import tempfile
+    from dem import simulate, stream
+    from dem import assembly as A
+    cfg = {"threads": 1, "bonds": {"cutoff_gap": 1.5e-4}, "contacts": {"enabled": True},
+           "drive": [{"select": {"lowest": 16}, "components": ["vx", "vy", "omega"],
+                      "history": {"shape": "square", "velocity": [0.0, -1.0], "duration": 1e-5}}],
+           "time": {"t_end": 1.0}, "output": {"progress": False}}
+    lattice = lambda: A.hex_lattice(16, 17, 1e-3, 1e-4)
+
+    def model_of(k):
+        model, state = simulate.build(cfg, lattice())
+        model.cfg["time"]["t_end"] = (k - 1.5) * model.dt      # k - 1 steps: k samples
+        model.cfg["output"]["interval"] = model.dt
+        return model, state
+
+    with tempfile.TemporaryDirectory() as d:
+        # a short run first: compilation (or the cache) and the writer's imports
+        stream.run_to_file(*model_of(100), Path(d) / "s.nc", stream=bool(streamed), buffer=1 << 20)
+        before = _rss_mib()
+        attrs = stream.run_to_file(*model_of(samples), Path(d) / "t.nc", stream=bool(streamed),
+                                   buffer=1 << 20)          # 1 MiB of history between writes
+        size = (Path(d) / "t.nc").stat().st_size
+    return {"samples": samples, "streamed": bool(streamed), "steps": int(attrs["n_steps"]),
+            "peak_rss_mib": _rss_mib(), "peak_before_second_run_mib": before, "file_mb": size / 1e6,
+            "load_average": os.getloadavg()}
+
+
 def main(argv=None):
     p = argparse.ArgumentParser(prog="python -m benchmarks.dem", description=__doc__,
                                 formatter_class=argparse.RawDescriptionHelpFormatter)
@@ -170,8 +239,23 @@ def main(argv=None):
     p.add_argument("--no-lammps", action="store_true", help="skip the LAMMPS BPM comparison")
     p.add_argument("--no-compile", action="store_true",
                    help="skip the cold-cache compilation timing")
+    p.add_argument("--full-run", metavar="N:STEPS",
+                   help="only one complete streamed run (python API run_to_file) of N discs, STEPS steps")
+    p.add_argument("--stream-memory", action="store_true",
+                   help="only the peak memory of runs of 1e4..1e6 history samples, streamed and in memory")
     p.add_argument("--case", help=argparse.SUPPRESS)
     args = p.parse_args(argv)
+    env = dict(os.environ, NUMBA_NUM_THREADS=str(max(args.threads, 1)))
+    if args.case and args.case.startswith("full:"):
+        _, n, steps, threads = args.case.split(":")
+        print(json.dumps(full_run(int(float(n)), int(steps), int(threads))))
+        return 0
+    if args.case and args.case.startswith("mem:"):
+        _, samples, streamed = args.case.split(":")
+        print(json.dumps(stream_memory_case(int(float(samples)), int(streamed))))
+        return 0
+    if args.full_run or args.stream_memory:
+        return _special(args, env)
     if args.case == "paper":
         print(json.dumps(paper_case()))
         return 0
@@ -188,7 +272,6 @@ def main(argv=None):
         for n in ns:
             for c in (("on", "off") if args.contacts == "both" else (args.contacts,)):
                 cases.append((packing, n, c))
-    env = dict(os.environ, NUMBA_NUM_THREADS=str(max(args.threads, 1)))
     rows = []
     for packing, n, c in cases:
         cmd = [sys.executable, "-m", "benchmarks.dem", "--case", f"{packing}:{n}:{args.steps}:{c}:{args.threads}"]
@@ -234,6 +317,44 @@ def main(argv=None):
     print(f"stream triad {bw:.1f} GB/s; JSON -> {args.json}")
     if not args.no_markdown:
         _markdown(report)
+    return 0
+
+
+def _child(case, env):
+    out = subprocess.run([sys.executable, "-m", "benchmarks.dem", "--case", case], cwd=ROOT, env=env,
+                         capture_output=True, text=True)
+    if out.returncode:
+        raise SystemExit(f"{case}: failed\n{out.stderr[-3000:]}")
+    return json.loads(out.stdout.strip().splitlines()[-1])
+
+
+def _special(args, env):
+    """--full-run / --stream-memory: each case in its own process; JSON to --json."""
+    report = {"date": _dt.datetime.now(_dt.timezone.utc).isoformat(timespec="seconds"), "cpu": _cpu(),
+              "uptime_before": subprocess.run(["uptime"], capture_output=True, text=True).stdout.strip()}
+    if args.full_run:
+        n, steps = args.full_run.split(":")
+        r = _child(f"full:{int(float(n))}:{int(steps)}:{args.threads}", env)
+        report["full_run"] = r
+        print(f"complete run: {r['n_discs']} discs, {r['n_bonds']} bonds, {r['steps']} steps, "
+              f"{r['threads']} thread(s): build {r['build_s']:.1f} s, run + streamed output "
+              f"{r['run_and_write_s']:.1f} s ({r['s_per_step']:.3f} s/step), file {r['file_mb']:.0f} MB, "
+              f"peak {r['peak_rss_mib']:.0f} MiB ({r['bytes_per_disc_peak']:.0f} B/disc above the imports), "
+              f"load {r['load_average'][0]:.2f}", flush=True)
+    if args.stream_memory:
+        rows = []
+        for samples in (1e4, 1e5, 1e6):
+            for streamed in (1, 0):
+                r = _child(f"mem:{int(samples)}:{streamed}", env)
+                rows.append(r)
+                print(f"{int(samples):>8d} samples, {'streamed ' if streamed else 'in memory'}: peak "
+                      f"{r['peak_rss_mib']:.0f} MiB, file {r['file_mb']:.1f} MB, load "
+                      f"{r['load_average'][0]:.2f}", flush=True)
+        report["stream_memory"] = rows
+    report["uptime_after"] = subprocess.run(["uptime"], capture_output=True, text=True).stdout.strip()
+    args.json.parent.mkdir(parents=True, exist_ok=True)
+    args.json.write_text(json.dumps(report, indent=1))
+    print(f"JSON -> {args.json}")
     return 0
 
 

@@ -19,10 +19,10 @@ import numpy as np
 import scipy.sparse as sp
 import xarray as xr
 
-from common import history as dem_drive
-from common import io as dem_io
+from common import history as _history
+from common import io as _io
 from common import provenance
-from common import regions as dem_regions
+from common import regions as _regions
 from common.errors import ConfigError
 
 from . import config as _config
@@ -34,7 +34,7 @@ class Setup(NamedTuple):
     cfg: dict
     mesh: object
     prob: solver.Problem
-    history: dem_drive.History
+    history: _history.History
     dt: float
     dt_crit: float
     n_steps: int
@@ -44,23 +44,23 @@ class Setup(NamedTuple):
     snap_steps: np.ndarray
 
 
-def history_from(cfg_drive: dict) -> dem_drive.History:
-    """The ``dem.drive.History`` of a (validated) ``drive`` section."""
+def history_from(cfg_drive: dict) -> _history.History:
+    """The ``common.history.History`` of a (validated) ``drive`` section."""
     try:
-        return dem_drive.from_config(cfg_drive)
+        return _history.from_config(cfg_drive)
     except ValueError as exc:
-        raise ConfigError("drive", cfg_drive, f"a valid dem.drive history ({exc})") from None
+        raise ConfigError("drive", cfg_drive, f"a valid drive history (common.history) ({exc})") from None
 
 
 def region_weights(mesh, m_nodes: np.ndarray, bands: np.ndarray, h: float, field: str = "regions"):
     """(n_regions, n_nodes) weights m_i / sum m over nodes with band[0] <= y_i <= band[1].
 
     Bands are widened by 1e-6 h so nodes lying on a band edge (up to
-    round-off) count as inside, as ``dem.regions.membership`` would for exact
+    round-off) count as inside, as ``common.regions.membership`` would for exact
     coordinates.
     """
     tol = 1e-6 * h
-    inside = dem_regions.membership(mesh.p[1], bands + np.array([-tol, tol]))
+    inside = _regions.membership(mesh.p[1], bands + np.array([-tol, tol]))
     for r in range(inside.shape[0]):
         if not inside[r].any():
             raise ConfigError(f"{field}[{r}]", [float(b) for b in bands[r]],
@@ -95,7 +95,7 @@ def setup(config: dict) -> Setup:
 
     rc = cfg["regions"]
     if rc["bands"] is None:
-        bands = dem_regions.default_bands(0.0, L, rc["n"], rc["thickness"])
+        bands = _regions.default_bands(0.0, L, rc["n"], rc["thickness"])
         field = "regions"
     else:
         bands = np.asarray(rc["bands"], dtype=float)
@@ -238,7 +238,7 @@ def run(config: dict, out=None, overwrite: bool = False, progress: Callable | No
     s = setup(config)
     fields = bool(s.cfg["snapshots"]["fields"] and s.snap_steps.size)
     if out is not None:
-        dem_io.check_target(out, overwrite)
+        _io.check_target(out, overwrite)
         fdir = output.fields_dir_for(out)
         if fields and fdir.exists() and not overwrite:    # a directory: check_target is for files
             raise output.OutputExistsError(fdir)
@@ -250,7 +250,7 @@ def run(config: dict, out=None, overwrite: bool = False, progress: Callable | No
             ds.attrs["fields_file"] = f"{fdir.name}/{Path(out).stem}.pvd"
             write_fields(s, tr, out)
         try:
-            dem_io.write_netcdf(ds, out, overwrite)
+            _io.write_netcdf(ds, out, overwrite)
         except BaseException:
             if fields:  # the netCDF marks a complete run: do not leave its fields alone
                 shutil.rmtree(fdir, ignore_errors=True)

@@ -202,7 +202,7 @@ class Observation(NamedTuple):
 
 
 def central_difference(prob: Problem, history, dt: float, dt_crit: float | None = None):
-    """``(init, step)`` for the column driven by ``history`` (a ``dem.drive.History``).
+    """``(init, step)`` for the column driven by ``history`` (a ``common.history.History``).
 
     ``dt`` (s) is refused (ConfigError naming ``dt``) above ``dt_crit``, which is
     computed from the mesh unless given.

@@ -6,7 +6,6 @@ import numpy as np
 
 from common import regions as _bands
 from common.warn import warn
-from common.regions import default_bands, names  # noqa: F401  (the layout used by dem.simulate)
 
 
 def membership(y0: np.ndarray, bands: np.ndarray, field: str = "output.regions") -> np.ndarray:

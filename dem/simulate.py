@@ -16,6 +16,7 @@ import numpy as np
 import xarray as xr
 
 from common import history as _drive
+from common import regions as _bands
 from common.errors import ConfigError
 
 from . import bonds as _bonds
@@ -219,7 +220,7 @@ def build(cfg: dict | None = None, assembly=None):
     if r["bands"] is not None:
         bands = np.asarray(r["bands"], dtype=float)
     else:
-        bands = regions.default_bands(float((y0 - radius).min()), float((y0 + radius).max()),
+        bands = _bands.default_bands(float((y0 - radius).min()), float((y0 + radius).max()),
                                       r["n"], r["thickness"])
     members = regions.membership(y0, bands)
 

@@ -101,6 +101,9 @@ def collect_sweep(sweep: dict, parts, allow_missing=False, config_text: str = ""
     jobs = [have.get(r["point"]) if r["point"] in have else _missing_like(template) for r in rows]
     for d in jobs:
         d.attrs = {}
+        for v in d.data_vars:       # text as objects: concat would cut every string to the first's width
+            if d[v].dtype.kind in "US":
+                d[v] = d[v].astype(object)
     ds = xr.concat([d.drop_vars("point", errors="ignore") for d in jobs], dim="job",
                    coords="minimal", compat="override", combine_attrs="override")
     ds["computed"] = ("job", [int(r["point"] in have) for r in rows],

@@ -157,6 +157,8 @@ def run_point(raw: dict, min_rigid_fraction=0.9, fem=None, headline="modal", log
          "floppy_modes": _scalar(rec["floppy_modes"], "1", "zero modes of the spanning cluster with the driven layer held"),
          "valid": _scalar(int(rec["valid"]), "1", "1 if the network is rigid and speeds are reported"),
          "invalid_reason": _scalar(rec["reason"], "1", "why the point has no speed (empty if valid)"),
+         "estimator_errors": _scalar(np.array("; ".join(f"{k}: {v}" for k, v in errors.items()), dtype=object), "1",
+                                     "why an estimator of a valid point gave no speed (empty: every one did)"),
          "bond_modulus": _scalar(E_bond, "Pa", "bond material Young's modulus used"),
          "density": _scalar(float(cfg["material"]["density"]), "kg m-3", "disc density used"),
          "alpha": _scalar(float(cfg["bonds"]["alpha"]), "1", "bond half-width alpha used"),

@@ -92,7 +92,13 @@ def test_readme_sweep_snippet_runs_on_the_tiny_sweep(tiny, monkeypatch):
     code = code.replace("results/microstructure/sweep.nc", str(tiny / "tiny_sweep" / "sweep.nc"))
     ns = {}
     exec(compile(code, "README.md", "exec"), ns)
-    assert np.isfinite(ns["c"]).all()
+    c = ns["c"]
+    assert np.isfinite(c).any()
+    # a valid point without a headline speed says why (here: the tiny column's top probe band
+    # holds no disc on seed 1, so there is no free-surface line to read)
+    why = ns["ds"].estimator_errors.sel({k: c[k].item() for k in ("cutoff_gap", "intact_fraction", "modulus")})
+    for speed, reason in zip(c.values, why.values):
+        assert np.isfinite(speed) or "line_modes" in str(reason), (speed, reason)
 
 
 def test_rerun_has_nothing_to_do(tiny):

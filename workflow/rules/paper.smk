@@ -233,6 +233,8 @@ rule report:
         predictions=f"{RES}/paper/predictions.md",
         cycle=[f"{RES}/paper/cycle_convention.md"] if CYCLE else [],
         topology=f"{RES}/paper/topology.json",
+        # the effective-medium and size tables (rules included after this file: a function input)
+        extra=lambda wc: effective_medium_outputs() + ([_SMALL["md"]] if SIZE else []),
     output:
         f"{RES}/report.md",
     params:

@@ -47,6 +47,12 @@ parts = [
     "## Figures",
     *[f"![{p.stem}](paper/figures/{p.name})" for p in sorted((res / "paper" / "figures").glob("*.png"))],
 ]
+for title, md in (("Effective medium: moduli against coordination (docs/effective_medium.md)",
+                   res / "paper" / "effective_medium.md"),
+                  ("Size convergence, small version (docs/size_convergence.md; make size for the full one)",
+                   res / "paper" / "size_convergence.md")):
+    if str(md) in {str(Path(x)) for x in snakemake.input.extra}:
+        parts += [f"## {title}", md.read_text()]
 if snakemake.params.continuum and (res / "continuum" / "comparison.md").exists():
     parts += ["## Continuum comparison", (res / "continuum" / "comparison.md").read_text()]
 tmp = Path(str(snakemake.output[0]) + ".tmp")

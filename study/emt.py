@@ -25,6 +25,8 @@ import math
 
 import numpy as np
 
+from .tables import mean_interval
+
 CUTOFFS_R = (0.125, 0.25, 0.375, 0.5, 0.75)
 INTACT = (1.0, 0.95, 0.8, 0.6)
 Z_MAXWELL_BONDED = 2.0     # 3 constraints per bond, 3 dof per disc
@@ -127,19 +129,6 @@ def fits(rows, modulus, z_key="z_mech") -> list:
     return out
 
 
-def _ci95(x):
-    from scipy import stats
-    x = np.asarray(x, float)
-    x = x[np.isfinite(x)]
-    if x.size == 0:
-        return math.nan, math.nan, math.nan
-    m = float(x.mean())
-    if x.size == 1:
-        return m, math.nan, math.nan
-    h = float(stats.t.ppf(0.975, x.size - 1) * x.std(ddof=1) / math.sqrt(x.size))
-    return m, m - h, m + h
-
-
 SUMMARY = ("z", "z_cluster", "z_mech", "C22", "C22_affine", "G", "G_affine", "ratio_C22",
            "ratio_G", "c_P", "c_P_affine")
 
@@ -153,7 +142,7 @@ def summary(rows, modulus) -> list:
         o = {"cutoff_R": cr, "intact_fraction": f, "n_seeds": len(sub),
              "n_wrapping": sum(r["wraps"] for r in sub), "bond_modulus_Pa": float(modulus)}
         for k in SUMMARY:
-            m, lo, hi = _ci95([r[k] for r in sub])
+            m, lo, hi, _ = mean_interval([r[k] for r in sub])
             o[k] = m
             if k in ("ratio_C22", "ratio_G", "c_P", "c_P_affine", "C22", "G"):
                 o[f"{k}_ci_low"], o[f"{k}_ci_high"] = lo, hi

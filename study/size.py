@@ -30,6 +30,8 @@ import numpy as np
 
 from common.config import merge
 
+from .tables import mean_interval
+
 PAPER_LENGTH = 32e-3           # m, Trent's sample
 PAPER_DISCS = 270              # discs per paper length at the paper's width
 PAPER_DRIVEN = 20              # "the lowermost 20 particles" at the paper's width
@@ -41,25 +43,6 @@ CSV_COLUMNS = ("figure", "length_m", "width_m", "n_seeds", "estimator", "mean_m_
 
 
 # --- statistics ------------------------------------------------------------------------------
-def mean_interval(x, level=0.95):
-    """(mean, low, high, n) of the finite values: Student-t interval of the mean.
-
-    n = 0: all NaN; n = 1: the interval is NaN (one value says nothing about its spread)."""
-    from scipy import stats
-    x = np.asarray(x, float)
-    x = x[np.isfinite(x)]
-    n = x.size
-    if not 0.0 < level < 1.0:
-        raise ValueError(f"mean_interval: level = {level!r}; need 0 < level < 1")
-    if n == 0:
-        return math.nan, math.nan, math.nan, 0
-    m = float(x.mean())
-    if n == 1:
-        return m, math.nan, math.nan, 1
-    h = float(stats.t.ppf(0.5 + level / 2, n - 1) * x.std(ddof=1) / math.sqrt(n))
-    return m, m - h, m + h, n
-
-
 def relative_half_width(x, level=0.95):
     """Half-width of the t-interval over the mean (inf below two finite values)."""
     m, lo, hi, n = mean_interval(x, level)

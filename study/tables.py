@@ -171,18 +171,22 @@ def write_table(rows, csv_path, md_path):
 
 
 # --- sweeps ---------------------------------------------------------------------------
-def _ci95(x):
-    """(mean, low, high, n) of the finite values: mean with a Student-t 95 % interval."""
+def mean_interval(x, level=0.95):
+    """(mean, low, high, n) of the finite values: Student-t interval of the mean.
+
+    n = 0: all NaN; n = 1: the interval is NaN (one value says nothing about its spread)."""
     from scipy import stats
     x = np.asarray(x, float)
     x = x[np.isfinite(x)]
     n = x.size
+    if not 0.0 < level < 1.0:
+        raise ValueError(f"mean_interval: level = {level!r}; need 0 < level < 1")
     if n == 0:
         return math.nan, math.nan, math.nan, 0
     m = float(x.mean())
     if n == 1:
         return m, math.nan, math.nan, 1
-    h = float(stats.t.ppf(0.975, n - 1) * x.std(ddof=1) / math.sqrt(n))
+    h = float(stats.t.ppf(0.5 + level / 2, n - 1) * x.std(ddof=1) / math.sqrt(n))
     return m, m - h, m + h, n
 
 
@@ -220,10 +224,10 @@ def sweep_rows(ds, estimator=None) -> list:
         key = key if isinstance(key, tuple) else (key,)
         ok = g[g["valid"] == 1]
         c = ok["wave_speed"].to_numpy()
-        m, lo, hi, n = _ci95(c)
+        m, lo, hi, n = mean_interval(c)
         norm = c / np.sqrt(ok["bond_modulus"].to_numpy() / ok["density"].to_numpy())
-        n_m, n_lo, n_hi, _ = _ci95(norm)
-        q_m, q_lo, q_hi, _ = _ci95(c / ok["eq3_speed_bond"].to_numpy())
+        n_m, n_lo, n_hi, _ = mean_interval(norm)
+        q_m, q_lo, q_hi, _ = mean_interval(c / ok["eq3_speed_bond"].to_numpy())
         row = {p: float(v) for p, v in zip(params, key)}
         row.update({
             "n_seeds": int(len(g)), "n_valid": n,
@@ -233,14 +237,14 @@ def sweep_rows(ds, estimator=None) -> list:
             "c_mean_m_s": m, "c_ci_low_m_s": lo, "c_ci_high_m_s": hi,
             "c_over_sqrt_E_rho": n_m, "c_over_sqrt_E_rho_ci_low": n_lo, "c_over_sqrt_E_rho_ci_high": n_hi,
             "c_over_c_eq3": q_m, "c_over_c_eq3_ci_low": q_lo, "c_over_c_eq3_ci_high": q_hi,
-            "c_fem_m_s": _ci95(ok["fem_speed"])[0], "misfit": _ci95(ok["misfit"])[0],
+            "c_fem_m_s": mean_interval(ok["fem_speed"])[0], "misfit": mean_interval(ok["misfit"])[0],
             "why_invalid": "; ".join(sorted({str(r) for r in _reasons(ds, g)})), "estimator": estimator})
         if modal is not None:
             sel = np.ones(len(modal), bool)
             for p, v in zip(params, key):
                 sel &= (modal[p] == v).to_numpy()
             mg = modal[sel]
-            mm, mlo, mhi, _ = _ci95(mg.loc[mg["valid"] == 1, "wave_speed"].to_numpy())
+            mm, mlo, mhi, _ = mean_interval(mg.loc[mg["valid"] == 1, "wave_speed"].to_numpy())
             row.update({"c_modal_m_s": mm, "c_modal_ci_low_m_s": mlo, "c_modal_ci_high_m_s": mhi})
         rows.append(row)
     others = [p for p in params if p != "cutoff_gap"]

@@ -25,6 +25,7 @@ def fem_config(runs, moduli, mesh_h=5e-4) -> dict:
     bands = np.column_stack([run0["region_y_lo"].values, run0["region_y_hi"].values]) - y_drive
     bands = np.clip(bands, 0.0, length)
     out = dem_cfg["output"]
+    tau = float(dem_cfg["drive"][0]["history"]["duration"])
     return {
         "geometry": {"W": float(run0.attrs["width"]), "L": length},
         # the column is in uniaxial strain (rollers), so only the modulus along it acts:
@@ -37,5 +38,6 @@ def fem_config(runs, moduli, mesh_h=5e-4) -> dict:
         "time": {"t_end": float(dem_cfg["time"]["t_end"])},
         "output": {"interval": float(out["interval"])},
         "regions": {"bands": bands.tolist()},
-        "snapshots": {"times": [t for t in (2.5e-5, 5e-5, 1e-4) if t <= dem_cfg["time"]["t_end"]]},
+        # midway through the pulse, its end and twice its length (Figs. 5b, 5c of the paper)
+        "snapshots": {"times": [t for t in (0.5 * tau, tau, 2.0 * tau) if t <= dem_cfg["time"]["t_end"]]},
     }

@@ -7,7 +7,7 @@ DEM and FEM are then not run. The FEM twin uses a coarse mesh (``fem.mesh_size``
 default, about 14 elements per 14 mm pulse wavelength at the slowest sweep speeds): it is
 there to check the homogenised continuum against the DEM point by point, not to converge;
 ``results/continuum/convergence.png`` gives its dispersion error against h (second order,
-~1 % at 1 mm for the 50 us pulse).
+~1 % at 1 mm for a 50 us pulse).
 """
 from __future__ import annotations
 

@@ -77,10 +77,22 @@ def speed_checks(cal, speeds, route, estimator, n_boot=2000, seed=0) -> list:
     return rows
 
 
-def damped_checks(fig4, fig6, pulse=5e-5, t_end=2e-4, n_boot=2000, seed=0) -> list:
-    """Figs. 5c, 7c and 7f from the headline runs of Figs. 4 and 6 (lists of run Datasets)."""
+def run_pulse(ds) -> float:
+    """Duration (s) of the first drive's history in a DEM run Dataset (its recorded config)."""
+    import json
+    return float(json.loads(ds.attrs["config_json"])["drive"][0]["history"]["duration"])
+
+
+def damped_checks(fig4, fig6, t_end=2e-4, n_boot=2000, seed=0, pulse_fit=None) -> list:
+    """Figs. 5c, 7c and 7f from the headline runs of Figs. 4 and 6 (lists of run Datasets),
+    each read at the end of the run's own pulse. ``pulse_fit``: (mean, sd) s of the pulse
+    fitted to Fig. 7c (cycle_convention), quoted in the Fig. 7c row."""
     rng = np.random.default_rng(seed)
     rows = []
+    pulses = {run_pulse(d) for d in (fig4 or []) + (fig6 or [])}
+    if len(pulses) > 1:
+        raise ValueError(f"damped_checks: the runs of Figs. 4 and 6 have different pulses {sorted(pulses)} s")
+    pulse = pulses.pop() if pulses else math.nan
     if fig4:
         share = [float(np.mean(_snapshot(d, pulse) < -10.0)) for d in fig4]
         m, lo, hi = _seed_boot(share, n_boot, rng)
@@ -90,9 +102,11 @@ def damped_checks(fig4, fig6, pulse=5e-5, t_end=2e-4, n_boot=2000, seed=0) -> li
     if fig6:
         share = [float(np.mean(np.abs(_snapshot(d, pulse)) > MOVING)) for d in fig6]
         m, lo, hi = _seed_boot(share, n_boot, rng)
-        rows.append(_row("Fig. 7c: half of the discs not yet moving at the end of the pulse", "partly",
-                         "the 50 us pulse was chosen from it (docs/calibration.md)", m, lo, hi,
-                         "0.5 ± 0.15", abs(m - 0.5) <= 0.15))
+        fit = (f" (cycle_convention.md: {1e6 * pulse_fit[0]:.1f} ± {1e6 * pulse_fit[1]:.1f} us)"
+               if pulse_fit else "")
+        rows.append(_row("Fig. 7c: half of the discs not yet moving at the end of the pulse", "no",
+                         f"the {1e6 * pulse:.0f} us pulse was fitted to it{fit}", m, lo, hi,
+                         "0.5 ± 0.15", abs(m - 0.5) <= 0.15, independent=False))
         share = [float(np.mean(_snapshot(d, t_end) < -MOVING)) for d in fig6]
         m, lo, hi = _seed_boot(share, n_boot, rng)
         rows.append(_row("Fig. 7f: most discs still moving downward at 200 us", "yes",
@@ -108,7 +122,8 @@ def time_checks(fig8, cycle_summary=None, n_boot=2000, seed=0) -> list:
         t = [1e6 * first_extremum(d) for d in fig8]
         m, lo, hi = _seed_boot(t, n_boot, rng)
         ref = 1e6 * PAPER_FIRST_EXTREMUM
-        rows.append(_row("Fig. 8: time of the first top-velocity extremum (50 us pulse)", "yes",
+        tau = sorted({f"{1e6 * run_pulse(d):.0f}" for d in fig8})
+        rows.append(_row(f"Fig. 8: time of the first top-velocity extremum ({'/'.join(tau)} us pulse)", "yes",
                          "absolute time; rho was fitted to a frequency only", m, lo, hi,
                          f"{ref:.0f} us ± {100 * TOLERANCE:.0f} %", abs(m / ref - 1) <= TOLERANCE, "us"))
     if cycle_summary:

@@ -6,7 +6,7 @@ contacts off (the paper reports none). Per column:
 
 * ``line_modes`` - the headline: 4 L f of the strongest spectral line of the free-surface velocity
   (``study.modal.line_speed``). The drive is the paper's square pulse with its duration
-  scaled with L (50 us at 32 mm), so that the pulse covers the same share of the
+  scaled with L (the paper runs' pulse at 32 mm), so that the pulse covers the same share of the
   fundamental period at every L: a pulse short against the period loads every odd
   harmonic about equally and the "strongest line" would then be an accident.
 * ``modal`` - the effective-mass-weighted band mean (``study.modal.column_speed``), beside.
@@ -35,7 +35,6 @@ from .tables import mean_interval
 PAPER_LENGTH = 32e-3           # m, Trent's sample
 PAPER_DISCS = 270              # discs per paper length at the paper's width
 PAPER_DRIVEN = 20              # "the lowermost 20 particles" at the paper's width
-PAPER_PULSE = 5e-5             # s, square pulse of the paper's runs (config/paper/base.yaml)
 COLUMN_ESTIMATORS = ("line_modes", "modal", "tof_threshold", "tof_xcorr")
 CELL_ESTIMATOR = "c_inf_cell"
 CSV_COLUMNS = ("figure", "length_m", "width_m", "n_seeds", "estimator", "mean_m_s",
@@ -110,14 +109,16 @@ def column_config(raw, length, width_factor, seed, alpha, rho, *, pulse=None, ra
     """Resolved run config of a contact-free column (raw: a paper figure's config).
 
     The driven layer is the lowest 20 x width_factor discs (the paper's bottom row); the drive
-    the paper's 10 m/s square pulse of duration ``pulse`` (default 50 us x L / 32 mm)."""
+    the paper's 10 m/s square pulse of duration ``pulse`` (default: the figure's own pulse x
+    L / 32 mm)."""
     from dem.assembly import default_width
 
     from .cases import case_config
     if not (length > 0 and width_factor > 0):
         raise ValueError(f"column_config: length = {length!r} m and width_factor = "
                          f"{width_factor!r} must be positive")
-    pulse = PAPER_PULSE * length / PAPER_LENGTH if pulse is None else float(pulse)
+    if pulse is None:
+        pulse = float(raw["drive"][0]["history"]["duration"]) * length / PAPER_LENGTH
     over = {"assembly": {"source": "random",
                          "random": {"n": column_discs(length, width_factor), "radius": radius,
                                     "length": float(length),
@@ -243,67 +244,71 @@ def _log_default(msg):
     print(msg, flush=True)
 
 
-def column_study(raws, spec, alpha, rho, log=_log_default):
-    """Every (length, width) of ``spec``: seeds drawn until the 95 % interval of each
-    ``stop_on`` estimator of every figure is within +-target. Returns a list of records
+def column_point(raws, spec, L, wf, alpha, rho, log=_log_default):
+    """One (length, width): seeds drawn until the 95 % interval of each ``stop_on`` estimator
+    of every figure is within +-target (or ``max_seeds``); the time-of-flight run only for
+    L >= ``tof_min_length`` and on the first ``tof_max_seeds`` seeds (it is the costly part
+    and no stopping rule waits for it). Returns one record per figure
     {figure, length, width_factor, seeds, values: {key: [per seed]}, reached, wall}."""
-    records = []
-    for wf in spec["width_factors"]:
-        for L in spec["lengths"]:
-            tof = L >= spec["tof_min_length"] * (1 - 1e-9)
-            per_seed = {}
+    tof_ok = L >= spec["tof_min_length"] * (1 - 1e-9)
+    per_seed = {}
 
-            def evaluate(seed):
-                t0 = time.perf_counter()
-                res = column_estimates(raws, L, wf, seed, alpha, rho, tof=tof,
-                                       tof_pulse=spec["tof_pulse"])
-                per_seed[seed] = res
-                log(f"L = {1e3 * L:.0f} mm, W = {wf}x, seed {seed}: " + "; ".join(
-                    f"fig {f}: line_modes {r['line_modes']:.0f}, modal {r['modal']:.0f}, tof "
-                    f"{r['tof_threshold']:.0f}/{r['tof_xcorr']:.0f} m/s" for f, r in res.items())
-                    + f" ({time.perf_counter() - t0:.1f} s)")
-                return {f"{f}:{k}": r[k] for f, r in res.items() for k in spec["stop_on"]}
+    def evaluate(seed):
+        t0 = time.perf_counter()
+        tof = tof_ok and len(per_seed) < int(spec["tof_max_seeds"])
+        res = column_estimates(raws, L, wf, seed, alpha, rho, tof=tof, tof_pulse=spec["tof_pulse"])
+        per_seed[seed] = res
+        log(f"L = {1e3 * L:.0f} mm, W = {wf}x, seed {seed}: " + "; ".join(
+            f"fig {f}: line_modes {r['line_modes']:.0f}, modal {r['modal']:.0f}, tof "
+            f"{r['tof_threshold']:.0f}/{r['tof_xcorr']:.0f} m/s" for f, r in res.items())
+            + f" ({time.perf_counter() - t0:.1f} s)")
+        return {f"{f}:{k}": r[k] for f, r in res.items() for k in spec["stop_on"]}
 
-            t0 = time.perf_counter()
-            seeds, _, reached = sequential_seeds(
-                evaluate, [f"{f}:{k}" for f in raws for k in spec["stop_on"]],
-                target=spec["target"], min_seeds=spec["min_seeds"], max_seeds=spec["max_seeds"],
-                first=spec["first_seed"], log=log)
-            wall = time.perf_counter() - t0
-            for f in raws:
-                keys = per_seed[seeds[0]][f].keys()
-                records.append({"figure": int(f), "length": float(L), "width_factor": float(wf),
-                                "seeds": seeds, "reached": reached, "wall": wall,
-                                "values": {k: [per_seed[s][f][k] for s in seeds] for k in keys}})
-    return records
+    t0 = time.perf_counter()
+    seeds, _, reached = sequential_seeds(
+        evaluate, [f"{f}:{k}" for f in raws for k in spec["stop_on"]],
+        target=spec["target"], min_seeds=spec["min_seeds"], max_seeds=spec["max_seeds"],
+        first=spec["first_seed"], log=log)
+    wall = time.perf_counter() - t0
+    return [{"figure": int(f), "length": float(L), "width_factor": float(wf), "seeds": seeds,
+             "reached": reached, "wall": wall,
+             "values": {k: [per_seed[s][f][k] for s in seeds] for k in per_seed[seeds[0]][f]}}
+            for f in raws]
+
+
+def column_study(raws, spec, alpha, rho, log=_log_default):
+    """:func:`column_point` at every (length, width) of ``spec``: a list of records."""
+    return [r for wf in spec["width_factors"] for L in spec["lengths"]
+            for r in column_point(raws, spec, L, wf, alpha, rho, log)]
+
+
+def cell_point(raws, spec, H, wf, alpha, rho, log=_log_default):
+    """c_inf of periodic cells of height H at width factor wf, seeds until +-target (or the cap)."""
+    c = spec["cells"]
+    bonds = {f: raw_bonds(raw, alpha) for f, raw in raws.items()}
+
+    def evaluate(seed):
+        t0 = time.perf_counter()
+        res = cell_speeds(bonds, rho, H, wf, seed)
+        log(f"cell {1e3 * H:.0f} mm x {wf}x, seed {seed}: " + ", ".join(
+            f"fig {f} {v:.0f} m/s" for f, v in res.items()) + f" ({time.perf_counter() - t0:.1f} s)")
+        return {str(f): v for f, v in res.items()}
+
+    t0 = time.perf_counter()
+    seeds, vals, reached = sequential_seeds(
+        evaluate, [str(f) for f in raws], target=spec["target"], min_seeds=c["min_seeds"],
+        max_seeds=c["max_seeds"], first=spec["first_seed"], log=log)
+    wall = time.perf_counter() - t0
+    return [{"figure": int(f), "height": float(H), "width_factor": float(wf), "seeds": seeds,
+             "reached": reached, "wall": wall, "values": {CELL_ESTIMATOR: vals[str(f)]}}
+            for f in raws]
 
 
 def cell_study(raws, spec, alpha, rho, log=_log_default):
-    """c_inf of periodic cells per (height, width) of ``spec["cells"]``, seeds until +-target."""
+    """:func:`cell_point` at every (height, width) of ``spec["cells"]``: a list of records."""
     c = spec["cells"]
-    bonds = {f: raw_bonds(raw, alpha) for f, raw in raws.items()}
-    records = []
-    for wf in c["width_factors"]:
-        for H in c["heights"]:
-            def evaluate(seed):
-                t0 = time.perf_counter()
-                res = cell_speeds(bonds, rho, H, wf, seed)
-                log(f"cell {1e3 * H:.0f} mm x {wf}x, seed {seed}: " + ", ".join(
-                    f"fig {f} {v:.0f} m/s" for f, v in res.items())
-                    + f" ({time.perf_counter() - t0:.1f} s)")
-                return {str(f): v for f, v in res.items()}
-
-            t0 = time.perf_counter()
-            seeds, vals, reached = sequential_seeds(
-                evaluate, [str(f) for f in raws], target=spec["target"],
-                min_seeds=c["min_seeds"], max_seeds=c["max_seeds"], first=spec["first_seed"],
-                log=log)
-            wall = time.perf_counter() - t0
-            for f in raws:
-                records.append({"figure": int(f), "height": float(H), "width_factor": float(wf),
-                                "seeds": seeds, "reached": reached, "wall": wall,
-                                "values": {CELL_ESTIMATOR: vals[str(f)]}})
-    return records
+    return [r for wf in c["width_factors"] for H in c["heights"]
+            for r in cell_point(raws, spec, H, wf, alpha, rho, log)]
 
 
 def raw_bonds(raw, alpha):
@@ -455,15 +460,79 @@ def extrapolations(ds, level=0.95):
     return out
 
 
-def run_study(spec, paper_configs=None, log=_log_default):
-    """The size-convergence study of a ``size_convergence`` config block: a Dataset."""
+def study_figures(spec, paper_configs=None):
+    """{figure: raw config} of the study's figures."""
     from .paper import PAPER_CONFIGS, figure_config
     folder = PAPER_CONFIGS if paper_configs is None else paper_configs
-    raws = {int(f): figure_config(f, folder) for f in spec["figures"]}
-    alpha, rho = float(spec["alpha"]), float(spec["density"])
+    return {int(f): figure_config(f, folder) for f in spec["figures"]}
+
+
+def alpha_rho(spec, calibration=None):
+    """(alpha, rho, source) of the study: ``alpha`` and ``density`` of the block if both are set
+    (source "config"), else the calibration route ``spec["calibration"]`` of the calibration.json
+    at ``calibration`` (source: the route)."""
+    a, r = spec.get("alpha"), spec.get("density")
+    if (a is None) != (r is None):
+        raise ValueError(f"size_convergence: alpha = {a!r} and density = {r!r}: set both (fixed values) "
+                         "or neither (the calibration route size_convergence.calibration)")
+    if a is not None:
+        return float(a), float(r), "config"
+    if calibration is None:
+        raise ValueError("size_convergence: alpha and density are not set, so a calibration.json is "
+                         f"needed for route {spec.get('calibration')!r}")
+    from .calibration import route_parameters
+    a, r = route_parameters(calibration, spec["calibration"], "size_convergence.calibration")
+    return a, r, str(spec["calibration"])
+
+
+def run_study(spec, paper_configs=None, log=_log_default, calibration=None):
+    """The size-convergence study of a ``size_convergence`` config block: a Dataset (one
+    process; the workflow runs :func:`column_point` and :func:`cell_point` as separate jobs)."""
+    raws = study_figures(spec, paper_configs)
+    alpha, rho, source = alpha_rho(spec, calibration)
     cols = column_study(raws, spec, alpha, rho, log)
     cells = cell_study(raws, spec, alpha, rho, log)
-    return study_dataset(cols, cells, spec, alpha, rho, {"size_convergence": spec})
+    ds = study_dataset(cols, cells, spec, alpha, rho, {"size_convergence": spec})
+    ds.attrs["alpha_density_source"] = source
+    return ds
+
+
+def collect_parts(parts, spec):
+    """The study Dataset from the per-(length, width) and per-(height, width) jobs' parts
+    ({kind, alpha, density, alpha_density_source, records}); all must share alpha and rho."""
+    ar = {(p["alpha"], p["density"], p["alpha_density_source"]) for p in parts}
+    if len(ar) != 1:
+        raise ValueError(f"size study: the parts were made with different (alpha, density, source) {sorted(ar)}; "
+                         "rerun them (delete the stale size/*.json)")
+    alpha, rho, source = ar.pop()
+    cols = [r for p in parts if p["kind"] == "column" for r in p["records"]]
+    cells = [r for p in parts if p["kind"] == "cell" for r in p["records"]]
+    ds = study_dataset(cols, cells, spec, alpha, rho, {"size_convergence": spec})
+    ds.attrs["alpha_density_source"] = source
+    ds.attrs["wall_time_s"] = float(sum(r["wall"] for p in parts for r in p["records"][:1]))
+    return ds
+
+
+def interval_markdown(ds, level=0.95):
+    """Per (figure, width, length): seeds drawn and the relative half-width reached by every
+    column estimator (Markdown); the stopping estimators decide ``reached``."""
+    est = list(ds["estimator"].values)
+    out = ["| figure | W | L (mm) | seeds | target reached | " + " | ".join(f"{e} ±" for e in est) + " |",
+           "|---|---|---|---|---|" + "---|" * len(est)]
+    for f in ds["figure"].values:
+        for wf in ds["width_factor"].values:
+            for L in ds["length"].values:
+                x = ds["speed"].sel(figure=f, width_factor=wf, length=L)
+                n = int((ds["seed"].sel(figure=f, width_factor=wf, length=L).values >= 0).sum())
+                hw = []
+                for e in est:
+                    v = x.sel(estimator=e).values
+                    k = int(np.isfinite(v).sum())
+                    h = relative_half_width(v, level)
+                    hw.append("" if k == 0 else f"{100 * h:.1f} % ({k})" if np.isfinite(h) else f"- ({k})")
+                ok = "yes" if int(ds["target_reached"].sel(figure=f, width_factor=wf, length=L)) else "no"
+                out.append(f"| {int(f)} | {wf:g}x | {1e3 * L:.0f} | {n} | {ok} | " + " | ".join(hw) + " |")
+    return "\n".join(out) + "\n"
 
 
 def extrapolation_markdown(rows):

@@ -58,3 +58,32 @@ def test_numbers_for_people():
     assert human(0.00025) == "0.00025" and human(3e-6) == "3e-06" and human(27380.6) == "27381"
     assert human(0.8481) == "0.848" and human(math.nan) == ""
     assert percent(-2.08e-14) == "0.0 %" and percent(-0.00811) == "-0.8 %" and percent(0.292) == "+29.2 %"
+
+
+def _damped_run(pulse, vy_at_pulse_end):
+    """A stand-in DEM run: its recorded config's pulse and snapshots at 0, the pulse end and 200 us."""
+    import json
+    n = vy_at_pulse_end.size
+    snaps = np.vstack([np.zeros(n), vy_at_pulse_end, -0.1 * np.ones(n)])
+    cfg = {"drive": [{"history": {"shape": "square", "duration": pulse}}]}
+    return xr.Dataset({"snapshot_vy": (("snapshot", "particle"), snaps)},
+                      coords={"snapshot_time": ("snapshot", [0.0, pulse, 2e-4])},
+                      attrs={"config_json": json.dumps(cfg)})
+
+
+def test_damped_checks_read_each_run_at_the_end_of_its_own_pulse():
+    # half of the Fig. 7c discs move at the end of a 23 us pulse, and most Fig. 5c discs
+    # outrun the 10 m/s boundary: read at 23 us, not at a fixed 50 us
+    vy6 = np.r_[-np.ones(10), np.zeros(10)]
+    vy4 = np.r_[-12 * np.ones(15), -5 * np.ones(5)]
+    rows = {r["check"]: r for r in pr.damped_checks([_damped_run(2.3e-5, vy4)] * 3,
+                                                    [_damped_run(2.3e-5, vy6)] * 3, n_boot=50,
+                                                    pulse_fit=(2.3e-5, 1.1e-6))}
+    c7 = rows["Fig. 7c: half of the discs not yet moving at the end of the pulse"]
+    assert c7["value"] == pytest.approx(0.5) and c7["passed"]
+    # the pulse was fitted to Fig. 7c: not a check that could fail, not a datum of its own
+    assert c7["could_fail"] == "no" and not c7["independent"] and "23 us pulse was fitted" in c7["why"]
+    c5 = rows["Fig. 5c: most discs faster than the boundary at the end of the pulse"]
+    assert c5["value"] == pytest.approx(0.75) and c5["passed"] and c5["independent"]
+    with pytest.raises(ValueError, match="different pulses"):
+        pr.damped_checks([_damped_run(2.3e-5, vy4)], [_damped_run(5e-5, vy6)], n_boot=50)

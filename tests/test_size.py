@@ -98,7 +98,9 @@ def test_column_config_scales_the_discs_the_driven_layer_and_the_pulse():
     assert r["width"] == pytest.approx(2 * 47e-3, rel=1e-3)
     assert cfg["contacts"]["enabled"] is False and cfg["bonds"]["alpha"] == 0.45
     assert cfg["drive"][0]["select"] == {"lowest": 40}
-    assert cfg["drive"][0]["history"]["duration"] == pytest.approx(1e-4)
+    # the figure's own pulse (config/paper/base.yaml), scaled with L: 64 mm = 2 x the paper's 32 mm
+    tau = figure_config(8)["drive"][0]["history"]["duration"]
+    assert cfg["drive"][0]["history"]["duration"] == pytest.approx(2 * tau)
     assert cfg["material"]["density"] == 1e4 and cfg["seed"] == 3
     with pytest.raises(ValueError, match="length"):
         size.column_config(figure_config(8), -1.0, 1, 0, 0.45, 1e4)
@@ -114,7 +116,7 @@ def test_tof_bands_stop_below_the_reflection_and_refuse_short_columns():
 def tiny():
     spec = {"figures": [8], "lengths": [0.016, 0.032], "width_factors": [1], "target": 0.03,
             "min_seeds": 2, "max_seeds": 2, "first_seed": 0, "stop_on": ["line_modes"],
-            "tof_min_length": 0.032, "tof_pulse": 5e-6, "alpha": 0.45, "density": 1e4,
+            "tof_min_length": 0.032, "tof_pulse": 5e-6, "tof_max_seeds": 8, "alpha": 0.45, "density": 1e4,
             "cells": {"heights": [0.016], "width_factors": [1], "min_seeds": 2, "max_seeds": 2}}
     return spec, size.run_study(spec, log=lambda m: None)
 
@@ -171,3 +173,44 @@ def test_figures_and_extrapolation_table_from_the_tiny_study(tiny, tmp_path):
     assert {r["estimator"] for r in rows} == set(size.COLUMN_ESTIMATORS)
     assert all(math.isnan(r["c_inf"]) for r in rows)          # two lengths: no 1/L fit claimed
     assert "| 8 | 1x | line_modes |" in size.extrapolation_markdown(rows)
+
+
+def test_jobs_per_length_give_the_one_process_study_and_cap_the_time_of_flight(tiny):
+    """The workflow's per-(L, W) and per-(H, W) jobs, through their JSON files, rebuild the
+    one-process Dataset exactly; tof_max_seeds = 1 runs the time of flight on the first seed only."""
+    import json
+    spec, ds = tiny
+    raws = size.study_figures(spec)
+    parts = [{"kind": "column", "alpha": 0.45, "density": 1e4, "alpha_density_source": "config",
+              "records": size.column_point(raws, spec, L, 1, 0.45, 1e4, log=lambda m: None)}
+             for L in spec["lengths"]]
+    parts.append({"kind": "cell", "alpha": 0.45, "density": 1e4, "alpha_density_source": "config",
+                  "records": size.cell_point(raws, spec, 0.016, 1, 0.45, 1e4, log=lambda m: None)})
+    back = size.collect_parts(json.loads(json.dumps(parts)), spec)
+    np.testing.assert_array_equal(back["speed"].values, ds["speed"].values)
+    np.testing.assert_array_equal(back["cell_speed"].values, ds["cell_speed"].values)
+    assert back.attrs["alpha_density_source"] == "config"
+    assert "| 8 | 1x | 32 | 2 |" in size.interval_markdown(back)
+    capped = size.column_point(raws, {**spec, "tof_max_seeds": 1}, 0.032, 1, 0.45, 1e4, log=lambda m: None)
+    tof = capped[0]["values"]["tof_threshold"]
+    assert np.isfinite(tof[0]) and np.isnan(tof[1])
+    np.testing.assert_array_equal(capped[0]["values"]["line_modes"],
+                                  ds["speed"].sel(length=0.032, estimator="line_modes").values.ravel())
+    bad = json.loads(json.dumps(parts))
+    bad[0]["density"] = 2e4
+    with pytest.raises(ValueError, match="different"):
+        size.collect_parts(bad, spec)
+
+
+def test_alpha_and_rho_come_from_the_calibration_route_unless_both_are_fixed(tmp_path):
+    import json
+    cal = tmp_path / "calibration.json"
+    cal.write_text(json.dumps({"estimator": "line_modes", "admissible": {"alpha": 0.414, "density": 18600.0}}))
+    assert size.alpha_rho({"calibration": "admissible"}, cal) == (0.414, 18600.0, "admissible")
+    assert size.alpha_rho({"calibration": "admissible", "alpha": 0.45, "density": 1e4}, cal) == (0.45, 1e4, "config")
+    with pytest.raises(ValueError, match="set both"):
+        size.alpha_rho({"calibration": "admissible", "alpha": 0.45}, cal)
+    with pytest.raises(ValueError, match="size_convergence.calibration = 'nope'.*allowed: \\['admissible'\\]"):
+        size.alpha_rho({"calibration": "nope"}, cal)
+    with pytest.raises(ValueError, match="calibration.json is needed"):
+        size.alpha_rho({"calibration": "admissible"}, None)

@@ -15,7 +15,10 @@ drive:
   - name: bottom
     select: {lowest: 20}  # "the lowermost 20 particles"
     components: [vx, vy, omega]
-    history: {shape: square, velocity: [0.0, -10.0], duration: 5.0e-5}   # 10 m/s down, 50 us
+    history: {shape: square, velocity: [0.0, -10.0], duration: 2.3e-5}   # 10 m/s down, 23 us:
+    # fitted to Fig. 7c at the admissible calibration ("at the end of the imposed velocity one half
+    # of the particles are not yet moving"; cycle_convention.md, 2L/c reading: 23.0 +- 1.1 us over
+    # six seeds). The calibration seeds' lines are the same with 50 us (docs/calibration.md).
 time:
   t_end: 6.0e-4
   safety: 0.5

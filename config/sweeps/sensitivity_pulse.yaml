@@ -3,7 +3,7 @@
 name: sensitivity_pulse
 base: ../paper/fig08.yaml
 grid:
-  drive.0.history.duration: [1.0e-5, 2.5e-5, 5.0e-5, 1.0e-4]      # s, the square pulse
+  drive.0.history.duration: [1.0e-5, 2.3e-5, 5.0e-5, 1.0e-4]      # s, the square pulse (2.3e-5: the study's)
 seeds: [0, 1, 2, 3, 4]
 alpha_rho: {source: calibration, route: admissible}
 paper_assemblies: true

@@ -159,9 +159,16 @@ properties:
         description: estimators whose intervals stop the seeds
       tof_min_length: {type: number, minimum: 0, default: 0.128, description: shortest L (m) with a time-of-flight run}
       tof_pulse: {type: number, exclusiveMinimum: 0, default: 2.0e-5, description: half-sine duration (s) of those runs}
-      alpha: {type: number, exclusiveMinimum: 0, maximum: 1, default: 0.45, description: bond half-width}
-      density: {type: number, exclusiveMinimum: 0, default: 10000.0,
-                description: disc density in kg/m^3 (speeds scale as 1/sqrt(density))}
+      tof_max_seeds: {type: integer, minimum: 1, default: 8,
+                      description: time-of-flight runs on the first this many seeds of a column (the costly part)}
+      calibration:
+        type: [string, "null"]
+        default: null
+        description: route of results/paper/calibration.json giving alpha and rho (null = the first of calibrations); unused when alpha and density are both set
+      alpha: {type: number, exclusiveMinimum: 0, maximum: 1,
+              description: fixed bond half-width instead of the calibration route (set density too)}
+      density: {type: number, exclusiveMinimum: 0,
+                description: fixed disc density in kg/m^3 instead of the calibration route (set alpha too)}
       cells:
         type: object
         additionalProperties: false

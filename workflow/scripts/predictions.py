@@ -23,10 +23,13 @@ cycle = []
 if snakemake.input.cycle:
     with open(snakemake.input.cycle[0]) as fh:
         cycle = [{k: (v if k == "reading" else float(v) if v else float("nan")) for k, v in r.items()} for r in csv.DictReader(fh)]
+cyc = summary(cycle) if cycle else None
+fit = next(((1e-6 * s["pulse_us"], 1e-6 * s["pulse_std_us"]) for s in cyc or [] if s["reading"] == "2L/c"), None)
 rows = pr.speed_checks(cal, speeds, HEADLINE_ROUTE, p.estimator, p.n_boot, p.boot_seed)
-rows += pr.damped_checks(per_fig.get("04"), per_fig.get("06"), n_boot=p.n_boot, seed=p.boot_seed)
-rows += pr.time_checks(per_fig.get("08"), summary(cycle) if cycle else None, p.n_boot, p.boot_seed)
-line = pr.count(rows, cal[HEADLINE_ROUTE]["fitted"])
+rows += pr.damped_checks(per_fig.get("04"), per_fig.get("06"), n_boot=p.n_boot, seed=p.boot_seed, pulse_fit=fit)
+rows += pr.time_checks(per_fig.get("08"), cyc, p.n_boot, p.boot_seed)
+# the pulse length of config/paper/base.yaml is the Fig. 7c fit of the 2L/c reading: a second free parameter
+line = pr.count(rows, list(cal[HEADLINE_ROUTE]["fitted"]) + (["pulse length (Fig. 7c)"] if per_fig.get("06") else []))
 write_rows(rows, snakemake.output.csv, None)
 tmp = snakemake.output.md + ".tmp"
 with open(tmp, "w") as fh:

@@ -1,4 +1,6 @@
-"""Snakemake: the size-convergence study -> size_convergence.{csv,md,nc} and its two figures."""
+"""Snakemake: collect a size study's column and cell jobs -> size_convergence.{csv,md,nc} and two figures."""
+import json
+import os
 import sys
 import time
 
@@ -8,18 +10,20 @@ from study.tables import write_rows
 
 sys.stdout = sys.stderr = open(snakemake.log[0], "w", buffering=1)
 out = snakemake.output
+spec = dict(snakemake.params.spec)
 t0 = time.perf_counter()
-ds = size.run_study(dict(snakemake.params.spec), snakemake.params.paper_configs)
-ds.attrs["wall_time_s"] = time.perf_counter() - t0
+parts = [json.load(open(p)) for p in snakemake.input.parts]
+ds = size.collect_parts(parts, spec)
 fits = size.extrapolations(ds)
 ds.attrs["extrapolation_markdown"] = size.extrapolation_markdown(fits)
 size.plot_speed_vs_length(ds, out.speed)
 size.plot_seed_spread(ds, out.spread)
-write_netcdf(ds, out.nc)
+write_netcdf(ds, out.nc, overwrite=True)
 write_rows(size.summary_rows(ds), out.csv, None, size.CSV_COLUMNS)
 with open(out.md + ".tmp", "w") as fh:
-    fh.write("# Size convergence\n\nSeed means with 95 % t-intervals: see size_convergence.csv.\n\n"
-             "## Extrapolation c(L) = c_inf + a / L\n\n" + ds.attrs["extrapolation_markdown"])
-import os
+    fh.write(f"# Size convergence\n\nalpha = {ds.attrs['alpha']:.4f}, rho = {ds.attrs['density']:.0f} kg/m3 "
+             f"({ds.attrs['alpha_density_source']}). Seed means with 95 % t-intervals: see "
+             "size_convergence.csv.\n\n" + size.interval_markdown(ds) +
+             "\n## Extrapolation c(L) = c_inf + a / L\n\n" + ds.attrs["extrapolation_markdown"])
 os.replace(out.md + ".tmp", out.md)
-print(f"size convergence: {time.perf_counter() - t0:.1f} s", flush=True)
+print(f"size convergence collected: {time.perf_counter() - t0:.1f} s", flush=True)

@@ -11,8 +11,11 @@ spec = dict(snakemake.params.spec)
 m = spec["mechanisms"]
 raws = {int(f): figure_config(f, snakemake.params.paper_configs) for f in spec["figures"]}
 seeds = list(range(spec["first_seed"], spec["first_seed"] + int(m["seeds"])))
-mech = size.mechanism_study(raws, m["lengths"], seeds, spec["alpha"], spec["density"])
-write_netcdf(size.mechanism_dataset(mech, m["lengths"], seeds, spec), snakemake.output.nc)
+alpha, rho, source = size.alpha_rho(spec, snakemake.input.cal[0] if snakemake.input.cal else None)
+mech = size.mechanism_study(raws, m["lengths"], seeds, alpha, rho)
+ds = size.mechanism_dataset(mech, m["lengths"], seeds, spec)
+ds.attrs.update(alpha=alpha, density=rho, alpha_density_source=source)
+write_netcdf(ds, snakemake.output.nc, overwrite=True)
 with open(snakemake.output.md + ".tmp", "w") as fh:
     fh.write("# Size-effect mechanisms (seed means ± 95 % half-widths)\n\n"
              + size.mechanism_markdown(mech, m["lengths"]))

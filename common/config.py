@@ -395,7 +395,8 @@ def apply_overrides(cfg: dict, overrides, sch: dict | None = None) -> dict:
 # --------------------------------------------------------------------------- documentation
 def _allowed(s: dict) -> str:
     if "enum" in s:
-        return " \\| ".join(f"`{e}`" for e in s["enum"])
+        # YAML spelling (true/false/null), as a user writes it in a config file
+        return " \\| ".join(f"`{e if isinstance(e, str) else json.dumps(e)}`" for e in s["enum"])
     t = s.get("type", "")
     t = "/".join(t) if isinstance(t, list) else t
     bounds = []

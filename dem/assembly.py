@@ -362,6 +362,10 @@ def _deposit_lowest(n, width, radius, g_min, g_max, p_stick, floor_roughness, en
     return pos
 
 
+class HeightFitError(ValueError):
+    """No deposit of a seed's ``max_trials`` topped out within the length tolerance."""
+
+
 def random_assembly(n: int = 270, radius: float = 1e-3, length=32e-3, width=None,
                     seed: int = 0, g_min=None, g_max=None, p_stick: float = P_STICK,
                     floor_roughness=None, length_tolerance=None, max_trials: int = 200,
@@ -431,7 +435,7 @@ def random_assembly(n: int = 270, radius: float = 1e-3, length=32e-3, width=None
         if length is None or length - tol <= top <= length:
             break
     else:
-        raise ValueError(f"random_assembly: in {max_trials} deposits the top of {n} discs in a "
+        raise HeightFitError(f"random_assembly: in {max_trials} deposits the top of {n} discs in a "
                          f"width of {width:.4g} m never fell in [{length - tol:.4g}, {length:.4g}] m "
                          f"(mean {np.mean(tops):.4g} m); adjust width or length_tolerance")
     asm = Assembly(pos, np.full(n, radius), width)

@@ -72,21 +72,29 @@ def fit_inverse_length(length, mean, se, level=0.95):
 
 
 def sequential_seeds(evaluate, stop_on, *, target=0.03, min_seeds=3, max_seeds=20, first=0,
-                     level=0.95, log=print):
+                     level=0.95, log=print, skipped=None):
     """Evaluate seeds first, first + 1, ... until every estimator in ``stop_on`` has a
     relative t half-width <= ``target`` (after at least ``min_seeds``), or ``max_seeds``.
 
-    ``evaluate(seed) -> {estimator: speed}``. Returns (seeds, {estimator: [speeds]}, reached).
-    (A stopping rule that looks at the data makes the interval slightly optimistic; the cap and
-    the achieved half-width are reported beside it.)
+    ``evaluate(seed) -> {estimator: speed}``, or None for a seed that has no sample (its
+    assembly could not be made): that seed is appended to ``skipped`` (a list, if given) and
+    does not count; at most 2 x max_seeds seeds are tried. Returns (seeds, {estimator:
+    [speeds]}, reached). (A stopping rule that looks at the data makes the interval slightly
+    optimistic; the cap and the achieved half-width are reported beside it.)
     """
     if not 0 < target < 1 or not 1 <= int(min_seeds) <= int(max_seeds):
         raise ValueError(f"sequential_seeds: target = {target!r} must be in (0, 1) and "
                          f"1 <= min_seeds ({min_seeds}) <= max_seeds ({max_seeds})")
     seeds, values = [], {}
     reached = False
-    for seed in range(int(first), int(first) + int(max_seeds)):
+    for seed in range(int(first), int(first) + 2 * int(max_seeds)):
+        if len(seeds) >= int(max_seeds):
+            break
         res = evaluate(seed)
+        if res is None:
+            if skipped is not None:
+                skipped.append(seed)
+            continue
         seeds.append(seed)
         for k, v in res.items():
             values.setdefault(k, []).append(float(v))
@@ -190,16 +198,27 @@ def column_tof(cfg, speed_guess, pulse=1e-5, n_bands=8, assembly=None):
             "tof_run_time": time.perf_counter() - t0}
 
 
+class AssemblyUnavailable(ValueError):
+    """The generator found no deposit of the column's length for this seed (its height fit)."""
+
+
 def column_estimates(raws, length, width_factor, seed, alpha, rho, *, tof=True, tof_pulse=1e-5):
     """{figure: {estimator or diagnostic: value}} of one realisation (one assembly, each
-    figure's bonds), with the run times (s)."""
+    figure's bonds), with the run times (s). :class:`AssemblyUnavailable` if the generator's
+    height fit fails for this seed (``dem.assembly.random_assembly``: no deposit in
+    ``max_trials`` tops out within the length tolerance)."""
+    from dem.assembly import HeightFitError
     from dem.simulate import build, make_assembly
     out = {}
     asm = None
     for fig, raw in raws.items():
         t0 = time.perf_counter()
         cfg = column_config(raw, length, width_factor, seed, alpha, rho)
-        asm = make_assembly(cfg) if asm is None else asm
+        if asm is None:
+            try:
+                asm = make_assembly(cfg)
+            except HeightFitError as e:
+                raise AssemblyUnavailable(str(e)) from None
         model, state = build(cfg, asm)
         t1 = time.perf_counter()
         res = column_modes(model, state)
@@ -253,10 +272,16 @@ def column_point(raws, spec, L, wf, alpha, rho, log=_log_default):
     tof_ok = L >= spec["tof_min_length"] * (1 - 1e-9)
     per_seed = {}
 
+    skipped = []
+
     def evaluate(seed):
         t0 = time.perf_counter()
         tof = tof_ok and len(per_seed) < int(spec["tof_max_seeds"])
-        res = column_estimates(raws, L, wf, seed, alpha, rho, tof=tof, tof_pulse=spec["tof_pulse"])
+        try:
+            res = column_estimates(raws, L, wf, seed, alpha, rho, tof=tof, tof_pulse=spec["tof_pulse"])
+        except AssemblyUnavailable as e:
+            log(f"L = {1e3 * L:.0f} mm, W = {wf}x, seed {seed}: skipped, no assembly ({e})")
+            return None
         per_seed[seed] = res
         log(f"L = {1e3 * L:.0f} mm, W = {wf}x, seed {seed}: " + "; ".join(
             f"fig {f}: line_modes {r['line_modes']:.0f}, modal {r['modal']:.0f}, tof "
@@ -268,10 +293,10 @@ def column_point(raws, spec, L, wf, alpha, rho, log=_log_default):
     seeds, _, reached = sequential_seeds(
         evaluate, [f"{f}:{k}" for f in raws for k in spec["stop_on"]],
         target=spec["target"], min_seeds=spec["min_seeds"], max_seeds=spec["max_seeds"],
-        first=spec["first_seed"], log=log)
+        first=spec["first_seed"], log=log, skipped=skipped)
     wall = time.perf_counter() - t0
     return [{"figure": int(f), "length": float(L), "width_factor": float(wf), "seeds": seeds,
-             "reached": reached, "wall": wall,
+             "skipped": skipped, "reached": reached, "wall": wall,
              "values": {k: [per_seed[s][f][k] for s in seeds] for k in per_seed[seeds[0]][f]}}
             for f in raws]
 
@@ -346,6 +371,7 @@ def study_dataset(columns, cells, spec, alpha, rho, provenance_cfg):
     seed = np.full(shp + (ns,), -1)
     diag = {k: np.full(shp + (ns,), np.nan) for k in COLUMN_DIAGNOSTICS}
     reached = np.zeros(shp, bool)
+    skipped = np.zeros(shp, int)
     wall = np.full(shp, np.nan)
     for r in columns:
         ix = (figs.index(r["figure"]), Ls.index(r["length"]), wfs.index(r["width_factor"]))
@@ -356,6 +382,7 @@ def study_dataset(columns, cells, spec, alpha, rho, provenance_cfg):
         for k in diag:
             diag[k][ix][:n] = r["values"][k]
         reached[ix], wall[ix] = r["reached"], r["wall"]
+        skipped[ix] = len(r.get("skipped", []))
     cshp = (len(figs), len(Hs), len(cwf))
     cspeed = np.full(cshp + (nc,), np.nan)
     cseed = np.full(cshp + (nc,), -1)
@@ -376,6 +403,8 @@ def study_dataset(columns, cells, spec, alpha, rho, provenance_cfg):
         "target_reached": var(col, reached.astype(np.int8), "1",
                               "1 if every stop_on estimator reached the +-target interval"),
         "wall_time": var(col, wall, "s", "wall time of the (length, width) column study"),
+        "seeds_skipped": var(col, skipped, "1", "seeds without a sample: the generator's height fit "
+                             "found no deposit of the column's length (dem.assembly.HeightFitError)"),
         "cell_speed": var(cel + ("cell_sample",), cspeed, "m s-1",
                           "c_inf = sqrt(C22 / rho_wave) of a periodic deposit cell"),
         "cell_seed": var(cel + ("cell_sample",), cseed, "1", "seed of the cell (-1: not drawn)"),
@@ -531,7 +560,9 @@ def interval_markdown(ds, level=0.95):
                     h = relative_half_width(v, level)
                     hw.append("" if k == 0 else f"{100 * h:.1f} % ({k})" if np.isfinite(h) else f"- ({k})")
                 ok = "yes" if int(ds["target_reached"].sel(figure=f, width_factor=wf, length=L)) else "no"
-                out.append(f"| {int(f)} | {wf:g}x | {1e3 * L:.0f} | {n} | {ok} | " + " | ".join(hw) + " |")
+                sk = int(ds["seeds_skipped"].sel(figure=f, width_factor=wf, length=L)) if "seeds_skipped" in ds else 0
+                n_txt = f"{n} (+{sk} skipped: no assembly)" if sk else f"{n}"
+                out.append(f"| {int(f)} | {wf:g}x | {1e3 * L:.0f} | {n_txt} | {ok} | " + " | ".join(hw) + " |")
     return "\n".join(out) + "\n"
 
 

@@ -214,3 +214,16 @@ def test_alpha_and_rho_come_from_the_calibration_route_unless_both_are_fixed(tmp
         size.alpha_rho({"calibration": "nope"}, cal)
     with pytest.raises(ValueError, match="calibration.json is needed"):
         size.alpha_rho({"calibration": "admissible"}, None)
+
+
+def test_a_seed_without_an_assembly_is_skipped_counted_and_not_a_sample():
+    vals = {0: 100.0, 1: None, 2: 101.0, 3: 99.0, 4: 100.5}
+    skipped = []
+    seeds, got, reached = size.sequential_seeds(lambda s: None if vals[s] is None else {"a": vals[s]}, ["a"],
+                                                target=0.5, min_seeds=3, max_seeds=3, skipped=skipped,
+                                                log=lambda m: None)
+    assert seeds == [0, 2, 3] and got["a"] == [100.0, 101.0, 99.0] and skipped == [1] and reached
+    # the generator's height-fit failure is that case, by type (not by message)
+    from dem.assembly import HeightFitError, random_assembly
+    with pytest.raises(HeightFitError):
+        random_assembly(n=270, length=0.032, width=0.047, seed=0, max_trials=1, length_tolerance=1e-9)

@@ -36,7 +36,7 @@ FIGS = (4, 6, 8, 10, 11, 12)
 UNDAMPED = (8, 10, 11, 12)
 SEEDS = (0, 1)                      # default run; -m long: LONG_SEEDS
 LONG_SEEDS = range(10)
-DT_OUT, T_REC = 2e-7, 4e-3          # record: 4 ms (>= 40 periods of every line found here)
+DT_OUT, T_REC = 2e-7, 12e-3         # record: 12 ms (>= 120 periods; separates lines >= 4 / T apart)
 
 
 def _raw(fig, **over):

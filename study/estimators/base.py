@@ -100,3 +100,16 @@ def _parabolic(y0, y1, y2):
     if den >= 0.0 or not np.isfinite(den):
         return 0.0
     return float(np.clip(0.5 * (y0 - y2) / den, -0.5, 0.5))
+
+
+def _half_level_bins(S, k):
+    """(a, b): the nearest bins left and right of the peak at bin k where S falls to half of
+    S[k] (or the ends of S); the -6 dB crossings lie in (a, a + 1) and (b - 1, b)."""
+    half = 0.5 * S[k]
+    a = k
+    while a > 0 and S[a] > half:
+        a -= 1
+    b = k
+    while b < S.size - 1 and S[b] > half:
+        b += 1
+    return a, b

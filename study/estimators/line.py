@@ -7,7 +7,7 @@ import numpy as np
 from scipy import fft as _fft
 from scipy import signal as _signal
 
-from .base import Estimate, _not_flat, _parabolic, _series
+from .base import Estimate, _half_level_bins, _not_flat, _parabolic, _series
 
 MIN_PERIODS = 20        # the found line must complete this many periods in the record
 LEAK_FLOOR = 1e-3       # other peaks >= this x the dominant enter the leakage bound
@@ -52,12 +52,7 @@ def _refine(S, freqs, k):
 def _halfwidth(S, k):
     """-6 dB full width of the peak at bin k, in bins (linear interpolation)."""
     half = 0.5 * S[k]
-    a = k
-    while a > 0 and S[a] > half:
-        a -= 1
-    b = k
-    while b < S.size - 1 and S[b] > half:
-        b += 1
+    a, b = _half_level_bins(S, k)
     lo = a + (half - S[a]) / (S[a + 1] - S[a]) if S[a + 1] != S[a] else a
     hi = b - (half - S[b]) / (S[b - 1] - S[b]) if S[b - 1] != S[b] else b
     return hi - lo

@@ -7,7 +7,7 @@ import numpy as np
 from scipy import fft as _fft
 from scipy import signal as _signal
 
-from .base import Estimate, _not_flat, _parabolic, _series
+from .base import Estimate, _half_level_bins, _not_flat, _parabolic, _series
 
 # resonance(): empirical constants of the uncertainty model (see its docstring).
 LEAKAGE_FRACTION = 0.005   # systematic part = this x (-6 dB full width of the peak)
@@ -82,12 +82,7 @@ def resonance(t, v, length, *, pad=8, rel_height=0.2, min_snr=15.0, f_min=None, 
     f = (k + _parabolic(*lx)) * df
 
     half = X[k] / 2.0
-    left = k
-    while left > 0 and X[left] > half:
-        left -= 1
-    right = k
-    while right < X.size - 1 and X[right] > half:
-        right += 1
+    left, right = _half_level_bins(X, k)
 
     def _cross(i, j):  # crossing of `half` between padded bins i and j
         return freqs[i] + (half - X[i]) * (freqs[j] - freqs[i]) / (X[j] - X[i]) if X[j] != X[i] else freqs[i]

@@ -51,8 +51,10 @@ A_SCALE = 3   # slot of the blow-up guard's energy scale in Accumulators.work
 
 
 def _move(dt, width, pos, vel, theta, omega, mass, inertia, driven, gravity, mask, set_vals,
-          alpha_m, local_c, force, moment, fdamp, mdamp, block, out_v, out_w, out_x, record):
+          alpha_m, local_c, stiff, force, moment, fdamp, mdamp, block, out_v, out_w, out_x, record):
     """Leapfrog update of every disc, block by block; each block's power/KE partial sums into block.
+
+    fdamp, mdamp (the summed stiffness-damping loads) are read only if ``stiff``.
 
     Plain arrays, not the structs: writes through namedtuple fields inside prange were lost.
     """
@@ -69,9 +71,14 @@ def _move(dt, width, pos, vel, theta, omega, mass, inertia, driven, gravity, mas
             fbx = m * gravity[0]
             fby = m * gravity[1]
             # damping force on translation and rotation
-            fdx = fdamp[p, 0] - alpha_m * m * vel[p, 0]
-            fdy = fdamp[p, 1] - alpha_m * m * vel[p, 1]
-            mdz = mdamp[p] - alpha_m * I * omega[p]
+            sdx = sdy = sdz = 0.0
+            if stiff:
+                sdx = fdamp[p, 0]
+                sdy = fdamp[p, 1]
+                sdz = mdamp[p]
+            fdx = sdx - alpha_m * m * vel[p, 0]
+            fdy = sdy - alpha_m * m * vel[p, 1]
+            mdz = sdz - alpha_m * I * omega[p]
             if local_c > 0.0:
                 ux = force[p, 0] + fbx + fdx
                 uy = force[p, 1] + fby + fdy
@@ -190,19 +197,19 @@ def run_steps(n_steps, step0, dt, width, parallel, P, B, mat, law, cl, drv, damp
         # q feeds the fracture pass and, in parallel, the energies (serial: summed in the bond loop)
         keep_q = mat.grow or (record and parallel)
         if parallel:
-            _k.bond_loads_par(P.pos, P.theta, P.vel, P.omega, B.i, B.j, B.bp, B.active, width,
-                              damp.beta_k, W.f_el, W.m_el, W.f_db, W.m_db, W.q, keep_q,
-                              track, mat.E, mat.nu, mat.T, B.peak, False, W.e_bond)
+            _k.bond_loads_par(P.pos, P.theta, P.vel, P.omega, P.radius, B.i, B.j, B.bp, B.active,
+                              width, damp.beta_k, W.f_el, W.m_el, W.f_db, W.m_db, W.q, keep_q,
+                              track, mat.E, mat.nu, mat.T, B.peak, False, W.e_bond, False,
+                              W.force, W.moment, W.fdamp, W.mdamp)
             _k.gather_par(B.adj_ptr, B.adj_bond, B.adj_role, W.f_el, W.m_el, W.force, W.moment)
-            if damp.beta_k > 0.0:      # fdamp, mdamp stay zero otherwise
+            if damp.beta_k > 0.0:      # fdamp, mdamp are not read otherwise
                 _k.gather_par(B.adj_ptr, B.adj_bond, B.adj_role, W.f_db, W.m_db, W.fdamp, W.mdamp)
         else:
-            _k.bond_loads(P.pos, P.theta, P.vel, P.omega, B.i, B.j, B.bp, B.active, width,
+            # serial: the loads go straight to the discs, in the gather's order (no per-bond arrays)
+            _k.bond_loads(P.pos, P.theta, P.vel, P.omega, P.radius, B.i, B.j, B.bp, B.active, width,
                           damp.beta_k, W.f_el, W.m_el, W.f_db, W.m_db, W.q, keep_q,
-                          track, mat.E, mat.nu, mat.T, B.peak, record, W.e_bond)
-            _k.gather(B.adj_ptr, B.adj_bond, B.adj_role, W.f_el, W.m_el, W.force, W.moment)
-            if damp.beta_k > 0.0:
-                _k.gather(B.adj_ptr, B.adj_bond, B.adj_role, W.f_db, W.m_db, W.fdamp, W.mdamp)
+                          track, mat.E, mat.nu, mat.T, B.peak, record, W.e_bond, True,
+                          W.force, W.moment, W.fdamp, W.mdamp)
         if record and parallel:
             _k.strain_energies(B.bp, B.active, W.q, W.e_bond)
         if law.on:
@@ -210,7 +217,7 @@ def run_steps(n_steps, step0, dt, width, parallel, P, B, mat, law, cl, drv, damp
                                 law.skin, cl, W.force, W.moment, A.contact, record, parallel) < 0:
                 return CONTACT_OVERFLOW, dropped, step
         if nb > 0 and mat.grow:           # the fracture pass runs only when cracks may grow
-            dropped += _k.fracture(t, P.pos, B.i, B.j, B.bp, B.active, W.q, width, mat.E,
+            dropped += _k.fracture(t, P.pos, P.radius, B.i, B.j, B.bp, B.active, W.q, width, mat.E,
                                    mat.nu, mat.T, True, mat.dbeta, mat.gl_x, mat.gl_w,
                                    B.peak, A.events, A.n_events, A.fracture)
         if record:
@@ -225,13 +232,14 @@ def run_steps(n_steps, step0, dt, width, parallel, P, B, mat, law, cl, drv, damp
         for k in range(drv.n.size):
             nk = drv.n[k]
             _drive.evaluate_into(drv.t[k, :nk], drv.v[k, :nk], th, W.set_vals[k])
+        stiff = damp.beta_k > 0.0
         if parallel:
             move_par(dt, width, P.pos, P.vel, P.theta, P.omega, P.mass, P.inertia, P.driven,
-                     drv.gravity, drv.mask, W.set_vals, damp.alpha_m, damp.local_c, W.force,
+                     drv.gravity, drv.mask, W.set_vals, damp.alpha_m, damp.local_c, stiff, W.force,
                      W.moment, W.fdamp, W.mdamp, W.block, W.out_v, W.out_w, W.out_x, record)
         else:
             move(dt, width, P.pos, P.vel, P.theta, P.omega, P.mass, P.inertia, P.driven,
-                 drv.gravity, drv.mask, W.set_vals, damp.alpha_m, damp.local_c, W.force,
+                 drv.gravity, drv.mask, W.set_vals, damp.alpha_m, damp.local_c, stiff, W.force,
                  W.moment, W.fdamp, W.mdamp, W.block, W.out_v, W.out_w, W.out_x, record)
         # fixed-order sums of the blocks' partial sums
         p_bound_old = p_bound = p_body_old = p_body = p_damp_old = p_damp = 0.0

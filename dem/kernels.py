@@ -4,7 +4,13 @@ No I/O and no configuration here. Per-bond results go to per-bond arrays and are
 then gathered per particle through an adjacency list (CSR), in a fixed order, so
 the sums do not depend on thread scheduling.
 
-Bond parameter table ``bp`` (n_bonds, NCOL), columns named below. Generalised
+Bond parameter table ``bp`` (n_bonds, NCOL), float64, columns named below: reference
+length L0 (m), direction PHI0 and disc rotations THI0, THJ0 (rad), the law's stiffnesses
+KN (N/m per m), KR, A11, A12, A22 (N per rad), the bond and crack half-widths ALPHA,
+BETA (1). Nothing that follows from other data is stored: the radii are the discs'
+(``radius[i]``, ``radius[j]``), the surface gap is ``bond_gap`` (L0 - R1 - R2, the build's
+own formula) and the crack-tip geometry is ``bonds.tip_geometry`` of those, evaluated
+where it is needed (the Griffith ratio, ``set_geometry``). Generalised
 displacements per bond ``q`` (n_bonds, 4): stretch dL (m), relative rotation
 roll = psi_i - psi_j (rad, unwrapped), and psi_i, psi_j (rad), each disc's rotation
 relative to the line of centres.
@@ -21,8 +27,8 @@ from . import geometry as _geo
 from .twin import parallel_pair
 
 # bond parameter columns
-L0, PHI0, THI0, THJ0, KN, KR, A11, A12, A22, R1, R2, GAP, ALPHA, BETA, YT, HT, X1T, X2T = range(18)
-NCOL = 18
+L0, PHI0, THI0, THJ0, KN, KR, A11, A12, A22, ALPHA, BETA = range(11)
+NCOL = 11
 # generalised displacement columns
 Q_DL, Q_ROLL, Q_PSI_I, Q_PSI_J = range(4)
 # energy terms written by bond_forces
@@ -57,6 +63,13 @@ def bond_law(bp, b, scale, dl, roll, psi_i, psi_j):
 
 
 @njit(cache=True)
+def bond_gap(L0, r1, r2):
+    """Surface gap of a bond (m) from its reference length and radii: the build's formula, so
+    every consumer gets the very same number."""
+    return L0 - r1 - r2
+
+
+@njit(cache=True)
 def disc_loads(fn, mr, gi, gj, L, nx, ny):
     """(fx, fy, m_i, m_j): force on disc j (minus it on i) and moments from generalised forces."""
     ft = (gi + gj) / L
@@ -70,26 +83,41 @@ def bond_energy(bp, b, q):
     return 0.5 * (fn * q[b, Q_DL] + mr * q[b, Q_ROLL] + gi * q[b, Q_PSI_I] + gj * q[b, Q_PSI_J])
 
 
-def _bond_loads(pos, theta, vel, omega, bi, bj, bp, active, width, beta_k, f_el, m_el, f_d, m_d, q,
-                keep_q, track, E, nu, T, peak, sum_energy, energy):
-    """Per-bond loads of every bond into row b of the per-bond arrays (each bond writes only its row).
+def _bond_loads(pos, theta, vel, omega, radius, bi, bj, bp, active, width, beta_k, f_el, m_el, f_d,
+                m_d, q, keep_q, track, E, nu, T, peak, sum_energy, energy, scatter, force, moment,
+                fdamp, mdamp):
+    """Loads of every bond: into row b of the per-bond arrays, or (``scatter``) added to the discs.
 
     Elastic: the bond law on the generalised displacements; if beta_k > 0 also the damping:
-    the same law on their rates, times beta_k (f_d, m_d). The displacements go to ``q``
-    only if ``keep_q`` (crack growth, or energies summed by ``strain_energies``). If
-    ``track`` (fracture off), the bond's peak Griffith ratio is updated here too, while
-    its row is in cache. If ``sum_energy`` (the serial variant only: the sum runs in bond
-    order), ``energy`` gets the strain energies as ``strain_energies`` would sum them.
+    the same law on their rates, times beta_k. The displacements go to ``q`` only if
+    ``keep_q`` (crack growth, or energies summed by ``strain_energies``). If ``track``
+    (fracture off), the bond's peak Griffith ratio is updated here too, while its row is in
+    cache (``radius``: the discs' radii, read only then). If ``sum_energy``, ``energy`` gets
+    the strain energies as ``strain_energies`` would sum them.
+
+    ``scatter`` and ``sum_energy``: the serial variant only (the sums run in bond order).
+    Without ``scatter`` each bond writes only its rows of f_el, m_el (and f_d, m_d), which
+    ``gather`` sums per disc in adjacency order. With it the loads go straight into
+    force, moment (and fdamp, mdamp), set to zero first: each disc then receives its bonds'
+    loads in increasing bond index, the adjacency order, so the sums are the gather's to
+    the bit (an inactive bond adds its zeros as in the gather), without the per-bond
+    arrays (f_el, m_el, f_d, m_d may then have 0 rows).
     """
     if sum_energy:
         energy[:] = 0.0
+    if scatter:
+        force[:] = 0.0
+        moment[:] = 0.0
+        if beta_k > 0.0:
+            fdamp[:] = 0.0
+            mdamp[:] = 0.0
     for b in prange(bi.size):
         fx = fy = mi = mj = 0.0
         dfx = dfy = dmi = dmj = 0.0
         dl = roll = psi_i = psi_j = 0.0
+        i = bi[b]
+        j = bj[b]
         if active[b]:
-            i = bi[b]
-            j = bj[b]
             dx, dy, L, nx, ny = pair_frame(pos, i, j, width)
             dphi = wrap_angle(math.atan2(dy, dx) - bp[b, PHI0])
             dl = L - bp[b, L0]
@@ -114,7 +142,7 @@ def _bond_loads(pos, theta, vel, omega, bi, bj, bp, active, width, beta_k, f_el,
                                           omega[i] - rate_phi, omega[j] - rate_phi)
                 dfx, dfy, dmi, dmj = disc_loads(fn, mr, gi, gj, L, nx, ny)
             if track:
-                ratio, _ = criterion(bp, b, dl, roll, psi_i, psi_j, E, nu, T)
+                ratio, _ = criterion(bp, b, radius[i], radius[j], dl, roll, psi_i, psi_j, E, nu, T)
                 if ratio > peak[b]:
                     peak[b] = ratio
         if keep_q:
@@ -122,15 +150,30 @@ def _bond_loads(pos, theta, vel, omega, bi, bj, bp, active, width, beta_k, f_el,
             q[b, Q_ROLL] = roll
             q[b, Q_PSI_I] = psi_i
             q[b, Q_PSI_J] = psi_j
-        f_el[b, 0] = fx
-        f_el[b, 1] = fy
-        m_el[b, 0] = mi
-        m_el[b, 1] = mj
-        if beta_k > 0.0:
-            f_d[b, 0] = dfx
-            f_d[b, 1] = dfy
-            m_d[b, 0] = dmi
-            m_d[b, 1] = dmj
+        if scatter:
+            force[i, 0] -= fx
+            force[i, 1] -= fy
+            force[j, 0] += fx
+            force[j, 1] += fy
+            moment[i] += mi
+            moment[j] += mj
+            if beta_k > 0.0:
+                fdamp[i, 0] -= dfx
+                fdamp[i, 1] -= dfy
+                fdamp[j, 0] += dfx
+                fdamp[j, 1] += dfy
+                mdamp[i] += dmi
+                mdamp[j] += dmj
+        else:
+            f_el[b, 0] = fx
+            f_el[b, 1] = fy
+            m_el[b, 0] = mi
+            m_el[b, 1] = mj
+            if beta_k > 0.0:
+                f_d[b, 0] = dfx
+                f_d[b, 1] = dfy
+                m_d[b, 0] = dmi
+                m_d[b, 1] = dmj
 
 
 bond_loads, bond_loads_par = parallel_pair(_bond_loads)
@@ -165,8 +208,10 @@ def bond_forces(pos, theta, vel, omega, bi, bj, bp, active, width, beta_k,
     if beta_k <= 0.0:
         f_d[:] = 0.0
         m_d[:] = 0.0
-    bond_loads(pos, theta, vel, omega, bi, bj, bp, active, width, beta_k, f_el, m_el, f_d, m_d, q,
-               True, False, 1.0, 0.0, 1.0, np.zeros(0), False, energy)
+    none, none2 = np.zeros(0), np.zeros((0, 2))    # not read: no tracking, no scatter
+    bond_loads(pos, theta, vel, omega, none, bi, bj, bp, active, width, beta_k, f_el, m_el, f_d,
+               m_d, q, True, False, 1.0, 0.0, 1.0, none, False, energy, False, none2, none,
+               none2, none)
     strain_energies(bp, active, q, energy)
 
 
@@ -215,51 +260,48 @@ gather, gather_par = parallel_pair(_gather)
 
 
 @njit(cache=True)
-def criterion(bp, b, dl, roll, psi_i, psi_j, E, nu, T):
+def criterion(bp, b, r1, r2, dl, roll, psi_i, psi_j, E, nu, T):
     """Eq. 2 ratio LHS/RHS at the worse crack tip of bond b, and the tension share of the LHS.
 
-    dl, roll, psi_i, psi_j: the bond's generalised displacements. Normal stress counts
-    in tension only (a closed crack does not open); sigma_s is the fibre shear stress at
-    the tip. c = beta * R_min is the crack half-length.
+    r1, r2: the radii of the bond's discs (m); dl, roll, psi_i, psi_j: its generalised
+    displacements. Normal stress counts in tension only (a closed crack does not open);
+    sigma_s is the fibre shear stress at the tip. c = beta * R_min is the crack
+    half-length. The tip geometry (bonds.tip_geometry) is evaluated here, not stored.
     """
     beta = bp[b, BETA]
     if beta <= 0.0:
         return 0.0, 1.0
+    yt, ht, x1t, x2t = _bonds.tip_geometry(r1, r2, bond_gap(bp[b, L0], r1, r2), beta)
     G = E / (2.0 * (1.0 + nu))
-    yt = bp[b, YT]
-    ht = bp[b, HT]
     s_up = E * (dl + yt * roll) / ht
     s_dn = E * (dl - yt * roll) / ht
     sn = max(s_up, s_dn, 0.0)
-    ss = G * (psi_i * bp[b, X1T] + psi_j * bp[b, X2T]) / ht
+    ss = G * (psi_i * x1t + psi_j * x2t) / ht
     lhs_n = sn * sn
     lhs = lhs_n + ss * ss / (2.0 * (1.0 + nu))
-    c = beta * min(bp[b, R1], bp[b, R2])
+    c = beta * min(r1, r2)
     rhs = math.pi * T * E / (2.0 * (1.0 - nu * nu) * c)
     share = lhs_n / lhs if lhs > 0.0 else 1.0
     return lhs / rhs, share
 
 
 @njit(cache=True)
-def set_geometry(p, beta, E, nu, gl_x, gl_w):
-    """Update a bond's stiffness and crack-tip geometry for a new beta, in place."""
-    kn, kr, a11, a12, a22 = _bonds.stiffness(p[R1], p[R2], p[GAP], p[ALPHA], beta, E, nu,
-                                             gl_x, gl_w)
-    yt, ht, x1, x2 = _bonds.tip_geometry(p[R1], p[R2], p[GAP], beta)
+def set_geometry(p, r1, r2, beta, E, nu, gl_x, gl_w):
+    """Update a bond's row p (NCOL,) for a new crack half-width beta, in place: its stiffnesses.
+
+    r1, r2: the radii of its discs (m)."""
+    kn, kr, a11, a12, a22 = _bonds.stiffness(r1, r2, bond_gap(p[L0], r1, r2), p[ALPHA], beta, E,
+                                             nu, gl_x, gl_w)
     p[BETA] = beta
     p[KN] = kn
     p[KR] = kr
     p[A11] = a11
     p[A12] = a12
     p[A22] = a22
-    p[YT] = yt
-    p[HT] = ht
-    p[X1T] = x1
-    p[X2T] = x2
 
 
 @njit(cache=True)
-def fracture(t, pos, bi, bj, bp, active, q, width, E, nu, T, grow, dbeta, gl_x, gl_w,
+def fracture(t, pos, radius, bi, bj, bp, active, q, width, E, nu, T, grow, dbeta, gl_x, gl_w,
              peak, events, n_events, released):
     """Evaluate Eq. 2 on every intact bond; in ``grow`` mode extend cracks.
 
@@ -275,7 +317,10 @@ def fracture(t, pos, bi, bj, bp, active, q, width, E, nu, T, grow, dbeta, gl_x, 
             continue
         p = bp[b]
         qb = q[b]
-        ratio, share = criterion(bp, b, qb[Q_DL], qb[Q_ROLL], qb[Q_PSI_I], qb[Q_PSI_J], E, nu, T)
+        r1 = radius[bi[b]]
+        r2 = radius[bj[b]]
+        ratio, share = criterion(bp, b, r1, r2, qb[Q_DL], qb[Q_ROLL], qb[Q_PSI_I], qb[Q_PSI_J], E,
+                                 nu, T)
         if ratio > peak[b]:
             peak[b] = ratio
         if not grow or ratio < 1.0:
@@ -294,8 +339,9 @@ def fracture(t, pos, bi, bj, bp, active, q, width, E, nu, T, grow, dbeta, gl_x, 
             if beta >= p[ALPHA] * (1.0 - 1e-12):
                 broke = True
                 break
-            set_geometry(p, beta, E, nu, gl_x, gl_w)
-            ratio, share = criterion(bp, b, qb[Q_DL], qb[Q_ROLL], qb[Q_PSI_I], qb[Q_PSI_J], E, nu, T)
+            set_geometry(p, r1, r2, beta, E, nu, gl_x, gl_w)
+            ratio, share = criterion(bp, b, r1, r2, qb[Q_DL], qb[Q_ROLL], qb[Q_PSI_I], qb[Q_PSI_J],
+                                     E, nu, T)
         if broke:
             active[b] = 0
             p[BETA] = p[ALPHA]
@@ -321,7 +367,7 @@ def fracture(t, pos, bi, bj, bp, active, q, width, E, nu, T, grow, dbeta, gl_x, 
 
 
 @njit(cache=True)
-def set_geometry_all(bp, beta, E, nu, gl_x, gl_w):
-    """set_geometry on every row of bp (the bond table's build, compiled)."""
+def set_geometry_all(bp, r1, r2, beta, E, nu, gl_x, gl_w):
+    """set_geometry on every row of bp with the discs' radii r1, r2 (the bond table's build)."""
     for b in range(bp.shape[0]):
-        set_geometry(bp[b], beta[b], E, nu, gl_x, gl_w)
+        set_geometry(bp[b], r1[b], r2[b], beta[b], E, nu, gl_x, gl_w)

@@ -28,6 +28,9 @@ Bonds = namedtuple("Bonds", [
     "bp",         # (nb, NCOL) float64: bond parameter table, columns in dem.kernels (m, rad, N/m, N)
     "active",     # (nb,) int8: 1 while intact
     "peak",       # (nb,) float64: largest Griffith ratio (Eq. 2 LHS/RHS) seen, 1
+    # the adjacency (CSR of each disc's bonds) is read by the parallel gather only; the
+    # serial bond loop adds the loads to the discs in the same order without it. Until a
+    # parallel run needs it (dem.simulate.parallel_arrays) the three arrays have 0 rows.
     "adj_ptr",    # (N + 1,) int64: CSR row pointers, bonds of disc p at adj_ptr[p]:adj_ptr[p+1]
     "adj_bond",   # (2 nb,) int32: bond index, ordered by disc then bond (fixed sum order)
     "adj_role",   # (2 nb,) int8: 1 if the disc is disc j of that bond
@@ -74,13 +77,15 @@ Accumulators = namedtuple("Accumulators", [
 ])
 
 Workspace = namedtuple("Workspace", [
+    # per-bond loads, read by the parallel gather only (0 rows for serial runs: the serial
+    # bond loop adds the loads to the discs; dem.simulate.parallel_arrays allocates them)
     "f_el", "m_el",  # (nb, 2): elastic force on disc j (N/m) and moments on i, j (N) per bond
-    "f_db", "m_db",  # (nb, 2) or (0, 2) without stiffness damping: the same for the damping law
+    "f_db", "m_db",  # (nb, 2) with stiffness damping, else (0, 2): the same for the damping law
     "q",             # (nb, 4) or (0, 4): generalised displacements dl (m), roll, psi_i, psi_j (rad);
                      # only for crack growth and parallel energy sums (dem.simulate allocates it then)
     "e_bond",        # (3,) J/m: strain energy in tension, rolling, shearing
     "force", "moment",    # (N, 2) N/m, (N,) N: summed loads per disc
-    "fdamp", "mdamp",     # (N, 2), (N,): summed stiffness-damping loads per disc
+    "fdamp", "mdamp",     # (N, 2), (N,) with stiffness damping, else 0 rows: its summed loads per disc
     "set_vals",      # (S, 3): driven values of each set at the half step
     "block",         # (B, 8): per-block partial sums of the power and kinetic-energy terms
     "out_v", "out_w",  # (N, 2) m/s, (N,) rad/s: integer-step velocities at the last recorded step
@@ -105,13 +110,16 @@ Recorder = namedtuple("Recorder", [
 BLOCK = 4096
 
 
-def workspace(n, nb, n_sets, stiffness_damping, n_energy, keep_q=True) -> Workspace:
-    """Work arrays, allocated once per model (q with 0 rows unless ``keep_q``)."""
-    nd = nb if stiffness_damping else 0
+def workspace(n, nb, n_sets, stiffness_damping, n_energy, keep_q=True, per_bond=True) -> Workspace:
+    """Work arrays, allocated once per model (q with 0 rows unless ``keep_q``, the per-bond
+    loads unless ``per_bond``, the damping arrays unless ``stiffness_damping``)."""
+    nl = nb if per_bond else 0
+    nd = nl if stiffness_damping else 0
+    ns = n if stiffness_damping else 0
     n_blocks = max(1, -(-n // BLOCK))
-    return Workspace(np.zeros((nb, 2)), np.zeros((nb, 2)), np.zeros((nd, 2)), np.zeros((nd, 2)),
+    return Workspace(np.zeros((nl, 2)), np.zeros((nl, 2)), np.zeros((nd, 2)), np.zeros((nd, 2)),
                      np.zeros((nb if keep_q else 0, 4)), np.zeros(3), np.zeros((n, 2)), np.zeros(n),
-                     np.zeros((n, 2)), np.zeros(n), np.zeros((n_sets, 3)),
+                     np.zeros((ns, 2)), np.zeros(ns), np.zeros((n_sets, 3)),
                      np.zeros((n_blocks, 8)), np.zeros((n, 2)), np.zeros(n), np.zeros((n, 2)),
                      np.zeros(n_energy))
 

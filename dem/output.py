@@ -65,7 +65,9 @@ def static(model, state, with_attrs=True):
     members = model.members
     pos0 = model.pos0
     with np.errstate(invalid="ignore"):
-        heights = (members * pos0[:, 1]).sum(axis=1) / members.sum(axis=1)
+        # row by row: the same sums as (members * y0).sum(axis=1) without an (R, N) temporary
+        heights = (np.array([(m * pos0[:, 1]).sum() for m in members]).reshape(members.shape[0])
+                   / members.sum(axis=1))
     data = {
         "x0": _var("particle", pos0[:, 0], "m", "initial x position"),
         "y0": _var("particle", pos0[:, 1], "m", "initial y position"),
@@ -77,7 +79,7 @@ def static(model, state, with_attrs=True):
         "final_theta": _var("particle", state.theta, "rad", "final rotation"),
         "bond_i": _var("bond", tb.i, "1", "first disc of the bond"),
         "bond_j": _var("bond", tb.j, "1", "second disc of the bond"),
-        "bond_gap": _var("bond", bp0[:, _k.GAP], "m", "initial surface gap 2 delta R"),
+        "bond_gap": _var("bond", tb.gap(model.radius), "m", "initial surface gap 2 delta R"),
         "bond_length": _var("bond", bp0[:, _k.L0], "m", "initial centre distance"),
         "bond_alpha": _var("bond", bp0[:, _k.ALPHA], "1", "dimensionless bond half-width alpha"),
         "bond_beta": _var("bond", bp0[:, _k.BETA], "1", "initial dimensionless crack half-length beta"),

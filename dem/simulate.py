@@ -56,7 +56,7 @@ class Model:
     width: float
     gravity: np.ndarray
     bonds: _sys.BondTable
-    adj: tuple
+    adj: tuple | None          # bond adjacency (ptr, bond, role), None until a parallel run needs it
     driven: np.ndarray
     set_names: list
     alpha_m: float
@@ -165,7 +165,8 @@ def build(cfg: dict | None = None, assembly=None):
     alpha = b["alpha"]
     beta = alpha * (1.0 - b["intact_fraction"])
     table = _sys.make_bonds(pos, radius, width, pi_, pj_, alpha, beta, b["modulus"], b["poisson"])
-    adj = _sys.adjacency(n, table.i, table.j)
+    del pi_, pj_
+    adj = None                  # built when a parallel run first needs it (parallel_arrays)
 
     # driven sets
     driven = -np.ones(n, dtype=np.int64)
@@ -257,16 +258,18 @@ def new_state(model: Model, asm) -> State:
                              model.radius, model.driven)
     # the bond table changes only under crack growth; otherwise the state shares the model's
     bp = tb.bp.copy() if model.material.grow else tb.bp
-    bonds = _m.Bonds(tb.i, tb.j, bp, tb.active.copy(), np.zeros(tb.n), *model.adj)
+    no_adj = (np.zeros(0, np.int64), np.zeros(0, np.int32), np.zeros(0, np.int8))
+    bonds = _m.Bonds(tb.i, tb.j, bp, tb.active.copy(), np.zeros(tb.n), *no_adj)
     # the candidate list starts small and grows on demand up to contacts.capacity x N
     cap = min(INITIAL_CANDIDATES_PER_DISC * n + 16, contact_capacity(model)) if model.contact_on else 1
     # events happen only under crack growth: room for a growth step per bond and increment
     n_ev = max(1024, 64 * tb.n) if model.material.grow else 1
     acc = _m.Accumulators(np.zeros(4), np.zeros(2), np.zeros(1), np.zeros((n_ev, 7)),
                           np.zeros(1, np.int64))
-    # q (32 B a bond) only where it is read: the fracture pass; the parallel runs add it (_steps)
+    # q (32 B a bond) only where it is read: the fracture pass; parallel runs add it and the
+    # per-bond loads (parallel_arrays)
     work = _m.workspace(n, tb.n, model.drive.n.size, model.beta_k > 0, _int.N_ENERGY,
-                        keep_q=model.material.grow)
+                        keep_q=model.material.grow, per_bond=False)
     return State(particles, bonds, _contacts.make_list(n, cap), acc, work)
 
 
@@ -316,11 +319,30 @@ def _threads(model: Model):
     return model.parallel_used
 
 
+def parallel_arrays(model: Model, state: State):
+    """Give ``state`` what only the parallel kernels read, once: the bond adjacency (kept on
+    the model for its other states), per-bond loads and q (the parallel energy sum reads q;
+    the serial bond loop sums the energies and adds the loads to the discs itself)."""
+    nb = state.bonds.i.size
+    if state.bonds.adj_ptr.size != model.radius.size + 1:
+        if model.adj is None:
+            model.adj = _sys.adjacency(model.radius.size, model.bonds.i, model.bonds.j)
+        state.bonds = state.bonds._replace(adj_ptr=model.adj[0], adj_bond=model.adj[1],
+                                           adj_role=model.adj[2])
+    w = state.work
+    if w.f_el.shape[0] != nb:
+        nd = nb if model.beta_k > 0 else 0
+        w = w._replace(f_el=np.zeros((nb, 2)), m_el=np.zeros((nb, 2)), f_db=np.zeros((nd, 2)),
+                       m_db=np.zeros((nd, 2)))
+    if w.q.shape[0] != nb:
+        w = w._replace(q=np.zeros((nb, 4)))
+    state.work = w
+
+
 def _steps(model: Model, state: State, n_steps: int, rec: _m.Recorder, parallel: bool):
     """n_steps compiled steps from state.step, recording into ``rec``; raises on failure."""
-    if parallel and state.work.q.shape[0] != state.bonds.i.size:
-        # the parallel energy sum reads q (the serial one sums in the bond loop)
-        state.work = state.work._replace(q=np.zeros((state.bonds.i.size, 4)))
+    if parallel:
+        parallel_arrays(model, state)
     while True:
         status, dropped, at = _int.run_steps(
             n_steps, state.step, model.dt, model.width, parallel, state.particles, state.bonds,

@@ -89,6 +89,7 @@ def _streamed(model, state, path, overwrite, need, buffer, snapshot_buffer) -> d
     grow = {"time": min(h_seg, TIME_CHUNK), "snapshot": 1}
     with StreamedNetCDF(path, skeleton, grow, {"event": 1024}, overwrite=overwrite, need=need,
                         row_chunk=ROW_CHUNK) as out:
+        del data, s_data, skeleton          # written: not held through the run (memory at 1e6)
         progress = _sim.start_progress(model, last + 1)
         a = c = 0                                # next history sample, next snapshot
         chunk = 1
@@ -107,6 +108,7 @@ def _streamed(model, state, path, overwrite, need, buffer, snapshot_buffer) -> d
             out.append({"time": a, "snapshot": c},
                        {k: v[1] for k, v in {**seg, **seg_coords}.items()})
             a, c = b, d
+            del rec, seg, seg_coords        # freed before the next segment's buffers exist
         progress.close()
         final = _out.dataset(model, state, *_out.empty_series(model))
         out.finish(final, {"time": n_hist, "snapshot": snaps.size})

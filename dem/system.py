@@ -41,6 +41,10 @@ class BondTable:
         b = self.bp
         return _bonds.shear_stiffness(b[:, _k.A11], b[:, _k.A12], b[:, _k.A22], b[:, _k.L0])
 
+    def gap(self, radius):
+        """(nb,) initial surface gaps (m) from the discs' ``radius`` (kernels.bond_gap)."""
+        return _k.bond_gap(self.bp[:, _k.L0], radius[self.i], radius[self.j])
+
     def copy(self):
         return BondTable(self.i.copy(), self.j.copy(), self.bp.copy(), self.active.copy())
 
@@ -54,11 +58,20 @@ def span(y, radius) -> float:
 branch = _geo.branch     # minimum-image branch vectors x_j - x_i, (nb, 2)
 
 
+# bonds per block of the table's build: its temporaries stay small next to the table
+BUILD_BLOCK = 1 << 16
+
+
 def make_bonds(pos, radius, width, i, j, alpha, beta, E, nu, theta=None) -> BondTable:
-    """Stress-free bonds in the current configuration (reference = now)."""
+    """Stress-free bonds in the current configuration (reference = now).
+
+    Built in blocks of BUILD_BLOCK bonds, so the build's temporaries do not scale with the
+    table. The table holds no radii, gaps or crack-tip geometry (dem.kernels): consumers
+    take them from ``radius`` and ``kernels.bond_gap``."""
     i = np.asarray(i, dtype=np.int64)
     j = np.asarray(j, dtype=np.int64)
     nb = i.size
+    radius = np.asarray(radius, dtype=float)
     theta = np.zeros(len(radius)) if theta is None else np.asarray(theta, float)
     alpha = np.broadcast_to(np.asarray(alpha, float), (nb,))
     beta = np.broadcast_to(np.asarray(beta, float), (nb,))
@@ -66,24 +79,25 @@ def make_bonds(pos, radius, width, i, j, alpha, beta, E, nu, theta=None) -> Bond
         raise ValueError(f"bonds.alpha = {alpha.min()}..{alpha.max()}: must lie in (0, 1]")
     if nb and (np.any(beta < 0) or np.any(beta >= alpha)):
         raise ValueError("bonds: beta must satisfy 0 <= beta < alpha (intact_fraction in (0, 1])")
-    bp = np.zeros((nb, _k.NCOL))
-    if nb:
-        d = branch(pos, width, i, j)
+    bp = np.empty((nb, _k.NCOL))
+    for lo in range(0, nb, BUILD_BLOCK):
+        s = slice(lo, min(nb, lo + BUILD_BLOCK))
+        ii, jj = i[s], j[s]
+        d = branch(pos, width, ii, jj)
         L = np.hypot(d[:, 0], d[:, 1])
-        gap = L - radius[i] - radius[j]
+        r1, r2 = radius[ii], radius[jj]
+        gap = _k.bond_gap(L, r1, r2)
         if np.any(gap <= 0):
             b = int(np.argmin(gap))
-            raise ValueError(f"bond {b} ({i[b]}, {j[b]}): discs touch or overlap (gap = {gap[b]:.3g} m);"
-                             " Trent's bonds join discs that do not touch")
-        bp[:, _k.L0] = L
-        bp[:, _k.PHI0] = np.arctan2(d[:, 1], d[:, 0])
-        bp[:, _k.THI0] = theta[i]
-        bp[:, _k.THJ0] = theta[j]
-        bp[:, _k.R1] = radius[i]
-        bp[:, _k.R2] = radius[j]
-        bp[:, _k.GAP] = gap
-        bp[:, _k.ALPHA] = alpha
-        _k.set_geometry_all(bp, np.ascontiguousarray(beta), float(E), float(nu),
+            raise ValueError(f"bond {lo + b} ({ii[b]}, {jj[b]}): discs touch or overlap (gap = "
+                             f"{gap[b]:.3g} m); Trent's bonds join discs that do not touch")
+        blk = bp[s]
+        blk[:, _k.L0] = L
+        blk[:, _k.PHI0] = np.arctan2(d[:, 1], d[:, 0])
+        blk[:, _k.THI0] = theta[ii]
+        blk[:, _k.THJ0] = theta[jj]
+        blk[:, _k.ALPHA] = alpha[s]
+        _k.set_geometry_all(blk, r1, r2, np.ascontiguousarray(beta[s]), float(E), float(nu),
                             _bonds._GL_X, _bonds._GL_W)
     return BondTable(i, j, bp, np.ones(nb, dtype=np.int8))
 

@@ -51,5 +51,6 @@ def test_compiled_bond_table_equals_per_bond_geometry():
     tb = _table(a)
     bp = tb.bp.copy()
     for b in range(tb.n):
-        K.set_geometry(bp[b], 0.045, 2e10, 0.18, bonds._GL_X, bonds._GL_W)
+        K.set_geometry(bp[b], a.radius[tb.i[b]], a.radius[tb.j[b]], 0.045, 2e10, 0.18, bonds._GL_X,
+                       bonds._GL_W)
     np.testing.assert_array_equal(bp, tb.bp)

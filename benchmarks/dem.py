@@ -174,6 +174,7 @@ def full_run(n, steps, threads=1):
                       "history": {"shape": "square", "velocity": [0.0, -1.0], "duration": 1e-5}}],
            "time": {"t_end": 1.0}, "output": {"progress": False, "stream": True}}
     model, state = simulate.build(cfg, asm)
+    del asm                  # as in `python -m dem run`, where the build drops the assembly
     t_build = time.perf_counter() - t0
     # the schedule from the step found by the build: t_end = (steps - 1.5) dt -> `steps` steps
     dt = model.dt

@@ -4,7 +4,8 @@
     python -m benchmarks.verify_engine compare A B    # max relative difference per variable
 
 Cases: the paper study's Fig. 8 and Fig. 11 runs (seed 0, one thread) plus variants that
-exercise Rayleigh and local damping, crack growth, snapshots and a coarse output interval.
+exercise Rayleigh and local damping, crack growth, snapshots, a coarse output interval and
+contacts.
 The relative difference of a variable is max |a - b| / max |a| over the whole array, so a
 quantity that is ~0 at some times (a region before the wave arrives) is judged on its scale.
 """
@@ -43,6 +44,11 @@ def cases():
     grow["time"]["t_end"] = 1.5e-4
     grow["output"].update(interval=1e-6, snapshots=[2e-5, 1e-4])
     out["fig08_grow"] = grow
+    # contacts on (the paper's runs have none): the 10 m/s drive presses discs together
+    touch = copy.deepcopy(fig08)
+    touch["contacts"] = {**touch.get("contacts", {}), "enabled": True}
+    touch["time"]["t_end"] = 2e-4
+    out["fig08_contacts"] = touch
     for cfg in out.values():
         cfg["output"]["progress"] = False
     return out

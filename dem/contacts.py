@@ -36,6 +36,8 @@ ContactList = namedtuple("ContactList", [
     "nb_fs",            # (cap,) float64: shear force of each candidate, N/m (0 if not touching)
     "n_nb",             # (1,) int64: number of candidates
     "x_ref",            # (N, 2) float64: positions at the last rebuild, m
+    # per-candidate loads and their per-disc CSR: read by the parallel variant only (0 rows
+    # in a serial list: the serial law adds the loads to the discs in the same order)
     "ptr", "idx", "role",  # CSR per disc of its candidates (N+1,) int64, (2 cap,) int32, (2 cap,) int8 (1 = disc j)
     "load",             # (cap, 3) float64: fx, fy on disc j (N/m) and shear force fs this step
     "energy",           # (cap,) float64: stored energy of each candidate, J/m
@@ -44,19 +46,28 @@ ContactList = namedtuple("ContactList", [
 ])
 
 
-def make_list(n: int, capacity: int) -> ContactList:
-    """An empty candidate list for n discs with room for ``capacity`` pairs."""
+def make_list(n: int, capacity: int, per_pair: bool = True) -> ContactList:
+    """An empty candidate list for n discs with room for ``capacity`` pairs (the per-candidate
+    loads and CSR only if ``per_pair``: the parallel variant needs them)."""
     i64 = lambda k: np.zeros(k, np.int64)
     i32 = lambda k: np.zeros(k, np.int32)        # indices of discs and candidates: half the bytes
+    cp = capacity if per_pair else 0
     return ContactList(i32(capacity), i32(capacity), np.zeros(capacity), i64(1), np.zeros((n, 2)),
-                       i64(n + 1), i32(2 * capacity), np.zeros(2 * capacity, np.int8),
-                       np.zeros((capacity, 3)), np.zeros(capacity), np.zeros(capacity),
+                       i64(n + 1 if per_pair else 0), i32(2 * cp), np.zeros(2 * cp, np.int8),
+                       np.zeros((cp, 3)), np.zeros(cp), np.zeros(cp),
                        np.array([1, 0], np.int64))
 
 
-def grow_list(cl: ContactList, capacity: int) -> ContactList:
-    """A larger list holding the same candidates and shear history (the next step rebuilds it)."""
-    new = make_list(cl.x_ref.shape[0], capacity)
+def has_loads(cl: ContactList) -> bool:
+    """Whether the list holds the per-candidate loads (and CSR) the parallel variant reads."""
+    return cl.load.shape[0] == cl.nb_i.size
+
+
+def grow_list(cl: ContactList, capacity: int, per_pair: bool | None = None) -> ContactList:
+    """A larger list holding the same candidates and shear history (the next step rebuilds it);
+    ``per_pair``: with the per-candidate arrays (None: as ``cl``)."""
+    per_pair = has_loads(cl) if per_pair is None else per_pair
+    new = make_list(cl.x_ref.shape[0], capacity, per_pair)
     m = int(cl.n_nb[0])
     new.nb_i[:m] = cl.nb_i[:m]
     new.nb_j[:m] = cl.nb_j[:m]
@@ -108,10 +119,10 @@ def search(pos, radius, width, skin, out_i, out_j):
                     return -1
         return count
     csx = width / nxc if periodic else cs
-    head = -np.ones(nxc * nyc, dtype=np.int64)
-    nxt = -np.ones(n, dtype=np.int64)
-    cx = np.empty(n, dtype=np.int64)
-    cy = np.empty(n, dtype=np.int64)
+    head = -np.ones(nxc * nyc, dtype=np.int32)     # int32: the rebuild's scratch at half the bytes
+    nxt = -np.ones(n, dtype=np.int32)
+    cx = np.empty(n, dtype=np.int32)
+    cy = np.empty(n, dtype=np.int32)
     for p in range(n):
         x = pos[p, 0] - width * math.floor(pos[p, 0] / width) if periodic else pos[p, 0] - xmin
         cx[p] = min(int(x / csx), nxc - 1)
@@ -172,13 +183,13 @@ def rebuild(pos, radius, width, skin, cl):
     n = pos.shape[0]
     cap = cl.nb_i.size
     # scratch for the rebuild only (rebuilds are rare: allocated here, not kept)
-    tmp_i = np.empty(cap, np.int64)
-    tmp_j = np.empty(cap, np.int64)
+    tmp_i = np.empty(cap, np.int32)
+    tmp_j = np.empty(cap, np.int32)
     tmp_fs = np.empty(cap)
     m = search(pos, radius, width, skin, tmp_i, tmp_j)
     if m < 0:
         return -1
-    keys = tmp_i[:m] * n + tmp_j[:m]
+    keys = tmp_i[:m].astype(np.int64) * n + tmp_j[:m]
     order = np.argsort(keys)
     # shear-history carry-over: the old list is sorted by key too, so one merge pass
     old_n = cl.n_nb[0]
@@ -196,6 +207,11 @@ def rebuild(pos, radius, width, skin, cl):
         cl.nb_j[k] = keys[idx] % n
         cl.nb_fs[k] = tmp_fs[k]
     cl.n_nb[0] = m
+    cl.x_ref[:] = pos
+    cl.flags[0] = 0
+    cl.flags[1] += 1
+    if cl.ptr.size != n + 1:       # a serial list: no CSR
+        return m
     # CSR per disc, in key order
     cl.ptr[:] = 0
     for k in range(m):
@@ -213,9 +229,6 @@ def rebuild(pos, radius, width, skin, cl):
         cl.idx[fill[j]] = k
         cl.role[fill[j]] = 1
         fill[j] += 1
-    cl.x_ref[:] = pos
-    cl.flags[0] = 0
-    cl.flags[1] += 1
     return m
 
 
@@ -235,13 +248,18 @@ def cundall_strack(fs, overlap, vt, dt, kn, ks, mu):
 
 
 def _loads(pos, vel, omega, radius, width, dt, kn, ks, mu, m, nb_i, nb_j, nb_fs, load, energy, slip,
-           ptr, idx, role, force, moment):
+           ptr, idx, role, force, moment, scatter, acc, want_energy):
     """The law on every candidate, then each disc's sums in key order (same numbers serial or parallel).
 
-    Returns the number of touching pairs; with none, every load is zero and the per-disc
-    sums are skipped (adding zeros would change nothing: a sum that starts at +0.0 never
-    becomes -0.0)."""
+    Without ``scatter``: per-candidate loads, energies and slips into load, energy, slip,
+    then the per-disc sums through the CSR (ptr, idx, role). With it (the serial variant
+    only) each touching pair adds its loads to its discs right away and its slip to
+    acc[C_SLIP], and (``want_energy``) its energy to a running sum written to
+    acc[C_ENERGY]: the very sums, in the same key order, without the per-candidate arrays
+    (they may then have 0 rows). Returns the number of touching pairs; with none, every
+    load is zero and the per-disc sums are skipped (adding zeros would change no value)."""
     touching = 0
+    e_sum = 0.0
     for k in prange(m):
         i = nb_i[k]
         j = nb_j[k]
@@ -256,21 +274,39 @@ def _loads(pos, vel, omega, radius, width, dt, kn, ks, mu, m, nb_i, nb_j, nb_fs,
             vt = ((vel[j, 0] - vel[i, 0]) * tx + (vel[j, 1] - vel[i, 1]) * ty
                   - (omega[i] * radius[i] + omega[j] * radius[j]))
             fn, fs, sl = cundall_strack(nb_fs[k], overlap, vt, dt, kn, ks, mu)
-            load[k, 0] = fn * nx + fs * tx
-            load[k, 1] = fn * ny + fs * ty
-            load[k, 2] = fs
-            energy[k] = 0.5 * fn * overlap + (0.5 * fs * fs / ks if ks > 0.0 else 0.0)
-            slip[k] = sl
+            lx = fn * nx + fs * tx
+            ly = fn * ny + fs * ty
+            ek = 0.5 * fn * overlap + (0.5 * fs * fs / ks if ks > 0.0 else 0.0)
             nb_fs[k] = fs
+            if scatter:
+                force[i, 0] -= lx
+                force[i, 1] -= ly
+                force[j, 0] += lx
+                force[j, 1] += ly
+                moment[i] -= radius[i] * fs
+                moment[j] -= radius[j] * fs
+                if sl != 0.0:
+                    acc[C_SLIP] += sl
+                if want_energy and ek != 0.0:
+                    e_sum += ek
+            else:
+                load[k, 0] = lx
+                load[k, 1] = ly
+                load[k, 2] = fs
+                energy[k] = ek
+                slip[k] = sl
         else:
             nb_fs[k] = 0.0          # separated: the shear history ends
-            load[k, 0] = 0.0
-            load[k, 1] = 0.0
-            load[k, 2] = 0.0
-            energy[k] = 0.0
-            slip[k] = 0.0
-    if touching == 0:
-        return 0
+            if not scatter:
+                load[k, 0] = 0.0
+                load[k, 1] = 0.0
+                load[k, 2] = 0.0
+                energy[k] = 0.0
+                slip[k] = 0.0
+    if scatter and want_energy:
+        acc[C_ENERGY] = e_sum
+    if touching == 0 or scatter:
+        return touching
     for p in prange(radius.size):
         fx = force[p, 0]
         fy = force[p, 1]
@@ -300,7 +336,8 @@ def update(pos, vel, omega, radius, width, dt, kn, ks, mu, skin, cl, force, mome
     """One step of contacts: rebuild the list if needed, apply the law, add the loads.
 
     acc[C_SLIP] accumulates the sliding work; if ``energy``, acc[C_ENERGY] is set to the
-    stored contact energy. Returns -1 if the candidate list overflowed.
+    stored contact energy. Returns -1 if the candidate list overflowed. ``parallel`` needs a
+    list with the per-candidate arrays (make_list(..., per_pair=True)).
     """
     if cl.flags[0] or moved_too_far(pos, cl.x_ref, width, skin):
         if rebuild(pos, radius, width, skin, cl) < 0:
@@ -311,11 +348,14 @@ def update(pos, vel, omega, radius, width, dt, kn, ks, mu, skin, cl, force, mome
             acc[C_ENERGY] = 0.0
         return 0
     if parallel:
-        touching = _loads_parallel(pos, vel, omega, radius, width, dt, kn, ks, mu, m, cl.nb_i, cl.nb_j,
-                        cl.nb_fs, cl.load, cl.energy, cl.slip, cl.ptr, cl.idx, cl.role, force, moment)
-    else:
-        touching = _loads_serial(pos, vel, omega, radius, width, dt, kn, ks, mu, m, cl.nb_i, cl.nb_j,
-                      cl.nb_fs, cl.load, cl.energy, cl.slip, cl.ptr, cl.idx, cl.role, force, moment)
+        touching = _loads_parallel(pos, vel, omega, radius, width, dt, kn, ks, mu, m, cl.nb_i,
+                                   cl.nb_j, cl.nb_fs, cl.load, cl.energy, cl.slip, cl.ptr, cl.idx,
+                                   cl.role, force, moment, False, acc, energy)
+    else:                          # serial: the loads go straight to the discs (see _loads)
+        _loads_serial(pos, vel, omega, radius, width, dt, kn, ks, mu, m, cl.nb_i, cl.nb_j,
+                      cl.nb_fs, cl.load, cl.energy, cl.slip, cl.ptr, cl.idx, cl.role, force,
+                      moment, True, acc, energy)
+        return 0
     if touching == 0:              # every energy and slip term is zero (see _loads)
         if energy:
             acc[C_ENERGY] = 0.0

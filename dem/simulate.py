@@ -270,7 +270,8 @@ def new_state(model: Model, asm) -> State:
     # per-bond loads (parallel_arrays)
     work = _m.workspace(n, tb.n, model.drive.n.size, model.beta_k > 0, _int.N_ENERGY,
                         keep_q=model.material.grow, per_bond=False)
-    return State(particles, bonds, _contacts.make_list(n, cap), acc, work)
+    # serial lists hold no per-candidate loads; a parallel run adds them (parallel_arrays)
+    return State(particles, bonds, _contacts.make_list(n, cap, per_pair=False), acc, work)
 
 
 # --- running ----------------------------------------------------------------------------
@@ -322,7 +323,8 @@ def _threads(model: Model):
 def parallel_arrays(model: Model, state: State):
     """Give ``state`` what only the parallel kernels read, once: the bond adjacency (kept on
     the model for its other states), per-bond loads and q (the parallel energy sum reads q;
-    the serial bond loop sums the energies and adds the loads to the discs itself)."""
+    the serial bond loop sums the energies and adds the loads to the discs itself), and the
+    contact list's per-candidate loads."""
     nb = state.bonds.i.size
     if state.bonds.adj_ptr.size != model.radius.size + 1:
         if model.adj is None:
@@ -337,6 +339,8 @@ def parallel_arrays(model: Model, state: State):
     if w.q.shape[0] != nb:
         w = w._replace(q=np.zeros((nb, 4)))
     state.work = w
+    if not _contacts.has_loads(state.contacts):
+        state.contacts = _contacts.grow_list(state.contacts, state.contacts.nb_i.size, True)
 
 
 def _steps(model: Model, state: State, n_steps: int, rec: _m.Recorder, parallel: bool):

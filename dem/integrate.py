@@ -51,7 +51,7 @@ A_SCALE = 3   # slot of the blow-up guard's energy scale in Accumulators.work
 
 
 def _move(dt, width, pos, vel, theta, omega, mass, inertia, driven, gravity, mask, set_vals,
-          alpha_m, local_c, stiff, force, moment, fdamp, mdamp, block, out_v, out_w, out_x, record):
+          alpha_m, local_c, stiff, force, moment, fdamp, mdamp, block, out_v, out_w, record):
     """Leapfrog update of every disc, block by block; each block's power/KE partial sums into block.
 
     fdamp, mdamp (the summed stiffness-damping loads) are read only if ``stiff``.
@@ -118,8 +118,6 @@ def _move(dt, width, pos, vel, theta, omega, mass, inertia, driven, gravity, mas
                 out_v[p, 0] = 0.5 * (vel[p, 0] + vx)
                 out_v[p, 1] = 0.5 * (vel[p, 1] + vy)
                 out_w[p] = 0.5 * (omega[p] + wz)
-                out_x[p, 0] = pos[p, 0]
-                out_x[p, 1] = pos[p, 1]
             vel[p, 0] = vx
             vel[p, 1] = vy
             omega[p] = wz
@@ -143,8 +141,25 @@ move, move_par = parallel_pair(_move)
 
 
 @njit(cache=True)
+def _snapshot_positions(step, width, pos, rec):
+    """Positions x (wrapped into [0, width)), y into every snapshot due at ``step`` (before
+    the move: positions live at integer steps)."""
+    ks = rec.cursor[1]
+    while ks < rec.snap_steps.size and rec.snap_steps[ks] == step:
+        sn = rec.snaps[ks]
+        for p in range(pos.shape[0]):
+            x = pos[p, 0]
+            if width > 0.0:
+                x -= width * math.floor(x / width)
+            sn[p, 0] = x
+            sn[p, 1] = pos[p, 1]
+        ks += 1
+
+
+@njit(cache=True)
 def _record(step, dt, width, W, rec):
-    """Write the region averages, energies and snapshots due at ``step``."""
+    """Write the region averages, energies and snapshot velocities due at ``step`` (the
+    snapshots' positions were written by _snapshot_positions)."""
     k = rec.cursor[0]
     if k < rec.hist_steps.size and rec.hist_steps[k] == step:
         for r in range(rec.reg_count.size):
@@ -160,12 +175,7 @@ def _record(step, dt, width, W, rec):
         rec.cursor[0] = k + 1
     while rec.cursor[1] < rec.snap_steps.size and rec.snap_steps[rec.cursor[1]] == step:
         sn = rec.snaps[rec.cursor[1]]
-        for p in range(W.out_x.shape[0]):
-            x = W.out_x[p, 0]
-            if width > 0.0:
-                x -= width * math.floor(x / width)
-            sn[p, 0] = x
-            sn[p, 1] = W.out_x[p, 1]
+        for p in range(W.out_v.shape[0]):
             sn[p, 2] = W.out_v[p, 0]
             sn[p, 3] = W.out_v[p, 1]
             sn[p, 4] = W.out_w[p]
@@ -176,8 +186,8 @@ def _record(step, dt, width, W, rec):
 def run_steps(n_steps, step0, dt, width, parallel, P, B, mat, law, cl, drv, damp, A, W, rec):
     """Advance the model by n_steps from step0, recording the schedule in ``rec``.
 
-    Every array argument is updated in place. W.out_v / out_w / out_x / out_e hold the
-    integer-step velocities (v_{n-1/2} + v_{n+1/2}) / 2, positions and energies at the
+    Every array argument is updated in place. W.out_v / out_w / out_e hold the
+    integer-step velocities (v_{n-1/2} + v_{n+1/2}) / 2 and energies at the
     last recorded step (a history or snapshot step, or the last step of the call).
     Returns (status, dropped fracture events, step at which the run stopped).
     """
@@ -233,14 +243,16 @@ def run_steps(n_steps, step0, dt, width, parallel, P, B, mat, law, cl, drv, damp
             nk = drv.n[k]
             _drive.evaluate_into(drv.t[k, :nk], drv.v[k, :nk], th, W.set_vals[k])
         stiff = damp.beta_k > 0.0
+        if record:
+            _snapshot_positions(step, width, P.pos, rec)
         if parallel:
             move_par(dt, width, P.pos, P.vel, P.theta, P.omega, P.mass, P.inertia, P.driven,
                      drv.gravity, drv.mask, W.set_vals, damp.alpha_m, damp.local_c, stiff, W.force,
-                     W.moment, W.fdamp, W.mdamp, W.block, W.out_v, W.out_w, W.out_x, record)
+                     W.moment, W.fdamp, W.mdamp, W.block, W.out_v, W.out_w, record)
         else:
             move(dt, width, P.pos, P.vel, P.theta, P.omega, P.mass, P.inertia, P.driven,
                  drv.gravity, drv.mask, W.set_vals, damp.alpha_m, damp.local_c, stiff, W.force,
-                 W.moment, W.fdamp, W.mdamp, W.block, W.out_v, W.out_w, W.out_x, record)
+                 W.moment, W.fdamp, W.mdamp, W.block, W.out_v, W.out_w, record)
         # fixed-order sums of the blocks' partial sums
         p_bound_old = p_bound = p_body_old = p_body = p_damp_old = p_damp = 0.0
         ke_t = ke_r = 0.0

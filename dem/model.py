@@ -24,7 +24,7 @@ Particles = namedtuple("Particles", [
 ])
 
 Bonds = namedtuple("Bonds", [
-    "i", "j",     # (nb,) int64: the bond's discs, i < j
+    "i", "j",     # (nb,) int32: the bond's discs, i < j
     "bp",         # (nb, NCOL) float64: bond parameter table, columns in dem.kernels (m, rad, N/m, N)
     "active",     # (nb,) int8: 1 while intact
     "peak",       # (nb,) float64: largest Griffith ratio (Eq. 2 LHS/RHS) seen, 1
@@ -89,7 +89,6 @@ Workspace = namedtuple("Workspace", [
     "set_vals",      # (S, 3): driven values of each set at the half step
     "block",         # (B, 8): per-block partial sums of the power and kinetic-energy terms
     "out_v", "out_w",  # (N, 2) m/s, (N,) rad/s: integer-step velocities at the last recorded step
-    "out_x",         # (N, 2) m: positions at the last recorded step
     "out_e",         # (N_ENERGY,) J/m: energies at the last recorded step
 ])
 
@@ -120,8 +119,7 @@ def workspace(n, nb, n_sets, stiffness_damping, n_energy, keep_q=True, per_bond=
     return Workspace(np.zeros((nl, 2)), np.zeros((nl, 2)), np.zeros((nd, 2)), np.zeros((nd, 2)),
                      np.zeros((nb if keep_q else 0, 4)), np.zeros(3), np.zeros((n, 2)), np.zeros(n),
                      np.zeros((ns, 2)), np.zeros(ns), np.zeros((n_sets, 3)),
-                     np.zeros((n_blocks, 8)), np.zeros((n, 2)), np.zeros(n), np.zeros((n, 2)),
-                     np.zeros(n_energy))
+                     np.zeros((n_blocks, 8)), np.zeros((n, 2)), np.zeros(n), np.zeros(n_energy))
 
 
 def recorder(hist_steps, snap_steps, members, n, n_energy) -> Recorder:

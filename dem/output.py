@@ -52,8 +52,12 @@ def series(dt, out_steps, hist_v, energies, snap_steps, snaps):
     return data, coords
 
 
-def static(model, state, with_attrs=True):
+def static(model, state, with_attrs=True, initial=True):
     """(data_vars, coords, attrs): everything but the time series, at the current state.
+
+    ``initial=False`` leaves out the variables fixed at the build (initial positions, bond
+    properties, regions): a streamed file has them from its skeleton, and at 10^6 discs
+    building them again at the end would cost memory.
 
     The attributes include (and take: common.provenance drains them) the input warnings,
     so a run makes them once, at its end; ``with_attrs=False`` leaves them ({})."""
@@ -64,41 +68,45 @@ def static(model, state, with_attrs=True):
     ev = state.acc.events[:ne]
     members = model.members
     pos0 = model.pos0
-    with np.errstate(invalid="ignore"):
-        # row by row: the same sums as (members * y0).sum(axis=1) without an (R, N) temporary
-        heights = (np.array([(m * pos0[:, 1]).sum() for m in members]).reshape(members.shape[0])
-                   / members.sum(axis=1))
-    data = {
-        "x0": _var("particle", pos0[:, 0], "m", "initial x position"),
-        "y0": _var("particle", pos0[:, 1], "m", "initial y position"),
-        "radius": _var("particle", model.radius, "m", "disc radius"),
-        "mass": _var("particle", model.mass, "kg m-1", "disc mass per unit depth"),
-        "driven_set": _var("particle", model.driven, "1", "index of the driven set (-1: free)"),
+    data = {}
+    if initial:
+        with np.errstate(invalid="ignore"):
+            # row by row: the same sums as (members * y0).sum(axis=1) without an (R, N) temporary
+            heights = (np.array([(m * pos0[:, 1]).sum() for m in members]).reshape(members.shape[0])
+                       / members.sum(axis=1))
+        data.update({
+            "x0": _var("particle", pos0[:, 0], "m", "initial x position"),
+            "y0": _var("particle", pos0[:, 1], "m", "initial y position"),
+            "radius": _var("particle", model.radius, "m", "disc radius"),
+            "mass": _var("particle", model.mass, "kg m-1", "disc mass per unit depth"),
+            "driven_set": _var("particle", model.driven, "1", "index of the driven set (-1: free)"),
+            "bond_i": _var("bond", tb.i.astype(np.int64), "1", "first disc of the bond"),
+            "bond_j": _var("bond", tb.j.astype(np.int64), "1", "second disc of the bond"),
+            "bond_gap": _var("bond", tb.gap(model.radius), "m", "initial surface gap 2 delta R"),
+            "bond_length": _var("bond", bp0[:, _k.L0], "m", "initial centre distance"),
+            "bond_alpha": _var("bond", bp0[:, _k.ALPHA], "1", "dimensionless bond half-width alpha"),
+            "bond_beta": _var("bond", bp0[:, _k.BETA], "1", "initial dimensionless crack half-length beta"),
+            "bond_kn": _var("bond", bp0[:, _k.KN], "N m-2", "initial tension stiffness k_n per unit depth"),
+            "bond_ks": _var("bond", tb.ks, "N m-2",
+                            "initial tangential stiffness k_s per unit depth (rotations held)"),
+            "bond_kr": _var("bond", bp0[:, _k.KR], "N rad-1",
+                            "initial rolling-torsion stiffness k_r (moment per relative rotation) per unit depth"),
+            "bond_ksh": _var("bond", bp0[:, _k.A11], "N rad-1",
+                             "initial shearing-torsion stiffness A11 per unit depth"),
+            "region_y_lo": _var("region", model.bands[:, 0], "m", "lower bound of the probe band"),
+            "region_y_hi": _var("region", model.bands[:, 1], "m", "upper bound of the probe band"),
+            "region_height": _var("region", heights, "m", "mean initial height of the region's particles"),
+            "region_count": _var("region", members.sum(axis=1), "1", "particles in the region"),
+            "region_members": _var(("region", "particle"), members.astype(np.int8), "1",
+                                   "1 if the particle belongs to the region"),
+        })
+    data.update({
         "final_x": _var("particle", state.pos[:, 0], "m", "final x position"),
         "final_y": _var("particle", state.pos[:, 1], "m", "final y position"),
         "final_theta": _var("particle", state.theta, "rad", "final rotation"),
-        "bond_i": _var("bond", tb.i, "1", "first disc of the bond"),
-        "bond_j": _var("bond", tb.j, "1", "second disc of the bond"),
-        "bond_gap": _var("bond", tb.gap(model.radius), "m", "initial surface gap 2 delta R"),
-        "bond_length": _var("bond", bp0[:, _k.L0], "m", "initial centre distance"),
-        "bond_alpha": _var("bond", bp0[:, _k.ALPHA], "1", "dimensionless bond half-width alpha"),
-        "bond_beta": _var("bond", bp0[:, _k.BETA], "1", "initial dimensionless crack half-length beta"),
         "bond_beta_final": _var("bond", bp[:, _k.BETA], "1", "final beta"),
-        "bond_kn": _var("bond", bp0[:, _k.KN], "N m-2", "initial tension stiffness k_n per unit depth"),
-        "bond_ks": _var("bond", tb.ks, "N m-2",
-                        "initial tangential stiffness k_s per unit depth (rotations held)"),
-        "bond_kr": _var("bond", bp0[:, _k.KR], "N rad-1",
-                        "initial rolling-torsion stiffness k_r (moment per relative rotation) per unit depth"),
-        "bond_ksh": _var("bond", bp0[:, _k.A11], "N rad-1",
-                         "initial shearing-torsion stiffness A11 per unit depth"),
         "bond_peak_ratio": _var("bond", state.peak, "1", "peak Griffith criterion ratio (Eq. 2 LHS/RHS)"),
         "bond_intact": _var("bond", state.active, "1", "1 if the bond is unbroken at the end"),
-        "region_y_lo": _var("region", model.bands[:, 0], "m", "lower bound of the probe band"),
-        "region_y_hi": _var("region", model.bands[:, 1], "m", "upper bound of the probe band"),
-        "region_height": _var("region", heights, "m", "mean initial height of the region's particles"),
-        "region_count": _var("region", members.sum(axis=1), "1", "particles in the region"),
-        "region_members": _var(("region", "particle"), members.astype(np.int8), "1",
-                               "1 if the particle belongs to the region"),
         "event_time": _var("event", ev[:, 0], "s", "time of crack growth or break"),
         "event_bond": _var("event", ev[:, 1].astype(np.int64), "1", "bond index"),
         "event_x": _var("event", ev[:, 2], "m", "bond midpoint x"),
@@ -107,7 +115,7 @@ def static(model, state, with_attrs=True):
                            "trigger mode: 0 tension, 1 shear, 2 mixed"),
         "event_beta": _var("event", ev[:, 5], "1", "beta after the event"),
         "event_broke": _var("event", ev[:, 6].astype(np.int8), "1", "1 if the bond broke"),
-    }
+    })
     coords = {"region": ("region", np.arange(1, members.shape[0] + 1),
                          {"units": "1", "long_name": "probe region number (1 = driven bottom)"})}
     if not with_attrs:

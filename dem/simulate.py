@@ -23,6 +23,7 @@ from . import bonds as _bonds
 from . import contacts as _contacts
 from . import integrate as _int
 from . import kernels as _k
+from . import memory as _memory
 from . import model as _m
 from . import regions
 from . import system as _sys
@@ -144,6 +145,7 @@ def build(cfg: dict | None = None, assembly=None):
     """Resolve the config and make (Model, State)."""
     cfg = resolve(cfg)
     check_threads(cfg["threads"])          # before the (long) assembly and build
+    _memory.large_arrays_to_os()           # freed build temporaries leave the process (dem.memory)
     asm = assembly if assembly is not None else make_assembly(cfg)
     pos = np.array(asm.pos, dtype=float)
     radius = np.array(asm.radius, dtype=float)

@@ -110,6 +110,8 @@ def _streamed(model, state, path, overwrite, need, buffer, snapshot_buffer) -> d
             a, c = b, d
             del rec, seg, seg_coords        # freed before the next segment's buffers exist
         progress.close()
-        final = _out.dataset(model, state, *_out.empty_series(model))
+        # only what a run changes: the skeleton holds the build's variables already
+        f_data, f_coords, f_attrs = _out.static(model, state, initial=False)
+        final = xr.Dataset(f_data, coords=f_coords, attrs=f_attrs)
         out.finish(final, {"time": n_hist, "snapshot": snaps.size})
     return dict(final.attrs)

@@ -18,7 +18,8 @@ from . import kernels as _k
 
 @dataclass
 class BondTable:
-    """Bonds between discs i < j with their parameter table ``bp`` (see dem.kernels)."""
+    """Bonds between discs i < j (int32 (nb,) from make_bonds) with their parameter table ``bp``
+    (nb, NCOL) (see dem.kernels) and ``active`` (nb,) int8."""
     i: np.ndarray
     j: np.ndarray
     bp: np.ndarray
@@ -99,7 +100,10 @@ def make_bonds(pos, radius, width, i, j, alpha, beta, E, nu, theta=None) -> Bond
         blk[:, _k.ALPHA] = alpha[s]
         _k.set_geometry_all(blk, r1, r2, np.ascontiguousarray(beta[s]), float(E), float(nu),
                             _bonds._GL_X, _bonds._GL_W)
-    return BondTable(i, j, bp, np.ones(nb, dtype=np.int8))
+    if len(radius) >= 2 ** 31:
+        raise ValueError(f"make_bonds: {len(radius)} discs; disc indices are int32 (< 2^31)")
+    # int32 disc indices: half the bytes of int64 (10^6 discs: 24 B a disc)
+    return BondTable(i.astype(np.int32), j.astype(np.int32), bp, np.ones(nb, dtype=np.int8))
 
 
 def adjacency(n, i, j):

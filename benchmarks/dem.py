@@ -163,8 +163,9 @@ def full_run(n, steps, threads=1):
     ``dem.stream.run_to_file`` (streamed: history every 10 steps, 3 snapshots), into a
     temporary folder; wall times of the build, the run with its writing, and peak memory."""
     import tempfile
-    base_rss = _rss_mib()
+    start_rss = _rss_mib()
     from dem import simulate, stream
+    import_rss = _rss_mib()      # the peak counted from here: the imports are not the run's
     t0 = time.perf_counter()
     asm = _assembly("hex", n)
     cfg = {"threads": threads, "bonds": {"cutoff_gap": 1.5e-4}, "contacts": {"enabled": True},
@@ -189,11 +190,53 @@ def full_run(n, steps, threads=1):
         size = out.stat().st_size
     peak = _rss_mib()
     import numba
-    return {"n_discs": int(model.radius.size), "n_bonds": int(model.bonds.n), "steps": int(attrs["n_steps"]),
+    nd = model.radius.size
+    return {"n_discs": int(nd), "n_bonds": int(model.bonds.n), "steps": int(attrs["n_steps"]),
             "threads": numba.get_num_threads(), "build_s": t_build, "run_and_write_s": t_run,
             "s_per_step": t_run / int(attrs["n_steps"]), "file_mb": size / 1e6,
-            "peak_rss_mib": peak, "bytes_per_disc_peak": (peak - base_rss) * 2 ** 20 / model.radius.size,
+            "peak_rss_mib": peak, "import_rss_mib": import_rss,
+            "bytes_per_disc_peak": (peak - import_rss) * 2 ** 20 / nd,
+            "bytes_per_disc_peak_with_imports": (peak - start_rss) * 2 ** 20 / nd,
+            "steady_arrays_bytes_per_disc": array_bytes(model, state),
             "load_average": os.getloadavg()}
+
+
+def array_bytes(model, state):
+    """Bytes per disc of the arrays a model and its state hold after a run, by group (each
+    array counted once, at its allocated size; the recorder's buffers are not included)."""
+    import numpy as np
+    nd = model.radius.size
+    seen, groups = set(), {}
+
+    def add(group, a):
+        if isinstance(a, np.ndarray) and a.size:
+            base = a if a.base is None else a.base
+            if id(base) not in seen:
+                seen.add(id(base))
+                groups[group] = groups.get(group, 0.0) + base.nbytes / nd
+
+    b = model.bonds
+    add("bond table", b.bp)
+    for a in (b.i, b.j, b.active):
+        add("bond i, j, active", a)
+    for a in model.adj or ():
+        add("bond adjacency", a)
+    for f in state.bonds._fields:
+        add("bond table" if f == "bp" else "bond adjacency" if f.startswith("adj")
+            else "peak ratio" if f == "peak" else "bond i, j, active", getattr(state.bonds, f))
+    for f in ("radius", "mass", "inertia", "driven", "members", "pos0"):
+        add("particles and model", getattr(model, f))
+    for f in state.particles._fields:
+        add("particles and model", getattr(state.particles, f))
+    for f in state.contacts._fields:
+        add("contacts", getattr(state.contacts, f))
+    for f in state.work._fields:
+        add("per-bond loads" if f in ("f_el", "m_el", "f_db", "m_db", "q") else "work",
+            getattr(state.work, f))
+    for f in state.acc._fields:
+        add("work", getattr(state.acc, f))
+    groups["total"] = sum(groups.values())
+    return {k: round(v, 1) for k, v in groups.items()}
 
 
 def stream_memory_case(samples, streamed):
@@ -340,7 +383,9 @@ def _special(args, env):
         print(f"complete run: {r['n_discs']} discs, {r['n_bonds']} bonds, {r['steps']} steps, "
               f"{r['threads']} thread(s): build {r['build_s']:.1f} s, run + streamed output "
               f"{r['run_and_write_s']:.1f} s ({r['s_per_step']:.3f} s/step), file {r['file_mb']:.0f} MB, "
-              f"peak {r['peak_rss_mib']:.0f} MiB ({r['bytes_per_disc_peak']:.0f} B/disc above the imports), "
+              f"peak {r['peak_rss_mib']:.0f} MiB ({r['bytes_per_disc_peak']:.0f} B/disc above the imports, "
+              f"{r['bytes_per_disc_peak_with_imports']:.0f} with them; arrays "
+              f"{r['steady_arrays_bytes_per_disc']}), "
               f"load {r['load_average'][0]:.2f}", flush=True)
     if args.stream_memory:
         rows = []

@@ -66,17 +66,32 @@ def record(folder: Path):
         print(f"{name}: {ds.attrs['n_steps']} steps, {int(ds.event_time.size)} events -> {target}")
 
 
+# the issue's bound on a change of the paper study's numbers (relative, per variable)
+TOLERANCE = 1e-12
+
+
 def compare(a: Path, b: Path) -> float:
-    worst = 0.0
+    """Largest relative difference over every case file in ``a`` and its namesake in ``b``
+    (inf for a missing file, a shape, NaN-pattern or dt / n_steps mismatch); prints each
+    variable that differs and a PASS / FAIL line against TOLERANCE."""
+    worst, where = 0.0, ""
+    files = sorted(a.glob("*.nc"))
+    if not files:
+        print(f"no case files in {a}")
+        return np.inf
     for fa in sorted(a.glob("*.nc")):
         fb = b / fa.name
+        if not fb.exists():
+            print(f"{fa.stem}: missing in {b}")
+            worst, where = np.inf, fa.stem
+            continue
         with xr.open_dataset(fa) as da, xr.open_dataset(fb) as db:
             for name in da.data_vars:
                 x = np.asarray(da[name].values, dtype=float)
                 y = np.asarray(db[name].values, dtype=float)
                 if x.shape != y.shape:
                     print(f"{fa.stem}.{name}: shape {x.shape} vs {y.shape}")
-                    worst = np.inf
+                    worst, where = np.inf, f"{fa.stem}.{name}"
                     continue
                 scale = np.nanmax(np.abs(x)) if x.size and np.isfinite(x).any() else 0.0
                 diff = np.nanmax(np.abs(x - y)) if x.size else 0.0
@@ -86,12 +101,17 @@ def compare(a: Path, b: Path) -> float:
                     rel = np.inf
                 if rel > 0:
                     print(f"{fa.stem}.{name}: max rel diff {rel:.3g}")
-                worst = max(worst, rel)
+                if rel > worst:
+                    worst, where = rel, f"{fa.stem}.{name}"
             for key in ("dt", "dt_critical", "n_steps"):
                 if da.attrs.get(key) != db.attrs.get(key):
                     print(f"{fa.stem}: attribute {key} {da.attrs.get(key)} vs {db.attrs.get(key)}")
-                    worst = np.inf
-    print("bit-identical" if worst == 0 else f"largest relative difference {worst:.3g}")
+                    worst, where = np.inf, f"{fa.stem}.{key}"
+    if worst == 0:
+        print("bit-identical")
+    else:
+        verdict = "PASS" if worst < TOLERANCE else "FAIL"
+        print(f"largest relative difference {worst:.3g} ({where}): {verdict} (bound {TOLERANCE:g})")
     return worst
 
 
@@ -108,7 +128,7 @@ def main(argv=None):
     if args.cmd == "record":
         record(args.folder)
     else:
-        return 0 if compare(args.a, args.b) < 1e-12 else 1
+        return 0 if compare(args.a, args.b) < TOLERANCE else 1
 
 
 if __name__ == "__main__":

@@ -14,15 +14,23 @@ from numba import njit
 
 @njit(cache=True)
 def min_image(dx, width):
-    """Nearest periodic image of a separation dx along x (m); unchanged if width <= 0."""
-    if width > 0.0:
+    """Nearest periodic image of a separation dx along x (m); unchanged if width <= 0.
+
+    |dx| < width / 4 (every bond and contact but those across the boundary) returns dx
+    itself, which is what the formula gives there (the floor is 0), without its division."""
+    if width > 0.0 and not abs(dx) < 0.25 * width:
         dx -= width * math.floor(dx / width + 0.5)
     return dx
 
 
 @njit(cache=True)
 def wrap_angle(x):
-    """Map an angle to (-pi, pi]."""
+    """Map an angle to (-pi, pi].
+
+    |x| <= 1 rad (a bond's rotations, but for a rest direction near +-pi) returns x itself,
+    which is what the formula gives there (the floor is 0), without its division."""
+    if -1.0 <= x <= 1.0:
+        return x
     return x - 2.0 * math.pi * math.floor((x + math.pi) / (2.0 * math.pi))
 
 

@@ -4,6 +4,7 @@
     python -m benchmarks.dem --sizes 1e6 --steps 1000 --packing hex
     python -m benchmarks.dem --threads 2 --no-markdown
     python -m benchmarks.dem --full-run 1e6:1000      # one complete streamed run: build, steps, file
+    python -m benchmarks.dem --full-run 1e6:1000 --warm-kernels   # its peak above imports + kernels
     python -m benchmarks.dem --stream-memory          # peak memory vs history samples, streamed or not
 
 Each case runs in its own process (clean peak memory): build (assembly, bond table,
@@ -158,13 +159,17 @@ def paper_case(repeats=3):
             "history_samples": int(ds.time.size), "wall_s": best, "load_average": os.getloadavg()}
 
 
-def full_run(n, steps, threads=1):
+def full_run(n, steps, threads=1, warm=False):
     """One complete run of an n-disc hex lattice (contacts on) for ``steps`` steps through
     ``dem.stream.run_to_file`` (streamed: history every 10 steps, 3 snapshots), into a
-    temporary folder; wall times of the build, the run with its writing, and peak memory."""
+    temporary folder; wall times of the build, the run with its writing, and peak memory
+    above the imports (``warm``: above the imports and the compiled kernels, loaded first
+    by the same run on 400 discs)."""
     import tempfile
     start_rss = _rss_mib()
     from dem import simulate, stream
+    if warm:
+        full_run(400, 5, threads)
     import_rss = _rss_mib()      # the peak counted from here: the imports are not the run's
     t0 = time.perf_counter()
     asm = _assembly("hex", n)
@@ -194,7 +199,7 @@ def full_run(n, steps, threads=1):
     return {"n_discs": int(nd), "n_bonds": int(model.bonds.n), "steps": int(attrs["n_steps"]),
             "threads": numba.get_num_threads(), "build_s": t_build, "run_and_write_s": t_run,
             "s_per_step": t_run / int(attrs["n_steps"]), "file_mb": size / 1e6,
-            "peak_rss_mib": peak, "import_rss_mib": import_rss,
+            "peak_rss_mib": peak, "import_rss_mib": import_rss, "kernels_loaded_first": warm,
             "bytes_per_disc_peak": (peak - import_rss) * 2 ** 20 / nd,
             "bytes_per_disc_peak_with_imports": (peak - start_rss) * 2 ** 20 / nd,
             "steady_arrays_bytes_per_disc": array_bytes(model, state),
@@ -285,14 +290,17 @@ def main(argv=None):
                    help="skip the cold-cache compilation timing")
     p.add_argument("--full-run", metavar="N:STEPS",
                    help="only one complete streamed run (python API run_to_file) of N discs, STEPS steps")
+    p.add_argument("--warm-kernels", action="store_true",
+                   help="--full-run: load the compiled kernels first (a 400-disc run), so the peak "
+                        "counts only what scales with the discs")
     p.add_argument("--stream-memory", action="store_true",
                    help="only the peak memory of runs of 1e4..1e6 history samples, streamed and in memory")
     p.add_argument("--case", help=argparse.SUPPRESS)
     args = p.parse_args(argv)
     env = dict(os.environ, NUMBA_NUM_THREADS=str(max(args.threads, 1)))
     if args.case and args.case.startswith("full:"):
-        _, n, steps, threads = args.case.split(":")
-        print(json.dumps(full_run(int(float(n)), int(steps), int(threads))))
+        _, n, steps, threads, warm = args.case.split(":")
+        print(json.dumps(full_run(int(float(n)), int(steps), int(threads), warm == "1")))
         return 0
     if args.case and args.case.startswith("mem:"):
         _, samples, streamed = args.case.split(":")
@@ -378,12 +386,13 @@ def _special(args, env):
               "uptime_before": subprocess.run(["uptime"], capture_output=True, text=True).stdout.strip()}
     if args.full_run:
         n, steps = args.full_run.split(":")
-        r = _child(f"full:{int(float(n))}:{int(steps)}:{args.threads}", env)
+        r = _child(f"full:{int(float(n))}:{int(steps)}:{args.threads}:{int(args.warm_kernels)}", env)
         report["full_run"] = r
         print(f"complete run: {r['n_discs']} discs, {r['n_bonds']} bonds, {r['steps']} steps, "
               f"{r['threads']} thread(s): build {r['build_s']:.1f} s, run + streamed output "
               f"{r['run_and_write_s']:.1f} s ({r['s_per_step']:.3f} s/step), file {r['file_mb']:.0f} MB, "
-              f"peak {r['peak_rss_mib']:.0f} MiB ({r['bytes_per_disc_peak']:.0f} B/disc above the imports, "
+              f"peak {r['peak_rss_mib']:.0f} MiB ({r['bytes_per_disc_peak']:.0f} B/disc above the imports"
+              f"{' and the loaded kernels' if r['kernels_loaded_first'] else ''}, "
               f"{r['bytes_per_disc_peak_with_imports']:.0f} with them; arrays "
               f"{r['steady_arrays_bytes_per_disc']}), "
               f"load {r['load_average'][0]:.2f}", flush=True)

@@ -203,7 +203,8 @@ def run_steps(n_steps, step0, dt, width, parallel, P, B, mat, law, cl, drv, damp
         record = (s == n_steps - 1 or (kh < rec.hist_steps.size and rec.hist_steps[kh] == step)
                   or (ks < rec.snap_steps.size and rec.snap_steps[ks] == step))
         # --- forces at x_n (damping from v_{n-1/2}) ---
-        track = nb > 0 and not mat.grow       # fracture off: peak ratios tracked in the bond loop
+        # fracture off: peak ratios tracked in the bond loop, if they can leave 0 at all
+        track = nb > 0 and not mat.grow and mat.track
         # q feeds the fracture pass and, in parallel, the energies (serial: summed in the bond loop)
         keep_q = mat.grow or (record and parallel)
         if parallel:

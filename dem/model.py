@@ -27,7 +27,8 @@ Bonds = namedtuple("Bonds", [
     "i", "j",     # (nb,) int32: the bond's discs, i < j
     "bp",         # (nb, NCOL) float64: bond parameter table, columns in dem.kernels (m, rad, N/m, N)
     "active",     # (nb,) int8: 1 while intact
-    "peak",       # (nb,) float64: largest Griffith ratio (Eq. 2 LHS/RHS) seen, 1
+    "peak",       # (nb,) float64: largest Griffith ratio (Eq. 2 LHS/RHS) seen, 1; (0,) when it
+                  # cannot leave 0 under fracture "off" (BondMaterial.track false)
     # the adjacency (CSR of each disc's bonds) is read by the parallel gather only; the
     # serial bond loop adds the loads to the discs in the same order without it. Until a
     # parallel run needs it (dem.simulate.parallel_arrays) the three arrays have 0 rows.
@@ -42,6 +43,8 @@ BondMaterial = namedtuple("BondMaterial", [
     "T",       # J/m^2: Griffith surface energy
     "grow",    # bool: fracture "grow" (crack growth and breaks) instead of "off" (peak ratio only)
     "dbeta",   # 1: crack growth step as a fraction of alpha
+    "track",   # bool: peak ratios can leave 0 (some bond has beta > 0 and T is finite); if not,
+               # fracture "off" skips the ratio and Bonds.peak has 0 rows (it would stay 0)
     "gl_x",    # (Q,) Gauss-Legendre nodes for unequal-radius stiffness
     "gl_w",    # (Q,) Gauss-Legendre weights
 ])

@@ -99,7 +99,11 @@ class State:
     omega = property(lambda self: self.particles.omega)
     bp = property(lambda self: self.bonds.bp)
     active = property(lambda self: self.bonds.active)
-    peak = property(lambda self: self.bonds.peak)
+    @property
+    def peak(self):
+        """(nb,) peak Griffith ratios (zeros where they could not leave 0: Bonds.peak has 0 rows)."""
+        p = self.bonds.peak
+        return p if p.size == self.bonds.i.size else np.zeros(self.bonds.i.size)
 
 
 # --- building ---------------------------------------------------------------------------
@@ -229,8 +233,11 @@ def build(cfg: dict | None = None, assembly=None):
 
     law = _m.ContactLaw(bool(c["enabled"]), float(kn_c), float(ks_c), float(c["friction"]),
                         _contacts.SKIN_FRACTION * float(radius.max()) if n else 0.0)
-    material = _m.BondMaterial(float(b["modulus"]), float(b["poisson"]), float(b["surface_energy"]),
-                               b["fracture"] == "grow", float(b["growth_increment"]),
+    T = float(b["surface_energy"])
+    # with beta = 0 everywhere or T infinite, Eq. 2's ratio is exactly 0 for every bond
+    track = bool(table.n) and math.isfinite(T) and bool(np.any(table.bp[:, _k.BETA] > 0.0))
+    material = _m.BondMaterial(float(b["modulus"]), float(b["poisson"]), T,
+                               b["fracture"] == "grow", float(b["growth_increment"]), track,
                                _bonds._GL_X, _bonds._GL_W)
     drive = _m.Drive(hist_t, hist_v, hist_n, np.asarray(masks, dtype=np.bool_).reshape(-1, 3),
                      np.asarray(cfg["gravity"], float))
@@ -261,7 +268,9 @@ def new_state(model: Model, asm) -> State:
     # the bond table changes only under crack growth; otherwise the state shares the model's
     bp = tb.bp.copy() if model.material.grow else tb.bp
     no_adj = (np.zeros(0, np.int64), np.zeros(0, np.int32), np.zeros(0, np.int8))
-    bonds = _m.Bonds(tb.i, tb.j, bp, tb.active.copy(), np.zeros(tb.n), *no_adj)
+    # the fracture pass (grow) always reads peak; under "off" only a ratio that can leave 0 is kept
+    n_peak = tb.n if (model.material.grow or model.material.track) else 0
+    bonds = _m.Bonds(tb.i, tb.j, bp, tb.active.copy(), np.zeros(n_peak), *no_adj)
     # the candidate list starts small and grows on demand up to contacts.capacity x N
     cap = min(INITIAL_CANDIDATES_PER_DISC * n + 16, contact_capacity(model)) if model.contact_on else 1
     # events happen only under crack growth: room for a growth step per bond and increment

@@ -54,3 +54,26 @@ def test_compiled_bond_table_equals_per_bond_geometry():
         K.set_geometry(bp[b], a.radius[tb.i[b]], a.radius[tb.j[b]], 0.045, 2e10, 0.18, bonds._GL_X,
                        bonds._GL_W)
     np.testing.assert_array_equal(bp, tb.bp)
+
+
+def test_peak_ratio_skipped_only_where_it_stays_zero():
+    """With beta = 0 on every bond (intact_fraction 1) Eq. 2's ratio is 0 for every bond, so the
+    run skips it and keeps no peak array; forcing the tracking changes no number."""
+    a = assembly.hex_lattice(6, 8, 1e-3, 1e-4)
+    cfg = {"bonds": {"cutoff_gap": 1.5e-4, "intact_fraction": 1.0}, "time": {"t_end": 2e-5},
+           "drive": [{"name": "bottom", "select": {"lowest": 6}, "components": ["vx", "vy", "omega"],
+                      "history": {"shape": "square", "velocity": [0.0, -1.0], "duration": 5e-6}}],
+           "output": {"progress": False, "interval": 1e-6}}
+    model, state = simulate.build(cfg, a)
+    assert not model.material.track and state.bonds.peak.size == 0
+    skipped = simulate.run(model, state)
+    model, state = simulate.build(cfg, a)
+    model.material = model.material._replace(track=True)
+    state = simulate.new_state(model, a)
+    assert state.bonds.peak.size == model.bonds.n
+    tracked = simulate.run(model, state)
+    assert np.all(skipped.bond_peak_ratio.values == 0.0)
+    for name in ("vx", "vy", "energy_strain_shearing", "final_x", "bond_peak_ratio"):
+        np.testing.assert_array_equal(skipped[name].values, tracked[name].values)
+    cfg["bonds"]["intact_fraction"] = 0.95
+    assert simulate.build(cfg, a)[0].material.track

@@ -1,8 +1,10 @@
 """Numba kernels for bonded discs: per-bond forces, deterministic gather, fracture.
 
-No I/O and no configuration here. Per-bond results go to per-bond arrays and are
-then gathered per particle through an adjacency list (CSR), in a fixed order, so
-the sums do not depend on thread scheduling.
+No I/O and no configuration here. In parallel, per-bond results go to per-bond arrays
+and are then gathered per particle through an adjacency list (CSR), in a fixed order,
+so the sums do not depend on thread scheduling. Serially the bond loop adds each bond's
+loads to its discs at once: each disc gets them in increasing bond index, the
+adjacency's order, so the two give the same bits without the per-bond arrays.
 
 Bond parameter table ``bp`` (n_bonds, NCOL), float64, columns named below: reference
 length L0 (m), direction PHI0 and disc rotations THI0, THJ0 (rad), the law's stiffnesses

@@ -151,8 +151,8 @@ def _snapshot_positions(step, width, pos, rec):
             x = pos[p, 0]
             if width > 0.0:
                 x -= width * math.floor(x / width)
-            sn[p, 0] = x
-            sn[p, 1] = pos[p, 1]
+            sn[0, p] = x
+            sn[1, p] = pos[p, 1]
         ks += 1
 
 
@@ -176,9 +176,9 @@ def _record(step, dt, width, W, rec):
     while rec.cursor[1] < rec.snap_steps.size and rec.snap_steps[rec.cursor[1]] == step:
         sn = rec.snaps[rec.cursor[1]]
         for p in range(W.out_v.shape[0]):
-            sn[p, 2] = W.out_v[p, 0]
-            sn[p, 3] = W.out_v[p, 1]
-            sn[p, 4] = W.out_w[p]
+            sn[2, p] = W.out_v[p, 0]
+            sn[3, p] = W.out_v[p, 1]
+            sn[4, p] = W.out_w[p]
         rec.cursor[1] += 1
 
 

@@ -104,7 +104,8 @@ Recorder = namedtuple("Recorder", [
     "reg_count",   # (R,) float64: discs per region
     "hist_v",      # (H, R, 2) m/s: region-averaged velocities
     "energy",      # (H, N_ENERGY) J/m
-    "snaps",       # (P, N, 5): x, y (m), vx, vy (m/s), omega (rad/s)
+    "snaps",       # (P, 5, N): x, y (m), vx, vy (m/s), omega (rad/s); each field contiguous
+                   # (written to a file without a copy: 8 B/disc less at the peak)
 ])
 
 # particles per block of the deterministic reductions: sums are taken block by block
@@ -134,4 +135,4 @@ def recorder(hist_steps, snap_steps, members, n, n_energy) -> Recorder:
     return Recorder(np.asarray(hist_steps, np.int64), np.asarray(snap_steps, np.int64),
                     np.zeros(2, np.int64), ptr, idx, counts.astype(float),
                     np.full((len(hist_steps), members.shape[0], 2), np.nan),
-                    np.zeros((len(hist_steps), n_energy)), np.zeros((len(snap_steps), n, 5)))
+                    np.zeros((len(hist_steps), n_energy)), np.zeros((len(snap_steps), 5, n)))

@@ -28,15 +28,15 @@ def _var(dims, data, units, long_name, **extra):
 def series(dt, out_steps, hist_v, energies, snap_steps, snaps):
     """(data_vars, coords) of the time series for history samples ``out_steps`` (H,) with
     region velocities ``hist_v`` (H, R, 2) and energies (H, N_ENERGY), and snapshots at
-    ``snap_steps`` (P,) of ``snaps`` (P, N, 5)."""
+    ``snap_steps`` (P,) of ``snaps`` (P, 5, N)."""
     data = {
         "vy": _var(("time", "region"), hist_v[:, :, 1], "m s-1", "region-averaged vertical velocity"),
         "vx": _var(("time", "region"), hist_v[:, :, 0], "m s-1", "region-averaged horizontal velocity"),
-        "snapshot_x": _var(("snapshot", "particle"), snaps[:, :, 0], "m", "x position at snapshot"),
-        "snapshot_y": _var(("snapshot", "particle"), snaps[:, :, 1], "m", "y position at snapshot"),
-        "snapshot_vx": _var(("snapshot", "particle"), snaps[:, :, 2], "m s-1", "particle vx at snapshot"),
-        "snapshot_vy": _var(("snapshot", "particle"), snaps[:, :, 3], "m s-1", "particle vy at snapshot"),
-        "snapshot_omega": _var(("snapshot", "particle"), snaps[:, :, 4], "rad s-1",
+        "snapshot_x": _var(("snapshot", "particle"), snaps[:, 0], "m", "x position at snapshot"),
+        "snapshot_y": _var(("snapshot", "particle"), snaps[:, 1], "m", "y position at snapshot"),
+        "snapshot_vx": _var(("snapshot", "particle"), snaps[:, 2], "m s-1", "particle vx at snapshot"),
+        "snapshot_vy": _var(("snapshot", "particle"), snaps[:, 3], "m s-1", "particle vy at snapshot"),
+        "snapshot_omega": _var(("snapshot", "particle"), snaps[:, 4], "rad s-1",
                                "particle angular velocity at snapshot"),
     }
     for k, name in enumerate(_int.ENERGY_NAMES):
@@ -142,4 +142,4 @@ def empty_series(model):
     r = model.members.shape[0]
     n = model.radius.size
     return (np.zeros(0, np.int64), np.zeros((0, r, 2)), np.zeros((0, _int.N_ENERGY)),
-            np.zeros(0, np.int64), np.zeros((0, n, 5)))
+            np.zeros(0, np.int64), np.zeros((0, 5, n)))

@@ -149,8 +149,9 @@ def build(cfg: dict | None = None, assembly=None):
     """Resolve the config and make (Model, State)."""
     cfg = resolve(cfg)
     check_threads(cfg["threads"])          # before the (long) assembly and build
-    _memory.large_arrays_to_os()           # freed build temporaries leave the process (dem.memory)
     asm = assembly if assembly is not None else make_assembly(cfg)
+    if len(asm.radius) >= _memory.LARGE_RUN_DISCS:
+        _memory.large_arrays_to_os()       # freed build temporaries leave the process (dem.memory)
     pos = np.array(asm.pos, dtype=float)
     radius = np.array(asm.radius, dtype=float)
     n = radius.size

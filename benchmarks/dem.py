@@ -171,6 +171,9 @@ def full_run(n, steps, threads=1, warm=False):
     if warm:
         full_run(400, 5, threads)
     import_rss = _rss_mib()      # the peak counted from here: the imports are not the run's
+    from dem import memory
+    if n >= memory.LARGE_RUN_DISCS:  # as simulate.build does before making a config's assembly
+        memory.large_arrays_to_os()
     t0 = time.perf_counter()
     asm = _assembly("hex", n)
     cfg = {"threads": threads, "bonds": {"cutoff_gap": 1.5e-4}, "contacts": {"enabled": True},

@@ -130,6 +130,19 @@ def make_assembly(cfg: dict):
     return _asm.read_csv(c["path"], width=c.get("width"))
 
 
+def _expected_discs(cfg: dict, assembly=None) -> int:
+    """Discs of the run before its assembly is made (0 if only reading the file would tell)."""
+    if assembly is not None:
+        return len(assembly.radius)
+    a = cfg["assembly"]
+    if a["source"] == "hex":
+        h = a.get("hex") or {}
+        return int(h.get("nx", 0)) * int(h.get("ny", 0))
+    if a["source"] == "random":
+        return int((a.get("random") or {}).get("n", 0))
+    return 0
+
+
 def damping_coefficients(d: dict):
     """(alpha_m, beta_k, local): Rayleigh xi(w) = alpha_m/(2w) + beta_k w/2 at w = 2 pi f."""
     if d["type"] == "none":
@@ -149,9 +162,9 @@ def build(cfg: dict | None = None, assembly=None):
     """Resolve the config and make (Model, State)."""
     cfg = resolve(cfg)
     check_threads(cfg["threads"])          # before the (long) assembly and build
-    asm = assembly if assembly is not None else make_assembly(cfg)
-    if len(asm.radius) >= _memory.LARGE_RUN_DISCS:
+    if _expected_discs(cfg, assembly) >= _memory.LARGE_RUN_DISCS:
         _memory.large_arrays_to_os()       # freed build temporaries leave the process (dem.memory)
+    asm = assembly if assembly is not None else make_assembly(cfg)
     pos = np.array(asm.pos, dtype=float)
     radius = np.array(asm.radius, dtype=float)
     n = radius.size

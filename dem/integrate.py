@@ -51,8 +51,10 @@ A_SCALE = 3   # slot of the blow-up guard's energy scale in Accumulators.work
 
 
 def _move(dt, width, pos, vel, theta, omega, mass, inertia, driven, gravity, mask, set_vals,
-          alpha_m, local_c, force, moment, fdamp, mdamp, block, out_v, out_w, out_x, record):
+          alpha_m, local_c, stiff, force, moment, fdamp, mdamp, block, out_v, out_w, record):
     """Leapfrog update of every disc, block by block; each block's power/KE partial sums into block.
+
+    fdamp, mdamp (the summed stiffness-damping loads) are read only if ``stiff``.
 
     Plain arrays, not the structs: writes through namedtuple fields inside prange were lost.
     """
@@ -69,9 +71,14 @@ def _move(dt, width, pos, vel, theta, omega, mass, inertia, driven, gravity, mas
             fbx = m * gravity[0]
             fby = m * gravity[1]
             # damping force on translation and rotation
-            fdx = fdamp[p, 0] - alpha_m * m * vel[p, 0]
-            fdy = fdamp[p, 1] - alpha_m * m * vel[p, 1]
-            mdz = mdamp[p] - alpha_m * I * omega[p]
+            sdx = sdy = sdz = 0.0
+            if stiff:
+                sdx = fdamp[p, 0]
+                sdy = fdamp[p, 1]
+                sdz = mdamp[p]
+            fdx = sdx - alpha_m * m * vel[p, 0]
+            fdy = sdy - alpha_m * m * vel[p, 1]
+            mdz = sdz - alpha_m * I * omega[p]
             if local_c > 0.0:
                 ux = force[p, 0] + fbx + fdx
                 uy = force[p, 1] + fby + fdy
@@ -111,8 +118,6 @@ def _move(dt, width, pos, vel, theta, omega, mass, inertia, driven, gravity, mas
                 out_v[p, 0] = 0.5 * (vel[p, 0] + vx)
                 out_v[p, 1] = 0.5 * (vel[p, 1] + vy)
                 out_w[p] = 0.5 * (omega[p] + wz)
-                out_x[p, 0] = pos[p, 0]
-                out_x[p, 1] = pos[p, 1]
             vel[p, 0] = vx
             vel[p, 1] = vy
             omega[p] = wz
@@ -136,8 +141,25 @@ move, move_par = parallel_pair(_move)
 
 
 @njit(cache=True)
+def _snapshot_positions(step, width, pos, rec):
+    """Positions x (wrapped into [0, width)), y into every snapshot due at ``step`` (before
+    the move: positions live at integer steps)."""
+    ks = rec.cursor[1]
+    while ks < rec.snap_steps.size and rec.snap_steps[ks] == step:
+        sn = rec.snaps[ks]
+        for p in range(pos.shape[0]):
+            x = pos[p, 0]
+            if width > 0.0:
+                x -= width * math.floor(x / width)
+            sn[0, p] = x
+            sn[1, p] = pos[p, 1]
+        ks += 1
+
+
+@njit(cache=True)
 def _record(step, dt, width, W, rec):
-    """Write the region averages, energies and snapshots due at ``step``."""
+    """Write the region averages, energies and snapshot velocities due at ``step`` (the
+    snapshots' positions were written by _snapshot_positions)."""
     k = rec.cursor[0]
     if k < rec.hist_steps.size and rec.hist_steps[k] == step:
         for r in range(rec.reg_count.size):
@@ -153,15 +175,10 @@ def _record(step, dt, width, W, rec):
         rec.cursor[0] = k + 1
     while rec.cursor[1] < rec.snap_steps.size and rec.snap_steps[rec.cursor[1]] == step:
         sn = rec.snaps[rec.cursor[1]]
-        for p in range(W.out_x.shape[0]):
-            x = W.out_x[p, 0]
-            if width > 0.0:
-                x -= width * math.floor(x / width)
-            sn[p, 0] = x
-            sn[p, 1] = W.out_x[p, 1]
-            sn[p, 2] = W.out_v[p, 0]
-            sn[p, 3] = W.out_v[p, 1]
-            sn[p, 4] = W.out_w[p]
+        for p in range(W.out_v.shape[0]):
+            sn[2, p] = W.out_v[p, 0]
+            sn[3, p] = W.out_v[p, 1]
+            sn[4, p] = W.out_w[p]
         rec.cursor[1] += 1
 
 
@@ -169,8 +186,8 @@ def _record(step, dt, width, W, rec):
 def run_steps(n_steps, step0, dt, width, parallel, P, B, mat, law, cl, drv, damp, A, W, rec):
     """Advance the model by n_steps from step0, recording the schedule in ``rec``.
 
-    Every array argument is updated in place. W.out_v / out_w / out_x / out_e hold the
-    integer-step velocities (v_{n-1/2} + v_{n+1/2}) / 2, positions and energies at the
+    Every array argument is updated in place. W.out_v / out_w / out_e hold the
+    integer-step velocities (v_{n-1/2} + v_{n+1/2}) / 2 and energies at the
     last recorded step (a history or snapshot step, or the last step of the call).
     Returns (status, dropped fracture events, step at which the run stopped).
     """
@@ -186,23 +203,24 @@ def run_steps(n_steps, step0, dt, width, parallel, P, B, mat, law, cl, drv, damp
         record = (s == n_steps - 1 or (kh < rec.hist_steps.size and rec.hist_steps[kh] == step)
                   or (ks < rec.snap_steps.size and rec.snap_steps[ks] == step))
         # --- forces at x_n (damping from v_{n-1/2}) ---
-        track = nb > 0 and not mat.grow       # fracture off: peak ratios tracked in the bond loop
+        # fracture off: peak ratios tracked in the bond loop, if they can leave 0 at all
+        track = nb > 0 and not mat.grow and mat.track
         # q feeds the fracture pass and, in parallel, the energies (serial: summed in the bond loop)
         keep_q = mat.grow or (record and parallel)
         if parallel:
-            _k.bond_loads_par(P.pos, P.theta, P.vel, P.omega, B.i, B.j, B.bp, B.active, width,
-                              damp.beta_k, W.f_el, W.m_el, W.f_db, W.m_db, W.q, keep_q,
-                              track, mat.E, mat.nu, mat.T, B.peak, False, W.e_bond)
+            _k.bond_loads_par(P.pos, P.theta, P.vel, P.omega, P.radius, B.i, B.j, B.bp, B.active,
+                              width, damp.beta_k, W.f_el, W.m_el, W.f_db, W.m_db, W.q, keep_q,
+                              track, mat.E, mat.nu, mat.T, B.peak, False, W.e_bond, False,
+                              W.force, W.moment, W.fdamp, W.mdamp)
             _k.gather_par(B.adj_ptr, B.adj_bond, B.adj_role, W.f_el, W.m_el, W.force, W.moment)
-            if damp.beta_k > 0.0:      # fdamp, mdamp stay zero otherwise
+            if damp.beta_k > 0.0:      # fdamp, mdamp are not read otherwise
                 _k.gather_par(B.adj_ptr, B.adj_bond, B.adj_role, W.f_db, W.m_db, W.fdamp, W.mdamp)
         else:
-            _k.bond_loads(P.pos, P.theta, P.vel, P.omega, B.i, B.j, B.bp, B.active, width,
+            # serial: the loads go straight to the discs, in the gather's order (no per-bond arrays)
+            _k.bond_loads(P.pos, P.theta, P.vel, P.omega, P.radius, B.i, B.j, B.bp, B.active, width,
                           damp.beta_k, W.f_el, W.m_el, W.f_db, W.m_db, W.q, keep_q,
-                          track, mat.E, mat.nu, mat.T, B.peak, record, W.e_bond)
-            _k.gather(B.adj_ptr, B.adj_bond, B.adj_role, W.f_el, W.m_el, W.force, W.moment)
-            if damp.beta_k > 0.0:
-                _k.gather(B.adj_ptr, B.adj_bond, B.adj_role, W.f_db, W.m_db, W.fdamp, W.mdamp)
+                          track, mat.E, mat.nu, mat.T, B.peak, record, W.e_bond, True,
+                          W.force, W.moment, W.fdamp, W.mdamp)
         if record and parallel:
             _k.strain_energies(B.bp, B.active, W.q, W.e_bond)
         if law.on:
@@ -210,7 +228,7 @@ def run_steps(n_steps, step0, dt, width, parallel, P, B, mat, law, cl, drv, damp
                                 law.skin, cl, W.force, W.moment, A.contact, record, parallel) < 0:
                 return CONTACT_OVERFLOW, dropped, step
         if nb > 0 and mat.grow:           # the fracture pass runs only when cracks may grow
-            dropped += _k.fracture(t, P.pos, B.i, B.j, B.bp, B.active, W.q, width, mat.E,
+            dropped += _k.fracture(t, P.pos, P.radius, B.i, B.j, B.bp, B.active, W.q, width, mat.E,
                                    mat.nu, mat.T, True, mat.dbeta, mat.gl_x, mat.gl_w,
                                    B.peak, A.events, A.n_events, A.fracture)
         if record:
@@ -225,14 +243,17 @@ def run_steps(n_steps, step0, dt, width, parallel, P, B, mat, law, cl, drv, damp
         for k in range(drv.n.size):
             nk = drv.n[k]
             _drive.evaluate_into(drv.t[k, :nk], drv.v[k, :nk], th, W.set_vals[k])
+        stiff = damp.beta_k > 0.0
+        if record:
+            _snapshot_positions(step, width, P.pos, rec)
         if parallel:
             move_par(dt, width, P.pos, P.vel, P.theta, P.omega, P.mass, P.inertia, P.driven,
-                     drv.gravity, drv.mask, W.set_vals, damp.alpha_m, damp.local_c, W.force,
-                     W.moment, W.fdamp, W.mdamp, W.block, W.out_v, W.out_w, W.out_x, record)
+                     drv.gravity, drv.mask, W.set_vals, damp.alpha_m, damp.local_c, stiff, W.force,
+                     W.moment, W.fdamp, W.mdamp, W.block, W.out_v, W.out_w, record)
         else:
             move(dt, width, P.pos, P.vel, P.theta, P.omega, P.mass, P.inertia, P.driven,
-                 drv.gravity, drv.mask, W.set_vals, damp.alpha_m, damp.local_c, W.force,
-                 W.moment, W.fdamp, W.mdamp, W.block, W.out_v, W.out_w, W.out_x, record)
+                 drv.gravity, drv.mask, W.set_vals, damp.alpha_m, damp.local_c, stiff, W.force,
+                 W.moment, W.fdamp, W.mdamp, W.block, W.out_v, W.out_w, record)
         # fixed-order sums of the blocks' partial sums
         p_bound_old = p_bound = p_body_old = p_body = p_damp_old = p_damp = 0.0
         ke_t = ke_r = 0.0

@@ -24,10 +24,14 @@ Particles = namedtuple("Particles", [
 ])
 
 Bonds = namedtuple("Bonds", [
-    "i", "j",     # (nb,) int64: the bond's discs, i < j
+    "i", "j",     # (nb,) int32: the bond's discs, i < j
     "bp",         # (nb, NCOL) float64: bond parameter table, columns in dem.kernels (m, rad, N/m, N)
     "active",     # (nb,) int8: 1 while intact
-    "peak",       # (nb,) float64: largest Griffith ratio (Eq. 2 LHS/RHS) seen, 1
+    "peak",       # (nb,) float64: largest Griffith ratio (Eq. 2 LHS/RHS) seen, 1; (0,) when it
+                  # cannot leave 0 under fracture "off" (BondMaterial.track false)
+    # the adjacency (CSR of each disc's bonds) is read by the parallel gather only; the
+    # serial bond loop adds the loads to the discs in the same order without it. Until a
+    # parallel run needs it (dem.simulate.parallel_arrays) the three arrays have 0 rows.
     "adj_ptr",    # (N + 1,) int64: CSR row pointers, bonds of disc p at adj_ptr[p]:adj_ptr[p+1]
     "adj_bond",   # (2 nb,) int32: bond index, ordered by disc then bond (fixed sum order)
     "adj_role",   # (2 nb,) int8: 1 if the disc is disc j of that bond
@@ -39,6 +43,8 @@ BondMaterial = namedtuple("BondMaterial", [
     "T",       # J/m^2: Griffith surface energy
     "grow",    # bool: fracture "grow" (crack growth and breaks) instead of "off" (peak ratio only)
     "dbeta",   # 1: crack growth step as a fraction of alpha
+    "track",   # bool: peak ratios can leave 0 (some bond has beta > 0 and T is finite); if not,
+               # fracture "off" skips the ratio and Bonds.peak has 0 rows (it would stay 0)
     "gl_x",    # (Q,) Gauss-Legendre nodes for unequal-radius stiffness
     "gl_w",    # (Q,) Gauss-Legendre weights
 ])
@@ -74,17 +80,18 @@ Accumulators = namedtuple("Accumulators", [
 ])
 
 Workspace = namedtuple("Workspace", [
+    # per-bond loads, read by the parallel gather only (0 rows for serial runs: the serial
+    # bond loop adds the loads to the discs; dem.simulate.parallel_arrays allocates them)
     "f_el", "m_el",  # (nb, 2): elastic force on disc j (N/m) and moments on i, j (N) per bond
-    "f_db", "m_db",  # (nb, 2) or (0, 2) without stiffness damping: the same for the damping law
+    "f_db", "m_db",  # (nb, 2) with stiffness damping, else (0, 2): the same for the damping law
     "q",             # (nb, 4) or (0, 4): generalised displacements dl (m), roll, psi_i, psi_j (rad);
                      # only for crack growth and parallel energy sums (dem.simulate allocates it then)
     "e_bond",        # (3,) J/m: strain energy in tension, rolling, shearing
     "force", "moment",    # (N, 2) N/m, (N,) N: summed loads per disc
-    "fdamp", "mdamp",     # (N, 2), (N,): summed stiffness-damping loads per disc
+    "fdamp", "mdamp",     # (N, 2), (N,) with stiffness damping, else 0 rows: its summed loads per disc
     "set_vals",      # (S, 3): driven values of each set at the half step
     "block",         # (B, 8): per-block partial sums of the power and kinetic-energy terms
     "out_v", "out_w",  # (N, 2) m/s, (N,) rad/s: integer-step velocities at the last recorded step
-    "out_x",         # (N, 2) m: positions at the last recorded step
     "out_e",         # (N_ENERGY,) J/m: energies at the last recorded step
 ])
 
@@ -97,7 +104,8 @@ Recorder = namedtuple("Recorder", [
     "reg_count",   # (R,) float64: discs per region
     "hist_v",      # (H, R, 2) m/s: region-averaged velocities
     "energy",      # (H, N_ENERGY) J/m
-    "snaps",       # (P, N, 5): x, y (m), vx, vy (m/s), omega (rad/s)
+    "snaps",       # (P, 5, N): x, y (m), vx, vy (m/s), omega (rad/s); each field contiguous
+                   # (written to a file without a copy: 8 B/disc less at the peak)
 ])
 
 # particles per block of the deterministic reductions: sums are taken block by block
@@ -105,15 +113,17 @@ Recorder = namedtuple("Recorder", [
 BLOCK = 4096
 
 
-def workspace(n, nb, n_sets, stiffness_damping, n_energy, keep_q=True) -> Workspace:
-    """Work arrays, allocated once per model (q with 0 rows unless ``keep_q``)."""
-    nd = nb if stiffness_damping else 0
+def workspace(n, nb, n_sets, stiffness_damping, n_energy, keep_q=True, per_bond=True) -> Workspace:
+    """Work arrays, allocated once per model (q with 0 rows unless ``keep_q``, the per-bond
+    loads unless ``per_bond``, the damping arrays unless ``stiffness_damping``)."""
+    nl = nb if per_bond else 0
+    nd = nl if stiffness_damping else 0
+    ns = n if stiffness_damping else 0
     n_blocks = max(1, -(-n // BLOCK))
-    return Workspace(np.zeros((nb, 2)), np.zeros((nb, 2)), np.zeros((nd, 2)), np.zeros((nd, 2)),
+    return Workspace(np.zeros((nl, 2)), np.zeros((nl, 2)), np.zeros((nd, 2)), np.zeros((nd, 2)),
                      np.zeros((nb if keep_q else 0, 4)), np.zeros(3), np.zeros((n, 2)), np.zeros(n),
-                     np.zeros((n, 2)), np.zeros(n), np.zeros((n_sets, 3)),
-                     np.zeros((n_blocks, 8)), np.zeros((n, 2)), np.zeros(n), np.zeros((n, 2)),
-                     np.zeros(n_energy))
+                     np.zeros((ns, 2)), np.zeros(ns), np.zeros((n_sets, 3)),
+                     np.zeros((n_blocks, 8)), np.zeros((n, 2)), np.zeros(n), np.zeros(n_energy))
 
 
 def recorder(hist_steps, snap_steps, members, n, n_energy) -> Recorder:
@@ -125,4 +135,4 @@ def recorder(hist_steps, snap_steps, members, n, n_energy) -> Recorder:
     return Recorder(np.asarray(hist_steps, np.int64), np.asarray(snap_steps, np.int64),
                     np.zeros(2, np.int64), ptr, idx, counts.astype(float),
                     np.full((len(hist_steps), members.shape[0], 2), np.nan),
-                    np.zeros((len(hist_steps), n_energy)), np.zeros((len(snap_steps), n, 5)))
+                    np.zeros((len(hist_steps), n_energy)), np.zeros((len(snap_steps), 5, n)))

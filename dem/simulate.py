@@ -23,6 +23,7 @@ from . import bonds as _bonds
 from . import contacts as _contacts
 from . import integrate as _int
 from . import kernels as _k
+from . import memory as _memory
 from . import model as _m
 from . import regions
 from . import system as _sys
@@ -56,7 +57,7 @@ class Model:
     width: float
     gravity: np.ndarray
     bonds: _sys.BondTable
-    adj: tuple
+    adj: tuple | None          # bond adjacency (ptr, bond, role), None until a parallel run needs it
     driven: np.ndarray
     set_names: list
     alpha_m: float
@@ -98,7 +99,11 @@ class State:
     omega = property(lambda self: self.particles.omega)
     bp = property(lambda self: self.bonds.bp)
     active = property(lambda self: self.bonds.active)
-    peak = property(lambda self: self.bonds.peak)
+    @property
+    def peak(self):
+        """(nb,) peak Griffith ratios (zeros where they could not leave 0: Bonds.peak has 0 rows)."""
+        p = self.bonds.peak
+        return p if p.size == self.bonds.i.size else np.zeros(self.bonds.i.size)
 
 
 # --- building ---------------------------------------------------------------------------
@@ -125,6 +130,19 @@ def make_assembly(cfg: dict):
     return _asm.read_csv(c["path"], width=c.get("width"))
 
 
+def _expected_discs(cfg: dict, assembly=None) -> int:
+    """Discs of the run before its assembly is made (0 if only reading the file would tell)."""
+    if assembly is not None:
+        return len(assembly.radius)
+    a = cfg["assembly"]
+    if a["source"] == "hex":
+        h = a.get("hex") or {}
+        return int(h.get("nx", 0)) * int(h.get("ny", 0))
+    if a["source"] == "random":
+        return int((a.get("random") or {}).get("n", 0))
+    return 0
+
+
 def damping_coefficients(d: dict):
     """(alpha_m, beta_k, local): Rayleigh xi(w) = alpha_m/(2w) + beta_k w/2 at w = 2 pi f."""
     if d["type"] == "none":
@@ -144,6 +162,8 @@ def build(cfg: dict | None = None, assembly=None):
     """Resolve the config and make (Model, State)."""
     cfg = resolve(cfg)
     check_threads(cfg["threads"])          # before the (long) assembly and build
+    if _expected_discs(cfg, assembly) >= _memory.LARGE_RUN_DISCS:
+        _memory.large_arrays_to_os()       # freed build temporaries leave the process (dem.memory)
     asm = assembly if assembly is not None else make_assembly(cfg)
     pos = np.array(asm.pos, dtype=float)
     radius = np.array(asm.radius, dtype=float)
@@ -165,7 +185,8 @@ def build(cfg: dict | None = None, assembly=None):
     alpha = b["alpha"]
     beta = alpha * (1.0 - b["intact_fraction"])
     table = _sys.make_bonds(pos, radius, width, pi_, pj_, alpha, beta, b["modulus"], b["poisson"])
-    adj = _sys.adjacency(n, table.i, table.j)
+    del pi_, pj_
+    adj = None                  # built when a parallel run first needs it (parallel_arrays)
 
     # driven sets
     driven = -np.ones(n, dtype=np.int64)
@@ -226,8 +247,11 @@ def build(cfg: dict | None = None, assembly=None):
 
     law = _m.ContactLaw(bool(c["enabled"]), float(kn_c), float(ks_c), float(c["friction"]),
                         _contacts.SKIN_FRACTION * float(radius.max()) if n else 0.0)
-    material = _m.BondMaterial(float(b["modulus"]), float(b["poisson"]), float(b["surface_energy"]),
-                               b["fracture"] == "grow", float(b["growth_increment"]),
+    T = float(b["surface_energy"])
+    # with beta = 0 everywhere or T infinite, Eq. 2's ratio is exactly 0 for every bond
+    track = bool(table.n) and math.isfinite(T) and bool(np.any(table.bp[:, _k.BETA] > 0.0))
+    material = _m.BondMaterial(float(b["modulus"]), float(b["poisson"]), T,
+                               b["fracture"] == "grow", float(b["growth_increment"]), track,
                                _bonds._GL_X, _bonds._GL_W)
     drive = _m.Drive(hist_t, hist_v, hist_n, np.asarray(masks, dtype=np.bool_).reshape(-1, 3),
                      np.asarray(cfg["gravity"], float))
@@ -257,17 +281,22 @@ def new_state(model: Model, asm) -> State:
                              model.radius, model.driven)
     # the bond table changes only under crack growth; otherwise the state shares the model's
     bp = tb.bp.copy() if model.material.grow else tb.bp
-    bonds = _m.Bonds(tb.i, tb.j, bp, tb.active.copy(), np.zeros(tb.n), *model.adj)
+    no_adj = (np.zeros(0, np.int64), np.zeros(0, np.int32), np.zeros(0, np.int8))
+    # the fracture pass (grow) always reads peak; under "off" only a ratio that can leave 0 is kept
+    n_peak = tb.n if (model.material.grow or model.material.track) else 0
+    bonds = _m.Bonds(tb.i, tb.j, bp, tb.active.copy(), np.zeros(n_peak), *no_adj)
     # the candidate list starts small and grows on demand up to contacts.capacity x N
     cap = min(INITIAL_CANDIDATES_PER_DISC * n + 16, contact_capacity(model)) if model.contact_on else 1
     # events happen only under crack growth: room for a growth step per bond and increment
     n_ev = max(1024, 64 * tb.n) if model.material.grow else 1
     acc = _m.Accumulators(np.zeros(4), np.zeros(2), np.zeros(1), np.zeros((n_ev, 7)),
                           np.zeros(1, np.int64))
-    # q (32 B a bond) only where it is read: the fracture pass; the parallel runs add it (_steps)
+    # q (32 B a bond) only where it is read: the fracture pass; parallel runs add it and the
+    # per-bond loads (parallel_arrays)
     work = _m.workspace(n, tb.n, model.drive.n.size, model.beta_k > 0, _int.N_ENERGY,
-                        keep_q=model.material.grow)
-    return State(particles, bonds, _contacts.make_list(n, cap), acc, work)
+                        keep_q=model.material.grow, per_bond=False)
+    # serial lists hold no per-candidate loads; a parallel run adds them (parallel_arrays)
+    return State(particles, bonds, _contacts.make_list(n, cap, per_pair=False), acc, work)
 
 
 # --- running ----------------------------------------------------------------------------
@@ -316,11 +345,33 @@ def _threads(model: Model):
     return model.parallel_used
 
 
+def parallel_arrays(model: Model, state: State):
+    """Give ``state`` what only the parallel kernels read, once: the bond adjacency (kept on
+    the model for its other states), per-bond loads and q (the parallel energy sum reads q;
+    the serial bond loop sums the energies and adds the loads to the discs itself), and the
+    contact list's per-candidate loads."""
+    nb = state.bonds.i.size
+    if state.bonds.adj_ptr.size != model.radius.size + 1:
+        if model.adj is None:
+            model.adj = _sys.adjacency(model.radius.size, model.bonds.i, model.bonds.j)
+        state.bonds = state.bonds._replace(adj_ptr=model.adj[0], adj_bond=model.adj[1],
+                                           adj_role=model.adj[2])
+    w = state.work
+    if w.f_el.shape[0] != nb:
+        nd = nb if model.beta_k > 0 else 0
+        w = w._replace(f_el=np.zeros((nb, 2)), m_el=np.zeros((nb, 2)), f_db=np.zeros((nd, 2)),
+                       m_db=np.zeros((nd, 2)))
+    if w.q.shape[0] != nb:
+        w = w._replace(q=np.zeros((nb, 4)))
+    state.work = w
+    if not _contacts.has_loads(state.contacts):
+        state.contacts = _contacts.grow_list(state.contacts, state.contacts.nb_i.size, True)
+
+
 def _steps(model: Model, state: State, n_steps: int, rec: _m.Recorder, parallel: bool):
     """n_steps compiled steps from state.step, recording into ``rec``; raises on failure."""
-    if parallel and state.work.q.shape[0] != state.bonds.i.size:
-        # the parallel energy sum reads q (the serial one sums in the bond loop)
-        state.work = state.work._replace(q=np.zeros((state.bonds.i.size, 4)))
+    if parallel:
+        parallel_arrays(model, state)
     while True:
         status, dropped, at = _int.run_steps(
             n_steps, state.step, model.dt, model.width, parallel, state.particles, state.bonds,

@@ -295,6 +295,9 @@ def column_point(raws, spec, L, wf, alpha, rho, log=_log_default):
         target=spec["target"], min_seeds=spec["min_seeds"], max_seeds=spec["max_seeds"],
         first=spec["first_seed"], log=log, skipped=skipped)
     wall = time.perf_counter() - t0
+    if not seeds:
+        raise ValueError(f"size study: L = {L!r} m, width factor {wf!r}: the generator made no "
+                         f"assembly for any of the seeds tried ({skipped[0]}..{skipped[-1]})")
     return [{"figure": int(f), "length": float(L), "width_factor": float(wf), "seeds": seeds,
              "skipped": skipped, "reached": reached, "wall": wall,
              "values": {k: [per_seed[s][f][k] for s in seeds] for k in per_seed[seeds[0]][f]}}

@@ -23,6 +23,7 @@ import numpy as np
 from numba import njit, prange
 
 from .geometry import min_image, pair_branch, pair_frame
+from .kernels import add_pair_loads
 from .twin import parallel_pair
 
 # contact energy / dissipation slots
@@ -279,12 +280,7 @@ def _loads(pos, vel, omega, radius, width, dt, kn, ks, mu, m, nb_i, nb_j, nb_fs,
             ek = 0.5 * fn * overlap + (0.5 * fs * fs / ks if ks > 0.0 else 0.0)
             nb_fs[k] = fs
             if scatter:
-                force[i, 0] -= lx
-                force[i, 1] -= ly
-                force[j, 0] += lx
-                force[j, 1] += ly
-                moment[i] -= radius[i] * fs
-                moment[j] -= radius[j] * fs
+                add_pair_loads(force, moment, i, j, lx, ly, -radius[i] * fs, -radius[j] * fs)
                 if sl != 0.0:
                     acc[C_SLIP] += sl
                 if want_energy and ek != 0.0:

@@ -85,6 +85,17 @@ def bond_energy(bp, b, q):
     return 0.5 * (fn * q[b, Q_DL] + mr * q[b, Q_ROLL] + gi * q[b, Q_PSI_I] + gj * q[b, Q_PSI_J])
 
 
+@njit(cache=True, inline="always")
+def add_pair_loads(force, moment, i, j, fx, fy, mi, mj):
+    """Add one bond's loads to its discs: (fx, fy) on j, minus it on i; moments mi on i, mj on j."""
+    force[i, 0] -= fx
+    force[i, 1] -= fy
+    force[j, 0] += fx
+    force[j, 1] += fy
+    moment[i] += mi
+    moment[j] += mj
+
+
 def _bond_loads(pos, theta, vel, omega, radius, bi, bj, bp, active, width, beta_k, f_el, m_el, f_d,
                 m_d, q, keep_q, track, E, nu, T, peak, sum_energy, energy, scatter, force, moment,
                 fdamp, mdamp):
@@ -153,19 +164,9 @@ def _bond_loads(pos, theta, vel, omega, radius, bi, bj, bp, active, width, beta_
             q[b, Q_PSI_I] = psi_i
             q[b, Q_PSI_J] = psi_j
         if scatter:
-            force[i, 0] -= fx
-            force[i, 1] -= fy
-            force[j, 0] += fx
-            force[j, 1] += fy
-            moment[i] += mi
-            moment[j] += mj
+            add_pair_loads(force, moment, i, j, fx, fy, mi, mj)
             if beta_k > 0.0:
-                fdamp[i, 0] -= dfx
-                fdamp[i, 1] -= dfy
-                fdamp[j, 0] += dfx
-                fdamp[j, 1] += dfy
-                mdamp[i] += dmi
-                mdamp[j] += dmj
+                add_pair_loads(fdamp, mdamp, i, j, dfx, dfy, dmi, dmj)
         else:
             f_el[b, 0] = fx
             f_el[b, 1] = fy

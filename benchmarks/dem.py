@@ -227,10 +227,10 @@ def array_bytes(model, state):
     add("bond table", b.bp)
     for a in (b.i, b.j, b.active):
         add("bond i, j, active", a)
-    for a in model.adj or ():
-        add("bond adjacency", a)
+    for a in model.part or ():
+        add("parallel bond chunks", a)
     for f in state.bonds._fields:
-        add("bond table" if f == "bp" else "bond adjacency" if f.startswith("adj")
+        add("bond table" if f == "bp" else "parallel bond chunks" if f.startswith("part")
             else "peak ratio" if f == "peak" else "bond i, j, active", getattr(state.bonds, f))
     for f in ("radius", "mass", "inertia", "driven", "members", "pos0"):
         add("particles and model", getattr(model, f))

@@ -208,19 +208,19 @@ def run_steps(n_steps, step0, dt, width, parallel, P, B, mat, law, cl, drv, damp
         # q feeds the fracture pass and, in parallel, the energies (serial: summed in the bond loop)
         keep_q = mat.grow or (record and parallel)
         if parallel:
+            # one chunk of discs per thread; each disc's loads summed in bond order (kernels)
             _k.bond_loads_par(P.pos, P.theta, P.vel, P.omega, P.radius, B.i, B.j, B.bp, B.active,
                               width, damp.beta_k, W.f_el, W.m_el, W.f_db, W.m_db, W.q, keep_q,
-                              track, mat.E, mat.nu, mat.T, B.peak, False, W.e_bond, False,
-                              W.force, W.moment, W.fdamp, W.mdamp)
-            _k.gather_par(B.adj_ptr, B.adj_bond, B.adj_role, W.f_el, W.m_el, W.force, W.moment)
-            if damp.beta_k > 0.0:      # fdamp, mdamp are not read otherwise
-                _k.gather_par(B.adj_ptr, B.adj_bond, B.adj_role, W.f_db, W.m_db, W.fdamp, W.mdamp)
+                              track, mat.E, mat.nu, mat.T, B.peak, False, W.e_bond, True,
+                              W.force, W.moment, W.fdamp, W.mdamp, B.part_ptr, B.part_bond,
+                              B.part_role)
         else:
-            # serial: the loads go straight to the discs, in the gather's order (no per-bond arrays)
+            # serial: one chunk of every bond (the energies summed on the way, in bond order)
             _k.bond_loads(P.pos, P.theta, P.vel, P.omega, P.radius, B.i, B.j, B.bp, B.active, width,
                           damp.beta_k, W.f_el, W.m_el, W.f_db, W.m_db, W.q, keep_q,
                           track, mat.E, mat.nu, mat.T, B.peak, record, W.e_bond, True,
-                          W.force, W.moment, W.fdamp, W.mdamp)
+                          W.force, W.moment, W.fdamp, W.mdamp, B.part_ptr[:0], B.part_bond[:0],
+                          B.part_role[:0])
         if record and parallel:
             _k.strain_energies(B.bp, B.active, W.q, W.e_bond)
         if law.on:

@@ -1,10 +1,13 @@
-"""Numba kernels for bonded discs: per-bond forces, deterministic gather, fracture.
+"""Numba kernels for bonded discs: per-bond forces, deterministic scatter, fracture.
 
-No I/O and no configuration here. In parallel, per-bond results go to per-bond arrays
-and are then gathered per particle through an adjacency list (CSR), in a fixed order,
-so the sums do not depend on thread scheduling. Serially the bond loop adds each bond's
-loads to its discs at once: each disc gets them in increasing bond index, the
-adjacency's order, so the two give the same bits without the per-bond arrays.
+No I/O and no configuration here. The bond loop adds each bond's loads to its discs at
+once, and every disc gets them in increasing bond index, whatever the thread count. In
+parallel the discs are split into chunks (``dem.system.partition``), one per thread; a
+chunk loops, in increasing bond index, over the bonds touching its discs and adds loads
+to its own discs only. A bond whose discs lie in two chunks is evaluated by both, each
+adding its own disc's share, so no two threads write one disc and each disc's sum is
+the serial one to the bit. ``gather`` (per-bond loads summed through the adjacency, in
+the same order) is the reference the tests check the scatter against.
 
 Bond parameter table ``bp`` (n_bonds, NCOL), float64, columns named below: reference
 length L0 (m), direction PHI0 and disc rotations THI0, THJ0 (rad), the law's stiffnesses
@@ -85,9 +88,14 @@ def bond_energy(bp, b, q):
     return 0.5 * (fn * q[b, Q_DL] + mr * q[b, Q_ROLL] + gi * q[b, Q_PSI_I] + gj * q[b, Q_PSI_J])
 
 
+# roles of a bond in a chunk of the parallel partition: which of its discs the chunk owns
+# (the chunk owning disc i also writes the bond's q and peak ratio)
+ROLE_I, ROLE_J, ROLE_BOTH = 1, 2, 3
+
+
 @njit(cache=True, inline="always")
 def add_pair_loads(force, moment, i, j, fx, fy, mi, mj):
-    """Add one bond's loads to its discs: (fx, fy) on j, minus it on i; moments mi on i, mj on j."""
+    """Add one pair's loads to its discs: (fx, fy) on j, minus it on i; moments mi on i, mj on j."""
     force[i, 0] -= fx
     force[i, 1] -= fy
     force[j, 0] += fx
@@ -98,85 +106,113 @@ def add_pair_loads(force, moment, i, j, fx, fy, mi, mj):
 
 def _bond_loads(pos, theta, vel, omega, radius, bi, bj, bp, active, width, beta_k, f_el, m_el, f_d,
                 m_d, q, keep_q, track, E, nu, T, peak, sum_energy, energy, scatter, force, moment,
-                fdamp, mdamp):
-    """Loads of every bond: into row b of the per-bond arrays, or (``scatter``) added to the discs.
+                fdamp, mdamp, part_ptr, part_bond, part_role):
+    """Loads of every bond: added to the discs (``scatter``), or into row b of per-bond arrays.
 
     Elastic: the bond law on the generalised displacements; if beta_k > 0 also the damping:
     the same law on their rates, times beta_k. The displacements go to ``q`` only if
     ``keep_q`` (crack growth, or energies summed by ``strain_energies``). If ``track``
     (fracture off), the bond's peak Griffith ratio is updated here too, while its row is in
-    cache (``radius``: the discs' radii, read only then). If ``sum_energy``, ``energy`` gets
-    the strain energies as ``strain_energies`` would sum them.
+    cache (``radius``: the discs' radii, read only then). If ``sum_energy`` (one chunk
+    only: the sums run in bond order), ``energy`` gets the strain energies as
+    ``strain_energies`` would sum them.
 
-    ``scatter`` and ``sum_energy``: the serial variant only (the sums run in bond order).
-    Without ``scatter`` each bond writes only its rows of f_el, m_el (and f_d, m_d), which
-    ``gather`` sums per disc in adjacency order. With it the loads go straight into
-    force, moment (and fdamp, mdamp), set to zero first: each disc then receives its bonds'
-    loads in increasing bond index, the adjacency order, so the sums are the gather's to
-    the bit (an inactive bond adds its zeros as in the gather), without the per-bond
-    arrays (f_el, m_el, f_d, m_d may then have 0 rows).
+    With ``scatter`` the loads go straight into force, moment (and fdamp, mdamp), set to
+    zero first; each disc receives its bonds' loads in increasing bond index, so the sums
+    are ``gather``'s to the bit (an inactive bond adds its zeros as in the gather), without
+    per-bond arrays (f_el, m_el, f_d, m_d may then have 0 rows). Chunks: part_ptr (C + 1,),
+    part_bond, part_role (dem.system.partition); with C = 0 rows (part_ptr of size < 2) the
+    loop is one chunk of every bond. Without ``scatter`` (one chunk) each bond writes only
+    its rows of f_el, m_el (and f_d, m_d).
     """
     if sum_energy:
         energy[:] = 0.0
     if scatter:
-        force[:] = 0.0
-        moment[:] = 0.0
-        if beta_k > 0.0:
-            fdamp[:] = 0.0
-            mdamp[:] = 0.0
-    for b in prange(bi.size):
-        fx = fy = mi = mj = 0.0
-        dfx = dfy = dmi = dmj = 0.0
-        dl = roll = psi_i = psi_j = 0.0
-        i = bi[b]
-        j = bj[b]
-        if active[b]:
-            dx, dy, L, nx, ny = pair_frame(pos, i, j, width)
-            dphi = wrap_angle(math.atan2(dy, dx) - bp[b, PHI0])
-            dl = L - bp[b, L0]
-            # rotations of each disc relative to the line of centres (objective)
-            ti = theta[i] - bp[b, THI0]
-            tj = theta[j] - bp[b, THJ0]
-            psi_i = wrap_angle(ti - dphi)
-            psi_j = wrap_angle(tj - dphi)
-            roll = ti - tj
-            fn, mr, gi, gj = bond_law(bp, b, 1.0, dl, roll, psi_i, psi_j)
-            if sum_energy:
-                energy[E_TENSION] += 0.5 * fn * dl
-                energy[E_ROLLING] += 0.5 * mr * roll
-                energy[E_SHEARING] += 0.5 * (gi * psi_i + gj * psi_j)
-            fx, fy, mi, mj = disc_loads(fn, mr, gi, gj, L, nx, ny)
+        for p in prange(force.shape[0]):
+            force[p, 0] = 0.0
+            force[p, 1] = 0.0
+            moment[p] = 0.0
             if beta_k > 0.0:
-                dvx = vel[j, 0] - vel[i, 0]
-                dvy = vel[j, 1] - vel[i, 1]
-                rate_l = dvx * nx + dvy * ny
-                rate_phi = (dvx * -ny + dvy * nx) / L
-                fn, mr, gi, gj = bond_law(bp, b, beta_k, rate_l, omega[i] - omega[j],
-                                          omega[i] - rate_phi, omega[j] - rate_phi)
-                dfx, dfy, dmi, dmj = disc_loads(fn, mr, gi, gj, L, nx, ny)
-            if track:
-                ratio, _ = criterion(bp, b, radius[i], radius[j], dl, roll, psi_i, psi_j, E, nu, T)
-                if ratio > peak[b]:
-                    peak[b] = ratio
-        if keep_q:
-            q[b, Q_DL] = dl
-            q[b, Q_ROLL] = roll
-            q[b, Q_PSI_I] = psi_i
-            q[b, Q_PSI_J] = psi_j
-        if scatter:
-            add_pair_loads(force, moment, i, j, fx, fy, mi, mj)
-            if beta_k > 0.0:
-                add_pair_loads(fdamp, mdamp, i, j, dfx, dfy, dmi, dmj)
-        else:
-            f_el[b, 0] = fx
-            f_el[b, 1] = fy
-            m_el[b, 0] = mi
-            m_el[b, 1] = mj
-            if beta_k > 0.0:
-                f_d[b, 0] = dfx
-                f_d[b, 1] = dfy
-                m_d[b, 0] = dmi
-                m_d[b, 1] = dmj
+                fdamp[p, 0] = 0.0
+                fdamp[p, 1] = 0.0
+                mdamp[p] = 0.0
+    n_chunks = part_ptr.size - 1
+    chunked = n_chunks > 0
+    for c in prange(max(n_chunks, 1)):
+        k0 = part_ptr[c] if chunked else 0
+        k1 = part_ptr[c + 1] if chunked else bi.size
+        for k in range(k0, k1):
+            b = part_bond[k] if chunked else k
+            role = part_role[k] if chunked else ROLE_BOTH
+            owner = role & ROLE_I          # one chunk per bond writes its q and peak ratio
+            fx = fy = mi = mj = 0.0
+            dfx = dfy = dmi = dmj = 0.0
+            dl = roll = psi_i = psi_j = 0.0
+            i = bi[b]
+            j = bj[b]
+            if active[b]:
+                dx, dy, L, nx, ny = pair_frame(pos, i, j, width)
+                dphi = wrap_angle(math.atan2(dy, dx) - bp[b, PHI0])
+                dl = L - bp[b, L0]
+                # rotations of each disc relative to the line of centres (objective)
+                ti = theta[i] - bp[b, THI0]
+                tj = theta[j] - bp[b, THJ0]
+                psi_i = wrap_angle(ti - dphi)
+                psi_j = wrap_angle(tj - dphi)
+                roll = ti - tj
+                fn, mr, gi, gj = bond_law(bp, b, 1.0, dl, roll, psi_i, psi_j)
+                if sum_energy:
+                    energy[E_TENSION] += 0.5 * fn * dl
+                    energy[E_ROLLING] += 0.5 * mr * roll
+                    energy[E_SHEARING] += 0.5 * (gi * psi_i + gj * psi_j)
+                fx, fy, mi, mj = disc_loads(fn, mr, gi, gj, L, nx, ny)
+                if beta_k > 0.0:
+                    dvx = vel[j, 0] - vel[i, 0]
+                    dvy = vel[j, 1] - vel[i, 1]
+                    rate_l = dvx * nx + dvy * ny
+                    rate_phi = (dvx * -ny + dvy * nx) / L
+                    fn, mr, gi, gj = bond_law(bp, b, beta_k, rate_l, omega[i] - omega[j],
+                                              omega[i] - rate_phi, omega[j] - rate_phi)
+                    dfx, dfy, dmi, dmj = disc_loads(fn, mr, gi, gj, L, nx, ny)
+                if track and owner:
+                    ratio, _ = criterion(bp, b, radius[i], radius[j], dl, roll, psi_i, psi_j, E,
+                                         nu, T)
+                    if ratio > peak[b]:
+                        peak[b] = ratio
+            if keep_q and owner:
+                q[b, Q_DL] = dl
+                q[b, Q_ROLL] = roll
+                q[b, Q_PSI_I] = psi_i
+                q[b, Q_PSI_J] = psi_j
+            if scatter:
+                # add_pair_loads on the chunk's own discs, written out: the same with branches
+                # in an inlined helper made the serial loop 25 % slower
+                if role & ROLE_I:
+                    force[i, 0] -= fx
+                    force[i, 1] -= fy
+                    moment[i] += mi
+                    if beta_k > 0.0:
+                        fdamp[i, 0] -= dfx
+                        fdamp[i, 1] -= dfy
+                        mdamp[i] += dmi
+                if role & ROLE_J:
+                    force[j, 0] += fx
+                    force[j, 1] += fy
+                    moment[j] += mj
+                    if beta_k > 0.0:
+                        fdamp[j, 0] += dfx
+                        fdamp[j, 1] += dfy
+                        mdamp[j] += dmj
+            else:
+                f_el[b, 0] = fx
+                f_el[b, 1] = fy
+                m_el[b, 0] = mi
+                m_el[b, 1] = mj
+                if beta_k > 0.0:
+                    f_d[b, 0] = dfx
+                    f_d[b, 1] = dfy
+                    m_d[b, 0] = dmi
+                    m_d[b, 1] = dmj
 
 
 bond_loads, bond_loads_par = parallel_pair(_bond_loads)
@@ -212,9 +248,10 @@ def bond_forces(pos, theta, vel, omega, bi, bj, bp, active, width, beta_k,
         f_d[:] = 0.0
         m_d[:] = 0.0
     none, none2 = np.zeros(0), np.zeros((0, 2))    # not read: no tracking, no scatter
+    no_part = np.zeros(0, np.int64)                 # one chunk
     bond_loads(pos, theta, vel, omega, none, bi, bj, bp, active, width, beta_k, f_el, m_el, f_d,
                m_d, q, True, False, 1.0, 0.0, 1.0, none, False, energy, False, none2, none,
-               none2, none)
+               none2, none, no_part, np.zeros(0, np.int32), np.zeros(0, np.int8))
     strain_energies(bp, active, q, energy)
 
 
@@ -238,9 +275,11 @@ def law_matrices(bp):
     return D
 
 
-def _gather(adj_ptr, adj_bond, adj_role, f_b, m_b, force, moment):
-    """Per-particle sums of per-bond forces, in adjacency order (deterministic)."""
-    for p in prange(adj_ptr.size - 1):
+@njit(cache=True)
+def gather(adj_ptr, adj_bond, adj_role, f_b, m_b, force, moment):
+    """Per-particle sums of per-bond loads in adjacency order (dem.system.adjacency): the
+    reference the scatter is checked against."""
+    for p in range(adj_ptr.size - 1):
         fx = 0.0
         fy = 0.0
         mz = 0.0
@@ -257,9 +296,6 @@ def _gather(adj_ptr, adj_bond, adj_role, f_b, m_b, force, moment):
         force[p, 0] = fx
         force[p, 1] = fy
         moment[p] = mz
-
-
-gather, gather_par = parallel_pair(_gather)
 
 
 @njit(cache=True)

@@ -29,12 +29,11 @@ Bonds = namedtuple("Bonds", [
     "active",     # (nb,) int8: 1 while intact
     "peak",       # (nb,) float64: largest Griffith ratio (Eq. 2 LHS/RHS) seen, 1; (0,) when it
                   # cannot leave 0 under fracture "off" (BondMaterial.track false)
-    # the adjacency (CSR of each disc's bonds) is read by the parallel gather only; the
-    # serial bond loop adds the loads to the discs in the same order without it. Until a
-    # parallel run needs it (dem.simulate.parallel_arrays) the three arrays have 0 rows.
-    "adj_ptr",    # (N + 1,) int64: CSR row pointers, bonds of disc p at adj_ptr[p]:adj_ptr[p+1]
-    "adj_bond",   # (2 nb,) int32: bond index, ordered by disc then bond (fixed sum order)
-    "adj_role",   # (2 nb,) int8: 1 if the disc is disc j of that bond
+    # the chunks of the parallel bond loop (dem.system.partition, one per thread); 0 rows
+    # (one chunk of every bond) until a parallel run needs them (dem.simulate.parallel_arrays)
+    "part_ptr",   # (C + 1,) int64: chunk c's entries at part_ptr[c]:part_ptr[c + 1]
+    "part_bond",  # (nb + crossing bonds,) int32: bonds touching the chunk's discs, increasing
+    "part_role",  # (same,) int8: kernels.ROLE_I / ROLE_J / ROLE_BOTH, the chunk's discs of it
 ])
 
 BondMaterial = namedtuple("BondMaterial", [
@@ -80,8 +79,8 @@ Accumulators = namedtuple("Accumulators", [
 ])
 
 Workspace = namedtuple("Workspace", [
-    # per-bond loads, read by the parallel gather only (0 rows for serial runs: the serial
-    # bond loop adds the loads to the discs; dem.simulate.parallel_arrays allocates them)
+    # per-bond loads (kernels.bond_forces, for analysis and tests): 0 rows in a run, whose
+    # bond loop adds the loads to the discs
     "f_el", "m_el",  # (nb, 2): elastic force on disc j (N/m) and moments on i, j (N) per bond
     "f_db", "m_db",  # (nb, 2) with stiffness damping, else (0, 2): the same for the damping law
     "q",             # (nb, 4) or (0, 4): generalised displacements dl (m), roll, psi_i, psi_j (rad);

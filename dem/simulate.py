@@ -57,7 +57,7 @@ class Model:
     width: float
     gravity: np.ndarray
     bonds: _sys.BondTable
-    adj: tuple | None          # bond adjacency (ptr, bond, role), None until a parallel run needs it
+    part: tuple | None         # parallel bond chunks (ptr, bond, role), None until a parallel run needs them
     driven: np.ndarray
     set_names: list
     alpha_m: float
@@ -186,7 +186,7 @@ def build(cfg: dict | None = None, assembly=None):
     beta = alpha * (1.0 - b["intact_fraction"])
     table = _sys.make_bonds(pos, radius, width, pi_, pj_, alpha, beta, b["modulus"], b["poisson"])
     del pi_, pj_
-    adj = None                  # built when a parallel run first needs it (parallel_arrays)
+    part = None                 # built when a parallel run first needs it (parallel_arrays)
 
     # driven sets
     driven = -np.ones(n, dtype=np.int64)
@@ -256,7 +256,7 @@ def build(cfg: dict | None = None, assembly=None):
     drive = _m.Drive(hist_t, hist_v, hist_n, np.asarray(masks, dtype=np.bool_).reshape(-1, 3),
                      np.asarray(cfg["gravity"], float))
     damping = _m.Damping(float(alpha_m), float(beta_k), float(local_c))
-    model = Model(cfg, radius, mass, inertia, width, drive.gravity, table, adj, driven, names,
+    model = Model(cfg, radius, mass, inertia, width, drive.gravity, table, part, driven, names,
                   alpha_m, beta_k, local_c, law.on, law.kn, law.ks, law.mu, dt, dt_crit, bands,
                   members, pos.copy(), material, law, drive, damping, threads=cfg.get("threads"),
                   dt_method=dt_method)
@@ -281,18 +281,18 @@ def new_state(model: Model, asm) -> State:
                              model.radius, model.driven)
     # the bond table changes only under crack growth; otherwise the state shares the model's
     bp = tb.bp.copy() if model.material.grow else tb.bp
-    no_adj = (np.zeros(0, np.int64), np.zeros(0, np.int32), np.zeros(0, np.int8))
+    no_part = (np.zeros(0, np.int64), np.zeros(0, np.int32), np.zeros(0, np.int8))
     # the fracture pass (grow) always reads peak; under "off" only a ratio that can leave 0 is kept
     n_peak = tb.n if (model.material.grow or model.material.track) else 0
-    bonds = _m.Bonds(tb.i, tb.j, bp, tb.active.copy(), np.zeros(n_peak), *no_adj)
+    bonds = _m.Bonds(tb.i, tb.j, bp, tb.active.copy(), np.zeros(n_peak), *no_part)
     # the candidate list starts small and grows on demand up to contacts.capacity x N
     cap = min(INITIAL_CANDIDATES_PER_DISC * n + 16, contact_capacity(model)) if model.contact_on else 1
     # events happen only under crack growth: room for a growth step per bond and increment
     n_ev = max(1024, 64 * tb.n) if model.material.grow else 1
     acc = _m.Accumulators(np.zeros(4), np.zeros(2), np.zeros(1), np.zeros((n_ev, 7)),
                           np.zeros(1, np.int64))
-    # q (32 B a bond) only where it is read: the fracture pass; parallel runs add it and the
-    # per-bond loads (parallel_arrays)
+    # q (32 B a bond) only where it is read: the fracture pass; parallel runs add it
+    # (parallel_arrays)
     work = _m.workspace(n, tb.n, model.drive.n.size, model.beta_k > 0, _int.N_ENERGY,
                         keep_q=model.material.grow, per_bond=False)
     # serial lists hold no per-candidate loads; a parallel run adds them (parallel_arrays)
@@ -346,24 +346,20 @@ def _threads(model: Model):
 
 
 def parallel_arrays(model: Model, state: State):
-    """Give ``state`` what only the parallel kernels read, once: the bond adjacency (kept on
-    the model for its other states), per-bond loads and q (the parallel energy sum reads q;
-    the serial bond loop sums the energies and adds the loads to the discs itself), and the
-    contact list's per-candidate loads."""
+    """Give ``state`` what only the parallel kernels read, once: the bond loop's chunks, one
+    per thread (kept on the model for its other states), q (the parallel energy sum reads
+    it; the serial bond loop sums the energies itself) and the contact list's per-candidate
+    loads."""
+    import numba
+    chunks = int(numba.get_num_threads())
+    if model.part is None or model.part[0].size != chunks + 1:
+        model.part = _sys.partition(model.pos0[:, 1], model.bonds.i, model.bonds.j, chunks)
+    if state.bonds.part_ptr.size != chunks + 1:
+        state.bonds = state.bonds._replace(part_ptr=model.part[0], part_bond=model.part[1],
+                                           part_role=model.part[2])
     nb = state.bonds.i.size
-    if state.bonds.adj_ptr.size != model.radius.size + 1:
-        if model.adj is None:
-            model.adj = _sys.adjacency(model.radius.size, model.bonds.i, model.bonds.j)
-        state.bonds = state.bonds._replace(adj_ptr=model.adj[0], adj_bond=model.adj[1],
-                                           adj_role=model.adj[2])
-    w = state.work
-    if w.f_el.shape[0] != nb:
-        nd = nb if model.beta_k > 0 else 0
-        w = w._replace(f_el=np.zeros((nb, 2)), m_el=np.zeros((nb, 2)), f_db=np.zeros((nd, 2)),
-                       m_db=np.zeros((nd, 2)))
-    if w.q.shape[0] != nb:
-        w = w._replace(q=np.zeros((nb, 4)))
-    state.work = w
+    if state.work.q.shape[0] != nb:
+        state.work = state.work._replace(q=np.zeros((nb, 4)))
     if not _contacts.has_loads(state.contacts):
         state.contacts = _contacts.grow_list(state.contacts, state.contacts.nb_i.size, True)
 

@@ -1,4 +1,4 @@
-"""Assembling the arrays a run needs: bond table, adjacency, linear stiffness, dt.
+"""Assembling the arrays a run needs: bond table, parallel chunks, linear stiffness, dt.
 
 Everything here runs once per run (or per homogenisation), in numpy/scipy.
 """
@@ -119,6 +119,37 @@ def adjacency(n, i, j):
     ptr = np.zeros(n + 1, dtype=np.int64)
     np.add.at(ptr, owner + 1, 1)
     return np.cumsum(ptr), bond[order].astype(np.int32), role[order]    # int32: half the bytes
+
+
+def partition(y, i, j, n_chunks):
+    """Chunks of the parallel bond loop: (ptr (C + 1,) int64, bond (M,) int32, role (M,) int8).
+
+    The discs are cut by height into ``n_chunks`` bands holding about equal numbers of bond
+    ends (a column's bonds then cross a cut only along its width). Chunk c's bonds are
+    bond[ptr[c]:ptr[c + 1]], in increasing index: every bond with a disc in the chunk, role
+    kernels.ROLE_I / ROLE_J / ROLE_BOTH for which of its discs the chunk owns. The cut
+    changes only which thread does the work, never a sum (dem.kernels)."""
+    y = np.asarray(y, dtype=float)
+    i = np.asarray(i, dtype=np.int64)
+    j = np.asarray(j, dtype=np.int64)
+    n, nb = y.size, i.size
+    deg = np.bincount(i, minlength=n) + np.bincount(j, minlength=n)
+    order = np.argsort(y, kind="stable")
+    ends = np.cumsum(deg[order])
+    cuts = np.searchsorted(ends, nb * 2 * np.arange(1, n_chunks) / n_chunks, side="right")
+    chunk = np.empty(n, np.int64)
+    chunk[order] = np.searchsorted(cuts, np.arange(n), side="right")
+    ci, cj = chunk[i], chunk[j]
+    b = np.arange(nb)
+    cross = ci != cj
+    part = np.concatenate([ci, cj[cross]])
+    bond = np.concatenate([b, b[cross]])
+    role = np.concatenate([np.where(cross, _k.ROLE_I, _k.ROLE_BOTH),
+                           np.full(int(cross.sum()), _k.ROLE_J)]).astype(np.int8)
+    srt = np.lexsort((bond, part))          # by chunk, then by bond index: the serial order
+    ptr = np.zeros(n_chunks + 1, np.int64)
+    ptr[1:] = np.cumsum(np.bincount(part, minlength=n_chunks))
+    return ptr, bond[srt].astype(np.int32), role[srt]
 
 
 def bond_matrices(pos, width, table: BondTable, active_only=True):

@@ -40,3 +40,77 @@ def test_threads_beyond_numba_pool_is_a_named_error():
            "drive": [], "time": {"t_end": 1e-7}, "output": {"progress": False}}
     with pytest.raises(ConfigError, match="threads"):
         simulate.simulate(cfg, assembly.hex_lattice(4, 4, 1e-3, 1e-4))
+
+
+def _scrambled_lattice(seed=4):
+    """A hex lattice whose disc numbering is shuffled, so a height cut crosses most bonds."""
+    asm = assembly.hex_lattice(20, 16, 1e-3, 1e-4)
+    perm = np.random.default_rng(seed).permutation(asm.pos.shape[0])
+    return asm.pos[perm], asm.radius[perm]
+
+
+@pytest.mark.parametrize("chunks", [1, 2, 3, 7])
+def test_chunked_scatter_equals_serial_loop_bit_for_bit(chunks):
+    """The parallel bond loop's per-chunk scatter gives every disc's sum in bond order: the
+    serial loop's bits, for any cut, damping, tracking and q, on a shuffled numbering."""
+    from dem import kernels as K, system
+    pos0, radius = _scrambled_lattice()
+    i, j = _pairs(pos0, radius)
+    tb = system.make_bonds(pos0, radius, 0.0, i, j, 0.9, 0.3, 1e9, 0.2)
+    rng = np.random.default_rng(1)
+    n = pos0.shape[0]
+    pos = pos0 + 1e-6 * rng.standard_normal(pos0.shape)
+    theta = 1e-3 * rng.standard_normal(n)
+    vel = rng.standard_normal((n, 2))
+    omega = 1e2 * rng.standard_normal(n)
+    active = tb.active.copy()
+    active[::9] = 0                                   # some broken bonds add zeros
+    part = system.partition(pos0[:, 1], tb.i, tb.j, chunks)
+    counts = np.bincount(part[1], minlength=tb.n)
+    assert counts.min() == 1 and (chunks == 1 or counts.max() == 2)
+    assert all(np.all(np.diff(part[1][part[0][c]:part[0][c + 1]]) > 0) for c in range(chunks))
+
+    def loop(kernel, p):
+        out = dict(force=np.zeros((n, 2)), moment=np.zeros(n), fdamp=np.zeros((n, 2)),
+                   mdamp=np.zeros(n), q=np.zeros((tb.n, 4)), peak=np.zeros(tb.n))
+        z2 = np.zeros((0, 2))
+        kernel(pos, theta, vel, omega, radius, tb.i, tb.j, tb.bp, active, 0.0, 1e-6, z2, z2, z2,
+               z2, out["q"], True, True, 1e9, 0.2, 0.05, out["peak"], False, np.zeros(3), True,
+               out["force"], out["moment"], out["fdamp"], out["mdamp"], *p)
+        return out
+
+    none = (np.zeros(0, np.int64), np.zeros(0, np.int32), np.zeros(0, np.int8))
+    ref = loop(K.bond_loads, none)
+    got = loop(K.bond_loads_par, part)
+    assert np.abs(ref["force"]).max() > 0 and ref["peak"].max() > 0
+    for name in ref:
+        assert np.array_equal(ref[name], got[name]), name
+
+
+def _pairs(pos, radius, gap=2.5e-4):
+    d = np.linalg.norm(pos[:, None] - pos[None], axis=-1) - radius[:, None] - radius[None]
+    i, j = np.nonzero(np.triu(d < gap, 1))
+    return i, j
+
+
+@pytest.mark.skipif(numba.config.NUMBA_NUM_THREADS < 2, reason="needs 2 numba threads")
+def test_crack_growth_on_two_threads_gives_the_serial_events():
+    """Crack growth reads q written by the chunk owning each bond: the events, the released
+    energy and the histories of 1 and 2 threads agree bit for bit."""
+    def run(threads):
+        nx, ny = 70, 60
+        cfg = {"threads": threads, "bonds": {"cutoff_gap": 2.5e-4, "fracture": "grow",
+                                             "surface_energy": 0.02},
+               "drive": [{"name": "bottom", "select": {"lowest": nx},
+                          "components": ["vx", "vy", "omega"],
+                          "history": {"shape": "square", "velocity": [0.0, 20.0],
+                                      "duration": 2e-6}}],
+               "time": {"t_end": 6e-6}, "output": {"interval": 1e-6, "progress": False}}
+        model, state = simulate.build(cfg, assembly.hex_lattice(nx, ny, 1e-3, 1e-4))
+        model.parallel_min = 0
+        return simulate.run(model, state)
+    one, two = run(1), run(2)
+    assert one.sizes["event"] > 100                 # cracks grow and bonds break
+    for name in one.data_vars:
+        a, b = one[name].values, two[name].values
+        assert np.array_equal(a, b, equal_nan=a.dtype.kind == "f"), name

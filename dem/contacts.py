@@ -24,6 +24,7 @@ from numba import njit, prange
 
 from .geometry import min_image, pair_branch, pair_frame
 from .kernels import add_pair_loads
+from .model import BLOCK
 from .twin import parallel_pair
 
 # contact energy / dissipation slots
@@ -44,6 +45,7 @@ ContactList = namedtuple("ContactList", [
     "energy",           # (cap,) float64: stored energy of each candidate, J/m
     "slip",             # (cap,) float64: work dissipated by sliding this step, J/m
     "flags",            # (2,) int64: [0] 1 = rebuild before the next step, [1] rebuilds so far
+    "top2",             # (B, 2) float64: scratch of the parallel rebuild check, per block of discs
 ])
 
 
@@ -56,7 +58,7 @@ def make_list(n: int, capacity: int, per_pair: bool = True) -> ContactList:
     return ContactList(i32(capacity), i32(capacity), np.zeros(capacity), i64(1), np.zeros((n, 2)),
                        i64(n + 1 if per_pair else 0), i32(2 * cp), np.zeros(2 * cp, np.int8),
                        np.zeros((cp, 3)), np.zeros(cp), np.zeros(cp),
-                       np.array([1, 0], np.int64))
+                       np.array([1, 0], np.int64), np.zeros((max(1, -(-n // BLOCK)), 2)))
 
 
 def has_loads(cl: ContactList) -> bool:
@@ -152,6 +154,32 @@ def search(pos, radius, width, skin, out_i, out_j):
     return count
 
 
+@njit(cache=True, inline="always")
+def _push(d, d1, d2):
+    """(d1, d2), the two largest of d1 >= d2 and d."""
+    if d > d2:
+        if d > d1:
+            return d, d1
+        return d1, d
+    return d1, d2
+
+
+@njit(cache=True)
+def _top_two(pos, x_ref, width, lo, hi):
+    """The two largest squared displacements since the last rebuild among discs lo..hi-1."""
+    d1 = d2 = 0.0
+    for p in range(lo, hi):
+        dx = min_image(pos[p, 0] - x_ref[p, 0], width)
+        dy = pos[p, 1] - x_ref[p, 1]
+        d1, d2 = _push(dx * dx + dy * dy, d1, d2)
+    return d1, d2
+
+
+@njit(cache=True)
+def _beyond_skin(d1, d2, skin):
+    return d1 + d2 + 2.0 * math.sqrt(d1 * d2) > skin * skin    # (sqrt d1 + sqrt d2)^2 > skin^2
+
+
 @njit(cache=True)
 def moved_too_far(pos, x_ref, width, skin):
     """True if the two largest displacements since the last rebuild add up to more than the skin.
@@ -161,21 +189,24 @@ def moved_too_far(pos, x_ref, width, skin):
     rebuild) can touch. One fast disc (a rattler) alone no longer forces a rebuild, as
     the cruder "some disc moved more than skin / 2" did.
     """
-    d1 = d2 = 0.0                    # the two largest squared displacements
-    lim = skin * skin
-    for p in range(pos.shape[0]):
-        dx = min_image(pos[p, 0] - x_ref[p, 0], width)
-        dy = pos[p, 1] - x_ref[p, 1]
-        d = dx * dx + dy * dy
-        if d > d2:
-            if d > d1:
-                d2 = d1
-                d1 = d
-            else:
-                d2 = d
-            if d1 + d2 + 2.0 * math.sqrt(d1 * d2) > lim:    # (sqrt d1 + sqrt d2)^2 > skin^2
-                return True
-    return False
+    d1, d2 = _top_two(pos, x_ref, width, 0, pos.shape[0])
+    return _beyond_skin(d1, d2, skin)
+
+
+@njit(cache=True, parallel=True)
+def moved_too_far_par(pos, x_ref, width, skin, top2):
+    """moved_too_far, block by block on the threads: each block's two largest go to top2
+    (B, 2); the two largest of those are the very values of the serial scan, so the answer is
+    the same."""
+    n = pos.shape[0]
+    for blk in prange(top2.shape[0]):
+        lo = blk * BLOCK
+        top2[blk, 0], top2[blk, 1] = _top_two(pos, x_ref, width, lo, min(n, lo + BLOCK))
+    d1 = d2 = 0.0
+    for blk in range(top2.shape[0]):
+        d1, d2 = _push(top2[blk, 0], d1, d2)
+        d1, d2 = _push(top2[blk, 1], d1, d2)
+    return _beyond_skin(d1, d2, skin)
 
 
 @njit(cache=True)
@@ -335,7 +366,8 @@ def update(pos, vel, omega, radius, width, dt, kn, ks, mu, skin, cl, force, mome
     stored contact energy. Returns -1 if the candidate list overflowed. ``parallel`` needs a
     list with the per-candidate arrays (make_list(..., per_pair=True)).
     """
-    if cl.flags[0] or moved_too_far(pos, cl.x_ref, width, skin):
+    if cl.flags[0] or (moved_too_far_par(pos, cl.x_ref, width, skin, cl.top2) if parallel
+                       else moved_too_far(pos, cl.x_ref, width, skin)):
         if rebuild(pos, radius, width, skin, cl) < 0:
             return -1
     m = cl.n_nb[0]

@@ -10,9 +10,11 @@ the serial one to the bit. ``gather`` (per-bond loads summed through the adjacen
 the same order) is the reference the tests check the scatter against.
 
 Bond parameter table ``bp`` (n_bonds, NCOL), float64, columns named below: reference
-length L0 (m), direction PHI0 and disc rotations THI0, THJ0 (rad), the law's stiffnesses
-KN (N/m per m), KR, A11, A12, A22 (N per rad), the bond and crack half-widths ALPHA,
-BETA (1). Nothing that follows from other data is stored: the radii are the discs'
+length L0 (m), direction PHI0 (rad), the bond and crack half-widths ALPHA, BETA (1), the
+law's stiffnesses KN (N/m per m), KR, A11, A12, A22 (N per rad), and only if some disc was
+rotated when bonded (NCOL_ROT columns) the discs' rotations at bonding THI0, THJ0 (rad): a
+run counts rotations from the bonded state, so its table has NCOL columns (48 B a disc less
+at 3 bonds a disc). Nothing that follows from other data is stored: the radii are the discs'
 (``radius[i]``, ``radius[j]``), the surface gap is ``bond_gap`` (L0 - R1 - R2, the build's
 own formula) and the crack-tip geometry is ``bonds.tip_geometry`` of those, evaluated
 where it is needed (the Griffith ratio, ``set_geometry``). Generalised
@@ -32,8 +34,9 @@ from . import geometry as _geo
 from .twin import parallel_pair
 
 # bond parameter columns
-L0, PHI0, THI0, THJ0, KN, KR, A11, A12, A22, ALPHA, BETA = range(11)
-NCOL = 11
+L0, PHI0, ALPHA, BETA, KN, KR, A11, A12, A22, THI0, THJ0 = range(11)
+NCOL = 9          # a table whose discs were bonded unrotated
+NCOL_ROT = 11     # with the bonding rotations THI0, THJ0
 # generalised displacement columns
 Q_DL, Q_ROLL, Q_PSI_I, Q_PSI_J = range(4)
 # energy terms written by bond_forces
@@ -138,6 +141,7 @@ def _bond_loads(pos, theta, vel, omega, radius, bi, bj, bp, active, width, beta_
                 mdamp[p] = 0.0
     n_chunks = part_ptr.size - 1
     chunked = n_chunks > 0
+    rotated = bp.shape[1] > THI0        # bonding rotations stored (kernels docstring)
     for c in prange(max(n_chunks, 1)):
         k0 = part_ptr[c] if chunked else 0
         k1 = part_ptr[c + 1] if chunked else bi.size
@@ -155,8 +159,11 @@ def _bond_loads(pos, theta, vel, omega, radius, bi, bj, bp, active, width, beta_
                 dphi = wrap_angle(math.atan2(dy, dx) - bp[b, PHI0])
                 dl = L - bp[b, L0]
                 # rotations of each disc relative to the line of centres (objective)
-                ti = theta[i] - bp[b, THI0]
-                tj = theta[j] - bp[b, THJ0]
+                ti = theta[i]
+                tj = theta[j]
+                if rotated:
+                    ti -= bp[b, THI0]
+                    tj -= bp[b, THJ0]
                 psi_i = wrap_angle(ti - dphi)
                 psi_j = wrap_angle(tj - dphi)
                 roll = ti - tj

@@ -20,12 +20,12 @@ Particles = namedtuple("Particles", [
     "mass",      # (N,) kg/m
     "inertia",   # (N,) kg m: polar moment per unit depth, m R^2 / 2
     "radius",    # (N,) m
-    "driven",    # (N,) int64: driven set of the disc, -1 if free
+    "driven",    # (N,) int32: driven set of the disc, -1 if free
 ])
 
 Bonds = namedtuple("Bonds", [
     "i", "j",     # (nb,) int32: the bond's discs, i < j
-    "bp",         # (nb, NCOL) float64: bond parameter table, columns in dem.kernels (m, rad, N/m, N)
+    "bp",         # (nb, NCOL or NCOL_ROT) float64: bond parameter table, columns in dem.kernels
     "active",     # (nb,) int8: 1 while intact
     "peak",       # (nb,) float64: largest Griffith ratio (Eq. 2 LHS/RHS) seen, 1; (0,) when it
                   # cannot leave 0 under fracture "off" (BondMaterial.track false)

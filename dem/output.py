@@ -79,7 +79,7 @@ def static(model, state, with_attrs=True, initial=True):
             "y0": _var("particle", pos0[:, 1], "m", "initial y position"),
             "radius": _var("particle", model.radius, "m", "disc radius"),
             "mass": _var("particle", model.mass, "kg m-1", "disc mass per unit depth"),
-            "driven_set": _var("particle", model.driven, "1", "index of the driven set (-1: free)"),
+            "driven_set": _var("particle", model.driven.astype(np.int64), "1", "index of the driven set (-1: free)"),
             "bond_i": _var("bond", tb.i.astype(np.int64), "1", "first disc of the bond"),
             "bond_j": _var("bond", tb.j.astype(np.int64), "1", "second disc of the bond"),
             "bond_gap": _var("bond", tb.gap(model.radius), "m", "initial surface gap 2 delta R"),

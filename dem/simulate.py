@@ -189,7 +189,7 @@ def build(cfg: dict | None = None, assembly=None):
     part = None                 # built when a parallel run first needs it (parallel_arrays)
 
     # driven sets
-    driven = -np.ones(n, dtype=np.int64)
+    driven = -np.ones(n, dtype=np.int32)          # int32: 4 B a disc less at 10^6
     names, hists, masks = [], [], []
     for k, d in enumerate(cfg["drive"]):
         name = d.get("name", f"set{k}")

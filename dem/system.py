@@ -19,7 +19,7 @@ from . import kernels as _k
 @dataclass
 class BondTable:
     """Bonds between discs i < j (int32 (nb,) from make_bonds) with their parameter table ``bp``
-    (nb, NCOL) (see dem.kernels) and ``active`` (nb,) int8."""
+    (nb, NCOL), or NCOL_ROT with bonding rotations (see dem.kernels), and ``active`` (nb,) int8."""
     i: np.ndarray
     j: np.ndarray
     bp: np.ndarray
@@ -66,21 +66,22 @@ BUILD_BLOCK = 1 << 16
 def make_bonds(pos, radius, width, i, j, alpha, beta, E, nu, theta=None) -> BondTable:
     """Stress-free bonds in the current configuration (reference = now).
 
-    Built in blocks of BUILD_BLOCK bonds, so the build's temporaries do not scale with the
+    ``theta``: the discs' rotations now (rad; None = 0). The table stores them (NCOL_ROT
+    columns) only if some is non-zero: a run bonds unrotated discs (NCOL columns). Built in blocks of BUILD_BLOCK bonds, so the build's temporaries do not scale with the
     table. The table holds no radii, gaps or crack-tip geometry (dem.kernels): consumers
     take them from ``radius`` and ``kernels.bond_gap``."""
     i = np.asarray(i, dtype=np.int64)
     j = np.asarray(j, dtype=np.int64)
     nb = i.size
     radius = np.asarray(radius, dtype=float)
-    theta = np.zeros(len(radius)) if theta is None else np.asarray(theta, float)
+    theta = None if theta is None or not np.any(np.asarray(theta) != 0) else np.asarray(theta, float)
     alpha = np.broadcast_to(np.asarray(alpha, float), (nb,))
     beta = np.broadcast_to(np.asarray(beta, float), (nb,))
     if nb and (np.any(alpha <= 0) or np.any(alpha > 1)):
         raise ValueError(f"bonds.alpha = {alpha.min()}..{alpha.max()}: must lie in (0, 1]")
     if nb and (np.any(beta < 0) or np.any(beta >= alpha)):
         raise ValueError("bonds: beta must satisfy 0 <= beta < alpha (intact_fraction in (0, 1])")
-    bp = np.empty((nb, _k.NCOL))
+    bp = np.empty((nb, _k.NCOL if theta is None else _k.NCOL_ROT))
     for lo in range(0, nb, BUILD_BLOCK):
         s = slice(lo, min(nb, lo + BUILD_BLOCK))
         ii, jj = i[s], j[s]
@@ -95,8 +96,9 @@ def make_bonds(pos, radius, width, i, j, alpha, beta, E, nu, theta=None) -> Bond
         blk = bp[s]
         blk[:, _k.L0] = L
         blk[:, _k.PHI0] = np.arctan2(d[:, 1], d[:, 0])
-        blk[:, _k.THI0] = theta[ii]
-        blk[:, _k.THJ0] = theta[jj]
+        if theta is not None:
+            blk[:, _k.THI0] = theta[ii]
+            blk[:, _k.THJ0] = theta[jj]
         blk[:, _k.ALPHA] = alpha[s]
         _k.set_geometry_all(blk, r1, r2, np.ascontiguousarray(beta[s]), float(E), float(nu),
                             _bonds._GL_X, _bonds._GL_W)

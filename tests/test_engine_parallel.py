@@ -114,3 +114,25 @@ def test_crack_growth_on_two_threads_gives_the_serial_events():
     for name in one.data_vars:
         a, b = one[name].values, two[name].values
         assert np.array_equal(a, b, equal_nan=a.dtype.kind == "f"), name
+
+
+def test_blocked_rebuild_check_agrees_with_the_serial_scan():
+    """The parallel rebuild check merges each block's two largest displacements: the same
+    answer as the serial scan, whether the two largest lie in one block or in two."""
+    from dem.contacts import moved_too_far, moved_too_far_par
+    from dem.model import BLOCK
+    n = 3 * BLOCK + 17
+    skin = 1e-4
+    rng = np.random.default_rng(0)
+    top2 = np.zeros((-(-n // BLOCK), 2))
+    answers = set()
+    for trial in range(40):
+        ref = rng.uniform(0, 0.01, (n, 2))
+        x = ref + 1e-3 * skin * rng.standard_normal((n, 2))
+        a, b = rng.choice(n, 2, replace=False) if trial % 2 else (5, 9)  # apart, or one block
+        x[a, 0] += rng.uniform(0.3, 0.7) * skin
+        x[b, 1] += rng.uniform(0.3, 0.7) * skin
+        serial = moved_too_far(x, ref, 0.0, skin)
+        assert moved_too_far_par(x, ref, 0.0, skin, top2) == serial
+        answers.add(bool(serial))
+    assert answers == {True, False}                  # both outcomes were exercised

@@ -2,10 +2,12 @@
 
 ``run_to_file`` decides by ``output.stream`` (dem/schemas/run.json): ``auto`` streams when
 the recorded output (``dem.config.output_bytes``) exceeds ``output.stream_threshold``.
-Streamed, the schedule is cut into segments of at most ``buffer`` bytes of history and
-``snapshot_buffer`` bytes of snapshots (at least one sample and one snapshot each); each
-segment is run into its own small recorder and appended to the file
-(``common.io.StreamedNetCDF``: chunked, temporary name, published only at the end). The
+Streamed, the schedule is cut into segments of at most ``buffer`` bytes of history (at
+least one sample); each segment is run into its own small recorder and appended to the
+file (``common.io.StreamedNetCDF``: chunked, temporary name, published only at the end).
+Snapshots are written field by field straight from the state, never buffered whole (a
+snapshot of 10^6 discs is 40 MB): the run stops before a snapshot's step to write x and y,
+then after it to write the step's velocities (``Workspace.out_v``, ``out_w``). The
 file holds the same variables, values and attributes as the in-memory result written
 by ``common.io.write_netcdf`` (tests/test_dem_stream.py); only the storage differs
 (chunked, ``time``, ``snapshot`` and ``event`` unlimited).
@@ -24,7 +26,6 @@ from . import simulate as _sim
 from .config import ConfigError, budget
 
 BUFFER = 16 << 20             # bytes of history samples held between two writes
-SNAPSHOT_BUFFER = 64 << 20    # bytes of snapshots held between two writes (>= 1 snapshot)
 TIME_CHUNK = 4096             # history samples per HDF5 chunk
 ROW_CHUNK = 1 << 17           # discs per HDF5 chunk of a snapshot (1 MiB of float64)
 
@@ -38,11 +39,10 @@ def streams(cfg: dict, n_particles: int, n_bonds: int) -> bool:
     return bool(mode)
 
 
-def run_to_file(model, state, path, overwrite=False, stream=None, buffer=BUFFER,
-                snapshot_buffer=SNAPSHOT_BUFFER) -> dict:
+def run_to_file(model, state, path, overwrite=False, stream=None, buffer=BUFFER) -> dict:
     """Run ``model`` from ``state`` and write the results to ``path`` atomically, in memory
     or streamed (``stream``; None: as ``output.stream`` says); returns the file's global
-    attributes. ``buffer``, ``snapshot_buffer``: bytes held between writes."""
+    attributes. ``buffer``: bytes of history held between writes."""
     n, nb = model.radius.size, model.bonds.n
     if stream is None:
         stream = streams(model.cfg, n, nb)
@@ -52,7 +52,7 @@ def run_to_file(model, state, path, overwrite=False, stream=None, buffer=BUFFER,
         return dict(ds.attrs)
     plan = budget(model.cfg, model.dt, n, nb, streamed=True)
     _check_disk(model.cfg, plan["bytes"], path)
-    return _streamed(model, state, path, overwrite, plan["bytes"], buffer, snapshot_buffer)
+    return _streamed(model, state, path, overwrite, plan["bytes"], buffer)
 
 
 def _check_disk(cfg, need, path):
@@ -70,7 +70,13 @@ def _check_disk(cfg, need, path):
                           f"{Path(path).resolve().parent}")
 
 
-def _streamed(model, state, path, overwrite, need, buffer, snapshot_buffer) -> dict:
+def _on_time(var):
+    """Whether a (dims, data, attrs) variable of ``output.series`` runs along ``time``."""
+    dims = (var[0],) if isinstance(var[0], str) else var[0]
+    return dims[0] == "time"
+
+
+def _streamed(model, state, path, overwrite, need, buffer) -> dict:
     cfg = model.cfg
     dt = model.dt
     last = _sim.n_steps(cfg["time"]["t_end"], dt)
@@ -80,7 +86,6 @@ def _streamed(model, state, path, overwrite, need, buffer, snapshot_buffer) -> d
     n = model.radius.size
     n_reg = model.members.shape[0]
     h_seg = max(1, buffer // (8 * (2 * n_reg + _int.N_ENERGY)))
-    p_seg = max(1, snapshot_buffer // (8 * 5 * n))
     parallel = _sim._threads(model)
 
     data, coords, _ = _out.static(model, state, with_attrs=False)
@@ -91,24 +96,51 @@ def _streamed(model, state, path, overwrite, need, buffer, snapshot_buffer) -> d
                         row_chunk=ROW_CHUNK) as out:
         del data, s_data, skeleton          # written: not held through the run (memory at 1e6)
         progress = _sim.start_progress(model, last + 1)
-        a = c = 0                                # next history sample, next snapshot
-        chunk = 1
-        while state.step <= last:
-            end = last
-            if a + h_seg < n_hist:
-                end = min(end, (a + h_seg - 1) * every)
-            if c + p_seg < snaps.size:
-                end = min(end, int(snaps[c + p_seg - 1]))
-            b = min(n_hist, end // every + 1)
-            d = int(np.searchsorted(snaps, end, side="right"))
-            hist = np.arange(a, b, dtype=np.int64) * every
-            rec = _m.recorder(hist, snaps[c:d], model.members, n, _int.N_ENERGY)
-            chunk = _sim.advance_to(model, state, end, rec, parallel, progress, chunk)
-            seg, seg_coords = _out.series(dt, hist, rec.hist_v, rec.energy, snaps[c:d], rec.snaps)
-            out.append({"time": a, "snapshot": c},
-                       {k: v[1] for k, v in {**seg, **seg_coords}.items()})
-            a, c = b, d
-            del rec, seg, seg_coords        # freed before the next segment's buffers exist
+        hist = {"next": 0, "chunk": 1}      # next history sample to write, progress chunk
+
+        def run_through(end):
+            """Run the steps through ``end``, the history in segments of h_seg samples."""
+            while state.step <= end:
+                a = hist["next"]
+                seg_end = end if a + h_seg >= n_hist else min(end, (a + h_seg - 1) * every)
+                b = min(n_hist, seg_end // every + 1)
+                steps = np.arange(a, b, dtype=np.int64) * every
+                rec = _m.recorder(steps, [], model.members, n, _int.N_ENERGY)
+                hist["chunk"] = _sim.advance_to(model, state, seg_end, rec, parallel, progress,
+                                                hist["chunk"])
+                seg, seg_coords = _out.series(dt, steps, rec.hist_v, rec.energy, [], rec.snaps)
+                out.append({"time": a}, {k: v[1] for k, v in {**seg, **seg_coords}.items()
+                                         if _on_time(v)})
+                hist["next"] = b
+                del rec, seg, seg_coords    # freed before the next segment's buffers exist
+
+        def write_snapshot(c, name, values):
+            out.append({"snapshot": c}, {name: np.asarray(values)[None, :]})
+
+        c = 0
+        while c < snaps.size:
+            s = int(snaps[c])
+            same = int(np.searchsorted(snaps, s, side="right"))   # snapshots c..same-1 at s
+            run_through(s - 1)
+            # positions live at integer steps: before step s's move they are x_s (wrapped into
+            # [0, width) by the recorder's formula, integrate._snapshot_positions)
+            x = state.pos[:, 0].copy()
+            if model.width > 0.0:
+                x -= model.width * np.floor(x / model.width)
+            for k in range(c, same):
+                write_snapshot(k, "snapshot_x", x)
+            del x
+            for k in range(c, same):
+                write_snapshot(k, "snapshot_y", state.pos[:, 1])
+            run_through(s)      # step s is its call's last: out_v, out_w are its velocities
+            w = state.work
+            for name, values in (("snapshot_vx", w.out_v[:, 0]), ("snapshot_vy", w.out_v[:, 1]),
+                                 ("snapshot_omega", w.out_w)):
+                for k in range(c, same):
+                    write_snapshot(k, name, values)
+            out.append({"snapshot": c}, {"snapshot_time": snaps[c:same] * dt})
+            c = same
+        run_through(last)
         progress.close()
         # only what a run changes: the skeleton holds the build's variables already
         f_data, f_coords, f_attrs = _out.static(model, state, initial=False)

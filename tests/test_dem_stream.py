@@ -38,9 +38,10 @@ def _bytes_per_sample():
 def pair(tmp_path_factory):
     folder = tmp_path_factory.mktemp("stream")
     mem = stream.run_to_file(*_model(), folder / "memory.nc", stream=False)
-    # buffers of 7 history samples and 2 snapshots: many segments, boundaries everywhere
+    # buffers of 7 history samples: many segments, boundaries everywhere; snapshots are
+    # written field by field around their steps (two of them at one step)
     st = stream.run_to_file(*_model(), folder / "streamed.nc", stream=True,
-                            buffer=7 * _bytes_per_sample(), snapshot_buffer=2 * 8 * 5 * NX * NY)
+                            buffer=7 * _bytes_per_sample())
     return folder, mem, st
 
 

@@ -44,6 +44,7 @@ ContactList = namedtuple("ContactList", [
     "load",             # (cap, 3) float64: fx, fy on disc j (N/m) and shear force fs this step
     "energy",           # (cap,) float64: stored energy of each candidate, J/m
     "slip",             # (cap,) float64: work dissipated by sliding this step, J/m
+    "held",             # (cap,) int8: 1 if the candidate's load, energy, slip may be non-zero
     "flags",            # (2,) int64: [0] 1 = rebuild before the next step, [1] rebuilds so far
     "top2",             # (B, 2) float64: scratch of the parallel rebuild check, per block of discs
 ])
@@ -57,7 +58,7 @@ def make_list(n: int, capacity: int, per_pair: bool = True) -> ContactList:
     cp = capacity if per_pair else 0
     return ContactList(i32(capacity), i32(capacity), np.zeros(capacity), i64(1), np.zeros((n, 2)),
                        i64(n + 1 if per_pair else 0), i32(2 * cp), np.zeros(2 * cp, np.int8),
-                       np.zeros((cp, 3)), np.zeros(cp), np.zeros(cp),
+                       np.zeros((cp, 3)), np.zeros(cp), np.zeros(cp), np.ones(cp, np.int8),
                        np.array([1, 0], np.int64), np.zeros((max(1, -(-n // BLOCK)), 2)))
 
 
@@ -280,7 +281,7 @@ def cundall_strack(fs, overlap, vt, dt, kn, ks, mu):
 
 
 def _loads(pos, vel, omega, radius, width, dt, kn, ks, mu, m, nb_i, nb_j, nb_fs, load, energy, slip,
-           ptr, idx, role, force, moment, scatter, acc, want_energy):
+           held, ptr, idx, role, force, moment, scatter, acc, want_energy):
     """The law on every candidate, then each disc's sums in key order (same numbers serial or parallel).
 
     Without ``scatter``: per-candidate loads, energies and slips into load, energy, slip,
@@ -322,14 +323,19 @@ def _loads(pos, vel, omega, radius, width, dt, kn, ks, mu, m, nb_i, nb_j, nb_fs,
                 load[k, 2] = fs
                 energy[k] = ek
                 slip[k] = sl
+                held[k] = 1
         else:
             nb_fs[k] = 0.0          # separated: the shear history ends
-            if not scatter:
+            # the slot is zeroed only if it may hold a load (``held``: it touched last step,
+            # or held another pair before a rebuild): five stores per candidate per step
+            # were most of the parallel loop's cost
+            if not scatter and held[k]:
                 load[k, 0] = 0.0
                 load[k, 1] = 0.0
                 load[k, 2] = 0.0
                 energy[k] = 0.0
                 slip[k] = 0.0
+                held[k] = 0
     if scatter and want_energy:
         acc[C_ENERGY] = e_sum
     if touching == 0 or scatter:
@@ -377,12 +383,12 @@ def update(pos, vel, omega, radius, width, dt, kn, ks, mu, skin, cl, force, mome
         return 0
     if parallel:
         touching = _loads_parallel(pos, vel, omega, radius, width, dt, kn, ks, mu, m, cl.nb_i,
-                                   cl.nb_j, cl.nb_fs, cl.load, cl.energy, cl.slip, cl.ptr, cl.idx,
-                                   cl.role, force, moment, False, acc, energy)
+                                   cl.nb_j, cl.nb_fs, cl.load, cl.energy, cl.slip, cl.held, cl.ptr,
+                                   cl.idx, cl.role, force, moment, False, acc, energy)
     else:                          # serial: the loads go straight to the discs (see _loads)
         _loads_serial(pos, vel, omega, radius, width, dt, kn, ks, mu, m, cl.nb_i, cl.nb_j,
-                      cl.nb_fs, cl.load, cl.energy, cl.slip, cl.ptr, cl.idx, cl.role, force,
-                      moment, True, acc, energy)
+                      cl.nb_fs, cl.load, cl.energy, cl.slip, cl.held, cl.ptr, cl.idx, cl.role,
+                      force, moment, True, acc, energy)
         return 0
     if touching == 0:              # every energy and slip term is zero (see _loads)
         if energy:

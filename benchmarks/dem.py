@@ -6,6 +6,8 @@
     python -m benchmarks.dem --full-run 1e6:1000      # one complete streamed run: build, steps, file
     python -m benchmarks.dem --full-run 1e6:1000 --warm-kernels   # its peak above imports + kernels
     python -m benchmarks.dem --stream-memory          # peak memory vs history samples, streamed or not
+    python -m benchmarks.dem --scaling 1e5 --threads 2   # 1 vs 2 threads, interleaved, with the
+                                                         # machine's own ceiling in the same rounds
 
 Each case runs in its own process (clean peak memory): build (assembly, bond table,
 critical step), one short run that compiles the kernels or loads them from the cache
@@ -20,6 +22,7 @@ from __future__ import annotations
 import argparse
 import datetime as _dt
 import json
+import math
 import os
 import platform
 import resource
@@ -247,6 +250,78 @@ def array_bytes(model, state):
     return {k: round(v, 1) for k, v in groups.items()}
 
 
+def _ceiling_kernel():
+    """The pure-compute loop of ``scaling_case`` (compiled on demand: the parent process of the
+    suite does not import numba)."""
+    from numba import njit, prange
+
+    @njit(parallel=True, cache=True)
+    def ceiling(n, out):
+        """A loop with no memory traffic and no sharing: what the machine's threads can give."""
+        for c in prange(out.size):
+            s = 0.0
+            for k in range(n):
+                s += math.sin(k * 1e-3 + c)
+            out[c] = s
+    return ceiling
+
+
+def scaling_case(n, steps, rounds, threads):
+    """1 thread against ``threads`` on one n-disc hex model (contacts on), interleaved in one
+    process, round by round, next to a pure-compute ceiling measured in the same rounds.
+
+    A shared virtual machine's second core comes and goes: a speed-up taken from two runs
+    minutes apart mixes that in. Here each round times ``steps`` steps on 1 thread (serial
+    kernels), then on ``threads`` (parallel kernels), then the ceiling loop (the same work
+    per thread; ideal speed-up = threads) on 1 and on ``threads``; the figures are medians of
+    the per-round ratios."""
+    import numba
+    import numpy as np
+    from dem import integrate, model as M, simulate
+    asm = _assembly("hex", n)
+    cfg = {"threads": threads, "bonds": {"cutoff_gap": 1.5e-4}, "contacts": {"enabled": True},
+           "damping": {"type": "none"},
+           "drive": [{"name": "bottom", "select": {"y_below": float(asm.pos[:, 1].min()) + 1e-4},
+                      "components": ["vx", "vy", "omega"],
+                      "history": {"shape": "square", "velocity": [0.0, -1.0], "duration": 1e-5}}],
+           "time": {"t_end": 1.0}, "output": {"progress": False}}
+    mdl, state = simulate.build(cfg, asm)
+    nd = mdl.radius.size
+    rec = M.recorder([], [], np.zeros((0, nd), bool), nd, integrate.N_ENERGY)
+    numba.set_num_threads(threads)
+    simulate.parallel_arrays(mdl, state)
+    ceiling = _ceiling_kernel()
+    work = np.zeros(threads)
+    ceiling(10, work)
+
+    def timed(k, fn):
+        numba.set_num_threads(k)
+        t0 = time.perf_counter()
+        fn()
+        return time.perf_counter() - t0
+
+    for par in (False, True):                   # load the kernels of both variants
+        numba.set_num_threads(threads if par else 1)
+        simulate._steps(mdl, state, 2, rec, par)
+    one, many, c_one, c_many = [], [], [], []
+    per = 2_000_000
+    for _ in range(rounds):
+        one.append(timed(1, lambda: simulate._steps(mdl, state, steps, rec, False)) / steps)
+        many.append(timed(threads, lambda: simulate._steps(mdl, state, steps, rec, True)) / steps)
+        c_one.append(timed(1, lambda: ceiling(per, work)))
+        c_many.append(timed(threads, lambda: ceiling(per, work)))
+    one, many, c_one, c_many = map(np.array, (one, many, c_one, c_many))
+    speedup, ceil = one / many, c_one / c_many
+    return {"n_discs": int(nd), "n_bonds": int(mdl.bonds.n), "threads": threads, "steps": steps,
+            "rounds": rounds, "s_per_step_1": one.tolist(), "s_per_step_n": many.tolist(),
+            "speedup_per_round": speedup.tolist(), "ceiling_per_round": ceil.tolist(),
+            "speedup_median": float(np.median(speedup)), "ceiling_median": float(np.median(ceil)),
+            "efficiency_vs_ceiling_median": float(np.median(speedup / ceil)),
+            "particle_steps_per_s_1_median": float(nd / np.median(one)),
+            "particle_steps_per_s_n_median": float(nd / np.median(many)),
+            "load_average": os.getloadavg()}
+
+
 def stream_memory_case(samples, streamed):
     """Peak memory of a 272-disc run writing ``samples`` history samples (one per step)."""
     import tempfile
@@ -298,6 +373,10 @@ def main(argv=None):
                         "counts only what scales with the discs")
     p.add_argument("--stream-memory", action="store_true",
                    help="only the peak memory of runs of 1e4..1e6 history samples, streamed and in memory")
+    p.add_argument("--scaling", metavar="N",
+                   help="only the thread scaling on an N-disc hex lattice (with --threads >= 2): "
+                        "1 vs --threads interleaved round by round, beside a pure-compute ceiling")
+    p.add_argument("--rounds", type=int, default=10, help="rounds of --scaling (default 10)")
     p.add_argument("--case", help=argparse.SUPPRESS)
     args = p.parse_args(argv)
     env = dict(os.environ, NUMBA_NUM_THREADS=str(max(args.threads, 1)))
@@ -309,7 +388,13 @@ def main(argv=None):
         _, samples, streamed = args.case.split(":")
         print(json.dumps(stream_memory_case(int(float(samples)), int(streamed))))
         return 0
-    if args.full_run or args.stream_memory:
+    if args.case and args.case.startswith("scaling:"):
+        _, n, steps, rounds, threads = args.case.split(":")
+        print(json.dumps(scaling_case(int(float(n)), int(steps), int(rounds), int(threads))))
+        return 0
+    if args.scaling and args.threads < 2:
+        p.error(f"--scaling needs --threads >= 2 (got --threads {args.threads})")
+    if args.full_run or args.stream_memory or args.scaling:
         return _special(args, env)
     if args.case == "paper":
         print(json.dumps(paper_case()))
@@ -399,6 +484,19 @@ def _special(args, env):
               f"{r['bytes_per_disc_peak_with_imports']:.0f} with them; arrays "
               f"{r['steady_arrays_bytes_per_disc']}), "
               f"load {r['load_average'][0]:.2f}", flush=True)
+    if args.scaling:
+        steps = max(10, int(1e7 // float(args.scaling)))        # about 1e7 particle-steps a round
+        r = _child(f"scaling:{int(float(args.scaling))}:{steps}:{args.rounds}:{args.threads}", env)
+        report["scaling"] = r
+        print(f"thread scaling, {r['n_discs']} hex discs, contacts on, {r['rounds']} rounds of "
+              f"{r['steps']} steps: 1 thread {r['particle_steps_per_s_1_median']:.3g}, "
+              f"{r['threads']} threads {r['particle_steps_per_s_n_median']:.3g} particle-steps/s "
+              f"(medians); speed-up median {r['speedup_median']:.2f} (rounds "
+              f"{' '.join(f'{x:.2f}' for x in r['speedup_per_round'])}); the machine's ceiling in "
+              f"the same rounds {r['ceiling_median']:.2f} (rounds "
+              f"{' '.join(f'{x:.2f}' for x in r['ceiling_per_round'])}); speed-up / ceiling "
+              f"median {r['efficiency_vs_ceiling_median']:.2f}; load {r['load_average'][0]:.2f}",
+              flush=True)
     if args.stream_memory:
         rows = []
         for samples in (1e4, 1e5, 1e6):

@@ -77,3 +77,36 @@ def test_peak_ratio_skipped_only_where_it_stays_zero():
         np.testing.assert_array_equal(skipped[name].values, tracked[name].values)
     cfg["bonds"]["intact_fraction"] = 0.95
     assert simulate.build(cfg, a)[0].material.track
+
+
+def test_bonding_rotations_are_stored_only_when_some_disc_was_rotated():
+    """A run bonds unrotated discs: its table has NCOL columns. Discs bonded at rotations
+    theta0 get NCOL_ROT, and the law then sees only the rotation since bonding: the loads at
+    theta0 + d equal those of the unrotated table at d."""
+    a = _cases()["random"]
+    i, j, _ = assembly.find_pairs(a, 2.5e-4)
+    plain = system.make_bonds(a.pos, a.radius, a.width, i, j, 0.9, 0.045, 2e10, 0.18)
+    zeros = system.make_bonds(a.pos, a.radius, a.width, i, j, 0.9, 0.045, 2e10, 0.18,
+                              theta=np.zeros(a.n))
+    theta0 = np.random.default_rng(2).uniform(-3, 3, a.n)
+    rot = system.make_bonds(a.pos, a.radius, a.width, i, j, 0.9, 0.045, 2e10, 0.18, theta=theta0)
+    assert plain.bp.shape[1] == zeros.bp.shape[1] == K.NCOL and rot.bp.shape[1] == K.NCOL_ROT
+    assert np.array_equal(rot.bp[:, :K.NCOL], plain.bp)
+    assert np.array_equal(rot.bp[:, K.THI0], theta0[i]) and np.array_equal(rot.bp[:, K.THJ0], theta0[j])
+    rng = np.random.default_rng(3)
+    pos = a.pos + 1e-6 * rng.standard_normal(a.pos.shape)
+    d = 1e-3 * rng.standard_normal(a.n)
+
+    def loads(tb, theta):
+        f, m, q, e = np.zeros((tb.n, 2)), np.zeros((tb.n, 2)), np.zeros((tb.n, 4)), np.zeros(3)
+        z = np.zeros((tb.n, 2))
+        K.bond_forces(pos, theta, np.zeros_like(pos), np.zeros(a.n), tb.i, tb.j, tb.bp, tb.active,
+                      a.width, 0.0, f, m, z, z.copy(), q, e)
+        return f, m, e
+
+    f0, m0, e0 = loads(plain, d)
+    f1, m1, e1 = loads(rot, theta0 + d)
+    assert np.abs(m0).max() > 0 and e0.sum() > 0
+    np.testing.assert_allclose(f1, f0, rtol=1e-9, atol=1e-9 * np.abs(f0).max())
+    np.testing.assert_allclose(m1, m0, rtol=1e-9, atol=1e-9 * np.abs(m0).max())
+    np.testing.assert_allclose(e1, e0, rtol=1e-9)

@@ -272,8 +272,9 @@ def scaling_case(n, steps, rounds, threads):
 
     A shared virtual machine's second core comes and goes: a speed-up taken from two runs
     minutes apart mixes that in. Here each round times ``steps`` steps on 1 thread (serial
-    kernels), then on ``threads`` (parallel kernels), then the ceiling loop (the same work
-    per thread; ideal speed-up = threads) on 1 and on ``threads``; the figures are medians of
+    kernels), then on ``threads`` (parallel kernels); then as many rounds of the ceiling loop
+    (the same work per thread; ideal speed-up = threads) on 1 and on ``threads``, right after
+    (not between the engine's rounds, so it cannot disturb them). The figures are medians of
     the per-round ratios."""
     import numba
     import numpy as np
@@ -308,6 +309,7 @@ def scaling_case(n, steps, rounds, threads):
     for _ in range(rounds):
         one.append(timed(1, lambda: simulate._steps(mdl, state, steps, rec, False)) / steps)
         many.append(timed(threads, lambda: simulate._steps(mdl, state, steps, rec, True)) / steps)
+    for _ in range(rounds):      # after the engine's rounds, not between them
         c_one.append(timed(1, lambda: ceiling(per, work)))
         c_many.append(timed(threads, lambda: ceiling(per, work)))
     one, many, c_one, c_many = map(np.array, (one, many, c_one, c_many))
@@ -375,7 +377,7 @@ def main(argv=None):
                    help="only the peak memory of runs of 1e4..1e6 history samples, streamed and in memory")
     p.add_argument("--scaling", metavar="N",
                    help="only the thread scaling on an N-disc hex lattice (with --threads >= 2): "
-                        "1 vs --threads interleaved round by round, beside a pure-compute ceiling")
+                        "1 vs --threads interleaved round by round, then a pure-compute ceiling")
     p.add_argument("--rounds", type=int, default=10, help="rounds of --scaling (default 10)")
     p.add_argument("--case", help=argparse.SUPPRESS)
     args = p.parse_args(argv)
@@ -492,8 +494,8 @@ def _special(args, env):
               f"{r['steps']} steps: 1 thread {r['particle_steps_per_s_1_median']:.3g}, "
               f"{r['threads']} threads {r['particle_steps_per_s_n_median']:.3g} particle-steps/s "
               f"(medians); speed-up median {r['speedup_median']:.2f} (rounds "
-              f"{' '.join(f'{x:.2f}' for x in r['speedup_per_round'])}); the machine's ceiling in "
-              f"the same rounds {r['ceiling_median']:.2f} (rounds "
+              f"{' '.join(f'{x:.2f}' for x in r['speedup_per_round'])}); the machine's ceiling right "
+              f"after {r['ceiling_median']:.2f} (rounds "
               f"{' '.join(f'{x:.2f}' for x in r['ceiling_per_round'])}); speed-up / ceiling "
               f"median {r['efficiency_vs_ceiling_median']:.2f}; load {r['load_average'][0]:.2f}",
               flush=True)

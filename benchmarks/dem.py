@@ -6,8 +6,8 @@
     python -m benchmarks.dem --full-run 1e6:1000      # one complete streamed run: build, steps, file
     python -m benchmarks.dem --full-run 1e6:1000 --warm-kernels   # its peak above imports + kernels
     python -m benchmarks.dem --stream-memory          # peak memory vs history samples, streamed or not
-    python -m benchmarks.dem --scaling 1e5 --threads 2   # 1 vs 2 threads, interleaved, with the
-                                                         # machine's own ceiling in the same rounds
+    python -m benchmarks.dem --scaling 1e5 --threads 2   # 1 vs 2 threads, interleaved, then the
+                                                         # machine's own pure-compute ceiling
 
 Each case runs in its own process (clean peak memory): build (assembly, bond table,
 critical step), one short run that compiles the kernels or loads them from the cache

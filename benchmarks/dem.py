@@ -494,8 +494,8 @@ def _special(args, env):
               f"{r['steps']} steps: 1 thread {r['particle_steps_per_s_1_median']:.3g}, "
               f"{r['threads']} threads {r['particle_steps_per_s_n_median']:.3g} particle-steps/s "
               f"(medians); speed-up median {r['speedup_median']:.2f} (rounds "
-              f"{' '.join(f'{x:.2f}' for x in r['speedup_per_round'])}); the machine's ceiling right "
-              f"after {r['ceiling_median']:.2f} (rounds "
+              f"{' '.join(f'{x:.2f}' for x in r['speedup_per_round'])}); the machine's "
+              f"ceiling right after {r['ceiling_median']:.2f} (rounds "
               f"{' '.join(f'{x:.2f}' for x in r['ceiling_per_round'])}); speed-up / ceiling "
               f"median {r['efficiency_vs_ceiling_median']:.2f}; load {r['load_average'][0]:.2f}",
               flush=True)

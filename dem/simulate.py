@@ -57,7 +57,7 @@ class Model:
     width: float
     gravity: np.ndarray
     bonds: _sys.BondTable
-    part: tuple | None         # parallel bond chunks (ptr, bond, role), None until a parallel run needs them
+    part: tuple | None         # parallel bond chunks (ptr, bond, role); None until a run needs them
     driven: np.ndarray
     set_names: list
     alpha_m: float

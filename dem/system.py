@@ -67,14 +67,17 @@ def make_bonds(pos, radius, width, i, j, alpha, beta, E, nu, theta=None) -> Bond
     """Stress-free bonds in the current configuration (reference = now).
 
     ``theta``: the discs' rotations now (rad; None = 0). The table stores them (NCOL_ROT
-    columns) only if some is non-zero: a run bonds unrotated discs (NCOL columns). Built in blocks of BUILD_BLOCK bonds, so the build's temporaries do not scale with the
-    table. The table holds no radii, gaps or crack-tip geometry (dem.kernels): consumers
-    take them from ``radius`` and ``kernels.bond_gap``."""
+    columns) only if some is non-zero: a run bonds unrotated discs (NCOL columns). Built in
+    blocks of BUILD_BLOCK bonds, so the build's temporaries do not scale with the table. The
+    table holds no radii, gaps or crack-tip geometry (dem.kernels): consumers take them from
+    ``radius`` and ``kernels.bond_gap``."""
     i = np.asarray(i, dtype=np.int64)
     j = np.asarray(j, dtype=np.int64)
     nb = i.size
     radius = np.asarray(radius, dtype=float)
-    theta = None if theta is None or not np.any(np.asarray(theta) != 0) else np.asarray(theta, float)
+    if theta is not None and not np.any(np.asarray(theta) != 0):
+        theta = None                          # all zero: the table without rotation columns
+    theta = None if theta is None else np.asarray(theta, float)
     alpha = np.broadcast_to(np.asarray(alpha, float), (nb,))
     beta = np.broadcast_to(np.asarray(beta, float), (nb,))
     if nb and (np.any(alpha <= 0) or np.any(alpha > 1)):

@@ -92,7 +92,8 @@ def test_bonding_rotations_are_stored_only_when_some_disc_was_rotated():
     rot = system.make_bonds(a.pos, a.radius, a.width, i, j, 0.9, 0.045, 2e10, 0.18, theta=theta0)
     assert plain.bp.shape[1] == zeros.bp.shape[1] == K.NCOL and rot.bp.shape[1] == K.NCOL_ROT
     assert np.array_equal(rot.bp[:, :K.NCOL], plain.bp)
-    assert np.array_equal(rot.bp[:, K.THI0], theta0[i]) and np.array_equal(rot.bp[:, K.THJ0], theta0[j])
+    assert np.array_equal(rot.bp[:, K.THI0], theta0[i])
+    assert np.array_equal(rot.bp[:, K.THJ0], theta0[j])
     rng = np.random.default_rng(3)
     pos = a.pos + 1e-6 * rng.standard_normal(a.pos.shape)
     d = 1e-3 * rng.standard_normal(a.n)

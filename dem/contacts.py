@@ -200,7 +200,9 @@ def moved_too_far_par(pos, x_ref, width, skin, top2):
     (B, 2); the two largest of those are the very values of the serial scan, so the answer is
     the same."""
     n = pos.shape[0]
-    for blk in prange(top2.shape[0]):
+    nbk = top2.shape[0]
+    for it in prange(nbk):
+        blk = nbk - 1 - it          # the short last block with the larger share (integrate._move)
         lo = blk * BLOCK
         top2[blk, 0], top2[blk, 1] = _top_two(pos, x_ref, width, lo, min(n, lo + BLOCK))
     d1 = d2 = 0.0

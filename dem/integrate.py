@@ -59,7 +59,12 @@ def _move(dt, width, pos, vel, theta, omega, mass, inertia, driven, gravity, mas
     Plain arrays, not the structs: writes through namedtuple fields inside prange were lost.
     """
     n = pos.shape[0]
-    for blk in prange(block.shape[0]):
+    nbk = block.shape[0]
+    for it in prange(nbk):
+        # last block first: numba hands thread 0 the first ceil(B / T) iterations, so the short
+        # last block goes with the larger share (25 blocks at 10^5 discs: 50 848 / 49 152 discs
+        # instead of 53 248 / 46 608). Each block's sums are its own: no bit changes.
+        blk = nbk - 1 - it
         lo = blk * BLOCK
         hi = min(n, lo + BLOCK)
         p_bound = p_body = p_damp = 0.0

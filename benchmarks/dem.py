@@ -94,6 +94,16 @@ def _assembly(packing, n, seed=0):
     return A.random_assembly(n=n, radius=1e-3, length=32e-3 * math.sqrt(n / 270), seed=seed)
 
 
+def _cfg(asm, threads, contacts=True, cutoff=1.5e-4, **output):
+    """The suite's run config: undamped, the bottom layer pulled down at 1 m/s for 10 us."""
+    return {"threads": threads, "bonds": {"cutoff_gap": cutoff}, "contacts": {"enabled": contacts},
+            "damping": {"type": "none"},
+            "drive": [{"name": "bottom", "select": {"y_below": float(asm.pos[:, 1].min()) + 1e-4},
+                       "components": ["vx", "vy", "omega"],
+                       "history": {"shape": "square", "velocity": [0.0, -1.0], "duration": 1e-5}}],
+            "time": {"t_end": 1.0}, "output": {"progress": False, **output}}
+
+
 def run_case(packing, n, steps, contacts, threads):
     """One case in this process; returns a dict of figures."""
     import numpy as np
@@ -102,12 +112,7 @@ def run_case(packing, n, steps, contacts, threads):
     t0 = time.perf_counter()
     asm = _assembly(packing, n)
     t_asm = time.perf_counter() - t0
-    cfg = {"threads": threads, "bonds": {"cutoff_gap": 2.5e-4 if packing == "random" else 1.5e-4},
-           "contacts": {"enabled": contacts}, "damping": {"type": "none"},
-           "drive": [{"name": "bottom", "select": {"y_below": float(asm.pos[:, 1].min()) + 1e-4},
-                      "components": ["vx", "vy", "omega"],
-                      "history": {"shape": "square", "velocity": [0.0, -1.0], "duration": 1e-5}}],
-           "time": {"t_end": 1.0}, "output": {"progress": False}}
+    cfg = _cfg(asm, threads, contacts, 2.5e-4 if packing == "random" else 1.5e-4)
     import_rss = _rss_now_mib()
     t0 = time.perf_counter()
     mdl, state = simulate.build(cfg, asm)
@@ -179,12 +184,7 @@ def full_run(n, steps, threads=1, warm=False):
         memory.large_arrays_to_os()
     t0 = time.perf_counter()
     asm = _assembly("hex", n)
-    cfg = {"threads": threads, "bonds": {"cutoff_gap": 1.5e-4}, "contacts": {"enabled": True},
-           "damping": {"type": "none"},
-           "drive": [{"name": "bottom", "select": {"y_below": float(asm.pos[:, 1].min()) + 1e-4},
-                      "components": ["vx", "vy", "omega"],
-                      "history": {"shape": "square", "velocity": [0.0, -1.0], "duration": 1e-5}}],
-           "time": {"t_end": 1.0}, "output": {"progress": False, "stream": True}}
+    cfg = _cfg(asm, threads, stream=True)
     model, state = simulate.build(cfg, asm)
     del asm                  # as in `python -m dem run`, where the build drops the assembly
     t_build = time.perf_counter() - t0
@@ -280,13 +280,7 @@ def scaling_case(n, steps, rounds, threads):
     import numpy as np
     from dem import integrate, model as M, simulate
     asm = _assembly("hex", n)
-    cfg = {"threads": threads, "bonds": {"cutoff_gap": 1.5e-4}, "contacts": {"enabled": True},
-           "damping": {"type": "none"},
-           "drive": [{"name": "bottom", "select": {"y_below": float(asm.pos[:, 1].min()) + 1e-4},
-                      "components": ["vx", "vy", "omega"],
-                      "history": {"shape": "square", "velocity": [0.0, -1.0], "duration": 1e-5}}],
-           "time": {"t_end": 1.0}, "output": {"progress": False}}
-    mdl, state = simulate.build(cfg, asm)
+    mdl, state = simulate.build(_cfg(asm, threads), asm)
     nd = mdl.radius.size
     rec = M.recorder([], [], np.zeros((0, nd), bool), nd, integrate.N_ENERGY)
     numba.set_num_threads(threads)

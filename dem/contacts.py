@@ -25,7 +25,7 @@ from numba import njit, prange
 from .geometry import min_image, pair_branch, pair_frame
 from .kernels import add_pair_loads
 from .model import BLOCK
-from .twin import parallel_pair
+from .twin import block_of, parallel_pair
 
 # contact energy / dissipation slots
 C_ENERGY, C_SLIP = 0, 1
@@ -202,7 +202,7 @@ def moved_too_far_par(pos, x_ref, width, skin, top2):
     n = pos.shape[0]
     nbk = top2.shape[0]
     for it in prange(nbk):
-        blk = nbk - 1 - it          # the short last block with the larger share (integrate._move)
+        blk = block_of(it, nbk)
         lo = blk * BLOCK
         top2[blk, 0], top2[blk, 1] = _top_two(pos, x_ref, width, lo, min(n, lo + BLOCK))
     d1 = d2 = 0.0

@@ -32,7 +32,7 @@ from . import contacts as _contacts
 from . import drive as _drive
 from . import kernels as _k
 from .model import BLOCK
-from .twin import parallel_pair
+from .twin import block_of, parallel_pair
 
 # output energy slots (J per m depth)
 (KE_TRANS, KE_ROT, U_TENSION, U_ROLLING, U_SHEARING, U_CONTACT, W_BOUNDARY, W_BODY,
@@ -61,10 +61,7 @@ def _move(dt, width, pos, vel, theta, omega, mass, inertia, driven, gravity, mas
     n = pos.shape[0]
     nbk = block.shape[0]
     for it in prange(nbk):
-        # last block first: numba hands thread 0 the first ceil(B / T) iterations, so the short
-        # last block goes with the larger share (25 blocks at 10^5 discs: 50 848 / 49 152 discs
-        # instead of 53 248 / 46 608). Each block's sums are its own: no bit changes.
-        blk = nbk - 1 - it
+        blk = block_of(it, nbk)
         lo = blk * BLOCK
         hi = min(n, lo + BLOCK)
         p_bound = p_body = p_damp = 0.0

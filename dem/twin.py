@@ -23,3 +23,17 @@ def parallel_pair(fn):
     twin.__qualname__ = fn.__qualname__ + "_serial"
     twin.__doc__ = fn.__doc__
     return njit(cache=True)(twin), njit(cache=True, parallel=True)(fn)
+
+
+@njit(cache=True, inline="always")
+def block_of(it, n_blocks):
+    """Block handled by iteration ``it`` of a prange over the fixed blocks of discs.
+
+    Numba hands thread t a contiguous run of about n_blocks / T iterations, thread 0 the
+    first (and larger) run. Iteration 0 takes the short last block, so it goes with the
+    larger share; the others take blocks 0, 1, ... in order, so the threads work from the
+    bottom up as the bond loop's height chunks do (dem.system.partition; a numbering by
+    height, as the generators give, then keeps each disc's data on one core from kernel to
+    kernel). At 10^5 hex discs (25 blocks) the two threads get 50 704 and 49 152 discs.
+    Each block's sums are its own: the order changes no bit."""
+    return (it + n_blocks - 1) % n_blocks

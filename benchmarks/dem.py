@@ -275,7 +275,10 @@ def scaling_case(n, steps, rounds, threads):
     kernels), then on ``threads`` (parallel kernels); then as many rounds of the ceiling loop
     (the same work per thread; ideal speed-up = threads) on 1 and on ``threads``, right after
     (not between the engine's rounds, so it cannot disturb them). The figures are medians of
-    the per-round ratios."""
+    the per-round ratios, and best-of-rounds ratios (fastest 1-thread round over fastest
+    ``threads`` round): the other tenants of a shared machine only ever slow a round down,
+    so the fastest rounds are the least disturbed ones. The ceiling's best-of-rounds ratio
+    reads about ``threads`` where its median does not, which is what the estimator is for."""
     import numba
     import numpy as np
     from dem import integrate, model as M, simulate
@@ -312,6 +315,8 @@ def scaling_case(n, steps, rounds, threads):
             "rounds": rounds, "s_per_step_1": one.tolist(), "s_per_step_n": many.tolist(),
             "speedup_per_round": speedup.tolist(), "ceiling_per_round": ceil.tolist(),
             "speedup_median": float(np.median(speedup)), "ceiling_median": float(np.median(ceil)),
+            "speedup_best": float(one.min() / many.min()),
+            "ceiling_best": float(c_one.min() / c_many.min()),
             "efficiency_vs_ceiling_median": float(np.median(speedup / ceil)),
             "particle_steps_per_s_1_median": float(nd / np.median(one)),
             "particle_steps_per_s_n_median": float(nd / np.median(many)),
@@ -491,8 +496,9 @@ def _special(args, env):
               f"{' '.join(f'{x:.2f}' for x in r['speedup_per_round'])}); the machine's "
               f"ceiling right after {r['ceiling_median']:.2f} (rounds "
               f"{' '.join(f'{x:.2f}' for x in r['ceiling_per_round'])}); speed-up / ceiling "
-              f"median {r['efficiency_vs_ceiling_median']:.2f}; load {r['load_average'][0]:.2f}",
-              flush=True)
+              f"median {r['efficiency_vs_ceiling_median']:.2f}; best of the rounds: speed-up "
+              f"{r['speedup_best']:.2f}, ceiling {r['ceiling_best']:.2f}; "
+              f"load {r['load_average'][0]:.2f}", flush=True)
     if args.stream_memory:
         rows = []
         for samples in (1e4, 1e5, 1e6):

@@ -24,7 +24,7 @@ from numba import njit, prange
 
 from .geometry import min_image, pair_branch, pair_frame
 from .kernels import add_pair_loads
-from .model import BLOCK
+from .model import BLOCK, n_blocks
 from .twin import block_of, parallel_pair
 
 # contact energy / dissipation slots
@@ -59,7 +59,7 @@ def make_list(n: int, capacity: int, per_pair: bool = True) -> ContactList:
     return ContactList(i32(capacity), i32(capacity), np.zeros(capacity), i64(1), np.zeros((n, 2)),
                        i64(n + 1 if per_pair else 0), i32(2 * cp), np.zeros(2 * cp, np.int8),
                        np.zeros((cp, 3)), np.zeros(cp), np.zeros(cp), np.ones(cp, np.int8),
-                       np.array([1, 0], np.int64), np.zeros((max(1, -(-n // BLOCK)), 2)))
+                       np.array([1, 0], np.int64), np.zeros((n_blocks(n), 2)))
 
 
 def has_loads(cl: ContactList) -> bool:

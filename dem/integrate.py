@@ -213,18 +213,18 @@ def run_steps(n_steps, step0, dt, width, parallel, P, B, mat, law, cl, drv, damp
             # one chunk of discs per thread; each disc's loads summed in bond order (kernels)
             _k.bond_loads_par(P.pos, P.theta, P.vel, P.omega, P.radius, B.i, B.j, B.bp, B.active,
                               width, damp.beta_k, W.f_el, W.m_el, W.f_db, W.m_db, W.q, keep_q,
-                              track, mat.E, mat.nu, mat.T, B.peak, False, W.e_bond, True,
-                              W.force, W.moment, W.fdamp, W.mdamp, B.part_ptr, B.part_bond,
+                              track, mat.E, mat.nu, mat.T, B.peak, False, W.e_bond, W.e_block,
+                              True, W.force, W.moment, W.fdamp, W.mdamp, B.part_ptr, B.part_bond,
                               B.part_role)
         else:
-            # serial: one chunk of every bond (the energies summed on the way, in bond order)
+            # serial: one chunk of every bond (the energies summed on the way, block by block)
             _k.bond_loads(P.pos, P.theta, P.vel, P.omega, P.radius, B.i, B.j, B.bp, B.active, width,
                           damp.beta_k, W.f_el, W.m_el, W.f_db, W.m_db, W.q, keep_q,
-                          track, mat.E, mat.nu, mat.T, B.peak, record, W.e_bond, True,
+                          track, mat.E, mat.nu, mat.T, B.peak, record, W.e_bond, W.e_block, True,
                           W.force, W.moment, W.fdamp, W.mdamp, B.part_ptr[:0], B.part_bond[:0],
                           B.part_role[:0])
         if record and parallel:
-            _k.strain_energies(B.bp, B.active, W.q, W.e_bond)
+            _k.strain_energies_par(B.bp, B.active, W.q, W.e_bond, W.e_block)
         if law.on:
             if _contacts.update(P.pos, P.vel, P.omega, P.radius, width, dt, law.kn, law.ks, law.mu,
                                 law.skin, cl, W.force, W.moment, A.contact, record, parallel) < 0:

@@ -31,6 +31,7 @@ from numba import njit, prange
 
 from . import bonds as _bonds
 from . import geometry as _geo
+from .model import BLOCK
 from .twin import parallel_pair
 
 # bond parameter columns
@@ -108,8 +109,8 @@ def add_pair_loads(force, moment, i, j, fx, fy, mi, mj):
 
 
 def _bond_loads(pos, theta, vel, omega, radius, bi, bj, bp, active, width, beta_k, f_el, m_el, f_d,
-                m_d, q, keep_q, track, E, nu, T, peak, sum_energy, energy, scatter, force, moment,
-                fdamp, mdamp, part_ptr, part_bond, part_role):
+                m_d, q, keep_q, track, E, nu, T, peak, sum_energy, energy, e_block, scatter, force,
+                moment, fdamp, mdamp, part_ptr, part_bond, part_role):
     """Loads of every bond: added to the discs (``scatter``), or into row b of per-bond arrays.
 
     Elastic: the bond law on the generalised displacements; if beta_k > 0 also the damping:
@@ -118,7 +119,8 @@ def _bond_loads(pos, theta, vel, omega, radius, bi, bj, bp, active, width, beta_
     (fracture off), the bond's peak Griffith ratio is updated here too, while its row is in
     cache (``radius``: the discs' radii, read only then). If ``sum_energy`` (one chunk
     only: the sums run in bond order), ``energy`` gets the strain energies as
-    ``strain_energies`` would sum them.
+    ``strain_energies`` sums them: block by block of BLOCK bonds into ``e_block``, then the
+    blocks in order.
 
     With ``scatter`` the loads go straight into force, moment (and fdamp, mdamp), set to
     zero first; each disc receives its bonds' loads in increasing bond index, so the sums
@@ -129,7 +131,7 @@ def _bond_loads(pos, theta, vel, omega, radius, bi, bj, bp, active, width, beta_
     its rows of f_el, m_el (and f_d, m_d).
     """
     if sum_energy:
-        energy[:] = 0.0
+        e_block[:] = 0.0
     if scatter:
         for p in prange(force.shape[0]):
             force[p, 0] = 0.0
@@ -169,9 +171,10 @@ def _bond_loads(pos, theta, vel, omega, radius, bi, bj, bp, active, width, beta_
                 roll = ti - tj
                 fn, mr, gi, gj = bond_law(bp, b, 1.0, dl, roll, psi_i, psi_j)
                 if sum_energy:
-                    energy[E_TENSION] += 0.5 * fn * dl
-                    energy[E_ROLLING] += 0.5 * mr * roll
-                    energy[E_SHEARING] += 0.5 * (gi * psi_i + gj * psi_j)
+                    blk = b // BLOCK
+                    e_block[blk, E_TENSION] += 0.5 * fn * dl
+                    e_block[blk, E_ROLLING] += 0.5 * mr * roll
+                    e_block[blk, E_SHEARING] += 0.5 * (gi * psi_i + gj * psi_j)
                 fx, fy, mi, mj = disc_loads(fn, mr, gi, gj, L, nx, ny)
                 if beta_k > 0.0:
                     dvx = vel[j, 0] - vel[i, 0]
@@ -220,26 +223,47 @@ def _bond_loads(pos, theta, vel, omega, radius, bi, bj, bp, active, width, beta_
                     f_d[b, 1] = dfy
                     m_d[b, 0] = dmi
                     m_d[b, 1] = dmj
+    if sum_energy:
+        block_totals(e_block, energy)
 
 
 bond_loads, bond_loads_par = parallel_pair(_bond_loads)
 
 
 @njit(cache=True)
-def strain_energies(bp, active, q, energy):
-    """energy[E_TENSION, E_ROLLING, E_SHEARING] = sums over intact bonds, in bond order."""
+def block_totals(e_block, energy):
+    """energy[k] = the sum of e_block[:, k] in block order (the one order of every thread count)."""
     energy[:] = 0.0
-    for b in range(q.shape[0]):
-        if not active[b]:
-            continue
-        dl = q[b, Q_DL]
-        roll = q[b, Q_ROLL]
-        psi_i = q[b, Q_PSI_I]
-        psi_j = q[b, Q_PSI_J]
-        fn, mr, gi, gj = bond_law(bp, b, 1.0, dl, roll, psi_i, psi_j)
-        energy[E_TENSION] += 0.5 * fn * dl
-        energy[E_ROLLING] += 0.5 * mr * roll
-        energy[E_SHEARING] += 0.5 * (gi * psi_i + gj * psi_j)
+    for blk in range(e_block.shape[0]):
+        for k in range(energy.size):
+            energy[k] += e_block[blk, k]
+
+
+def _strain_energies(bp, active, q, energy, e_block):
+    """energy[E_TENSION, E_ROLLING, E_SHEARING] = sums over intact bonds: in bond order within
+    each block of BLOCK bonds (into e_block (Bb, 3)), then the blocks in order, so the numbers
+    do not depend on the thread count (and equal the bond loop's ``sum_energy``)."""
+    nbk = e_block.shape[0]
+    for blk in prange(nbk):
+        et = er = es = 0.0
+        for b in range(blk * BLOCK, min(q.shape[0], (blk + 1) * BLOCK)):
+            if not active[b]:
+                continue
+            dl = q[b, Q_DL]
+            roll = q[b, Q_ROLL]
+            psi_i = q[b, Q_PSI_I]
+            psi_j = q[b, Q_PSI_J]
+            fn, mr, gi, gj = bond_law(bp, b, 1.0, dl, roll, psi_i, psi_j)
+            et += 0.5 * fn * dl
+            er += 0.5 * mr * roll
+            es += 0.5 * (gi * psi_i + gj * psi_j)
+        e_block[blk, E_TENSION] = et
+        e_block[blk, E_ROLLING] = er
+        e_block[blk, E_SHEARING] = es
+    block_totals(e_block, energy)
+
+
+strain_energies, strain_energies_par = parallel_pair(_strain_energies)
 
 
 @njit(cache=True)
@@ -256,10 +280,11 @@ def bond_forces(pos, theta, vel, omega, bi, bj, bp, active, width, beta_k,
         m_d[:] = 0.0
     none, none2 = np.zeros(0), np.zeros((0, 2))    # not read: no tracking, no scatter
     no_part = np.zeros(0, np.int64)                 # one chunk
+    e_block = np.zeros((max(1, -(-bi.size // BLOCK)), 3))
     bond_loads(pos, theta, vel, omega, none, bi, bj, bp, active, width, beta_k, f_el, m_el, f_d,
-               m_d, q, True, False, 1.0, 0.0, 1.0, none, False, energy, False, none2, none,
-               none2, none, no_part, np.zeros(0, np.int32), np.zeros(0, np.int8))
-    strain_energies(bp, active, q, energy)
+               m_d, q, True, False, 1.0, 0.0, 1.0, none, False, energy, e_block, False, none2,
+               none, none2, none, no_part, np.zeros(0, np.int32), np.zeros(0, np.int8))
+    strain_energies(bp, active, q, energy, e_block)
 
 
 @njit(cache=True)

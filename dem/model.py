@@ -86,6 +86,7 @@ Workspace = namedtuple("Workspace", [
     "q",             # (nb, 4) or (0, 4): generalised displacements dl (m), roll, psi_i, psi_j (rad);
                      # only for crack growth and parallel energy sums (dem.simulate allocates it then)
     "e_bond",        # (3,) J/m: strain energy in tension, rolling, shearing
+    "e_block",       # (Bb, 3) J/m: its partial sums per block of BLOCK bonds, summed in order
     "force", "moment",    # (N, 2) N/m, (N,) N: summed loads per disc
     "fdamp", "mdamp",     # (N, 2), (N,) with stiffness damping, else 0 rows: its summed loads per disc
     "set_vals",      # (S, 3): driven values of each set at the half step
@@ -107,9 +108,14 @@ Recorder = namedtuple("Recorder", [
                    # (written to a file without a copy: 8 B/disc less at the peak)
 ])
 
-# particles per block of the deterministic reductions: sums are taken block by block
+# discs (or bonds) per block of the deterministic reductions: sums are taken block by block
 # in a fixed order, so they do not depend on the number of threads
 BLOCK = 4096
+
+
+def n_blocks(n):
+    """Blocks of BLOCK items covering n items (at least one)."""
+    return max(1, -(-n // BLOCK))
 
 
 def workspace(n, nb, n_sets, stiffness_damping, n_energy, keep_q=True, per_bond=True) -> Workspace:
@@ -118,11 +124,11 @@ def workspace(n, nb, n_sets, stiffness_damping, n_energy, keep_q=True, per_bond=
     nl = nb if per_bond else 0
     nd = nl if stiffness_damping else 0
     ns = n if stiffness_damping else 0
-    n_blocks = max(1, -(-n // BLOCK))
     return Workspace(np.zeros((nl, 2)), np.zeros((nl, 2)), np.zeros((nd, 2)), np.zeros((nd, 2)),
-                     np.zeros((nb if keep_q else 0, 4)), np.zeros(3), np.zeros((n, 2)), np.zeros(n),
-                     np.zeros((ns, 2)), np.zeros(ns), np.zeros((n_sets, 3)),
-                     np.zeros((n_blocks, 8)), np.zeros((n, 2)), np.zeros(n), np.zeros(n_energy))
+                     np.zeros((nb if keep_q else 0, 4)), np.zeros(3), np.zeros((n_blocks(nb), 3)),
+                     np.zeros((n, 2)), np.zeros(n), np.zeros((ns, 2)), np.zeros(ns),
+                     np.zeros((n_sets, 3)), np.zeros((n_blocks(n), 8)), np.zeros((n, 2)),
+                     np.zeros(n), np.zeros(n_energy))
 
 
 def recorder(hist_steps, snap_steps, members, n, n_energy) -> Recorder:

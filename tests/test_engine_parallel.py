@@ -1,4 +1,6 @@
 """Deterministic parallel kernels: 1 and 2 threads give bit-identical histories."""
+import math
+
 import numba
 import numpy as np
 import pytest
@@ -75,8 +77,8 @@ def test_chunked_scatter_equals_serial_loop_bit_for_bit(chunks):
                    mdamp=np.zeros(n), q=np.zeros((tb.n, 4)), peak=np.zeros(tb.n))
         z2 = np.zeros((0, 2))
         kernel(pos, theta, vel, omega, radius, tb.i, tb.j, tb.bp, active, 0.0, 1e-6, z2, z2, z2,
-               z2, out["q"], True, True, 1e9, 0.2, 0.05, out["peak"], False, np.zeros(3), True,
-               out["force"], out["moment"], out["fdamp"], out["mdamp"], *p)
+               z2, out["q"], True, True, 1e9, 0.2, 0.05, out["peak"], False, np.zeros(3),
+               np.zeros((1, 3)), True, out["force"], out["moment"], out["fdamp"], out["mdamp"], *p)
         return out
 
     none = (np.zeros(0, np.int64), np.zeros(0, np.int32), np.zeros(0, np.int8))
@@ -136,3 +138,58 @@ def test_blocked_rebuild_check_agrees_with_the_serial_scan():
         assert moved_too_far_par(x, ref, 0.0, skin, top2) == serial
         answers.add(bool(serial))
     assert answers == {True, False}                  # both outcomes were exercised
+
+
+def test_strain_energy_sums_are_blocked_alike_serial_parallel_and_in_the_loop():
+    """The strain energies are summed in bond order within blocks of BLOCK bonds, then the
+    blocks in order: the serial bond loop's running sums, strain_energies and its parallel
+    twin give the same bits; the blocked sum is the exact sum to rounding; and with a
+    single block (every paper-sized table) it is the plain running sum in bond order."""
+    from dem import kernels as K, system
+    from dem.model import BLOCK
+    asm = assembly.hex_lattice(60, 50, 1e-3, 1e-4)
+    i, j = _pairs(asm.pos, asm.radius)
+    tb = system.make_bonds(asm.pos, asm.radius, 0.0, i, j, 0.9, 0.3, 1e9, 0.2)
+    assert tb.n > 2 * BLOCK                               # three blocks
+    rng = np.random.default_rng(3)
+    n = asm.pos.shape[0]
+    pos = asm.pos + 2e-6 * rng.standard_normal(asm.pos.shape)
+    theta = 1e-3 * rng.standard_normal(n)
+    active = tb.active.copy()
+    active[::7] = 0
+    nbk = -(-tb.n // BLOCK)
+    z2, z1 = np.zeros((0, 2)), np.zeros(0)
+    none = (np.zeros(0, np.int64), np.zeros(0, np.int32), np.zeros(0, np.int8))
+
+    def in_loop(bi, bj, bp, act, blocks):
+        q, e = np.zeros((bi.size, 4)), np.zeros(3)
+        K.bond_loads(pos, theta, np.zeros((n, 2)), np.zeros(n), asm.radius, bi, bj, bp, act, 0.0,
+                     0.0, z2, z2, z2, z2, q, True, False, 1e9, 0.2, 0.05, z1, True, e,
+                     np.full((blocks, 3), 7.0), True, np.zeros((n, 2)), np.zeros(n), z2, z1,
+                     *none)
+        return q, e
+
+    q, e_loop = in_loop(tb.i, tb.j, tb.bp, active, nbk)
+    e_ser, e_par = np.zeros(3), np.zeros(3)
+    K.strain_energies(tb.bp, active, q, e_ser, np.zeros((nbk, 3)))
+    numba.set_num_threads(min(2, numba.config.NUMBA_NUM_THREADS))
+    K.strain_energies_par(tb.bp, active, q, e_par, np.zeros((nbk, 3)))
+    assert np.array_equal(e_loop, e_ser) and np.array_equal(e_loop, e_par)
+    # the exact sum: math.fsum of the per-bond energies
+    terms = np.array([[0.5 * tb.bp[b, K.KN] * q[b, 0] ** 2, 0.5 * tb.bp[b, K.KR] * q[b, 1] ** 2,
+                       0.5 * (tb.bp[b, K.A11] * q[b, 2] ** 2 + 2 * tb.bp[b, K.A12] * q[b, 2]
+                              * q[b, 3] + tb.bp[b, K.A22] * q[b, 3] ** 2)]
+                      for b in range(tb.n) if active[b]])
+    exact = np.array([math.fsum(terms[:, k]) for k in range(3)])
+    assert np.all(exact > 0) and np.allclose(e_loop, exact, rtol=1e-12, atol=0)
+    # one block: the plain running sum in bond order
+    m = BLOCK - 5
+    q1, e1 = in_loop(tb.i[:m], tb.j[:m], tb.bp[:m], active[:m], 1)
+    run = np.zeros(3)
+    for b in range(m):
+        if active[b]:
+            fn, mr, gi, gj = K.bond_law(tb.bp, b, 1.0, *q1[b])
+            run[0] += 0.5 * fn * q1[b, 0]
+            run[1] += 0.5 * mr * q1[b, 1]
+            run[2] += 0.5 * (gi * q1[b, 2] + gj * q1[b, 3])
+    assert np.array_equal(e1, run)

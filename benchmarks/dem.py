@@ -6,8 +6,8 @@
     python -m benchmarks.dem --full-run 1e6:1000      # one complete streamed run: build, steps, file
     python -m benchmarks.dem --full-run 1e6:1000 --warm-kernels   # its peak above imports + kernels
     python -m benchmarks.dem --stream-memory          # peak memory vs history samples, streamed or not
-    python -m benchmarks.dem --scaling 1e5 --threads 2   # 1 vs 2 threads, interleaved, then the
-                                                         # machine's own pure-compute ceiling
+    python -m benchmarks.dem --scaling 1e5 --threads 2   # 1 vs 2 threads, interleaved, each
+                                                         # paired with a pure-compute ceiling
 
 Each case runs in its own process (clean peak memory): build (assembly, bond table,
 critical step), one short run that compiles the kernels or loads them from the cache
@@ -268,17 +268,20 @@ def _ceiling_kernel():
 
 def scaling_case(n, steps, rounds, threads):
     """1 thread against ``threads`` on one n-disc hex model (contacts on), interleaved in one
-    process, round by round, next to a pure-compute ceiling measured in the same rounds.
+    process, round by round, each engine timing paired with a pure-compute ceiling.
 
     A shared virtual machine's second core comes and goes: a speed-up taken from two runs
     minutes apart mixes that in. Here each round times ``steps`` steps on 1 thread (serial
-    kernels), then on ``threads`` (parallel kernels); then as many rounds of the ceiling loop
-    (the same work per thread; ideal speed-up = threads) on 1 and on ``threads``, right after
-    (not between the engine's rounds, so it cannot disturb them). The figures are medians of
-    the per-round ratios, and best-of-rounds ratios (fastest 1-thread round over fastest
-    ``threads`` round): the other tenants of a shared machine only ever slow a round down,
-    so the fastest rounds are the least disturbed ones. The ceiling's best-of-rounds ratio
-    reads about ``threads`` where its median does not, which is what the estimator is for."""
+    kernels), the ceiling loop on 1 thread, the same steps on ``threads`` (parallel kernels),
+    and the ceiling on ``threads``. The ceiling does the same work per thread with no memory
+    traffic and no sharing, so its ratio (ideal: ``threads``) is what the machine's cores give
+    in those seconds; it is sized to about a quarter of a 1-thread engine round, so each of
+    its timings sits next to the engine's. Adjacent timings are correlated (0.6-0.7 on this
+    VM), so the per-round efficiency, speed-up / ceiling, cancels much of the machine's
+    drift. Figures: medians of the per-round ratios; the efficiency's quartiles; and
+    ``threads`` x efficiency, the speed-up the engine would give where the cores give their
+    ideal (an inference, not a measurement). (Best-of-rounds ratios were tried and dropped:
+    the ceiling's read 1.34-1.96 between sessions, no steadier than its medians.)"""
     import numba
     import numpy as np
     from dem import integrate, model as M, simulate
@@ -301,23 +304,29 @@ def scaling_case(n, steps, rounds, threads):
     for par in (False, True):                   # load the kernels of both variants
         numba.set_num_threads(threads if par else 1)
         simulate._steps(mdl, state, 2, rec, par)
+    probe = 200_000                             # size the ceiling: a quarter of an engine round
+    t_probe = min(timed(1, lambda: ceiling(probe, work)) for _ in range(3))
+    t_round = timed(1, lambda: simulate._steps(mdl, state, steps, rec, False))
+    per = max(probe, int(probe * 0.25 * t_round / t_probe))
     one, many, c_one, c_many = [], [], [], []
-    per = 2_000_000
     for _ in range(rounds):
         one.append(timed(1, lambda: simulate._steps(mdl, state, steps, rec, False)) / steps)
-        many.append(timed(threads, lambda: simulate._steps(mdl, state, steps, rec, True)) / steps)
-    for _ in range(rounds):      # after the engine's rounds, not between them
         c_one.append(timed(1, lambda: ceiling(per, work)))
+        many.append(timed(threads, lambda: simulate._steps(mdl, state, steps, rec, True)) / steps)
         c_many.append(timed(threads, lambda: ceiling(per, work)))
     one, many, c_one, c_many = map(np.array, (one, many, c_one, c_many))
     speedup, ceil = one / many, c_one / c_many
+    eff = speedup / ceil
     return {"n_discs": int(nd), "n_bonds": int(mdl.bonds.n), "threads": threads, "steps": steps,
-            "rounds": rounds, "s_per_step_1": one.tolist(), "s_per_step_n": many.tolist(),
-            "speedup_per_round": speedup.tolist(), "ceiling_per_round": ceil.tolist(),
+            "rounds": rounds, "ceiling_iterations": per, "s_per_step_1": one.tolist(),
+            "s_per_step_n": many.tolist(), "speedup_per_round": speedup.tolist(),
+            "ceiling_per_round": ceil.tolist(),
             "speedup_median": float(np.median(speedup)), "ceiling_median": float(np.median(ceil)),
-            "speedup_best": float(one.min() / many.min()),
-            "ceiling_best": float(c_one.min() / c_many.min()),
-            "efficiency_vs_ceiling_median": float(np.median(speedup / ceil)),
+            "efficiency_vs_ceiling_median": float(np.median(eff)),
+            "efficiency_vs_ceiling_quartiles": [float(x) for x in np.percentile(eff, [25, 75])],
+            "implied_speedup_at_ideal_ceiling": float(threads * np.median(eff)),
+            "corr_engine_ceiling_1": float(np.corrcoef(one, c_one)[0, 1]),
+            "corr_engine_ceiling_n": float(np.corrcoef(many, c_many)[0, 1]),
             "particle_steps_per_s_1_median": float(nd / np.median(one)),
             "particle_steps_per_s_n_median": float(nd / np.median(many)),
             "load_average": os.getloadavg()}
@@ -376,7 +385,8 @@ def main(argv=None):
                    help="only the peak memory of runs of 1e4..1e6 history samples, streamed and in memory")
     p.add_argument("--scaling", metavar="N",
                    help="only the thread scaling on an N-disc hex lattice (with --threads >= 2): "
-                        "1 vs --threads interleaved round by round, then a pure-compute ceiling")
+                        "1 vs --threads interleaved round by round, each timing paired with a "
+                        "pure-compute ceiling")
     p.add_argument("--rounds", type=int, default=10, help="rounds of --scaling (default 10)")
     p.add_argument("--case", help=argparse.SUPPRESS)
     args = p.parse_args(argv)
@@ -494,11 +504,14 @@ def _special(args, env):
               f"{r['threads']} threads {r['particle_steps_per_s_n_median']:.3g} particle-steps/s "
               f"(medians); speed-up median {r['speedup_median']:.2f} (rounds "
               f"{' '.join(f'{x:.2f}' for x in r['speedup_per_round'])}); the machine's "
-              f"ceiling right after {r['ceiling_median']:.2f} (rounds "
+              f"ceiling, paired {r['ceiling_median']:.2f} (rounds "
               f"{' '.join(f'{x:.2f}' for x in r['ceiling_per_round'])}); speed-up / ceiling "
-              f"median {r['efficiency_vs_ceiling_median']:.2f}; best of the rounds: speed-up "
-              f"{r['speedup_best']:.2f}, ceiling {r['ceiling_best']:.2f}; "
-              f"load {r['load_average'][0]:.2f}", flush=True)
+              f"median {r['efficiency_vs_ceiling_median']:.3f} (quartiles "
+              f"{r['efficiency_vs_ceiling_quartiles'][0]:.3f}-"
+              f"{r['efficiency_vs_ceiling_quartiles'][1]:.3f}; correlation of paired timings "
+              f"{r['corr_engine_ceiling_1']:.2f} / {r['corr_engine_ceiling_n']:.2f}), so "
+              f"{r['implied_speedup_at_ideal_ceiling']:.2f} x where the cores give "
+              f"{r['threads']} x (inferred); load {r['load_average'][0]:.2f}", flush=True)
     if args.stream_memory:
         rows = []
         for samples in (1e4, 1e5, 1e6):

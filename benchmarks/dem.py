@@ -276,7 +276,7 @@ def scaling_case(n, steps, rounds, threads):
     and the ceiling on ``threads``. The ceiling does the same work per thread with no memory
     traffic and no sharing, so its ratio (ideal: ``threads``) is what the machine's cores give
     in those seconds; it is sized to about a quarter of a 1-thread engine round, so each of
-    its timings sits next to the engine's. Adjacent timings are correlated (0.6-0.7 on this
+    its timings sits next to the engine's. Adjacent timings are correlated (0.3-0.9 on this
     VM), so the per-round efficiency, speed-up / ceiling, cancels much of the machine's
     drift. Figures: medians of the per-round ratios; the efficiency's quartiles; and
     ``threads`` x efficiency, the speed-up the engine would give where the cores give their

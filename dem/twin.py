@@ -32,8 +32,9 @@ def block_of(it, n_blocks):
     Numba hands thread t a contiguous run of about n_blocks / T iterations, thread 0 the
     first (and larger) run. Iteration 0 takes the short last block, so it goes with the
     larger share; the others take blocks 0, 1, ... in order, so the threads work from the
-    bottom up as the bond loop's height chunks do (dem.system.partition; a numbering by
-    height, as the generators give, then keeps each disc's data on one core from kernel to
-    kernel). At 10^5 hex discs (25 blocks) the two threads get 50 704 and 49 152 discs.
+    bottom up as the bond loop's height chunks do (dem.system.partition). Where the numbering
+    rises with height (the hex lattice row by row; a deposit roughly, in deposition order),
+    each disc's data then stays on one core from kernel to kernel. At 10^5 hex discs (25
+    blocks) the two threads get 50 704 and 49 152 discs.
     Each block's sums are its own: the order changes no bit."""
     return (it + n_blocks - 1) % n_blocks

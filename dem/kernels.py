@@ -31,7 +31,7 @@ from numba import njit, prange
 
 from . import bonds as _bonds
 from . import geometry as _geo
-from .model import BLOCK
+from .model import BLOCK, n_blocks
 from .twin import parallel_pair
 
 # bond parameter columns
@@ -280,7 +280,7 @@ def bond_forces(pos, theta, vel, omega, bi, bj, bp, active, width, beta_k,
         m_d[:] = 0.0
     none, none2 = np.zeros(0), np.zeros((0, 2))    # not read: no tracking, no scatter
     no_part = np.zeros(0, np.int64)                 # one chunk
-    e_block = np.zeros((max(1, -(-bi.size // BLOCK)), 3))
+    e_block = np.zeros((n_blocks(bi.size), 3))
     bond_loads(pos, theta, vel, omega, none, bi, bj, bp, active, width, beta_k, f_el, m_el, f_d,
                m_d, q, True, False, 1.0, 0.0, 1.0, none, False, energy, e_block, False, none2,
                none, none2, none, no_part, np.zeros(0, np.int32), np.zeros(0, np.int8))

@@ -11,6 +11,7 @@ from __future__ import annotations
 from collections import namedtuple
 
 import numpy as np
+from numba import njit
 
 Particles = namedtuple("Particles", [
     "pos",       # (N, 2) m: centres at the current integer step (x wrapped into [0, width))
@@ -113,8 +114,9 @@ Recorder = namedtuple("Recorder", [
 BLOCK = 4096
 
 
+@njit(cache=True)
 def n_blocks(n):
-    """Blocks of BLOCK items covering n items (at least one)."""
+    """Blocks of BLOCK items covering n items (at least one); from Python or compiled code."""
     return max(1, -(-n // BLOCK))
 
 

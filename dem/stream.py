@@ -96,22 +96,22 @@ def _streamed(model, state, path, overwrite, need, buffer) -> dict:
                         row_chunk=ROW_CHUNK) as out:
         del data, s_data, skeleton          # written: not held through the run (memory at 1e6)
         progress = _sim.start_progress(model, last + 1)
-        hist = {"next": 0, "chunk": 1}      # next history sample to write, progress chunk
+        nxt, chunk = 0, 1                   # next history sample to write, progress chunk
 
         def run_through(end):
             """Run the steps through ``end``, the history in segments of h_seg samples."""
+            nonlocal nxt, chunk
             while state.step <= end:
-                a = hist["next"]
+                a = nxt
                 seg_end = end if a + h_seg >= n_hist else min(end, (a + h_seg - 1) * every)
                 b = min(n_hist, seg_end // every + 1)
                 steps = np.arange(a, b, dtype=np.int64) * every
                 rec = _m.recorder(steps, [], model.members, n, _int.N_ENERGY)
-                hist["chunk"] = _sim.advance_to(model, state, seg_end, rec, parallel, progress,
-                                                hist["chunk"])
+                chunk = _sim.advance_to(model, state, seg_end, rec, parallel, progress, chunk)
                 seg, seg_coords = _out.series(dt, steps, rec.hist_v, rec.energy, [], rec.snaps)
                 out.append({"time": a}, {k: v[1] for k, v in {**seg, **seg_coords}.items()
                                          if _on_time(v)})
-                hist["next"] = b
+                nxt = b
                 del rec, seg, seg_coords    # freed before the next segment's buffers exist
 
         def write_snapshot(c, name, values):

@@ -75,9 +75,9 @@ def make_bonds(pos, radius, width, i, j, alpha, beta, E, nu, theta=None) -> Bond
     j = np.asarray(j, dtype=np.int64)
     nb = i.size
     radius = np.asarray(radius, dtype=float)
-    if theta is not None and not np.any(np.asarray(theta) != 0):
-        theta = None                          # all zero: the table without rotation columns
     theta = None if theta is None else np.asarray(theta, float)
+    if theta is not None and not theta.any():
+        theta = None                          # all zero: the table without rotation columns
     alpha = np.broadcast_to(np.asarray(alpha, float), (nb,))
     beta = np.broadcast_to(np.asarray(beta, float), (nb,))
     if nb and (np.any(alpha <= 0) or np.any(alpha > 1)):

@@ -54,10 +54,14 @@ def _scrambled_lattice(seed=4):
 @pytest.mark.parametrize("chunks", [1, 2, 3, 7])
 def test_chunked_scatter_equals_serial_loop_bit_for_bit(chunks):
     """The parallel bond loop's per-chunk scatter gives every disc's sum in bond order: the
-    serial loop's bits, for any cut, damping, tracking and q, on a shuffled numbering."""
+    serial loop's bits, for any cut, damping, tracking and q, on a shuffled numbering. The
+    loads start from last step's (here NaN): every disc's must be zeroed, also those of the
+    discs that keep no bond."""
     from dem import kernels as K, system
     pos0, radius = _scrambled_lattice()
     i, j = _pairs(pos0, radius)
+    alone = (i != 5) & (j != 5) & (i != 77) & (j != 77)     # discs 5 and 77 keep no bond
+    i, j = i[alone], j[alone]
     tb = system.make_bonds(pos0, radius, 0.0, i, j, 0.9, 0.3, 1e9, 0.2)
     rng = np.random.default_rng(1)
     n = pos0.shape[0]
@@ -73,8 +77,9 @@ def test_chunked_scatter_equals_serial_loop_bit_for_bit(chunks):
     assert all(np.all(np.diff(part[1][part[0][c]:part[0][c + 1]]) > 0) for c in range(chunks))
 
     def loop(kernel, p):
-        out = dict(force=np.zeros((n, 2)), moment=np.zeros(n), fdamp=np.zeros((n, 2)),
-                   mdamp=np.zeros(n), q=np.zeros((tb.n, 4)), peak=np.zeros(tb.n))
+        stale = lambda *shape: np.full(shape, np.nan)   # last step's loads: never read
+        out = dict(force=stale(n, 2), moment=stale(n), fdamp=stale(n, 2),
+                   mdamp=stale(n), q=np.zeros((tb.n, 4)), peak=np.zeros(tb.n))
         z2 = np.zeros((0, 2))
         kernel(pos, theta, vel, omega, radius, tb.i, tb.j, tb.bp, active, 0.0, 1e-6, z2, z2, z2,
                z2, out["q"], True, True, 1e9, 0.2, 0.05, out["peak"], False, np.zeros(3),
@@ -85,6 +90,7 @@ def test_chunked_scatter_equals_serial_loop_bit_for_bit(chunks):
     ref = loop(K.bond_loads, none)
     got = loop(K.bond_loads_par, part)
     assert np.abs(ref["force"]).max() > 0 and ref["peak"].max() > 0
+    assert np.all(ref["force"][[5, 77]] == 0.0) and np.all(np.isfinite(ref["mdamp"]))
     for name in ref:
         assert np.array_equal(ref[name], got[name]), name
 

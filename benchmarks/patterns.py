@@ -1,0 +1,138 @@
+"""How the machine's threads scale on plain access patterns: what an engine step is made of.
+
+    python -m benchmarks.patterns                  # 2 threads against 1, 30 rounds
+    python -m benchmarks.patterns --threads 2 --rounds 50
+
+Each pattern streams over one float64 array split into contiguous halves (one per thread):
+a read (a sum), a write (a fill) and a read-modify-write (a[k] = c a[k] + d, as the move
+updates positions and velocities and the bond loop adds loads), at sizes that sit in L2
+(0.5 MB), in L3 (4 MB) and in memory (128 MB); plus a pure-compute loop with no memory
+traffic (the ceiling of ``benchmarks.dem --scaling``). Every round times each pattern on 1
+thread and then on ``--threads``, so each ratio is taken within seconds; the figures are the
+medians and quartiles of the per-round ratios (ideal: the thread count).
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import os
+import sys
+import time
+from pathlib import Path
+
+MB = 1 << 20
+
+
+def _kernels():
+    from numba import njit, prange
+
+    @njit(parallel=True, cache=True)
+    def read(a, reps, parts, out):
+        for c in prange(parts):
+            lo, hi = c * a.size // parts, (c + 1) * a.size // parts
+            s = 0.0
+            for _ in range(reps):
+                for k in range(lo, hi):
+                    s += a[k]
+            out[c] = s
+
+    @njit(parallel=True, cache=True)
+    def write(a, reps, parts, out):
+        for c in prange(parts):
+            lo, hi = c * a.size // parts, (c + 1) * a.size // parts
+            for r in range(reps):
+                for k in range(lo, hi):
+                    a[k] = r + 1e-9 * k
+            out[c] = a[lo]
+
+    @njit(parallel=True, cache=True)
+    def update(a, reps, parts, out):
+        for c in prange(parts):
+            lo, hi = c * a.size // parts, (c + 1) * a.size // parts
+            for _ in range(reps):
+                for k in range(lo, hi):
+                    a[k] = a[k] * 0.999999 + 1e-9
+            out[c] = a[lo]
+
+    @njit(parallel=True, cache=True)
+    def compute(n, parts, out):
+        for c in prange(parts):
+            s = 0.0
+            for k in range(n // parts):
+                s += math.sin(k * 1e-3 + c)
+            out[c] = s
+
+    return read, write, update, compute
+
+
+def measure(threads: int, rounds: int) -> dict:
+    import numba
+    import numpy as np
+    read, write, update, compute = _kernels()
+    cases = {}
+    for label, nbytes, reps in (("L2", MB // 2, 400), ("L3", 4 * MB, 50), ("memory", 128 * MB, 2)):
+        a = np.ones(nbytes // 8)
+        for name, fn in (("read", read), ("write", write), ("read-modify-write", update)):
+            cases[f"{name} {label} ({nbytes / MB:g} MB)"] = (fn, a, reps)
+    out = np.zeros(threads)
+
+    def timed(k, fn):
+        numba.set_num_threads(k)
+        t0 = time.perf_counter()
+        fn()
+        return time.perf_counter() - t0
+
+    def runner(fn, a, reps, parts):
+        return lambda: fn(a, reps, parts, out)
+
+    comp = lambda parts: (lambda: compute(4_000_000, parts, out))
+    for k in (1, threads):                      # compile or load, both thread counts
+        timed(k, comp(k))
+        for fn, a, _ in cases.values():
+            timed(k, runner(fn, a, 1, k))
+    ratios = {name: [] for name in list(cases) + ["compute (no memory traffic)"]}
+    for _ in range(rounds):
+        for name, (fn, a, reps) in cases.items():
+            ratios[name].append(timed(1, runner(fn, a, reps, 1))
+                                / timed(threads, runner(fn, a, reps, threads)))
+        ratios["compute (no memory traffic)"].append(timed(1, comp(1)) / timed(threads, comp(threads)))
+    res = {"threads": threads, "rounds": rounds, "load_average": os.getloadavg(), "patterns": {}}
+    for name, v in ratios.items():
+        v = np.array(v)
+        q1, q3 = np.percentile(v, [25, 75])
+        res["patterns"][name] = {"median": float(np.median(v)), "quartiles": [float(q1), float(q3)]}
+    return res
+
+
+def main(argv=None) -> int:
+    p = argparse.ArgumentParser(prog="python -m benchmarks.patterns", description=__doc__,
+                                formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("--threads", type=int, default=2, help="default %(default)s")
+    p.add_argument("--rounds", type=int, default=30, help="default %(default)s")
+    p.add_argument("--json", type=Path, help="also write the figures here (must not exist)")
+    args = p.parse_args(argv)
+    if args.threads < 2:
+        p.error(f"--threads {args.threads}: at least 2 (1 thread is always timed)")
+    if args.rounds < 2:
+        p.error(f"--rounds {args.rounds}: at least 2")
+    if args.json is not None and args.json.exists():
+        p.error(f"--json {args.json}: exists; give a new file (nothing is overwritten)")
+    os.environ.setdefault("NUMBA_NUM_THREADS", str(args.threads))
+    import numba
+    if numba.config.NUMBA_NUM_THREADS < args.threads:
+        p.error(f"--threads {args.threads}: NUMBA_NUM_THREADS is {numba.config.NUMBA_NUM_THREADS}")
+    res = measure(args.threads, args.rounds)
+    print(f"{args.threads} threads against 1, {args.rounds} rounds (speed-up median [quartiles]; "
+          f"ideal {args.threads}); load {res['load_average'][0]:.2f}")
+    for name, s in res["patterns"].items():
+        print(f"  {name:34s} {s['median']:.3f} [{s['quartiles'][0]:.3f}, {s['quartiles'][1]:.3f}]")
+    if args.json is not None:
+        tmp = args.json.with_suffix(args.json.suffix + ".tmp")
+        tmp.write_text(json.dumps(res, indent=1))
+        os.replace(tmp, args.json)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

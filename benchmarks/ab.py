@@ -34,6 +34,7 @@ import importlib
 import json
 import os
 import re
+import shutil
 import subprocess
 import sys
 import tarfile
@@ -58,7 +59,7 @@ def resolve(rev: str, root: Path = ROOT) -> str:
 
 
 def _install(files: dict, key: str, name: str, cache: Path) -> str:
-    """Write ``files`` (relative path under dem/ -> text) as the package ``name`` in
+    """Write ``files`` (relative path under dem/ -> bytes) as the package ``name`` in
     cache/key, unless there; put it on sys.path; return ``name``.
 
     The copy is written under a temporary name and renamed when complete, so an interrupted
@@ -67,15 +68,20 @@ def _install(files: dict, key: str, name: str, cache: Path) -> str:
     final = cache / key / name
     if not final.is_dir():
         for rel, text in files.items():
-            if rel.endswith(".py") and _SELF_IMPORT.search(text):
+            if rel.endswith(".py") and _SELF_IMPORT.search(text.decode()):
                 raise ValueError(f"dem/{rel} imports dem by absolute name, so its copy cannot "
                                  "run beside another")
         (cache / key).mkdir(parents=True, exist_ok=True)
         tmp = Path(tempfile.mkdtemp(dir=cache / key, prefix=".partial-"))
         for rel, text in files.items():
             (tmp / rel).parent.mkdir(parents=True, exist_ok=True)
-            (tmp / rel).write_text(text)
-        os.replace(tmp, final)
+            (tmp / rel).write_bytes(text)
+        try:
+            os.replace(tmp, final)
+        except OSError:                 # another run installed the same copy meanwhile
+            if not final.is_dir():
+                raise
+            shutil.rmtree(tmp)
     if str(final.parent) not in sys.path:
         sys.path.insert(0, str(final.parent))
     return name
@@ -97,7 +103,7 @@ def export(rev: str, root: Path = ROOT, cache: Path = CACHE, copy: str = "a") ->
     with tarfile.open(fileobj=BytesIO(out.stdout)) as tar:
         for m in tar.getmembers():
             if m.isfile():
-                files[m.name[len("dem/"):]] = tar.extractfile(m).read().decode()
+                files[m.name[len("dem/"):]] = tar.extractfile(m).read()
     try:
         return _install(files, sha, f"dem_{sha[:12]}_{copy}", cache)
     except ValueError as e:
@@ -107,11 +113,12 @@ def export(rev: str, root: Path = ROOT, cache: Path = CACHE, copy: str = "a") ->
 def snapshot(root: Path = ROOT, cache: Path = CACHE) -> str:
     """The working tree's dem/ (uncommitted edits included) as a package named by a hash of
     its sources, so that both sides of a comparison are copies treated alike."""
-    files = {str(p.relative_to(root / "dem")): p.read_text()
+    files = {str(p.relative_to(root / "dem")): p.read_bytes()
              for p in sorted((root / "dem").rglob("*"))
              if p.is_file() and "__pycache__" not in p.parts and p.suffix in (".py", ".json",
                                                                               ".yaml", ".md")}
-    digest = hashlib.sha1("\0".join(f"{k}\0{v}" for k, v in files.items()).encode()).hexdigest()
+    blob = b"\0".join(k.encode() + b"\0" + v for k, v in files.items())
+    digest = hashlib.sha1(blob).hexdigest()
     return _install(files, "tree-" + digest, f"dem_tree_{digest[:12]}", cache)
 
 

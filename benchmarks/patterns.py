@@ -10,6 +10,11 @@ updates positions and velocities and the bond loop adds loads), at sizes that si
 traffic (the ceiling of ``benchmarks.dem --scaling``). Every round times each pattern on 1
 thread and then on ``--threads``, so each ratio is taken within seconds; the figures are the
 medians and quartiles of the per-round ratios (ideal: the thread count).
+
+Then, one core's own speed with its neighbour idle, computing or reading memory: a compute
+loop and a 128 MB read timed on one thread while a second thread runs a fixed, longer piece
+of the other work (ideal: 1 of the idle speed). If two busy cores ran at a lower clock than
+one, the compute loop would slow down while its neighbour computes.
 """
 from __future__ import annotations
 
@@ -64,6 +69,54 @@ def _kernels():
             out[c] = s
 
     return read, write, update, compute
+
+
+def neighbour(rounds: int) -> dict:
+    """Median speed of one core's compute loop and memory read, relative to an idle
+    neighbour, while the neighbour computes or reads memory (see the module docstring)."""
+    import threading
+    import numpy as np
+    from numba import njit
+
+    @njit(nogil=True, cache=True)
+    def sines(n):
+        s = 0.0
+        for k in range(n):
+            s += math.sin(k * 1e-3)
+        return s
+
+    @njit(nogil=True, cache=True)
+    def total(a, reps):
+        s = 0.0
+        for _ in range(reps):
+            for k in range(a.size):
+                s += a[k]
+        return s
+
+    big = np.ones(128 * MB // 8)
+    sines(10)
+    total(big[:10], 1)
+    times = {mode: [] for mode in ("idle", "computes", "reads memory")}
+    for _ in range(rounds):
+        for mode in times:
+            other = {"computes": (sines, (40_000_000,)),
+                     "reads memory": (total, (big, 40))}.get(mode)
+            th = threading.Thread(target=other[0], args=other[1]) if other else None
+            if th:
+                th.start()
+                time.sleep(0.02)
+            t0 = time.perf_counter()
+            sines(3_000_000)
+            t1 = time.perf_counter()
+            total(big, 1)
+            t2 = time.perf_counter()
+            if th:
+                th.join()
+            times[mode].append((t1 - t0, t2 - t1))
+    idle = np.array(times["idle"])
+    return {f"neighbour {mode}": {"compute": float(np.median(idle[:, 0] / np.array(v)[:, 0])),
+                                  "memory read": float(np.median(idle[:, 1] / np.array(v)[:, 1]))}
+            for mode, v in times.items() if mode != "idle"}
 
 
 def measure(threads: int, rounds: int) -> dict:
@@ -127,6 +180,10 @@ def main(argv=None) -> int:
           f"ideal {args.threads}); load {res['load_average'][0]:.2f}")
     for name, s in res["patterns"].items():
         print(f"  {name:34s} {s['median']:.3f} [{s['quartiles'][0]:.3f}, {s['quartiles'][1]:.3f}]")
+    res["one_core"] = neighbour(max(5, args.rounds // 3))
+    print("one core's speed, of that with an idle neighbour (median; ideal 1):")
+    for mode, v in res["one_core"].items():
+        print(f"  {mode:34s} compute {v['compute']:.3f}, memory read {v['memory read']:.3f}")
     if args.json is not None:
         tmp = args.json.with_suffix(args.json.suffix + ".tmp")
         tmp.write_text(json.dumps(res, indent=1))

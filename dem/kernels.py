@@ -185,8 +185,8 @@ def _bond_loads(pos, theta, vel, omega, radius, bi, bj, bp, active, width, beta_
                                               omega[i] - rate_phi, omega[j] - rate_phi)
                     dfx, dfy, dmi, dmj = disc_loads(fn, mr, gi, gj, L, nx, ny)
                 if track and owner:
-                    ratio, _ = criterion(bp, b, radius[i], radius[j], dl, roll, psi_i, psi_j, E,
-                                         nu, T)
+                    ratio = ratio_if_above(bp, b, radius[i], radius[j], dl, roll, psi_i, psi_j, E,
+                                           nu, T, peak[b])
                     if ratio > peak[b]:
                         peak[b] = ratio
             if keep_q and owner:
@@ -330,9 +330,10 @@ def gather(adj_ptr, adj_bond, adj_role, f_b, m_b, force, moment):
         moment[p] = mz
 
 
-@njit(cache=True)
-def criterion(bp, b, r1, r2, dl, roll, psi_i, psi_j, E, nu, T):
-    """Eq. 2 ratio LHS/RHS at the worse crack tip of bond b, and the tension share of the LHS.
+@njit(cache=True, inline="always")
+def griffith_terms(bp, b, r1, r2, dl, roll, psi_i, psi_j, E, nu, T):
+    """Eq. 2 at the worse crack tip of bond b (beta > 0): (LHS, its tension part, RHS numerator,
+    RHS denominator), RHS = numerator / denominator (Pa^2).
 
     r1, r2: the radii of the bond's discs (m); dl, roll, psi_i, psi_j: its generalised
     displacements. Normal stress counts in tension only (a closed crack does not open);
@@ -340,20 +341,40 @@ def criterion(bp, b, r1, r2, dl, roll, psi_i, psi_j, E, nu, T):
     half-length. The tip geometry (bonds.tip_geometry) is evaluated here, not stored.
     """
     beta = bp[b, BETA]
-    if beta <= 0.0:
-        return 0.0, 1.0
     yt, ht, x1t, x2t = _bonds.tip_geometry(r1, r2, bond_gap(bp[b, L0], r1, r2), beta)
     G = E / (2.0 * (1.0 + nu))
-    s_up = E * (dl + yt * roll) / ht
-    s_dn = E * (dl - yt * roll) / ht
-    sn = max(s_up, s_dn, 0.0)
+    # the larger tip stress, in tension only: max(u / ht, w / ht) is max(u, w) / ht to the
+    # bit (ht > 0 and rounding is monotonic), one division instead of two
+    sn = max(E * (dl + yt * roll), E * (dl - yt * roll), 0.0) / ht
     ss = G * (psi_i * x1t + psi_j * x2t) / ht
     lhs_n = sn * sn
     lhs = lhs_n + ss * ss / (2.0 * (1.0 + nu))
     c = beta * min(r1, r2)
-    rhs = math.pi * T * E / (2.0 * (1.0 - nu * nu) * c)
+    return lhs, lhs_n, math.pi * T * E, 2.0 * (1.0 - nu * nu) * c
+
+
+@njit(cache=True)
+def criterion(bp, b, r1, r2, dl, roll, psi_i, psi_j, E, nu, T):
+    """Eq. 2 ratio LHS/RHS at the worse crack tip of bond b, and the tension share of the LHS
+    (griffith_terms; 0 and 1 for an uncracked bond, beta = 0)."""
+    if bp[b, BETA] <= 0.0:
+        return 0.0, 1.0
+    lhs, lhs_n, num, den = griffith_terms(bp, b, r1, r2, dl, roll, psi_i, psi_j, E, nu, T)
     share = lhs_n / lhs if lhs > 0.0 else 1.0
-    return lhs / rhs, share
+    return lhs / (num / den), share
+
+
+@njit(cache=True)
+def ratio_if_above(bp, b, r1, r2, dl, roll, psi_i, psi_j, E, nu, T, peak):
+    """criterion's ratio where it may pass ``peak`` (>= 0), else 0: the ratio's two divisions
+    are made only there. lhs / (num / den) > peak implies lhs den > peak num (1 - 4u) and
+    more, so the test with 1 - 1e-12 never hides a rise, and a rise is criterion's number."""
+    if bp[b, BETA] <= 0.0:
+        return 0.0
+    lhs, _, num, den = griffith_terms(bp, b, r1, r2, dl, roll, psi_i, psi_j, E, nu, T)
+    if lhs * den > peak * num * (1.0 - 1e-12):
+        return lhs / (num / den)
+    return 0.0
 
 
 @njit(cache=True)

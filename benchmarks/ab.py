@@ -43,6 +43,8 @@ import time
 from io import BytesIO
 from pathlib import Path
 
+from benchmarks._cli import check_threads_and_output, spread, write_json
+
 ROOT = Path(__file__).resolve().parents[1]
 CACHE = Path(tempfile.gettempdir()) / "bondwave-ab"
 _SELF_IMPORT = re.compile(r"^\s*(from\s+dem[\s.]|import\s+dem\b)", re.M)
@@ -184,22 +186,18 @@ def compare(pkg_a: str, pkg_b: str, n: int, threads: int, rounds: int, steps: in
     t = {key: np.array(v) for key, v in t.items()}
     ceil = np.array(c[1]) / np.array(c[threads])
 
-    def stats(x):
-        q1, q3 = np.percentile(x, [25, 75])
-        return {"median": float(np.median(x)), "quartiles": [float(q1), float(q3)]}
-
     nd = int(asm.pos.shape[0])
     out = {"a": pkg_a, "b": pkg_b, "loaded_first": first, "n_discs": nd, "threads": threads,
-           "rounds": rounds, "steps": steps, "ceiling_speedup": stats(ceil),
+           "rounds": rounds, "steps": steps, "ceiling_speedup": spread(ceil),
            "load_average": os.getloadavg()}
     for k in (1, threads):
-        out[f"a_over_b_speed_{k}"] = stats(t[("b", k)] / t[("a", k)])
+        out[f"a_over_b_speed_{k}"] = spread(t[("b", k)] / t[("a", k)])
     for label in engines:
         for k in (1, threads):
-            out[f"{label}_particle_steps_per_s_{k}"] = stats(nd / t[(label, k)])
+            out[f"{label}_particle_steps_per_s_{k}"] = spread(nd / t[(label, k)])
         s = t[(label, 1)] / t[(label, threads)]
-        out[f"{label}_speedup"] = stats(s)
-        out[f"{label}_efficiency_vs_ceiling"] = stats(s / ceil)
+        out[f"{label}_speedup"] = spread(s)
+        out[f"{label}_efficiency_vs_ceiling"] = spread(s / ceil)
     (_, _, sa, _), (_, _, sb, _) = engines["a"], engines["b"]
     assert sa.step == sb.step, (sa.step, sb.step)
     out["same_trajectory"] = bool(all(np.array_equal(getattr(sa.particles, f),
@@ -270,16 +268,9 @@ def main(argv=None) -> int:
         p.error(f"--size {args.size!r}: not a number of discs (e.g. 1e5)")
     if n < 100:
         p.error(f"--size {args.size}: at least 100 discs")
-    if args.threads < 2:
-        p.error(f"--threads {args.threads}: at least 2 (1 thread is always timed)")
     if args.rounds < 2 or args.steps < 1:
         p.error(f"--rounds {args.rounds} --steps {args.steps}: need rounds >= 2 and steps >= 1")
-    if args.json is not None and args.json.exists():
-        p.error(f"--json {args.json}: exists; give a new file (nothing is overwritten)")
-    os.environ.setdefault("NUMBA_NUM_THREADS", str(args.threads))
-    import numba
-    if numba.config.NUMBA_NUM_THREADS < args.threads:
-        p.error(f"--threads {args.threads}: NUMBA_NUM_THREADS is {numba.config.NUMBA_NUM_THREADS}")
+    check_threads_and_output(p, args.threads, args.json)
     if not args.revision:
         p.error("give the revision to compare against (e.g. HEAD)")
     try:
@@ -303,10 +294,7 @@ def main(argv=None) -> int:
            **{f"a_over_b_speed_{t}_combined": combined(runs, t) for t in (1, args.threads)}}
     print(report(runs, name_a, sha[:12]))
     if args.json is not None:
-        args.json.parent.mkdir(parents=True, exist_ok=True)
-        tmp = args.json.with_suffix(args.json.suffix + ".tmp")
-        tmp.write_text(json.dumps(res, indent=1))
-        os.replace(tmp, args.json)
+        write_json(res, args.json)
     return 0
 
 

@@ -19,12 +19,13 @@ one, the compute loop would slow down while its neighbour computes.
 from __future__ import annotations
 
 import argparse
-import json
 import math
 import os
 import sys
 import time
 from pathlib import Path
+
+from benchmarks._cli import check_threads_and_output, spread, write_json
 
 MB = 1 << 20
 
@@ -152,9 +153,7 @@ def measure(threads: int, rounds: int) -> dict:
         ratios["compute (no memory traffic)"].append(timed(1, comp(1)) / timed(threads, comp(threads)))
     res = {"threads": threads, "rounds": rounds, "load_average": os.getloadavg(), "patterns": {}}
     for name, v in ratios.items():
-        v = np.array(v)
-        q1, q3 = np.percentile(v, [25, 75])
-        res["patterns"][name] = {"median": float(np.median(v)), "quartiles": [float(q1), float(q3)]}
+        res["patterns"][name] = spread(np.array(v))
     return res
 
 
@@ -165,16 +164,9 @@ def main(argv=None) -> int:
     p.add_argument("--rounds", type=int, default=30, help="default %(default)s")
     p.add_argument("--json", type=Path, help="also write the figures here (must not exist)")
     args = p.parse_args(argv)
-    if args.threads < 2:
-        p.error(f"--threads {args.threads}: at least 2 (1 thread is always timed)")
     if args.rounds < 2:
         p.error(f"--rounds {args.rounds}: at least 2")
-    if args.json is not None and args.json.exists():
-        p.error(f"--json {args.json}: exists; give a new file (nothing is overwritten)")
-    os.environ.setdefault("NUMBA_NUM_THREADS", str(args.threads))
-    import numba
-    if numba.config.NUMBA_NUM_THREADS < args.threads:
-        p.error(f"--threads {args.threads}: NUMBA_NUM_THREADS is {numba.config.NUMBA_NUM_THREADS}")
+    check_threads_and_output(p, args.threads, args.json)
     res = measure(args.threads, args.rounds)
     print(f"{args.threads} threads against 1, {args.rounds} rounds (speed-up median [quartiles]; "
           f"ideal {args.threads}); load {res['load_average'][0]:.2f}")
@@ -185,9 +177,7 @@ def main(argv=None) -> int:
     for mode, v in res["one_core"].items():
         print(f"  {mode:34s} compute {v['compute']:.3f}, memory read {v['memory read']:.3f}")
     if args.json is not None:
-        tmp = args.json.with_suffix(args.json.suffix + ".tmp")
-        tmp.write_text(json.dumps(res, indent=1))
-        os.replace(tmp, args.json)
+        write_json(res, args.json)
     return 0
 
 

@@ -33,10 +33,10 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
 # bytes moved per bond-step and per particle-step (reads + writes of the arrays each kernel
-# streams: bond table row 72 B (9 columns), pairs and state 17, peak ratio 8 (the loads go
+# streams: bond table row 80 B (10 columns), pairs and state 17, peak ratio 8 (the loads go
 # straight to the discs: no per-bond loads or gather); particle state r/w 96, masses/driven
 # 24, summed loads 48; contact candidates ~3 per disc x 90)
-BYTES_PER_BOND = 72 + 17 + 8
+BYTES_PER_BOND = 80 + 17 + 8
 BYTES_PER_DISC = 96 + 24 + 48
 BYTES_PER_DISC_CONTACTS = 3 * 90
 

@@ -61,7 +61,7 @@ class CellBonds:
     """Bonds of a cell: disc pairs, lattice shift s of disc j (m) and the bond table.
 
     The bond table is built on an unfolded copy in which every bond's disc j sits at
-    x_j + s, so that its reference geometry (L0, phi0) is the minimum-image one.
+    x_j + s, so that its reference geometry (L0, DX0, DY0) is the minimum-image one.
     """
     i: np.ndarray
     j: np.ndarray

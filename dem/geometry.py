@@ -34,10 +34,39 @@ def wrap_angle(x):
     return x - 2.0 * math.pi * math.floor((x + math.pi) / (2.0 * math.pi))
 
 
+# |cross| < CHORD_SERIES * dot: the chord turned by less than atan(1/128) = 0.45 deg, where the
+# series of atan to z^9 is exact to round-off (the first term left out is z^11 / 11 < 1e-22 z)
+CHORD_SERIES = 1.0 / 128.0
+
+
+@njit(cache=True)
+def chord_rotation(dx, dy, dx0, dy0):
+    """Angle (rad, in (-pi, pi]) from the reference branch (dx0, dy0) to the branch (dx, dy).
+
+    atan2(d0 x d, d0 . d): zero to the bit when d == d0 (the two products are the same), and
+    as accurate as atan2(dy, dx) - atan2(dy0, dx0) (both err by about 1e-16 rad). For a chord
+    turned by less than 0.45 deg (every bond of a run) it is the series of atan(z), z = cross
+    / dot, without the atan2 call, which took a quarter of the bond loop's time."""
+    s = dx0 * dy - dy0 * dx
+    c = dx0 * dx + dy0 * dy
+    if abs(s) < CHORD_SERIES * c:
+        z = s / c
+        z2 = z * z
+        return z * (1.0 + z2 * (-1.0 / 3.0 + z2 * (1.0 / 5.0 + z2 * (-1.0 / 7.0 + z2 / 9.0))))
+    return math.atan2(s, c)
+
+
 @njit(cache=True)
 def pair_branch(pos, i, j, width):
     """Minimum-image branch vector x_j - x_i as scalars (dx, dy)."""
     return min_image(pos[j, 0] - pos[i, 0], width), pos[j, 1] - pos[i, 1]
+
+
+@njit(cache=True)
+def branch_length(dx, dy):
+    """Length of a branch vector (m): the one formula, so that a bond built at a configuration
+    measures its own length there to the bit (no stretch at rest)."""
+    return math.sqrt(dx * dx + dy * dy)
 
 
 @njit(cache=True)
@@ -47,8 +76,17 @@ def pair_frame(pos, i, j, width):
     The tangent is t = (-ny, nx). Scalars only (no allocation): for the hot loops.
     """
     dx, dy = pair_branch(pos, i, j, width)
-    L = math.sqrt(dx * dx + dy * dy)
+    L = branch_length(dx, dy)
     return dx, dy, L, dx / L, dy / L
+
+
+@njit(cache=True)
+def branch_lengths(d):
+    """branch_length of each row of d (n, 2): (n,)."""
+    out = np.empty(d.shape[0])
+    for b in range(d.shape[0]):
+        out[b] = branch_length(d[b, 0], d[b, 1])
+    return out
 
 
 @njit(cache=True)

@@ -10,14 +10,17 @@ the serial one to the bit. ``gather`` (per-bond loads summed through the adjacen
 the same order) is the reference the tests check the scatter against.
 
 Bond parameter table ``bp`` (n_bonds, NCOL), float64, columns named below: reference
-length L0 (m), direction PHI0 (rad), the bond and crack half-widths ALPHA, BETA (1), the
-law's stiffnesses KN (N/m per m), KR, A11, A12, A22 (N per rad), and only if some disc was
-rotated when bonded (NCOL_ROT columns) the discs' rotations at bonding THI0, THJ0 (rad): a
-run counts rotations from the bonded state, so its table has NCOL columns (48 B a disc less
-at 3 bonds a disc). Nothing that follows from other data is stored: the radii are the discs'
-(``radius[i]``, ``radius[j]``), the surface gap is ``bond_gap`` (L0 - R1 - R2, the build's
-own formula) and the crack-tip geometry is ``bonds.tip_geometry`` of those, evaluated
-where it is needed (the Griffith ratio, ``set_geometry``). Generalised
+length L0 (m) and branch vector DX0, DY0 (m; x_j - x_i, minimum image), the bond and crack
+half-widths ALPHA, BETA (1), the law's stiffnesses KN (N/m per m), KR, A11, A12, A22 (N per
+rad), and only if some disc was rotated when bonded (NCOL_ROT columns) the discs' rotations
+at bonding THI0, THJ0 (rad): a run counts rotations from the bonded state, so its table has
+NCOL columns (48 B a disc less at 3 bonds a disc). The chord's turn since bonding is
+``geometry.chord_rotation`` of the branch and DX0, DY0: a stored direction would cost an
+atan2 per bond and step, and a 1-ulp turn at rest. Nothing that follows from other data is
+stored: the radii are the discs' (``radius[i]``, ``radius[j]``), the surface gap is
+``bond_gap`` (L0 - R1 - R2, the build's own formula) and the crack-tip geometry is
+``bonds.tip_geometry`` of those, evaluated where it is needed (the Griffith ratio,
+``set_geometry``). Generalised
 displacements per bond ``q`` (n_bonds, 4): stretch dL (m), relative rotation
 roll = psi_i - psi_j (rad, unwrapped), and psi_i, psi_j (rad), each disc's rotation
 relative to the line of centres.
@@ -34,10 +37,10 @@ from . import geometry as _geo
 from .model import BLOCK, n_blocks
 from .twin import parallel_pair
 
-# bond parameter columns
-L0, PHI0, ALPHA, BETA, KN, KR, A11, A12, A22, THI0, THJ0 = range(11)
-NCOL = 9          # a table whose discs were bonded unrotated
-NCOL_ROT = 11     # with the bonding rotations THI0, THJ0
+# bond parameter columns (DY0 after A22: the columns that were there keep their places)
+L0, DX0, ALPHA, BETA, KN, KR, A11, A12, A22, DY0, THI0, THJ0 = range(12)
+NCOL = 10         # a table whose discs were bonded unrotated
+NCOL_ROT = 12     # with the bonding rotations THI0, THJ0
 # generalised displacement columns
 Q_DL, Q_ROLL, Q_PSI_I, Q_PSI_J = range(4)
 # energy terms written by bond_forces
@@ -51,6 +54,7 @@ wrap_angle = _geo.wrap_angle
 min_image = _geo.min_image
 pair_branch = _geo.pair_branch
 pair_frame = _geo.pair_frame
+chord_rotation = _geo.chord_rotation
 
 
 # --- the bond law -----------------------------------------------------------------------
@@ -158,7 +162,7 @@ def _bond_loads(pos, theta, vel, omega, radius, bi, bj, bp, active, width, beta_
             j = bj[b]
             if active[b]:
                 dx, dy, L, nx, ny = pair_frame(pos, i, j, width)
-                dphi = wrap_angle(math.atan2(dy, dx) - bp[b, PHI0])
+                dphi = chord_rotation(dx, dy, bp[b, DX0], bp[b, DY0])
                 dl = L - bp[b, L0]
                 # rotations of each disc relative to the line of centres (objective)
                 ti = theta[i]

@@ -89,7 +89,7 @@ def make_bonds(pos, radius, width, i, j, alpha, beta, E, nu, theta=None) -> Bond
         s = slice(lo, min(nb, lo + BUILD_BLOCK))
         ii, jj = i[s], j[s]
         d = branch(pos, width, ii, jj)
-        L = np.hypot(d[:, 0], d[:, 1])
+        L = _geo.branch_lengths(d)  # the kernels' length: at rest a bond's stretch is 0.0 exactly
         r1, r2 = radius[ii], radius[jj]
         gap = _k.bond_gap(L, r1, r2)
         if np.any(gap <= 0):
@@ -98,7 +98,8 @@ def make_bonds(pos, radius, width, i, j, alpha, beta, E, nu, theta=None) -> Bond
                              f"{gap[b]:.3g} m); Trent's bonds join discs that do not touch")
         blk = bp[s]
         blk[:, _k.L0] = L
-        blk[:, _k.PHI0] = np.arctan2(d[:, 1], d[:, 0])
+        blk[:, _k.DX0] = d[:, 0]
+        blk[:, _k.DY0] = d[:, 1]
         if theta is not None:
             blk[:, _k.THI0] = theta[ii]
             blk[:, _k.THJ0] = theta[jj]

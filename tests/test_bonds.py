@@ -2,6 +2,7 @@
 and the kernel's forces against the energy it stores."""
 import math
 
+import numba
 import numpy as np
 import pytest
 from scipy.integrate import quad
@@ -146,6 +147,30 @@ def test_rigid_motion_gives_no_force(angle):
     assert np.abs(f).max() < 1e-9 * scale_f
     assert np.abs(m).max() < 1e-9 * scale_f * R
     assert e.sum() < 1e-18 * tb.kn.max() * 1e-6
+
+
+@pytest.mark.parametrize("threads", [1, 2])
+def test_a_bonded_packing_at_rest_stays_at_rest_to_the_bit(threads):
+    """Bonds are stress-free where they were made: a disordered, polydisperse, periodic
+    packing with no drive keeps every velocity 0.0 and every position unchanged, step after
+    step. (Before the length and the turn were measured by the kernels' own formulas, 12 % of
+    a paper network's bonds felt a 1-ulp stretch or a 4e-16 rad turn at rest.)"""
+    from dem import assembly, simulate
+    from tests.helpers import free_config
+    rng = np.random.default_rng(7)
+    a = assembly.hex_lattice(8, 12, R, 1e-4)
+    radius = R * rng.uniform(0.9, 1.0, a.radius.size)       # gaps 1e-4 .. 3e-4 m
+    pos = a.pos + rng.uniform(-2e-5, 2e-5, a.pos.shape)
+    cfg = free_config([], threads=threads, t_end=1e-4)
+    cfg["bonds"] = {"cutoff_gap": 4e-4}
+    model, state = simulate.build(cfg, assembly.Assembly(pos, radius, a.width))
+    model.parallel_min = 0               # the parallel kernels whenever threads > 1
+    assert model.bonds.n > 2 * pos.shape[0]               # bonds across the periodic side too
+    pos0 = state.pos.copy()
+    v, w, _ = simulate.advance(model, state, 200)
+    assert np.all(v == 0.0) and np.all(w == 0.0)
+    assert np.array_equal(state.pos, pos0) and np.all(state.theta == 0.0)
+    assert model.parallel_used == (threads > 1 and numba.config.NUMBA_NUM_THREADS > 1)
 
 
 def test_periodic_bond_identical_to_interior():

@@ -137,7 +137,7 @@ def _engine(package: str, asm, cfg):
 
 
 def compare(pkg_a: str, pkg_b: str, n: int, threads: int, rounds: int, steps: int,
-            first: str = "a") -> dict:
+            first: str = "a", pulse: float = 1.0) -> dict:
     """Interleaved rounds of the engines of packages ``pkg_a`` and ``pkg_b`` (module docstring),
     the kernels of engine ``first`` ("a" or "b") loaded first."""
     import numba
@@ -145,7 +145,7 @@ def compare(pkg_a: str, pkg_b: str, n: int, threads: int, rounds: int, steps: in
     sys.path.insert(0, str(ROOT))
     from benchmarks.dem import _assembly, _cfg, _ceiling_kernel
     asm = _assembly("hex", n)
-    cfg = _cfg(asm, threads)
+    cfg = _cfg(asm, threads, pulse=pulse)
     second = "b" if first == "a" else "a"
     pkgs = {"a": pkg_a, "b": pkg_b}
     built = {label: _engine(pkgs[label], asm, cfg) for label in (first, second)}
@@ -188,7 +188,7 @@ def compare(pkg_a: str, pkg_b: str, n: int, threads: int, rounds: int, steps: in
 
     nd = int(asm.pos.shape[0])
     out = {"a": pkg_a, "b": pkg_b, "loaded_first": first, "n_discs": nd, "threads": threads,
-           "rounds": rounds, "steps": steps, "ceiling_speedup": spread(ceil),
+           "rounds": rounds, "steps": steps, "pulse_m_s": pulse, "ceiling_speedup": spread(ceil),
            "load_average": os.getloadavg()}
     for k in (1, threads):
         out[f"a_over_b_speed_{k}"] = spread(t[("b", k)] / t[("a", k)])
@@ -213,6 +213,7 @@ def report(runs: list, name_a: str, name_b: str) -> str:
     r0 = runs[0]
     k = r0["threads"]
     lines = [f"{name_a} (a) against {name_b} (b): {r0['n_discs']} hex discs, contacts on, "
+             f"{r0.get('pulse_m_s', 1.0):g} m/s pulse, "
              f"{r0['rounds']} rounds of {r0['steps']} steps per process; median [quartiles]"]
     for res in runs:
         lines.append(f" process with {res['loaded_first']}'s kernels loaded first:")
@@ -254,6 +255,9 @@ def main(argv=None) -> int:
                    "(default %(default)s; 1 thread is always timed too)")
     p.add_argument("--rounds", type=int, default=30, help="default %(default)s")
     p.add_argument("--steps", type=int, default=20, help="steps per timing (default %(default)s)")
+    p.add_argument("--pulse", type=float, default=1.0,
+                   help="drive velocity, m/s (default %(default)s, the suite's; Trent's 10 m/s "
+                        "strains the lattice by ~1e-2, where bonds turn by up to a few degrees)")
     p.add_argument("--json", type=Path, help="also write the figures here (must not exist)")
     p.add_argument("--child", help=argparse.SUPPRESS)
     args = p.parse_args(argv)
@@ -270,6 +274,8 @@ def main(argv=None) -> int:
         p.error(f"--size {args.size}: at least 100 discs")
     if args.rounds < 2 or args.steps < 1:
         p.error(f"--rounds {args.rounds} --steps {args.steps}: need rounds >= 2 and steps >= 1")
+    if not (args.pulse > 0 and args.pulse < 1e3):
+        p.error(f"--pulse {args.pulse}: a drive velocity in m/s, in (0, 1000)")
     check_threads_and_output(p, args.threads, args.json)
     if not args.revision:
         p.error("give the revision to compare against (e.g. HEAD)")
@@ -283,7 +289,7 @@ def main(argv=None) -> int:
     runs = []
     for first in ("a", "b"):           # one process per load order (see compare)
         job = dict(paths=sys.path[:2], pkg_a=pkg_a, pkg_b=pkg_b, n=n, threads=args.threads,
-                   rounds=args.rounds, steps=args.steps, first=first)
+                   rounds=args.rounds, steps=args.steps, first=first, pulse=args.pulse)
         out = subprocess.run([sys.executable, "-m", "benchmarks.ab", "--child", json.dumps(job)],
                              cwd=ROOT, capture_output=True, text=True)
         if out.returncode != 0:

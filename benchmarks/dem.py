@@ -94,13 +94,14 @@ def _assembly(packing, n, seed=0):
     return A.random_assembly(n=n, radius=1e-3, length=32e-3 * math.sqrt(n / 270), seed=seed)
 
 
-def _cfg(asm, threads, contacts=True, cutoff=1.5e-4, **output):
-    """The suite's run config: undamped, the bottom layer pulled down at 1 m/s for 10 us."""
+def _cfg(asm, threads, contacts=True, cutoff=1.5e-4, pulse=1.0, **output):
+    """The suite's run config: undamped, the bottom layer pulled down at ``pulse`` m/s (1) for
+    10 us."""
     return {"threads": threads, "bonds": {"cutoff_gap": cutoff}, "contacts": {"enabled": contacts},
             "damping": {"type": "none"},
             "drive": [{"name": "bottom", "select": {"y_below": float(asm.pos[:, 1].min()) + 1e-4},
                        "components": ["vx", "vy", "omega"],
-                       "history": {"shape": "square", "velocity": [0.0, -1.0], "duration": 1e-5}}],
+                       "history": {"shape": "square", "velocity": [0.0, -pulse], "duration": 1e-5}}],
             "time": {"t_end": 1.0}, "output": {"progress": False, **output}}
 
 

@@ -68,6 +68,8 @@ def test_the_two_load_orders_combine_by_geometric_mean():
     (["HEAD", "--size", "10"], "at least 100 discs"),
     (["HEAD", "--threads", "1"], "--threads 1: at least 2"),
     (["HEAD", "--rounds", "1"], "need rounds >= 2"),
+    (["HEAD", "--pulse", "0"], "--pulse 0.0: a drive velocity in m/s, in (0, 1000)"),
+    (["HEAD", "--pulse", "nan"], "--pulse nan: a drive velocity"),
     (["not-a-commit"], "'not-a-commit': not a commit"),
     ([], "give the revision"),
 ])

@@ -108,9 +108,10 @@ def compare(a: Path, b: Path, floor: Path | None = None) -> float:
     (inf for a missing file, a shape, NaN-pattern or dt / n_steps mismatch); prints each
     variable that differs and a PASS / FAIL line against TOLERANCE. With ``floor`` (the
     cases recorded with --perturb-ulp by A's engine) each difference above TOLERANCE is
-    also printed as a multiple of the floor's, and the returned figure is the largest
-    excess max(0, rel - TOLERANCE, rel / (FLOOR_FACTOR * floor's rel)) over the variables:
-    it is 0 for PASS (a change at the round-off floor), positive for FAIL."""
+    also printed as a multiple of the floor's, and the figure returned is the largest
+    rel / (FLOOR_FACTOR * floor's rel) above 1 (inf for a mismatch of files, shapes, NaNs,
+    n_steps, or a floor not recorded with --perturb-ulp): 0 for PASS, a change at the
+    round-off floor, and positive for FAIL."""
     worst, where = 0.0, ""
     verdict_floor = 0.0
     files = sorted(a.glob("*.nc"))
@@ -128,7 +129,15 @@ def compare(a: Path, b: Path, floor: Path | None = None) -> float:
         with xr.open_dataset(fa) as da, xr.open_dataset(fb) as db:
             dfl = xr.open_dataset(ff) if ff is not None else None
             try:
+                if dfl is not None and dfl.attrs.get("verify_perturb_ulp") != 1:
+                    print(f"{ff}: not recorded with --perturb-ulp, so not a round-off floor")
+                    verdict_floor = np.inf
                 for name in da.data_vars:
+                    others = [d for d in (db, dfl) if d is not None and name not in d.data_vars]
+                    if others:
+                        print(f"{fa.stem}.{name}: missing in {b if others[0] is db else floor}")
+                        worst, where, verdict_floor = np.inf, f"{fa.stem}.{name}", np.inf
+                        continue
                     x = np.asarray(da[name].values, dtype=float)
                     y = np.asarray(db[name].values, dtype=float)
                     rel = _rel(x, y)

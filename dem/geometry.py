@@ -36,9 +36,10 @@ def wrap_angle(x):
 
 # |cross| < CHORD_SERIES * dot: the chord turned by less than atan(1/8) = 7.1 deg, where the
 # series of atan to z^19 is exact to round-off (the first term left out is z^21 / 21 < 4e-20 z).
-# A paper run's bonds turn by 0.007 rad (median) and 99.5 % of them by less than that bound.
+# In the Fig. 8 run the median turn of a bond is 0.007 rad, and 99.5 % of its bond-steps turn
+# by less than that bound.
 CHORD_SERIES = 1.0 / 8.0
-# 1, -1/3, 1/5, ..., -1/19: the series' coefficients, applied by Horner's rule in z^2
+# 1, -1/3, 1/5, ..., -1/19: the series' coefficients (a polynomial in z^2)
 _A3, _A5, _A7, _A9, _A11 = -1.0 / 3.0, 1.0 / 5.0, -1.0 / 7.0, 1.0 / 9.0, -1.0 / 11.0
 _A13, _A15, _A17, _A19 = 1.0 / 13.0, -1.0 / 15.0, 1.0 / 17.0, -1.0 / 19.0
 
@@ -49,8 +50,8 @@ def chord_rotation(dx, dy, dx0, dy0):
 
     atan2(d0 x d, d0 . d): zero to the bit when d == d0 (the two products are the same), and
     as accurate as atan2(dy, dx) - atan2(dy0, dx0) (both err by about 1e-16 rad). For a chord
-    turned by less than 7.1 deg (nearly every bond of a wave run) it is the series of atan(z), z = cross
-    / dot, without the atan2 call, which took a quarter of the bond loop's time."""
+    turned by less than 7.1 deg (nearly every bond of a wave run) it is the series of atan(z),
+    z = cross / dot, without the atan2 call, which took a quarter of the bond loop's time."""
     s = dx0 * dy - dy0 * dx
     c = dx0 * dx + dy0 * dy
     if abs(s) < CHORD_SERIES * c:

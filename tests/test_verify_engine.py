@@ -6,10 +6,11 @@ import xarray as xr
 from benchmarks import verify_engine as V
 
 
-def _write(folder, values, dt=1e-7, name="case"):
+def _write(folder, values, dt=1e-7, name="case", floor=False):
     folder.mkdir(exist_ok=True)
     ds = xr.Dataset({"v": ("t", np.asarray(values, float)), "w": ("t", np.array([0.0, 1.0, -4.0]))},
-                    attrs={"dt": dt, "dt_critical": 2e-7, "n_steps": 3})
+                    attrs={"dt": dt, "dt_critical": 2e-7, "n_steps": 3,
+                           "verify_perturb_ulp": int(floor)})
     ds.to_netcdf(folder / f"{name}.nc")
 
 
@@ -42,7 +43,7 @@ def test_compare_with_a_floor_judges_each_difference_on_its_round_off_floor(tmp_
     """The floor's difference is 4e-10 / 4 = 1e-10 of v: a change passes up to 10 x that (or
     below 1e-12, where a variable the perturbation did not move still passes)."""
     _write(tmp_path / "a", [1.0, -2.0, 4.0])
-    _write(tmp_path / "floor", [1.0, -2.0 + 4e-10, 4.0])
+    _write(tmp_path / "floor", [1.0, -2.0 + 4e-10, 4.0], floor=True)
     _write(tmp_path / "b", [1.0, -2.0 + delta, 4.0])
     verdict = V.compare(tmp_path / "a", tmp_path / "b", tmp_path / "floor")
     assert (verdict == 0) == passes
@@ -58,7 +59,7 @@ def test_compare_with_a_floor_judges_each_difference_on_its_round_off_floor(tmp_
 
 def test_compare_with_a_floor_allows_dt_to_round_off_only(tmp_path):
     _write(tmp_path / "a", [1.0, -2.0, 4.0])
-    _write(tmp_path / "floor", [1.0, -2.0 + 4e-10, 4.0])
+    _write(tmp_path / "floor", [1.0, -2.0 + 4e-10, 4.0], floor=True)
     _write(tmp_path / "ulp", [1.0, -2.0, 4.0], dt=np.nextafter(1e-7, 1.0))
     _write(tmp_path / "far", [1.0, -2.0, 4.0], dt=1e-7 * (1 + 1e-12))
     assert V.compare(tmp_path / "a", tmp_path / "ulp", tmp_path / "floor") == 0
@@ -75,3 +76,12 @@ def test_perturb_ulp_moves_every_coordinate_by_one_ulp_reproducibly():
     up, down = np.nextafter(pos, np.inf), np.nextafter(pos, -np.inf)
     assert np.all((p1 == up) | (p1 == down))
     assert 0.4 < np.mean(p1 == up) < 0.6
+
+
+def test_a_floor_must_be_a_perturbed_recording(tmp_path, capsys):
+    """B passed as its own floor would make every change pass: a folder not recorded with
+    --perturb-ulp is refused."""
+    _write(tmp_path / "a", [1.0, -2.0, 4.0])
+    _write(tmp_path / "b", [1.0, -2.0 + 8e-9, 4.0])
+    assert V.compare(tmp_path / "a", tmp_path / "b", tmp_path / "b") == np.inf
+    assert "not recorded with --perturb-ulp" in capsys.readouterr().out

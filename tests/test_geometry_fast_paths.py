@@ -54,7 +54,7 @@ def _chord_reference(dx, dy, dx0, dy0):
 
 
 def test_chord_rotation_is_atan2_to_round_off_at_every_angle():
-    """Series branch (turns below 0.45 deg) and atan2 branch alike: within a few ulp of the
+    """Series branch (turns below 7.1 deg) and atan2 branch alike: within a few ulp of the
     extended-precision angle, relative to the size of the products it is computed from."""
     if np.finfo(np.longdouble).eps >= 1e-18:
         pytest.skip("needs an extended-precision long double for the reference")
@@ -62,7 +62,7 @@ def test_chord_rotation_is_atan2_to_round_off_at_every_angle():
     n = 20000
     L0 = rng.uniform(1e-4, 1e-2, n)
     phi0 = rng.uniform(-math.pi, math.pi, n)
-    # turns from 1e-12 rad to pi, many of them around the series' bound atan(1/128)
+    # turns from 1e-12 rad to pi, half of them around the series' bound atan(CHORD_SERIES)
     turn = np.concatenate([np.exp(rng.uniform(math.log(1e-12), math.log(math.pi), n // 2)),
                            math.atan(geometry.CHORD_SERIES) * rng.uniform(0.98, 1.02, n // 2)])
     turn *= rng.choice([-1.0, 1.0], n)
@@ -79,7 +79,7 @@ def test_chord_rotation_is_atan2_to_round_off_at_every_angle():
         assert abs(got - float(want)) <= bound, (k, got, float(want), turn[k])
     # d0 along x: then s = dy and c = dx exactly, and only the series (or atan2) and its one
     # division round, so the angle must hold to a few ulp of itself (a series term left out
-    # or a wrong coefficient shows here: z^7 / 7 is 3e-14 of the angle at the bound)
+    # or a wrong coefficient shows here: z^15 / 15 is 1.5e-14 of the angle at the bound)
     for k in range(n):
         x, y = stretch[k] * math.cos(turn[k]), stretch[k] * math.sin(turn[k])
         got = geometry.chord_rotation(x, y, 1.0, 0.0)

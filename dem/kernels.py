@@ -20,10 +20,9 @@ atan2 per bond and step, and a 1-ulp turn at rest. Nothing that follows from oth
 stored: the radii are the discs' (``radius[i]``, ``radius[j]``), the surface gap is
 ``bond_gap`` (L0 - R1 - R2, the build's own formula) and the crack-tip geometry is
 ``bonds.tip_geometry`` of those, evaluated where it is needed (the Griffith ratio,
-``set_geometry``). Generalised
-displacements per bond ``q`` (n_bonds, 4): stretch dL (m), relative rotation
-roll = psi_i - psi_j (rad, unwrapped), and psi_i, psi_j (rad), each disc's rotation
-relative to the line of centres.
+``set_geometry``). Generalised displacements per bond ``q`` (n_bonds, 4): stretch dL (m),
+relative rotation roll = psi_i - psi_j (rad, unwrapped), and psi_i, psi_j (rad), each disc's
+rotation relative to the line of centres.
 """
 from __future__ import annotations
 

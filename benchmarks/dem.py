@@ -8,6 +8,7 @@
     python -m benchmarks.dem --stream-memory          # peak memory vs history samples, streamed or not
     python -m benchmarks.dem --scaling 1e5 --threads 2   # 1 vs 2 threads, interleaved, each
                                                          # paired with a pure-compute ceiling
+    python -m benchmarks.dem --bond-loop 1e4,1e5,2e5 --threads 2   # the bond loop alone, so
 
 Each case runs in its own process (clean peak memory): build (assembly, bond table,
 critical step), one short run that compiles the kernels or loads them from the cache
@@ -362,6 +363,71 @@ def stream_memory_case(samples, streamed):
             "load_average": os.getloadavg()}
 
 
+def _bond_loop(mdl, state, parallel):
+    """One call of the step's bond loop as ``dem.integrate`` makes it on a step that records
+    nothing (the serial kernel on one chunk, or the parallel one on the threads' chunks)."""
+    from dem import kernels as K
+    P, B, W, mat = state.particles, state.bonds, state.work, mdl.material
+    track = B.i.size > 0 and not mat.grow and mat.track
+    fn, part = ((K.bond_loads_par, (B.part_ptr, B.part_bond, B.part_role)) if parallel else
+                (K.bond_loads, (B.part_ptr[:0], B.part_bond[:0], B.part_role[:0])))
+    fn(P.pos, P.theta, P.vel, P.omega, P.radius, B.i, B.j, B.bp, B.active, mdl.width,
+       mdl.damping.beta_k, W.f_el, W.m_el, W.f_db, W.m_db, W.q, False, track, mat.E, mat.nu,
+       mat.T, B.peak, False, W.e_bond, W.e_block, True, W.force, W.moment, W.fdamp, W.mdamp, *part)
+
+
+def bond_loop_case(n, rounds, threads):
+    """The bond loop alone on an n-disc hex model, 1 thread (serial kernel) against ``threads``
+    (parallel kernel), round by round, each timing paired with the pure-compute ceiling as in
+    ``scaling_case``: how the loop's speed-up follows the machine, without the rest of the step.
+    Each timing repeats the loop to about 3e5 bond evaluations."""
+    import numba
+    import numpy as np
+    from dem import simulate
+    asm = _assembly("hex", n)
+    mdl, state = simulate.build(_cfg(asm, threads), asm)
+    numba.set_num_threads(threads)
+    simulate.parallel_arrays(mdl, state)
+    nb = int(mdl.bonds.n)
+    reps = max(1, 300_000 // max(nb, 1))
+    ceiling = _ceiling_kernel()
+    work = np.zeros(threads)
+
+    def timed(k, fn):
+        numba.set_num_threads(k)
+        t0 = time.perf_counter()
+        fn()
+        return time.perf_counter() - t0
+
+    def loops(par):
+        for _ in range(reps):
+            _bond_loop(mdl, state, par)
+
+    for par in (False, True):                   # load the kernels of both variants
+        timed(threads if par else 1, lambda: loops(par))
+    ceiling(10, work)
+    probe = 200_000                             # the ceiling sized to half a 1-thread timing
+    t_probe = min(timed(1, lambda: ceiling(probe, work)) for _ in range(3))
+    per = max(probe // 4, int(probe * 0.5 * timed(1, lambda: loops(False)) / t_probe))
+    one, many, c_one, c_many = [], [], [], []
+    for _ in range(rounds):
+        one.append(timed(1, lambda: loops(False)) / (reps * nb))
+        c_one.append(timed(1, lambda: ceiling(per, work)))
+        many.append(timed(threads, lambda: loops(True)) / (reps * nb))
+        c_many.append(timed(threads, lambda: ceiling(per, work)))
+    one, many, c_one, c_many = map(np.array, (one, many, c_one, c_many))
+    speedup, ceil = one / many, c_one / c_many
+    return {"n_discs": int(mdl.radius.size), "n_bonds": nb, "threads": threads,
+            "rounds": rounds, "loops_per_timing": reps,
+            "ns_per_bond_1_median": float(np.median(one) * 1e9),
+            "ns_per_bond_n_median": float(np.median(many) * 1e9),
+            "speedup_median": float(np.median(speedup)),
+            "speedup_quartiles": [float(x) for x in np.percentile(speedup, [25, 75])],
+            "ceiling_median": float(np.median(ceil)),
+            "efficiency_vs_ceiling_median": float(np.median(speedup / ceil)),
+            "load_average": os.getloadavg()}
+
+
 def main(argv=None):
     p = argparse.ArgumentParser(prog="python -m benchmarks.dem", description=__doc__,
                                 formatter_class=argparse.RawDescriptionHelpFormatter)
@@ -388,7 +454,11 @@ def main(argv=None):
                    help="only the thread scaling on an N-disc hex lattice (with --threads >= 2): "
                         "1 vs --threads interleaved round by round, each timing paired with a "
                         "pure-compute ceiling")
-    p.add_argument("--rounds", type=int, default=10, help="rounds of --scaling (default 10)")
+    p.add_argument("--bond-loop", metavar="SIZES",
+                   help="only the bond loop's thread scaling, on hex lattices of these comma-separated "
+                        "disc counts (with --threads >= 2), paired with the ceiling as --scaling")
+    p.add_argument("--rounds", type=int, default=10,
+                   help="rounds of --scaling or --bond-loop (default 10)")
     p.add_argument("--case", help=argparse.SUPPRESS)
     args = p.parse_args(argv)
     env = dict(os.environ, NUMBA_NUM_THREADS=str(max(args.threads, 1)))
@@ -404,9 +474,23 @@ def main(argv=None):
         _, n, steps, rounds, threads = args.case.split(":")
         print(json.dumps(scaling_case(int(float(n)), int(steps), int(rounds), int(threads))))
         return 0
-    if args.scaling and args.threads < 2:
-        p.error(f"--scaling needs --threads >= 2 (got --threads {args.threads})")
-    if args.full_run or args.stream_memory or args.scaling:
+    if args.case and args.case.startswith("bondloop:"):
+        _, n, rounds, threads = args.case.split(":")
+        print(json.dumps(bond_loop_case(int(float(n)), int(rounds), int(threads))))
+        return 0
+    for flag, value in (("--scaling", args.scaling), ("--bond-loop", args.bond_loop)):
+        if value and args.threads < 2:
+            p.error(f"{flag} needs --threads >= 2 (got --threads {args.threads})")
+    if args.rounds < 1:
+        p.error(f"--rounds {args.rounds}: at least 1")
+    if args.bond_loop:
+        try:
+            loop_sizes = [int(float(x)) for x in args.bond_loop.split(",")]
+        except ValueError:
+            loop_sizes = []
+        if not loop_sizes or min(loop_sizes) < 2:
+            p.error(f"--bond-loop {args.bond_loop!r}: comma-separated disc counts, each at least 2")
+    if args.full_run or args.stream_memory or args.scaling or args.bond_loop:
         return _special(args, env)
     if args.case == "paper":
         print(json.dumps(paper_case()))
@@ -481,7 +565,8 @@ def _child(case, env):
 
 
 def _special(args, env):
-    """--full-run / --stream-memory: each case in its own process; JSON to --json."""
+    """--full-run / --stream-memory / --scaling / --bond-loop: each case in its own process;
+    JSON to --json."""
     report = {"date": _dt.datetime.now(_dt.timezone.utc).isoformat(timespec="seconds"), "cpu": _cpu(),
               "uptime_before": subprocess.run(["uptime"], capture_output=True, text=True).stdout.strip()}
     if args.full_run:
@@ -513,6 +598,17 @@ def _special(args, env):
               f"{r['corr_engine_ceiling_1']:.2f} / {r['corr_engine_ceiling_n']:.2f}), so "
               f"{r['implied_speedup_at_ideal_ceiling']:.2f} x where the cores give "
               f"{r['threads']} x (inferred); load {r['load_average'][0]:.2f}", flush=True)
+    if args.bond_loop:
+        rows = []
+        for n in (int(float(x)) for x in args.bond_loop.split(",")):
+            r = _child(f"bondloop:{n}:{args.rounds}:{args.threads}", env)
+            rows.append(r)
+            print(f"bond loop, {r['n_discs']:>7d} hex discs, {r['n_bonds']:>7d} bonds, {r['rounds']} "
+                  f"rounds: 1 thread {r['ns_per_bond_1_median']:.1f} ns/bond, {r['threads']} threads "
+                  f"{r['ns_per_bond_n_median']:.1f}; speed-up median {r['speedup_median']:.2f} "
+                  f"(quartiles {r['speedup_quartiles'][0]:.2f}-{r['speedup_quartiles'][1]:.2f}), "
+                  f"ceiling {r['ceiling_median']:.2f}; load {r['load_average'][0]:.2f}", flush=True)
+        report["bond_loop"] = rows
     if args.stream_memory:
         rows = []
         for samples in (1e4, 1e5, 1e6):

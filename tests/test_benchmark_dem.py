@@ -1,0 +1,50 @@
+"""benchmarks.dem: the bond loop that ``--bond-loop`` times is the step's, and the CLI names bad
+arguments (the timings themselves are benchmarks, not tests)."""
+import numpy as np
+import pytest
+
+from benchmarks import dem as bench
+
+
+def test_the_timed_bond_loop_gives_the_steps_loads_on_one_and_two_threads():
+    import numba
+    from dem import kernels as K, simulate, system
+    asm = bench._assembly("hex", 400)
+    model, state = simulate.build(bench._cfg(asm, 1), asm)
+    simulate.advance(model, state, 40)                  # the pulse has deformed the bonds
+    simulate.parallel_arrays(model, state)
+    P, B, W = state.particles, state.bonds, state.work
+    bench._bond_loop(model, state, False)
+    serial = W.force.copy(), W.moment.copy()
+    assert np.abs(serial[0]).max() > 0
+    # the reference: per-bond loads gathered through the adjacency in bond order
+    nb = B.i.size
+    f_b, m_b = np.zeros((nb, 2)), np.zeros((nb, 2))
+    K.bond_loads(P.pos, P.theta, P.vel, P.omega, P.radius, B.i, B.j, B.bp, B.active, model.width,
+                 model.damping.beta_k, f_b, m_b, W.f_db[:0], W.m_db[:0], W.q, False, False,
+                 model.material.E, model.material.nu, model.material.T, B.peak, False, W.e_bond,
+                 W.e_block, False, W.force, W.moment, W.fdamp, W.mdamp, B.part_ptr[:0],
+                 B.part_bond[:0], B.part_role[:0])
+    force, moment = np.zeros_like(serial[0]), np.zeros_like(serial[1])
+    K.gather(*system.adjacency(P.pos.shape[0], B.i, B.j), f_b, m_b, force, moment)
+    assert np.array_equal(force, serial[0]) and np.array_equal(moment, serial[1])
+    threads = numba.get_num_threads()
+    try:
+        numba.set_num_threads(min(2, numba.config.NUMBA_NUM_THREADS))
+        bench._bond_loop(model, state, True)
+    finally:
+        numba.set_num_threads(threads)
+    assert np.array_equal(W.force, serial[0]) and np.array_equal(W.moment, serial[1])
+
+
+@pytest.mark.parametrize("argv, message", [
+    (["--bond-loop", "1e4"], "--bond-loop needs --threads >= 2 (got --threads 1)"),
+    (["--bond-loop", "1e4,abc", "--threads", "2"], "--bond-loop '1e4,abc': comma-separated disc counts"),
+    (["--bond-loop", "1", "--threads", "2"], "each at least 2"),
+    (["--scaling", "1e5"], "--scaling needs --threads >= 2"),
+    (["--scaling", "1e5", "--threads", "2", "--rounds", "0"], "--rounds 0: at least 1"),
+])
+def test_bad_arguments_are_named(argv, message, capsys):
+    with pytest.raises(SystemExit) as e:
+        bench.main(argv)
+    assert e.value.code == 2 and message in capsys.readouterr().err

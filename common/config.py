@@ -10,7 +10,8 @@ One philosophy for the DEM, FEM and workflow configs:
   relative path in a field marked ``"format": "path"`` against the folder of the file
   that holds it;
 * :func:`validate` refuses NaN/inf and anything the schema forbids with one
-  :class:`~common.errors.ConfigError` naming the field, the value and what is allowed;
+  :class:`~common.errors.ConfigError` naming the field, the value and what is allowed (an
+  ``integer`` field takes an int: not a bool, and not 6.0, which JSON Schema would accept);
 * :func:`parse_override` / :func:`set_dotted` apply ``--set bonds.alpha=0.5`` (the value
   read as YAML) after checking the dotted path against the schema.
 """
@@ -270,6 +271,14 @@ def _num(v):
     return v
 
 
+def _whole(types, value) -> str:
+    """The hint for 6.0 where an integer is asked for (``type`` errors only)."""
+    types = [types] if isinstance(types, str) else list(types)
+    if "integer" in types and isinstance(value, float) and value.is_integer():
+        return f", written without a decimal point ({int(value)}, not {value!r})"
+    return ""
+
+
 def _describe(err: jsonschema.ValidationError, root: dict) -> ConfigError:
     parts = list(err.absolute_path)
     v, val = err.validator, err.validator_value
@@ -299,7 +308,18 @@ def _describe(err: jsonschema.ValidationError, root: dict) -> ConfigError:
         "maxProperties": f"a mapping of at most {val} keys",
         "uniqueItems": "a list without repeated items",
     }.get(v, err.message)
+    if v == "type":
+        why += _whole(val, err.instance)
     return ConfigError(field_path(parts), err.instance, why + (f" ({desc})" if desc else ""))
+
+
+# JSON Schema counts 6.0 as an integer; the engine does not (a count or an index used as a
+# float fails deep in numpy, e.g. drive[].select.lowest: 6.0 slicing the discs), so an
+# "integer" field takes Python ints only (not bools, not floats).
+_Validator = jsonschema.validators.extend(
+    jsonschema.Draft202012Validator,
+    type_checker=jsonschema.Draft202012Validator.TYPE_CHECKER.redefine(
+        "integer", lambda checker, x: isinstance(x, int) and not isinstance(x, bool)))
 
 
 def validate(cfg, sch: dict):
@@ -309,7 +329,7 @@ def validate(cfg, sch: dict):
         raise ConfigError("<config>", type(cfg).__name__,
                           f"a mapping of sections ({sch.get('title', 'see the schema')})")
     check_finite(cfg)
-    errors = list(jsonschema.Draft202012Validator(sch).iter_errors(cfg))
+    errors = list(_Validator(sch).iter_errors(cfg))
     if errors:
         best = max(errors, key=lambda e: (len(e.absolute_path), e.validator != "additionalProperties"))
         raise _describe(best, sch) from None

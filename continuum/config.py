@@ -58,7 +58,8 @@ def _material(mat: dict) -> dict:
 
 def _budget(cfg: dict, mat: dict):
     """Refuse an absurd step count (estimated from the CFL limit h / c_p, which bounds the
-    critical step from above) or output size, with the figures."""
+    critical step from above, or t_end / time.dt for a given step) or output size, with the
+    figures."""
     import math
     import os
     from .mesh import divisions
@@ -70,6 +71,13 @@ def _budget(cfg: dict, mat: dict):
         raise ConfigError("time.t_end", t_end, f"reachable in at most {MAX_STEPS:.3g} steps; with "
                           f"c_p = {c:.4g} m/s and mesh.h = {h:.4g} m it needs at least {steps:.4g} "
                           "(check material and time.t_end)")
+    dt = cfg["time"]["dt"]
+    if dt is not None:               # a given step: exactly t_end / dt steps (at least the CFL's)
+        if not t_end / dt <= MAX_STEPS:
+            raise ConfigError("time.dt", dt, f"large enough to reach time.t_end = {t_end!r} s in at "
+                              f"most {MAX_STEPS:.3g} steps (it needs {t_end / dt:.4g}); or null for "
+                              "safety x dt_crit")
+        steps = max(steps, t_end / dt)
     iv = cfg["output"]["interval"]
     n_out = steps if iv is None else t_end / iv
     n_reg = cfg["regions"]["n"] if cfg["regions"]["bands"] is None else len(cfg["regions"]["bands"])
@@ -111,6 +119,10 @@ def resolve(cfg: dict | None) -> dict:
     derived = _material(cfg["material"])
 
     drv = cfg["drive"]
+    for key in ("t", "values"):
+        if drv["shape"] != "table" and key in drv:
+            raise ConfigError(f"drive.{key}", drv[key], f"absent when drive.shape is {drv['shape']!r} "
+                              "(a table is used only with shape: table)")
     if drv["shape"] == "table":
         t = np.asarray(drv["t"], float)
         if len(drv["values"]) != t.size:

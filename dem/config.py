@@ -71,15 +71,23 @@ def _check(full: dict):
     if iv > t_end:
         raise ConfigError("output.interval", iv, f"at most time.t_end = {t_end!r} s (otherwise "
                           "the histories hold the initial state only)")
-    for k, ts in enumerate(full["output"]["snapshots"]):
+    snaps = full["output"]["snapshots"]
+    for k, ts in enumerate(snaps):
         if ts > t_end * (1 + 1e-12):
             raise ConfigError(f"output.snapshots[{k}]", ts, f"a time in [0, time.t_end = {t_end!r}] s")
+        if k and ts < snaps[k - 1]:
+            raise ConfigError(f"output.snapshots[{k}]", ts, f"a time at or after output.snapshots[{k - 1}] "
+                              f"= {snaps[k - 1]!r} s (the snapshot times in increasing order)")
     bands = full["output"]["regions"]["bands"]
     for k, (lo, hi) in enumerate(bands or ()):
         if lo > hi:
             raise ConfigError(f"output.regions.bands[{k}]", [lo, hi], "[y_lo, y_hi] with y_lo <= y_hi in m")
     for k, d in enumerate(full["drive"]):
         h = d["history"]
+        for key in ("t", "values"):
+            if h["shape"] != "table" and key in h:
+                raise ConfigError(f"drive[{k}].history.{key}", h[key], f"absent when drive[{k}].history."
+                                  f"shape is {h['shape']!r} (a table is used only with shape: table)")
         if h["shape"] == "table":
             if len(h["values"]) != len(h["t"]):
                 raise ConfigError(f"drive[{k}].history.values", h["values"],
@@ -167,7 +175,7 @@ def budget(cfg: dict, dt: float, n_particles: int, n_bonds: int, streamed: bool 
     if steps > MAX_STEPS:
         raise ConfigError("time.t_end", t_end, f"reachable in at most {MAX_STEPS:.3g} steps; at "
                           f"dt = {dt:.4g} s it needs {steps:.4g} steps (check bonds.modulus, "
-                          "material.density, time.dt and time.t_end)")
+                          "material.density, damping, time.dt and time.t_end)")
     n_out = t_end / cfg["output"]["interval"] + 1
     need = output_bytes(cfg, n_particles, n_bonds)
     mem = _physical_memory()

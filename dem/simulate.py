@@ -195,7 +195,11 @@ def build(cfg: dict | None = None, assembly=None):
         name = d.get("name", f"set{k}")
         ids = select(d["select"], pos, name)
         if np.any(driven[ids] >= 0):
-            raise ConfigError(f"config field drive[{name}]: particles already belong to another set")
+            both = ids[driven[ids] >= 0]
+            other = int(driven[both[0]])
+            listed = ", ".join(str(int(i)) for i in both[:8]) + (", ..." if both.size > 8 else "")
+            raise ConfigError(f"drive[{name}].select", d["select"], f"a selection of discs in no other "
+                              f"set ({both.size} of them, discs {listed}, are already in drive[{names[other]}])")
         driven[ids] = k
         try:
             hists.append(_drive.from_config(d["history"]))
@@ -220,7 +224,13 @@ def build(cfg: dict | None = None, assembly=None):
     lam, dt_method = _sys.critical_eigenvalue(pos, width, table, mass, inertia)
     if c["enabled"]:
         lam += _sys.contact_eigen_bound(mass, kn_c, ks_c)
-    dt_crit = _sys.critical_dt(lam, beta_k)
+    with np.errstate(over="ignore", invalid="ignore"):     # the damping check below names it
+        dt_crit = _sys.critical_dt(lam, beta_k)
+    if lam > 0 and beta_k > 0 and not (np.isfinite(dt_crit) and dt_crit > 0):
+        raise ConfigError("damping.frequency", cfg["damping"]["frequency"],
+                          f"high enough for a usable time step: the stiffness-proportional Rayleigh "
+                          f"term beta_k = {beta_k:.3g} s leaves no positive critical step (undamped: "
+                          f"{2.0 / math.sqrt(lam):.3g} s); raise damping.frequency or lower damping.ratio")
     user_dt = cfg["time"]["dt"]
     if user_dt is not None:
         if user_dt > dt_crit:

@@ -107,6 +107,25 @@ DEM_CASES = [
     ("fracture_enum", {"bonds.fracture": "break"}, ["bonds.fracture", "grow"]),
     ("string_for_number", {"bonds.alpha": "0.5x"}, ["bonds.alpha", "'0.5x'", "number"]),
     ("poisson_half", {"bonds.poisson": 0.5}, ["bonds.poisson", "< 0.5"]),
+    # an integral float where an integer is asked for: lowest: 6.0 used to crash in numpy
+    ("lowest_float", {"drive": [{"select": {"lowest": 6.0}}]},
+     ["drive[0].select.lowest = 6.0", "integer", "(6, not 6.0)"]),
+    ("nx_float", {"assembly.hex.nx": 6.0}, ["assembly.hex.nx = 6.0", "integer"]),
+    # unsorted snapshot times used to leave a snapshot of zeros
+    ("snapshots_unsorted", {"output.snapshots": [2e-6, 1e-6]}, ["output.snapshots[1]", "increasing"]),
+    # a table without shape: table used to be ignored for the default square pulse
+    ("table_without_shape", {"drive": [{"select": {"lowest": 6}, "history": {
+        "t": [0.0, 1e-6], "values": [[0, -1, 0], [0, 0, 0]]}}]}, ["drive[0].history.t", "shape: table"]),
+    ("table_velocity_absurd", {"drive": [{"select": {"lowest": 6}, "history": {
+        "shape": "table", "t": [0.0, 1e-6], "values": [[0, -1e5, 0], [0, 0, 0]]}}]},
+     ["drive[0].history.values[0][1]", ">= -10000"]),
+    ("table_omega_absurd", {"drive": [{"select": {"lowest": 6}, "history": {
+        "shape": "table", "t": [0.0, 1e-6], "values": [[0, -1, 0], [0, 0, 1e9]]}}]},
+     ["drive[0].history.values[1][2]", "<= 1e+08"]),
+    ("drive_sets_overlap", {"drive": [{"select": {"lowest": 6}}, {"select": {"lowest": 3}}]},
+     ["drive[set1].select = {'lowest': 3}", "discs 0, 1, 2", "already in drive[set0]"]),
+    ("rayleigh_frequency_tiny", {"damping": {"type": "rayleigh", "frequency": 1e-30}},
+     ["damping.frequency = 1e-30", "critical step"]),
 ]
 
 
@@ -288,6 +307,16 @@ FEM_CASES = [
     ("steps_absurd", {"time": {"t_end": 1e5}}, [], ["time.t_end", "steps", "c_p"]),
     ("records_absurd", {"mesh.h": 1e-5, "snapshots": {"times": [k * 1e-10 for k in range(20000)]}}, [],
      ["snapshots.times", "20000 times", "GB"]),
+    # a given time step counts in the step budget (1e-300 used to crash allocating the records)
+    ("dt_absurd", {"time": {"t_end": 2e-6, "dt": 1e-300}}, [], ["time.dt = 1e-300", "steps"]),
+    # velocities are bounded as in the DEM (1e300 used to overflow into a NaN result, exit 0)
+    ("velocity_absurd", {"drive": {"velocity": [0.0, -1e300]}}, [], ["drive.velocity[1]", ">= -10000"]),
+    ("table_velocity_absurd", {"drive": {"shape": "table", "t": [0.0, 1e-6],
+                                         "values": [[0, -1e300, 0], [0, 0, 0]]}}, [],
+     ["drive.values[0][1]", ">= -10000"]),
+    ("table_without_shape", {"drive": {"t": [0.0, 1e-6], "values": [[0, -1, 0], [0, 0, 0]]}}, [],
+     ["drive.t", "shape: table"]),
+    ("regions_n_float", {"regions": {"n": 3.0}}, [], ["regions.n = 3.0", "integer"]),
 ]
 
 

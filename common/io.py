@@ -37,12 +37,18 @@ def _umask() -> int:
     return mask
 
 
-def check_target(path, overwrite=False) -> Path:
+def check_target(path, overwrite=False, inputs=()) -> Path:
     """Fail early (before a run) if ``path`` may not or cannot be written: it exists (and
-    ``overwrite`` is false), is a directory, or its folder is missing or not writable."""
+    ``overwrite`` is false), is a directory, is one of the run's ``inputs`` (its config
+    file, an assembly file: never replaced, even with ``overwrite``), or its folder is
+    missing or not writable."""
     path = Path(path)
     if path.is_dir():
         raise OutputError(f"output {path} is a directory; give a file name such as {path / 'run.nc'}")
+    for src in inputs:
+        if src is not None and path.exists() and Path(src).exists() and os.path.samefile(path, src):
+            raise OutputError(f"output {path} is the input file {src} of this run; refusing to "
+                              "write over it (also with --force); choose another -o")
     if path.exists() and not overwrite:
         raise OutputExistsError(path)
     folder = path.parent

@@ -73,7 +73,10 @@ def _main(args) -> int:
     if args.command == "validate":
         print(json.dumps(cfgmod.resolve(cfg), indent=2, sort_keys=True))
         return 0
+    from common.io import check_target
     from .run import run
+    cfgmod.resolve(cfg)                   # the config's errors first, then the target's
+    check_target(args.output, args.force, [args.config])    # never write over the config
     t0 = time.perf_counter()
     progress = _Progress(quiet=args.quiet)
     try:

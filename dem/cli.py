@@ -29,6 +29,12 @@ def _assembly(cfg):
     return asm
 
 
+def _inputs(args, cfg) -> list:
+    """The files a run reads, which its output may never replace: the config, the CSV."""
+    csv = (cfg["assembly"].get("csv") or {}).get("path") if cfg["assembly"]["source"] == "csv" else None
+    return [args.config, csv]
+
+
 def _run(args) -> int:
     from .simulate import build, n_steps
     from .stream import run_to_file
@@ -37,7 +43,7 @@ def _run(args) -> int:
     cfg = load(args.config, list(args.set) + extra)
     if args.quiet:
         cfg["output"]["progress"] = False
-    check_target(args.output, args.force)          # fail before the (long) run
+    check_target(args.output, args.force, _inputs(args, cfg))    # fail before the (long) run
     model, state = build(cfg, _assembly(cfg))
     try:
         attrs = run_to_file(model, state, args.output, overwrite=args.force)
@@ -58,7 +64,7 @@ def _homogenise(args) -> int:
     from .homogenise import effective_moduli, to_dataset
     from .simulate import build
     cfg = load(args.config, args.set)
-    check_target(args.output, args.force)
+    check_target(args.output, args.force, _inputs(args, cfg))
     model, state = build(cfg, _assembly(cfg))
     res = effective_moduli(state.pos, model.radius, model.width, model.bonds, model.mass)
     ds = to_dataset(res, model.cfg)

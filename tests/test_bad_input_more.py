@@ -1,0 +1,72 @@
+"""More bad input: an output that names one of the run's own input files.
+
+``--force`` replaces an earlier *output*; it must never replace the config file or the
+assembly CSV the run reads (``-o cfg.yaml --force`` used to overwrite the config with the
+netCDF).
+"""
+from pathlib import Path
+
+import pytest
+import yaml
+
+ROOT = Path(__file__).resolve().parent.parent
+HEX = {"assembly": {"source": "hex", "hex": {"nx": 6, "ny": 8, "radius": 1.0e-3, "gap": 1.0e-4}},
+       "bonds": {"cutoff_gap": 2.0e-4}, "drive": [{"select": {"lowest": 6}}],
+       "time": {"t_end": 2.0e-6}, "output": {"interval": 1.0e-6, "progress": False}}
+FEM = {"material": {"rho": 2400.0, "E": 20.0e9, "nu": 0.18}, "geometry": {"W": 4e-3, "L": 8e-3},
+       "mesh": {"h": 1e-3}, "time": {"t_end": 2e-6}}
+CSV = "x,y,radius\n1e-3,1e-3,1e-3\n3.5e-3,1e-3,1e-3\n6e-3,1e-3,1e-3\n1e-3,3.5e-3,1e-3\n"
+
+
+def _refused(capsys, status, words):
+    err = capsys.readouterr().err
+    assert status == 2, err
+    for w in words:
+        assert w in err, (w, err)
+    assert "Traceback" not in err and len(err.strip().splitlines()) == 1, err
+
+
+@pytest.mark.parametrize("command", ["run", "homogenise"])
+def test_dem_output_is_the_config_file(tmp_path, capsys, command):
+    from dem.cli import main
+    cfg = tmp_path / "cfg.yaml"
+    cfg.write_text(yaml.safe_dump(HEX))
+    before = cfg.read_bytes()
+    # also through another spelling of the same path
+    status = main([command, str(cfg), "-o", str(tmp_path / "." / "cfg.yaml"), "--force"])
+    _refused(capsys, status, ["cfg.yaml", "is the input file", "also with --force"])
+    assert cfg.read_bytes() == before
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["cfg.yaml"]
+
+
+def test_dem_output_is_the_assembly_csv(tmp_path, capsys):
+    from dem.cli import main
+    (tmp_path / "a.csv").write_text(CSV)
+    cfg = dict(HEX, assembly={"source": "csv", "csv": {"path": "a.csv", "width": 0.01}},
+               drive=[{"select": {"lowest": 1}}], bonds={"cutoff_gap": 6e-4})
+    (tmp_path / "cfg.yaml").write_text(yaml.safe_dump(cfg))
+    status = main(["run", str(tmp_path / "cfg.yaml"), "-o", str(tmp_path / "a.csv"), "--force"])
+    _refused(capsys, status, ["a.csv", "is the input file"])
+    assert (tmp_path / "a.csv").read_text() == CSV
+
+
+def test_fem_output_is_the_config_file(tmp_path, capsys):
+    from continuum.cli import main
+    cfg = tmp_path / "fem.yaml"
+    cfg.write_text(yaml.safe_dump(FEM))
+    before = cfg.read_bytes()
+    status = main(["run", str(cfg), "-o", str(cfg), "--force", "-q"])
+    _refused(capsys, status, ["fem.yaml", "is the input file"])
+    assert cfg.read_bytes() == before
+
+
+def test_fem_config_error_comes_before_the_target_check(tmp_path, capsys):
+    """A bad config and an existing output without --force: the config's error is shown."""
+    from continuum.cli import main
+    bad = dict(FEM, mesh={"h": -1.0})
+    (tmp_path / "fem.yaml").write_text(yaml.safe_dump(bad))
+    (tmp_path / "fem.nc").write_bytes(b"old")
+    status = main(["run", str(tmp_path / "fem.yaml"), "-o", str(tmp_path / "fem.nc"), "-q"])
+    _refused(capsys, status, ["mesh.h = -1.0"])
+    assert (tmp_path / "fem.nc").read_bytes() == b"old"
+

@@ -116,8 +116,13 @@ def read(path) -> dict:
     path = Path(path)
     if not path.is_file():
         raise SweepError(f"sweep file {path}: not found")
-    from common.config import YamlLoader     # YAML 1.2 floats: 1e10 is a number
-    raw = yaml.load(path.read_text(), Loader=YamlLoader) or {}
+    from common.config import _read_text, load_yaml   # YAML 1.2 floats: 1e10 is a number
+    from common.errors import ConfigError
+    try:                                  # syntax, duplicate keys, not UTF-8: named, no traceback
+        raw = load_yaml(_read_text(path), str(path))
+    except ConfigError as exc:
+        raise SweepError(f"sweep {exc}") from None
+    raw = {} if raw is None else raw
     errors = sorted(jsonschema.Draft202012Validator(_sweep_schema()).iter_errors(raw),
                     key=lambda e: list(e.absolute_path))
     if errors:
@@ -126,7 +131,11 @@ def read(path) -> dict:
         raise SweepError(f"sweep {path}: {field}: {e.message}")
     raw = _with_defaults(copy.deepcopy(raw), _sweep_schema())
     raw["_file"] = str(path.resolve())
-    raw["base"] = str((path.parent / raw["base"]).resolve())
+    base = path.parent / raw["base"]
+    if not base.is_file():
+        raise _error(path, "base", raw["base"], f"a run config file, relative to the sweep file's "
+                     f"folder ({base.resolve()} {'is a directory' if base.is_dir() else 'does not exist'})")
+    raw["base"] = str(base.resolve())
     return raw
 
 

@@ -112,3 +112,33 @@ def test_batches_cover_every_point_once():
     b = sweeps.batches(rows, 10)
     assert [len(x) for x in b] == [10, 10, 3]
     assert [r for x in b for r in x] == rows
+
+
+@pytest.mark.parametrize("text, words", [
+    ("name: s\nbase: base.yaml\ngrid: {bonds.alpha: [0.5\n", ["sweep.yaml, line", "not valid YAML"]),
+    ("name: s\nname: t\n", ["sweep.yaml, line 2", "duplicate key 'name'"]),
+    (b"\xff\xfe\x00name", ["sweep.yaml", "not UTF-8"]),
+], ids=["syntax", "duplicate_key", "binary"])
+def test_unreadable_sweep_file_is_a_sweep_error(tmp_path, text, words):
+    """YAML errors used to escape as ParserError / UnicodeDecodeError with a traceback."""
+    p = tmp_path / "sweep.yaml"
+    p.write_bytes(text if isinstance(text, bytes) else text.encode())
+    with pytest.raises(sweeps.SweepError) as exc:
+        sweeps.read(p)
+    for w in words:
+        assert w in str(exc.value), (w, str(exc.value))
+
+
+def test_missing_base_is_named(tmp_path):
+    p = _write(tmp_path)
+    raw = yaml.safe_load(p.read_text())
+    raw["base"] = "nowhere.yaml"
+    p.write_text(yaml.safe_dump(raw))
+    with pytest.raises(sweeps.SweepError, match=r"base = 'nowhere.yaml': .*nowhere.yaml does not exist"):
+        sweeps.read(p)
+
+
+def test_repeated_explicit_point_is_refused(tmp_path):
+    p = _write(tmp_path, grid=None, points=[{"bonds.modulus": 1e10}, {"bonds.modulus": 1e10}])
+    with pytest.raises(sweeps.SweepError, match="points: .* non-unique"):
+        sweeps.read(p)

@@ -29,7 +29,8 @@ properties:
   points:
     type: array
     minItems: 1
-    description: "explicit points, each {dotted path: value}; every point sets the same paths"
+    uniqueItems: true
+    description: "explicit points, each {dotted path: value}; every point sets the same paths, no point twice"
     items:
       type: object
       minProperties: 1

@@ -7,7 +7,7 @@ import os
 import yaml
 from snakemake.utils import min_version, validate
 
-from common.config import resolve_paths, workflow_config
+from common.config import resolve_paths, validate as validate_named, workflow_config
 from study.sweeps import coerce_cli
 
 min_version("8.0")
@@ -37,7 +37,8 @@ else:
 config.clear()
 config.update(_cfg)
 coerce_cli(config, _SCHEMA_DICT)      # --config seeds=[0,1,2] gives strings
-validate(config, _SCHEMA)
+validate_named(config, _SCHEMA_DICT)  # one named error (field = value: must be ...), not a schema dump
+validate(config, _SCHEMA)             # and Snakemake's, which fills the defaults
 
 report: "workflow/report/workflow.rst"
 

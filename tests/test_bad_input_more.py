@@ -1,9 +1,13 @@
-"""More bad input: an output that names one of the run's own input files.
+"""More bad input: an output that names one of the run's own input files, and the study
+config's errors as Snakemake shows them.
 
 ``--force`` replaces an earlier *output*; it must never replace the config file or the
 assembly CSV the run reads (``-o cfg.yaml --force`` used to overwrite the config with the
-netCDF).
+netCDF). The study config is checked by ``common.config.validate`` in the Snakefile, so a
+typo gets one named error rather than a dump of the whole schema.
 """
+import subprocess
+import sys
 from pathlib import Path
 
 import pytest
@@ -70,3 +74,15 @@ def test_fem_config_error_comes_before_the_target_check(tmp_path, capsys):
     _refused(capsys, status, ["mesh.h = -1.0"])
     assert (tmp_path / "fem.nc").read_bytes() == b"old"
 
+
+def test_study_config_typo_is_one_named_error(tmp_path):
+    """Snakemake's own validation printed the whole schema for an unknown key."""
+    snakemake = Path(sys.executable).parent / "snakemake"
+    r = subprocess.run([str(snakemake), "-s", str(ROOT / "Snakefile"), "-n", "--cores", "1",
+                        "--config", "seed=[0]", f"results={tmp_path / 'results'}"],
+                       cwd=tmp_path, capture_output=True, text=True, timeout=300)
+    text = r.stdout + r.stderr
+    assert r.returncode != 0
+    assert "seed = ['0']: must be absent: unknown field; allowed fields here are" in text, text[-3000:]
+    assert "'seeds'" in text and "Failed validating" not in text
+    assert not (tmp_path / "results").exists()

@@ -11,7 +11,9 @@ from __future__ import annotations
 import datetime as _dt
 import json
 import math
+import os
 import shutil
+import tempfile
 from pathlib import Path
 from typing import Callable, NamedTuple
 
@@ -246,13 +248,22 @@ def run(config: dict, out=None, overwrite: bool = False, progress: Callable | No
     ds = to_dataset(s, tr)
     if out is not None:
         fdir = output.fields_dir_for(out)
-        if fields:
-            ds.attrs["fields_file"] = f"{fdir.name}/{Path(out).stem}.pvd"
-            write_fields(s, tr, out)
+        aside = None          # the fields of the run being replaced (--force), until it is
         try:
+            if fields:
+                ds.attrs["fields_file"] = f"{fdir.name}/{Path(out).stem}.pvd"
+                if fdir.exists():
+                    aside = Path(tempfile.mkdtemp(prefix=fdir.name + ".old", dir=fdir.parent))
+                    os.replace(fdir, aside / "d")
+                write_fields(s, tr, out)
             _io.write_netcdf(ds, out, overwrite)
         except BaseException:
             if fields:  # the netCDF marks a complete run: do not leave its fields alone
                 shutil.rmtree(fdir, ignore_errors=True)
+                if aside is not None:      # the old netCDF is still in place: so are its fields
+                    os.replace(aside / "d", fdir)
             raise
+        finally:
+            if aside is not None:
+                shutil.rmtree(aside, ignore_errors=True)
     return ds

@@ -195,6 +195,30 @@ def test_failed_run_leaves_no_output(tmp_path, monkeypatch):
     assert list(tmp_path.iterdir()) == []
 
 
+def test_a_failed_forced_rewrite_keeps_the_old_run_whole(tmp_path, monkeypatch):
+    # --force over a run with fields: if the new netCDF cannot be written, the old netCDF
+    # stays, and so do the fields it points to (they are set aside, not deleted, until then)
+    out = tmp_path / "FEM.nc"
+    cfg = _with(snapshots={"times": [5e-6]})
+    run(cfg, out=out)
+    fdir = out.with_name("FEM_fields")
+    before = out.read_bytes(), {p.name: p.read_bytes() for p in fdir.iterdir()}
+
+    def broken_write(self, *a, **k):
+        raise OSError("disk full")
+
+    monkeypatch.setattr(xr.Dataset, "to_netcdf", broken_write)
+    with pytest.raises(OSError, match="disk full"):
+        run(_with(snapshots={"times": [2e-6, 8e-6]}), out=out, overwrite=True)
+    assert out.read_bytes() == before[0]
+    assert {p.name: p.read_bytes() for p in fdir.iterdir()} == before[1]
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["FEM.nc", "FEM_fields"]
+    monkeypatch.undo()
+    run(_with(snapshots={"times": [2e-6, 8e-6]}), out=out, overwrite=True)   # and it can succeed
+    assert len(list(fdir.glob("*.vtu"))) == 2
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["FEM.nc", "FEM_fields"]
+
+
 # ------------------------------------------------------------------ CLI
 
 def _cli(*args, cwd):

@@ -18,6 +18,7 @@ import xarray as xr
 from common import history as _drive
 from common import regions as _bands
 from common.errors import ConfigError
+from common.warn import warn
 
 from . import bonds as _bonds
 from . import contacts as _contacts
@@ -186,6 +187,11 @@ def build(cfg: dict | None = None, assembly=None):
     beta = alpha * (1.0 - b["intact_fraction"])
     table = _sys.make_bonds(pos, radius, width, pi_, pj_, alpha, beta, b["modulus"], b["poisson"])
     del pi_, pj_
+    if table.n == 0 and n > 1 and not cfg["contacts"]["enabled"]:
+        why = ("bonds.pairs is empty" if b["pairs"] is not None else
+               f"no surface gap is below bonds.cutoff_gap = {b['cutoff_gap']!r} m")
+        warn(f"bonds: the assembly of {n} discs has no bonds ({why}) and contacts.enabled is "
+             "false: the discs do not interact")
     part = None                 # built when a parallel run first needs it (parallel_arrays)
 
     # driven sets

@@ -394,3 +394,29 @@ def test_empty_probe_band_is_warned_and_recorded(workdir, capsys):
     assert json.loads(ds.attrs["warnings"]) == [line.split("warning: ", 1)[1]
                                                 for line in err.splitlines() if "warning:" in line]
     assert ds["vy"].isnull().all(dim="time").values.tolist() == [False, True]
+
+
+@pytest.mark.parametrize("bonds, why", [
+    ({"pairs": []}, "bonds.pairs is empty"),
+    ({"cutoff_gap": 1e-6}, "no surface gap is below bonds.cutoff_gap = 1e-06 m"),
+])
+def test_an_assembly_that_cannot_interact_is_warned_and_recorded(workdir, capsys, bonds, why):
+    # no bonds and no contacts, with a given step (without one it is refused: nothing is
+    # stiff): accepted (a free-flight check is a valid run), but said
+    import json
+    from common.io import read_netcdf
+    from dem.cli import main
+    cfg = _patch(HEX, {"bonds": {**HEX["bonds"], **bonds}, "contacts.enabled": False,
+                       "time.dt": 1e-7})
+    (workdir / "cfg.yaml").write_text(yaml.safe_dump(cfg))
+    out = workdir / "free.nc"
+    assert main(["run", str(workdir / "cfg.yaml"), "-o", str(out)]) == 0
+    err = capsys.readouterr().err
+    assert "warning: bonds: the assembly of 48 discs has no bonds" in err and f"({why})" in err
+    assert "discs do not interact" in err
+    assert any("has no bonds" in w for w in json.loads(read_netcdf(out).attrs["warnings"]))
+    # with contacts on (the default), an unbonded packing is a granular run: no warning
+    cfg["contacts"] = {"enabled": True}
+    (workdir / "cfg.yaml").write_text(yaml.safe_dump(cfg))
+    assert main(["run", str(workdir / "cfg.yaml"), "-o", str(workdir / "granular.nc")]) == 0
+    assert "has no bonds" not in capsys.readouterr().err

@@ -90,9 +90,13 @@ def _budget(cfg: dict, mat: dict):
     except (ValueError, OSError, AttributeError):     # pragma: no cover
         return
     if need > 0.5 * mem:
-        field, val = ("output.interval", iv) if hist >= snaps else \
-            ("snapshots.times", f"{len(cfg['snapshots']['times'])} times")
-        raise ConfigError(field, val, f"small enough for the records to fit in memory: {n_out:.4g} "
+        if hist >= snaps:
+            field, val = "output.interval", iv
+            what = "long enough" if iv is not None else "a time in s (null samples every step), long enough"
+        else:
+            field, val = "snapshots.times", f"{len(cfg['snapshots']['times'])} times"
+            what = "few enough"
+        raise ConfigError(field, val, f"{what} for the records to fit in memory: {n_out:.4g} "
                           f"samples and {len(cfg['snapshots']['times'])} snapshots of {n_nodes} nodes "
                           f"need {need / 1e9:.3g} GB, more than half of the {mem / 1e9:.3g} GB of "
                           "this machine")

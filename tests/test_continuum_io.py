@@ -87,6 +87,27 @@ def test_bad_config_fields_are_named(patch, field, value):
     assert ": must be " in msg
 
 
+@pytest.mark.parametrize("patch, pages, field, value, allowed", [
+    ({"time": {"t_end": 1e-3}}, 100, "output.interval", "None",
+     "a time in s (null samples every step), long enough"),
+    ({"time": {"t_end": 1e-3}, "output": {"interval": 1e-7}}, 100, "output.interval", "1e-07",
+     "long enough"),
+    ({"snapshots": {"times": [0.0, 5e-6, 1e-5]}, "output": {"interval": 1e-5}}, 2, "snapshots.times",
+     "'3 times'", "few enough"),
+])
+def test_records_too_large_for_memory_name_the_field_to_change(monkeypatch, patch, pages, field,
+                                                                value, allowed):
+    import os
+    size = {"SC_PAGE_SIZE": 4096, "SC_PHYS_PAGES": pages}      # a machine of 400 kB or 8 kB
+    monkeypatch.setattr(os, "sysconf", lambda name: size[name])
+    with pytest.raises(ConfigError) as exc:
+        setup(_with(**patch))
+    msg = str(exc.value)
+    assert exc.value.field == field, msg
+    assert msg.startswith(f"{field} = {value}: must be {allowed} for the records to fit in memory"), msg
+    assert f"more than half of the {4096 * pages / 1e9:.3g} GB of this machine" in msg
+
+
 def test_dt_error_names_value_and_critical_value():
     with pytest.raises(ValueError) as exc:
         setup(_with(time={"t_end": 1e-5, "dt": 1e-3}))

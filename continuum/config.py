@@ -97,7 +97,7 @@ def _budget(cfg: dict, mat: dict):
             field, val = "snapshots.times", f"{len(cfg['snapshots']['times'])} times"
             what = "few enough"
         raise ConfigError(field, val, f"{what} for the records to fit in memory: {n_out:.4g} "
-                          f"samples and {len(cfg['snapshots']['times'])} snapshots of {n_nodes} nodes "
+                          f"samples and {len(cfg['snapshots']['times'])} snapshots of {n_nodes:.4g} nodes "
                           f"need {need / 1e9:.3g} GB, more than half of the {mem / 1e9:.3g} GB of "
                           "this machine")
 

@@ -36,7 +36,7 @@ def validate_h(h, W: float, L: float) -> float:
     n_nodes = (divisions(W, h) + 1) * (divisions(L, h) + 1)
     if n_nodes > MAX_NODES:
         raise ConfigError("mesh.h", h, f"coarse enough to give at most {MAX_NODES} nodes "
-                          f"(this h gives {n_nodes})")
+                          f"(this h gives {n_nodes:.4g}, for W = {W:.4g} m and L = {L:.4g} m)")
     return float(h)
 
 

@@ -108,6 +108,14 @@ def test_records_too_large_for_memory_name_the_field_to_change(monkeypatch, patc
     assert f"more than half of the {4096 * pages / 1e9:.3g} GB of this machine" in msg
 
 
+def test_a_mesh_too_fine_for_its_column_is_named_with_short_figures():
+    with pytest.raises(ConfigError) as exc:
+        setup(_with(geometry={"W": 1e300, "L": 8e-3}))
+    msg = str(exc.value)
+    assert msg.startswith("mesh.h = 0.001: must be coarse enough to give at most 4000000 nodes")
+    assert "(this h gives 9e+303, for W = 1e+300 m and L = 0.008 m)" in msg and len(msg) < 200
+
+
 def test_dt_error_names_value_and_critical_value():
     with pytest.raises(ValueError) as exc:
         setup(_with(time={"t_end": 1e-5, "dt": 1e-3}))

@@ -82,7 +82,13 @@ def _check(full: dict):
     for k, (lo, hi) in enumerate(bands or ()):
         if lo > hi:
             raise ConfigError(f"output.regions.bands[{k}]", [lo, hi], "[y_lo, y_hi] with y_lo <= y_hi in m")
+    seen = {}
     for k, d in enumerate(full["drive"]):
+        name = d.get("name", f"set{k}")       # the build's default name
+        if name in seen:
+            raise ConfigError(f"drive[{k}].name", name, f"a name no other set has (drive[{seen[name]}] "
+                              "is already called so; the output lists the sets by name)")
+        seen[name] = k
         h = d["history"]
         for key in ("t", "values"):
             if h["shape"] != "table" and key in h:

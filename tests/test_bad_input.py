@@ -126,6 +126,12 @@ DEM_CASES = [
      ["drive[set1].select = {'lowest': 3}", "discs 0, 1, 2", "already in drive[set0]"]),
     ("rayleigh_frequency_tiny", {"damping": {"type": "rayleigh", "frequency": 1e-30}},
      ["damping.frequency = 1e-30", "critical step"]),
+    ("drive_names_repeated", {"drive": [{"name": "base", "select": {"lowest": 3}},
+                                        {"name": "base", "select": {"ids": [40]}}]},
+     ["drive[1].name = 'base'", "drive[0] is already called so"]),
+    ("drive_name_repeats_a_default", {"drive": [{"select": {"lowest": 3}},
+                                                {"name": "set0", "select": {"ids": [40]}}]},
+     ["drive[1].name = 'set0'", "drive[0]"]),
 ]
 
 

@@ -187,11 +187,19 @@ def build(cfg: dict | None = None, assembly=None):
     beta = alpha * (1.0 - b["intact_fraction"])
     table = _sys.make_bonds(pos, radius, width, pi_, pj_, alpha, beta, b["modulus"], b["poisson"])
     del pi_, pj_
-    if table.n == 0 and n > 1 and not cfg["contacts"]["enabled"]:
-        why = ("bonds.pairs is empty" if b["pairs"] is not None else
-               f"no surface gap is below bonds.cutoff_gap = {b['cutoff_gap']!r} m")
-        warn(f"bonds: the assembly of {n} discs has no bonds ({why}) and contacts.enabled is "
-             "false: the discs do not interact")
+    if table.n == 0 and n > 1 and (b["pairs"] is None or not cfg["contacts"]["enabled"]):
+        if b["pairs"] is not None:
+            why = "bonds.pairs is empty"
+        else:
+            from .assembly import min_gap
+            why = (f"no surface gap is below bonds.cutoff_gap = {b['cutoff_gap']!r} m; the "
+                   f"smallest is {min_gap(asm):.4g} m")
+        if cfg["contacts"]["enabled"]:
+            warn(f"bonds: the assembly of {n} discs has no bonds ({why}): its discs interact "
+                 "only where they touch")
+        else:
+            warn(f"bonds: the assembly of {n} discs has no bonds ({why}) and contacts.enabled "
+                 "is false: the discs do not interact")
     part = None                 # built when a parallel run first needs it (parallel_arrays)
 
     # driven sets

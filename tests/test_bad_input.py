@@ -404,7 +404,7 @@ def test_empty_probe_band_is_warned_and_recorded(workdir, capsys):
 
 @pytest.mark.parametrize("bonds, why", [
     ({"pairs": []}, "bonds.pairs is empty"),
-    ({"cutoff_gap": 1e-6}, "no surface gap is below bonds.cutoff_gap = 1e-06 m"),
+    ({"cutoff_gap": 1e-6}, "no surface gap is below bonds.cutoff_gap = 1e-06 m; the smallest is 0.0001 m"),
 ])
 def test_an_assembly_that_cannot_interact_is_warned_and_recorded(workdir, capsys, bonds, why):
     # no bonds and no contacts, with a given step (without one it is refused: nothing is
@@ -421,8 +421,13 @@ def test_an_assembly_that_cannot_interact_is_warned_and_recorded(workdir, capsys
     assert "warning: bonds: the assembly of 48 discs has no bonds" in err and f"({why})" in err
     assert "discs do not interact" in err
     assert any("has no bonds" in w for w in json.loads(read_netcdf(out).attrs["warnings"]))
-    # with contacts on (the default), an unbonded packing is a granular run: no warning
+    # with contacts on (the default): an explicitly unbonded packing is a granular run (no
+    # warning); a cutoff that bonds nothing is said, with the smallest gap
     cfg["contacts"] = {"enabled": True}
     (workdir / "cfg.yaml").write_text(yaml.safe_dump(cfg))
     assert main(["run", str(workdir / "cfg.yaml"), "-o", str(workdir / "granular.nc")]) == 0
-    assert "has no bonds" not in capsys.readouterr().err
+    err = capsys.readouterr().err
+    if "pairs" in bonds:
+        assert "has no bonds" not in err
+    else:
+        assert f"has no bonds ({why}): its discs interact only where they touch" in err

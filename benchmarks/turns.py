@@ -18,7 +18,6 @@ depend only on the config, not on the machine.
 from __future__ import annotations
 
 import argparse
-import json
 import os
 import sys
 from pathlib import Path

@@ -1,9 +1,11 @@
-"""What the thread benchmarks (benchmarks.ab, benchmarks.patterns) share: their thread and
-output checks, their summary of per-round ratios, and their JSON output."""
+"""What the thread benchmarks (benchmarks.ab, benchmarks.patterns, benchmarks.dem --scaling /
+--bond-loop) share: their thread and output checks, one timing on a thread count, their
+summary of per-round ratios, and their JSON output."""
 from __future__ import annotations
 
 import json
 import os
+import time
 
 from common.io import OutputError, OutputExistsError, check_target, write_bytes_atomic
 
@@ -24,6 +26,15 @@ def check_threads_and_output(parser, threads: int, json_path) -> None:
     import numba
     if numba.config.NUMBA_NUM_THREADS < threads:
         parser.error(f"--threads {threads}: NUMBA_NUM_THREADS is {numba.config.NUMBA_NUM_THREADS}")
+
+
+def timed(threads: int, fn) -> float:
+    """Wall seconds of fn() on ``threads`` numba threads."""
+    import numba
+    numba.set_num_threads(threads)
+    t0 = time.perf_counter()
+    fn()
+    return time.perf_counter() - t0
 
 
 def spread(x) -> dict:

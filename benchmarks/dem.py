@@ -32,6 +32,8 @@ import sys
 import time
 from pathlib import Path
 
+from benchmarks._cli import timed
+
 ROOT = Path(__file__).resolve().parents[1]
 # bytes moved per bond-step and per particle-step (reads + writes of the arrays each kernel
 # streams: bond table row 80 B (10 columns), pairs and state 17, peak ratio 8 (the loads go
@@ -268,6 +270,27 @@ def _ceiling_kernel():
     return ceiling
 
 
+def _paired_rounds(run, rounds, threads, share):
+    """``rounds`` rounds of: run(False) on 1 thread, the ceiling on 1, run(True) on ``threads``,
+    the ceiling on ``threads``. The ceiling is sized to ``share`` of a 1-thread run, so each of
+    its timings sits next to the engine's. Returns the four (rounds,) arrays of seconds and
+    the ceiling's iterations."""
+    import numpy as np
+    ceiling = _ceiling_kernel()
+    work = np.zeros(threads)
+    ceiling(10, work)
+    probe = 200_000
+    t_probe = min(timed(1, lambda: ceiling(probe, work)) for _ in range(3))
+    per = max(probe // 4, int(probe * share * timed(1, lambda: run(False)) / t_probe))
+    t = np.zeros((4, rounds))
+    for r in range(rounds):
+        t[0, r] = timed(1, lambda: run(False))
+        t[1, r] = timed(1, lambda: ceiling(per, work))
+        t[2, r] = timed(threads, lambda: run(True))
+        t[3, r] = timed(threads, lambda: ceiling(per, work))
+    return t[0], t[2], t[1], t[3], per
+
+
 def scaling_case(n, steps, rounds, threads):
     """1 thread against ``threads`` on one n-disc hex model (contacts on), interleaved in one
     process, round by round, each engine timing paired with a pure-compute ceiling.
@@ -293,30 +316,12 @@ def scaling_case(n, steps, rounds, threads):
     rec = M.recorder([], [], np.zeros((0, nd), bool), nd, integrate.N_ENERGY)
     numba.set_num_threads(threads)
     simulate.parallel_arrays(mdl, state)
-    ceiling = _ceiling_kernel()
-    work = np.zeros(threads)
-    ceiling(10, work)
-
-    def timed(k, fn):
-        numba.set_num_threads(k)
-        t0 = time.perf_counter()
-        fn()
-        return time.perf_counter() - t0
-
     for par in (False, True):                   # load the kernels of both variants
         numba.set_num_threads(threads if par else 1)
         simulate._steps(mdl, state, 2, rec, par)
-    probe = 200_000                             # size the ceiling: a quarter of an engine round
-    t_probe = min(timed(1, lambda: ceiling(probe, work)) for _ in range(3))
-    t_round = timed(1, lambda: simulate._steps(mdl, state, steps, rec, False))
-    per = max(probe, int(probe * 0.25 * t_round / t_probe))
-    one, many, c_one, c_many = [], [], [], []
-    for _ in range(rounds):
-        one.append(timed(1, lambda: simulate._steps(mdl, state, steps, rec, False)) / steps)
-        c_one.append(timed(1, lambda: ceiling(per, work)))
-        many.append(timed(threads, lambda: simulate._steps(mdl, state, steps, rec, True)) / steps)
-        c_many.append(timed(threads, lambda: ceiling(per, work)))
-    one, many, c_one, c_many = map(np.array, (one, many, c_one, c_many))
+    one, many, c_one, c_many, per = _paired_rounds(
+        lambda par: simulate._steps(mdl, state, steps, rec, par), rounds, threads, 0.25)
+    one, many = one / steps, many / steps
     speedup, ceil = one / many, c_one / c_many
     eff = speedup / ceil
     return {"n_discs": int(nd), "n_bonds": int(mdl.bonds.n), "threads": threads, "steps": steps,
@@ -390,32 +395,14 @@ def bond_loop_case(n, rounds, threads):
     simulate.parallel_arrays(mdl, state)
     nb = int(mdl.bonds.n)
     reps = max(1, 300_000 // max(nb, 1))
-    ceiling = _ceiling_kernel()
-    work = np.zeros(threads)
-
-    def timed(k, fn):
-        numba.set_num_threads(k)
-        t0 = time.perf_counter()
-        fn()
-        return time.perf_counter() - t0
-
     def loops(par):
         for _ in range(reps):
             _bond_loop(mdl, state, par)
 
     for par in (False, True):                   # load the kernels of both variants
         timed(threads if par else 1, lambda: loops(par))
-    ceiling(10, work)
-    probe = 200_000                             # the ceiling sized to half a 1-thread timing
-    t_probe = min(timed(1, lambda: ceiling(probe, work)) for _ in range(3))
-    per = max(probe // 4, int(probe * 0.5 * timed(1, lambda: loops(False)) / t_probe))
-    one, many, c_one, c_many = [], [], [], []
-    for _ in range(rounds):
-        one.append(timed(1, lambda: loops(False)) / (reps * nb))
-        c_one.append(timed(1, lambda: ceiling(per, work)))
-        many.append(timed(threads, lambda: loops(True)) / (reps * nb))
-        c_many.append(timed(threads, lambda: ceiling(per, work)))
-    one, many, c_one, c_many = map(np.array, (one, many, c_one, c_many))
+    one, many, c_one, c_many, _ = _paired_rounds(loops, rounds, threads, 0.5)
+    one, many = one / (reps * nb), many / (reps * nb)
     speedup, ceil = one / many, c_one / c_many
     return {"n_discs": int(mdl.radius.size), "n_bonds": nb, "threads": threads,
             "rounds": rounds, "loops_per_timing": reps,

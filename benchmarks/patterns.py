@@ -25,7 +25,7 @@ import sys
 import time
 from pathlib import Path
 
-from benchmarks._cli import check_threads_and_output, spread, write_json
+from benchmarks._cli import check_threads_and_output, spread, timed, write_json
 
 MB = 1 << 20
 
@@ -130,12 +130,6 @@ def measure(threads: int, rounds: int) -> dict:
         for name, fn in (("read", read), ("write", write), ("read-modify-write", update)):
             cases[f"{name} {label} ({nbytes / MB:g} MB)"] = (fn, a, reps)
     out = np.zeros(threads)
-
-    def timed(k, fn):
-        numba.set_num_threads(k)
-        t0 = time.perf_counter()
-        fn()
-        return time.perf_counter() - t0
 
     def runner(fn, a, reps, parts):
         return lambda: fn(a, reps, parts, out)

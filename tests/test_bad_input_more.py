@@ -13,13 +13,9 @@ from pathlib import Path
 import pytest
 import yaml
 
+from tests.test_bad_input import CSV_OK as CSV, FEM, HEX     # the corpus's small cases
+
 ROOT = Path(__file__).resolve().parent.parent
-HEX = {"assembly": {"source": "hex", "hex": {"nx": 6, "ny": 8, "radius": 1.0e-3, "gap": 1.0e-4}},
-       "bonds": {"cutoff_gap": 2.0e-4}, "drive": [{"select": {"lowest": 6}}],
-       "time": {"t_end": 2.0e-6}, "output": {"interval": 1.0e-6, "progress": False}}
-FEM = {"material": {"rho": 2400.0, "E": 20.0e9, "nu": 0.18}, "geometry": {"W": 4e-3, "L": 8e-3},
-       "mesh": {"h": 1e-3}, "time": {"t_end": 2e-6}}
-CSV = "x,y,radius\n1e-3,1e-3,1e-3\n3.5e-3,1e-3,1e-3\n6e-3,1e-3,1e-3\n1e-3,3.5e-3,1e-3\n"
 
 
 def _refused(capsys, status, words):

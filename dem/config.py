@@ -53,6 +53,11 @@ def _normalise(cfg: dict) -> dict:
     return cfg
 
 
+def set_name(drive: dict, k: int) -> str:
+    """Name of drive set k: its ``name``, or set<k> (the schema's stated default)."""
+    return drive.get("name", f"set{k}")
+
+
 def _check(full: dict):
     pairs = full["bonds"]["pairs"]
     if pairs is not None:
@@ -84,7 +89,7 @@ def _check(full: dict):
             raise ConfigError(f"output.regions.bands[{k}]", [lo, hi], "[y_lo, y_hi] with y_lo <= y_hi in m")
     seen = {}
     for k, d in enumerate(full["drive"]):
-        name = d.get("name", f"set{k}")       # the build's default name
+        name = set_name(d, k)
         if name in seen:
             raise ConfigError(f"drive[{k}].name", name, f"a name no other set has (drive[{seen[name]}] "
                               "is already called so; the output lists the sets by name)")

@@ -29,7 +29,7 @@ from . import model as _m
 from . import regions
 from . import system as _sys
 from . import output as _out
-from .config import budget, check_threads, resolve
+from .config import budget, check_threads, resolve, set_name
 from .drive import select
 
 COMPONENTS = ("vx", "vy", "omega")
@@ -206,7 +206,7 @@ def build(cfg: dict | None = None, assembly=None):
     driven = -np.ones(n, dtype=np.int32)          # int32: 4 B a disc less at 10^6
     names, hists, masks = [], [], []
     for k, d in enumerate(cfg["drive"]):
-        name = d.get("name", f"set{k}")
+        name = set_name(d, k)
         ids = select(d["select"], pos, name)
         if np.any(driven[ids] >= 0):
             both = ids[driven[ids] >= 0]

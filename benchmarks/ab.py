@@ -136,10 +136,28 @@ def _engine(package: str, asm, cfg):
     return simulate, mdl, state, rec
 
 
+# --state thermal: every disc's velocity and spin drawn once (seed THERMAL_SEED) with these
+# spreads, so every bond is loaded from the first step and stays loaded; the default
+# state ("pulse") is the suite's, where a bond is exactly at rest until the explicit
+# scheme's one-row-per-step precursor reaches it (about 300 steps at 10^5 discs)
+THERMAL_SEED, THERMAL_V, THERMAL_W = 7, 0.05, 50.0      # -, m/s, rad/s
+
+
+def thermalise(state, seed: int = THERMAL_SEED):
+    """Add the --state thermal velocities to ``state`` in place (the same numbers for every
+    engine built on one assembly)."""
+    import numpy as np
+    rng = np.random.default_rng(seed)
+    P = state.particles
+    P.vel[:] += rng.normal(0.0, THERMAL_V, P.vel.shape)
+    P.omega[:] += rng.normal(0.0, THERMAL_W, P.omega.shape)
+
+
 def compare(pkg_a: str, pkg_b: str, n: int, threads: int, rounds: int, steps: int,
-            first: str = "a", pulse: float = 1.0) -> dict:
+            first: str = "a", pulse: float = 1.0, state: str = "pulse") -> dict:
     """Interleaved rounds of the engines of packages ``pkg_a`` and ``pkg_b`` (module docstring),
-    the kernels of engine ``first`` ("a" or "b") loaded first."""
+    the kernels of engine ``first`` ("a" or "b") loaded first, from ``state`` ("pulse" or
+    "thermal", see THERMAL_SEED)."""
     import numba
     import numpy as np
     sys.path.insert(0, str(ROOT))
@@ -150,6 +168,9 @@ def compare(pkg_a: str, pkg_b: str, n: int, threads: int, rounds: int, steps: in
     pkgs = {"a": pkg_a, "b": pkg_b}
     built = {label: _engine(pkgs[label], asm, cfg) for label in (first, second)}
     engines = {"a": built["a"], "b": built["b"]}
+    if state == "thermal":
+        for label in engines:
+            thermalise(engines[label][2])
     ceiling = _ceiling_kernel()
     work = np.zeros(threads)
 
@@ -188,7 +209,8 @@ def compare(pkg_a: str, pkg_b: str, n: int, threads: int, rounds: int, steps: in
 
     nd = int(asm.pos.shape[0])
     out = {"a": pkg_a, "b": pkg_b, "loaded_first": first, "n_discs": nd, "threads": threads,
-           "rounds": rounds, "steps": steps, "pulse_m_s": pulse, "ceiling_speedup": spread(ceil),
+           "rounds": rounds, "steps": steps, "pulse_m_s": pulse, "state": state,
+           "ceiling_speedup": spread(ceil),
            "load_average": os.getloadavg()}
     for k in (1, threads):
         out[f"a_over_b_speed_{k}"] = spread(t[("b", k)] / t[("a", k)])
@@ -202,7 +224,8 @@ def compare(pkg_a: str, pkg_b: str, n: int, threads: int, rounds: int, steps: in
     assert sa.step == sb.step, (sa.step, sb.step)
     out["same_trajectory"] = bool(all(np.array_equal(getattr(sa.particles, f),
                                                      getattr(sb.particles, f))
-                                      for f in ("pos", "vel", "theta", "omega")))
+                                      for f in ("pos", "vel", "theta", "omega"))
+                                  and np.array_equal(sa.bonds.peak, sb.bonds.peak))
     return out
 
 
@@ -213,7 +236,8 @@ def report(runs: list, name_a: str, name_b: str) -> str:
     r0 = runs[0]
     k = r0["threads"]
     lines = [f"{name_a} (a) against {name_b} (b): {r0['n_discs']} hex discs, contacts on, "
-             f"{r0.get('pulse_m_s', 1.0):g} m/s pulse, "
+             f"{r0.get('pulse_m_s', 1.0):g} m/s pulse"
+             f"{', thermal velocities' if r0.get('state') == 'thermal' else ''}, "
              f"{r0['rounds']} rounds of {r0['steps']} steps per process; median [quartiles]"]
     for res in runs:
         lines.append(f" process with {res['loaded_first']}'s kernels loaded first:")
@@ -258,6 +282,10 @@ def main(argv=None) -> int:
     p.add_argument("--pulse", type=float, default=1.0,
                    help="drive velocity, m/s (default %(default)s, the suite's; Trent's 10 m/s "
                         "strains the lattice by ~1e-2, where bonds turn by up to a few degrees)")
+    p.add_argument("--state", choices=("pulse", "thermal"), default="pulse",
+                   help="pulse (default): the suite's run from rest, where bonds ahead of the "
+                        "numerical precursor are exactly at rest; thermal: random velocities "
+                        "on every disc, every bond loaded (a wave run's bonds behind its front)")
     p.add_argument("--json", type=Path, help="also write the figures here (must not exist)")
     p.add_argument("--child", help=argparse.SUPPRESS)
     args = p.parse_args(argv)
@@ -289,7 +317,8 @@ def main(argv=None) -> int:
     runs = []
     for first in ("a", "b"):           # one process per load order (see compare)
         job = dict(paths=sys.path[:2], pkg_a=pkg_a, pkg_b=pkg_b, n=n, threads=args.threads,
-                   rounds=args.rounds, steps=args.steps, first=first, pulse=args.pulse)
+                   rounds=args.rounds, steps=args.steps, first=first, pulse=args.pulse,
+                   state=args.state)
         out = subprocess.run([sys.executable, "-m", "benchmarks.ab", "--child", json.dumps(job)],
                              cwd=ROOT, capture_output=True, text=True)
         if out.returncode != 0:

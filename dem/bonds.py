@@ -124,7 +124,9 @@ def tip_geometry(r1, r2, gap, beta):
     rm = min(r1, r2)
     y = beta * rm
     x1 = math.sqrt(r1 * r1 - y * y)
-    x2 = math.sqrt(r2 * r2 - y * y)
+    # equal radii (every disc of the paper's samples): the same number without a second sqrt,
+    # which the Griffith tracking pays per bond and step
+    x2 = x1 if r2 == r1 else math.sqrt(r2 * r2 - y * y)
     return y, r1 + r2 + gap - x1 - x2, x1, x2
 
 

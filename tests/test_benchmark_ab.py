@@ -96,3 +96,28 @@ def test_the_pattern_benchmark_names_bad_arguments(argv, message, capsys):
     with pytest.raises(SystemExit) as e:
         patterns.main(argv)
     assert e.value.code == 2 and message in capsys.readouterr().err
+
+
+def test_the_thermal_state_loads_every_bond_and_is_the_same_for_both_engines():
+    """--state thermal: after one step no bond with a free disc is at its bonded state (the
+    pulse state leaves most of them there), and two engines built alike get the same velocities."""
+    import numpy as np
+    from benchmarks.dem import _assembly, _cfg
+    from dem import geometry, simulate
+    asm = _assembly("hex", 900)
+    built = [simulate.build(_cfg(asm, 1), asm) for _ in range(3)]
+    for _, state in built[:2]:
+        ab.thermalise(state)
+    assert np.array_equal(built[0][1].particles.vel, built[1][1].particles.vel)
+    assert np.array_equal(built[0][1].particles.omega, built[1][1].particles.omega)
+
+    def at_rest(model, state):
+        simulate.advance(model, state, 1)
+        P, B = state.particles, state.bonds
+        d = np.array([geometry.pair_branch(P.pos, i, j, model.width) for i, j in zip(B.i, B.j)])
+        stretch = np.hypot(d[:, 0], d[:, 1]) != B.bp[:, 0]
+        turned = (P.theta[B.i] != 0.0) | (P.theta[B.j] != 0.0)
+        free = (P.driven[B.i] < 0) | (P.driven[B.j] < 0)   # two driven discs move as one
+        return float(np.mean(~(stretch | turned)[free]))
+    assert at_rest(*built[0]) == 0.0
+    assert at_rest(*built[2]) > 0.5

@@ -71,3 +71,58 @@ def test_the_peak_test_never_hides_a_rise_and_a_rise_is_criterions_number():
             elif got == 0.0 and ratio > 0.0:
                 skips += 1
     assert rises > 4000 and skips > 4000          # both branches were taken
+
+
+def test_the_bond_loop_tracks_each_bonds_ratio_and_skips_only_bonds_at_rest():
+    """Peaks written by the bond loop (fracture off) are max(old peak, criterion's ratio) of each
+    bond's own displacements. Bonds at their bonded state (all four displacements 0) are
+    skipped; a bond displaced in one coordinate only (a stretch, a roll, a turn of one disc)
+    must not be."""
+    from dem import simulate
+    from benchmarks import dem as bench
+    asm = bench._assembly("hex", 400)
+    cfg = bench._cfg(asm, 1)
+    cfg["bonds"]["intact_fraction"] = 0.6                   # every bond cracked: beta > 0
+    model, state = simulate.build(cfg, asm)
+    P, B, W, mat = state.particles, state.bonds, state.work, model.material
+    assert mat.track and B.peak.size == B.i.size and np.all(B.bp[:, K.BETA] > 0)
+    rng = np.random.default_rng(5)
+    n = P.pos.shape[0]
+    # discs 0..n/4 translated, the next quarter turned, one disc of the next pair moved in
+    # x only; the rest (and so many bonds) exactly at rest
+    P.pos[: n // 4] += rng.normal(0.0, 1e-8, (n // 4, 2))
+    P.theta[n // 4: n // 2] += rng.normal(0.0, 1e-4, n // 2 - n // 4)
+    P.pos[n // 2, 0] += 3e-9
+    old = np.where(rng.random(B.i.size) < 0.5, 0.0, rng.uniform(0.0, 5.0, B.i.size))
+    B.peak[:] = old
+    nb = B.i.size
+    f_b, m_b, q = np.zeros((nb, 2)), np.zeros((nb, 2)), np.zeros((nb, 4))
+    K.bond_loads(P.pos, P.theta, P.vel, P.omega, P.radius, B.i, B.j, B.bp, B.active, model.width,
+                 0.0, f_b, m_b, W.f_db[:0], W.m_db[:0], q, True, True, mat.E, mat.nu, mat.T,
+                 B.peak, False, W.e_bond, W.e_block, False, W.force, W.moment, W.fdamp, W.mdamp,
+                 B.part_ptr[:0], B.part_bond[:0], B.part_role[:0])
+    r = P.radius
+    want = np.array([max(old[b], K.criterion(B.bp, b, r[B.i[b]], r[B.j[b]], *q[b], mat.E, mat.nu,
+                                             mat.T)[0]) for b in range(nb)])
+    assert np.array_equal(B.peak, want)
+    at_rest = np.all(q == 0.0, axis=1)
+    moved = ~at_rest
+    assert 0 < at_rest.sum() < nb and np.all(B.peak[at_rest] == old[at_rest])
+    # the ratio rose above the old peak on loaded bonds (the test is not vacuous), including
+    # bonds displaced in a single coordinate
+    assert np.sum(B.peak[moved] > old[moved]) > nb // 10
+    single = moved & (np.sum(q != 0.0, axis=1) < 4)
+    assert single.any() and np.any(B.peak[single] > old[single])
+
+
+def test_tip_geometry_of_equal_and_unequal_radii_is_the_formula():
+    """x_k = sqrt(R_k^2 - y^2) at y = beta R_min, h = R1 + R2 + gap - x1 - x2 (equal radii share
+    one square root: the same number)."""
+    rng = np.random.default_rng(6)
+    for _ in range(2000):
+        r1 = rng.uniform(0.5e-3, 1.5e-3)
+        r2 = r1 if rng.random() < 0.5 else rng.uniform(0.5e-3, 1.5e-3)
+        gap, beta = rng.uniform(1e-5, 3e-4), rng.uniform(0.0, 0.95)
+        y = beta * min(r1, r2)
+        x1, x2 = math.sqrt(r1 * r1 - y * y), math.sqrt(r2 * r2 - y * y)
+        assert bonds.tip_geometry(r1, r2, gap, beta) == (y, r1 + r2 + gap - x1 - x2, x1, x2)

@@ -15,17 +15,37 @@ def check_threads_and_output(parser, threads: int, json_path) -> None:
     (a new file in an existing folder: nothing is overwritten); sets NUMBA_NUM_THREADS."""
     if threads < 2:
         parser.error(f"--threads {threads}: at least 2 (1 thread is always timed)")
-    if json_path is not None:
-        try:
-            check_target(json_path)
-        except OutputExistsError:
-            parser.error(f"--json {json_path}: exists; give a new file (nothing is overwritten)")
-        except OutputError as e:
-            parser.error(f"--json: {e}")
+    check_json(parser, json_path)
     os.environ.setdefault("NUMBA_NUM_THREADS", str(threads))
     import numba
     if numba.config.NUMBA_NUM_THREADS < threads:
         parser.error(f"--threads {threads}: NUMBA_NUM_THREADS is {numba.config.NUMBA_NUM_THREADS}")
+
+
+def check_json(parser, json_path) -> None:
+    """A named CLI error unless ``--json`` is None or a new file in an existing folder."""
+    if json_path is None:
+        return
+    try:
+        check_target(json_path)
+    except OutputExistsError:
+        parser.error(f"--json {json_path}: exists; give a new file (nothing is overwritten)")
+    except OutputError as e:
+        parser.error(f"--json: {e}")
+
+
+def new_json_path(folder, stem: str):
+    """folder/stem-<UTC time>.json, a name no earlier run took (-2, -3, ... if the second is)."""
+    import datetime as _dt
+    from pathlib import Path
+    folder = Path(folder)
+    folder.mkdir(parents=True, exist_ok=True)
+    base = f"{stem}-{_dt.datetime.now(_dt.timezone.utc).strftime('%Y%m%dT%H%M%SZ')}"
+    path, k = folder / f"{base}.json", 1
+    while path.exists():
+        k += 1
+        path = folder / f"{base}-{k}.json"
+    return path
 
 
 def timed(threads: int, fn) -> float:

@@ -32,7 +32,7 @@ import sys
 import time
 from pathlib import Path
 
-from benchmarks._cli import timed
+from benchmarks._cli import check_json, new_json_path, timed, write_json
 
 ROOT = Path(__file__).resolve().parents[1]
 # bytes moved per bond-step and per particle-step (reads + writes of the arrays each kernel
@@ -425,7 +425,9 @@ def main(argv=None):
     p.add_argument("--steps", type=int, default=400, help="timed steps per case (default %(default)s)")
     p.add_argument("--threads", type=int, default=1, help="numba threads (default %(default)s)")
     p.add_argument("--contacts", choices=("on", "off", "both"), default="both")
-    p.add_argument("--json", type=Path, default=ROOT / "results" / "bench_dem.json")
+    p.add_argument("--json", type=Path,
+                   help="write the figures here (a new file; default: a new "
+                        "results/bench/dem-<UTC time>.json, so no earlier run is overwritten)")
     p.add_argument("--no-markdown", action="store_true", help="do not update BENCHMARKS.md")
     p.add_argument("--no-lammps", action="store_true", help="skip the LAMMPS BPM comparison")
     p.add_argument("--no-compile", action="store_true",
@@ -465,6 +467,7 @@ def main(argv=None):
         _, n, rounds, threads = args.case.split(":")
         print(json.dumps(bond_loop_case(int(float(n)), int(rounds), int(threads))))
         return 0
+    check_json(p, args.json)
     for flag, value in (("--scaling", args.scaling), ("--bond-loop", args.bond_loop)):
         if value and args.threads < 2:
             p.error(f"{flag} needs --threads >= 2 (got --threads {args.threads})")
@@ -477,6 +480,8 @@ def main(argv=None):
             loop_sizes = []
         if not loop_sizes or min(loop_sizes) < 2:
             p.error(f"--bond-loop {args.bond_loop!r}: comma-separated disc counts, each at least 2")
+    if not args.case and args.json is None:
+        args.json = new_json_path(ROOT / "results" / "bench", "dem")
     if args.full_run or args.stream_memory or args.scaling or args.bond_loop:
         return _special(args, env)
     if args.case == "paper":
@@ -535,8 +540,7 @@ def main(argv=None):
               "compile_s": compile_s, "lammps": lammps, "paper_case": paper, "cases": rows}
     for r in rows:
         r["fraction_of_bandwidth"] = r["achieved_gb_s"] / bw
-    args.json.parent.mkdir(parents=True, exist_ok=True)
-    args.json.write_text(json.dumps(report, indent=1))
+    write_json(report, args.json)
     print(f"stream triad {bw:.1f} GB/s; JSON -> {args.json}")
     if not args.no_markdown:
         _markdown(report)
@@ -607,8 +611,7 @@ def _special(args, env):
                       f"{r['load_average'][0]:.2f}", flush=True)
         report["stream_memory"] = rows
     report["uptime_after"] = subprocess.run(["uptime"], capture_output=True, text=True).stdout.strip()
-    args.json.parent.mkdir(parents=True, exist_ok=True)
-    args.json.write_text(json.dumps(report, indent=1))
+    write_json(report, args.json)
     print(f"JSON -> {args.json}")
     return 0
 

@@ -48,3 +48,17 @@ def test_bad_arguments_are_named(argv, message, capsys):
     with pytest.raises(SystemExit) as e:
         bench.main(argv)
     assert e.value.code == 2 and message in capsys.readouterr().err
+
+
+def test_an_existing_json_is_refused_and_the_default_is_a_new_file(tmp_path, capsys):
+    old = tmp_path / "old.json"
+    old.write_text("{}")
+    with pytest.raises(SystemExit) as e:
+        bench.main(["--json", str(old)])
+    assert e.value.code == 2 and "exists; give a new file" in capsys.readouterr().err
+    assert old.read_text() == "{}"
+    from benchmarks._cli import new_json_path
+    first = new_json_path(tmp_path / "bench", "dem")
+    first.write_text("{}")
+    second = new_json_path(tmp_path / "bench", "dem")
+    assert second != first and not second.exists() and second.parent == first.parent

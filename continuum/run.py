@@ -244,24 +244,25 @@ def run(config: dict, out=None, overwrite: bool = False, progress: Callable | No
         fdir = output.fields_dir_for(out)
         if fields and fdir.exists() and not overwrite:    # a directory: check_target is for files
             raise output.OutputExistsError(fdir)
+        # --force over a run: its fields folder goes with it, even if the new run writes none
+        replacing = overwrite and Path(out).exists()
     tr = simulate(s, progress)
     ds = to_dataset(s, tr)
     if out is not None:
-        fdir = output.fields_dir_for(out)
         aside = None          # the fields of the run being replaced (--force), until it is
         try:
+            if fdir.exists() and (fields or replacing):
+                aside = Path(tempfile.mkdtemp(prefix=fdir.name + ".old", dir=fdir.parent))
+                os.replace(fdir, aside / "d")
             if fields:
                 ds.attrs["fields_file"] = f"{fdir.name}/{Path(out).stem}.pvd"
-                if fdir.exists():
-                    aside = Path(tempfile.mkdtemp(prefix=fdir.name + ".old", dir=fdir.parent))
-                    os.replace(fdir, aside / "d")
                 write_fields(s, tr, out)
             _io.write_netcdf(ds, out, overwrite)
         except BaseException:
             if fields:  # the netCDF marks a complete run: do not leave its fields alone
                 shutil.rmtree(fdir, ignore_errors=True)
-                if aside is not None:      # the old netCDF is still in place: so are its fields
-                    os.replace(aside / "d", fdir)
+            if aside is not None:          # the old netCDF is still in place: so are its fields
+                os.replace(aside / "d", fdir)
             raise
         finally:
             if aside is not None:

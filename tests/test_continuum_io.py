@@ -248,6 +248,35 @@ def test_a_failed_forced_rewrite_keeps_the_old_run_whole(tmp_path, monkeypatch):
     assert sorted(p.name for p in tmp_path.iterdir()) == ["FEM.nc", "FEM_fields"]
 
 
+def test_a_forced_rewrite_without_fields_takes_the_old_runs_fields_away(tmp_path, monkeypatch):
+    # the old run's VTU folder must not sit beside a new netCDF that has no fields (it would
+    # look like this run's); if the rewrite fails, both old files stay
+    out = tmp_path / "FEM.nc"
+    run(_with(snapshots={"times": [5e-6]}), out=out)
+    fdir = out.with_name("FEM_fields")
+    before = out.read_bytes(), {p.name: p.read_bytes() for p in fdir.iterdir()}
+
+    def broken_write(self, *a, **k):
+        raise OSError("disk full")
+
+    monkeypatch.setattr(xr.Dataset, "to_netcdf", broken_write)
+    with pytest.raises(OSError, match="disk full"):
+        run(_with(), out=out, overwrite=True)
+    assert out.read_bytes() == before[0]
+    assert {p.name: p.read_bytes() for p in fdir.iterdir()} == before[1]
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["FEM.nc", "FEM_fields"]
+    monkeypatch.undo()
+    ds = run(_with(), out=out, overwrite=True)
+    assert "fields_file" not in ds.attrs
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["FEM.nc"]
+    # a folder of that name with no run behind it is not ours to remove
+    orphan = tmp_path / "NEW_fields"
+    orphan.mkdir()
+    (orphan / "keep.txt").write_text("mine")
+    run(_with(), out=tmp_path / "NEW.nc", overwrite=True)
+    assert (orphan / "keep.txt").read_text() == "mine"
+
+
 # ------------------------------------------------------------------ CLI
 
 def _cli(*args, cwd):

@@ -111,7 +111,9 @@ def merge(base: dict, over: dict) -> dict:
     return out
 
 
-def _read_text(path: Path) -> str:
+def read_text(path: Path) -> str:
+    """A config file's text (UTF-8, a BOM allowed); a ConfigError naming the file if it is
+    missing, a directory, unreadable or not UTF-8 (every YAML the project reads comes here)."""
     if not path.exists():
         raise ConfigError(f"config file {path} does not exist")
     if path.is_dir():
@@ -166,7 +168,7 @@ def load_file(path, schema: dict | None = None, _seen=()) -> dict:
     if key in _seen:
         chain = " -> ".join(str(p) for p in _seen + (key,))
         raise ConfigError(f"config file {path}: include loop ({chain})")
-    data = load_yaml(_read_text(path), str(path))
+    data = load_yaml(read_text(path), str(path))
     if data is None:
         raise ConfigError(f"config file {path} is empty; write the settings to change "
                           "(or {} to accept every default)")
@@ -491,7 +493,7 @@ def with_includes(config: dict, configfiles, schema: dict | None = None) -> dict
     base: dict = {}
     for f in configfiles or ():
         p = Path(f)
-        raw = load_yaml(_read_text(p), str(p))
+        raw = load_yaml(read_text(p), str(p))
         if isinstance(raw, dict) and "include" in raw:
             base = merge(base, load_file(p, schema))
     out = merge(base, {k: v for k, v in config.items() if k != "include"})

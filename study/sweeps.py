@@ -116,10 +116,10 @@ def read(path) -> dict:
     path = Path(path)
     if not path.is_file():
         raise SweepError(f"sweep file {path}: not found")
-    from common.config import _read_text, load_yaml   # YAML 1.2 floats: 1e10 is a number
+    from common.config import read_text, load_yaml   # YAML 1.2 floats: 1e10 is a number
     from common.errors import ConfigError
     try:                                  # syntax, duplicate keys, not UTF-8: named, no traceback
-        raw = load_yaml(_read_text(path), str(path))
+        raw = load_yaml(read_text(path), str(path))
     except ConfigError as exc:
         raise SweepError(f"sweep {exc}") from None
     raw = {} if raw is None else raw

@@ -79,6 +79,7 @@ DEM_CASES = [
     ("select_empty", {"drive": [{"select": {}}]}, ["drive[0].select", "at least 1"]),
     ("select_missing", {"drive": [{"components": ["vy"]}]}, ["drive[0].select", "required"]),
     ("select_ids_out_of_range", {"drive": [{"select": {"ids": [999]}}]}, ["select.ids", "999"]),
+    ("select_ids_repeated", {"drive": [{"select": {"ids": [3, 3]}}]}, ["select.ids", "[3, 3]", "repeated"]),
     ("table_rows_mismatch", {"drive": [{"select": {"lowest": 6}, "history": {
         "shape": "table", "t": [0.0, 1e-6], "values": [[0, -1, 0]]}}]}, ["drive[0].history.values", "per breakpoint"]),
     ("table_t_decreasing", {"drive": [{"select": {"lowest": 6}, "history": {

@@ -139,7 +139,8 @@ def _engine(package: str, asm, cfg):
 # --state thermal: every disc's velocity and spin drawn once (seed THERMAL_SEED) with these
 # spreads, so every bond is loaded from the first step and stays loaded; the default
 # state ("pulse") is the suite's, where a bond is exactly at rest until the explicit
-# scheme's one-row-per-step precursor reaches it (about 300 steps at 10^5 discs)
+# scheme's one-neighbour-per-step precursor reaches it (at 10^5 discs, 85 % of the discs
+# have moved after 300 steps, all after 800)
 THERMAL_SEED, THERMAL_V, THERMAL_W = 7, 0.05, 50.0      # -, m/s, rad/s
 
 

@@ -224,52 +224,39 @@ def test_failed_run_leaves_no_output(tmp_path, monkeypatch):
     assert list(tmp_path.iterdir()) == []
 
 
-def test_a_failed_forced_rewrite_keeps_the_old_run_whole(tmp_path, monkeypatch):
+@pytest.mark.parametrize("new_fields", [True, False])
+def test_a_forced_rewrite_replaces_the_old_run_whole_or_keeps_it_whole(tmp_path, monkeypatch,
+                                                                       new_fields):
     # --force over a run with fields: if the new netCDF cannot be written, the old netCDF
-    # stays, and so do the fields it points to (they are set aside, not deleted, until then)
-    out = tmp_path / "FEM.nc"
-    cfg = _with(snapshots={"times": [5e-6]})
-    run(cfg, out=out)
-    fdir = out.with_name("FEM_fields")
-    before = out.read_bytes(), {p.name: p.read_bytes() for p in fdir.iterdir()}
-
-    def broken_write(self, *a, **k):
-        raise OSError("disk full")
-
-    monkeypatch.setattr(xr.Dataset, "to_netcdf", broken_write)
-    with pytest.raises(OSError, match="disk full"):
-        run(_with(snapshots={"times": [2e-6, 8e-6]}), out=out, overwrite=True)
-    assert out.read_bytes() == before[0]
-    assert {p.name: p.read_bytes() for p in fdir.iterdir()} == before[1]
-    assert sorted(p.name for p in tmp_path.iterdir()) == ["FEM.nc", "FEM_fields"]
-    monkeypatch.undo()
-    run(_with(snapshots={"times": [2e-6, 8e-6]}), out=out, overwrite=True)   # and it can succeed
-    assert len(list(fdir.glob("*.vtu"))) == 2
-    assert sorted(p.name for p in tmp_path.iterdir()) == ["FEM.nc", "FEM_fields"]
-
-
-def test_a_forced_rewrite_without_fields_takes_the_old_runs_fields_away(tmp_path, monkeypatch):
-    # the old run's VTU folder must not sit beside a new netCDF that has no fields (it would
-    # look like this run's); if the rewrite fails, both old files stay
+    # stays, and so do the fields it points to (set aside, not deleted, until then). If it
+    # succeeds, the old fields go with the old run, even when the new run writes none (they
+    # would look like its own)
     out = tmp_path / "FEM.nc"
     run(_with(snapshots={"times": [5e-6]}), out=out)
     fdir = out.with_name("FEM_fields")
     before = out.read_bytes(), {p.name: p.read_bytes() for p in fdir.iterdir()}
+    new = _with(snapshots={"times": [2e-6, 8e-6]}) if new_fields else _with()
 
     def broken_write(self, *a, **k):
         raise OSError("disk full")
 
     monkeypatch.setattr(xr.Dataset, "to_netcdf", broken_write)
     with pytest.raises(OSError, match="disk full"):
-        run(_with(), out=out, overwrite=True)
+        run(new, out=out, overwrite=True)
     assert out.read_bytes() == before[0]
     assert {p.name: p.read_bytes() for p in fdir.iterdir()} == before[1]
     assert sorted(p.name for p in tmp_path.iterdir()) == ["FEM.nc", "FEM_fields"]
     monkeypatch.undo()
-    ds = run(_with(), out=out, overwrite=True)
-    assert "fields_file" not in ds.attrs
-    assert sorted(p.name for p in tmp_path.iterdir()) == ["FEM.nc"]
-    # a folder of that name with no run behind it is not ours to remove
+    ds = run(new, out=out, overwrite=True)                # and it can succeed
+    if new_fields:
+        assert len(list(fdir.glob("*.vtu"))) == 2
+        assert sorted(p.name for p in tmp_path.iterdir()) == ["FEM.nc", "FEM_fields"]
+    else:
+        assert "fields_file" not in ds.attrs
+        assert sorted(p.name for p in tmp_path.iterdir()) == ["FEM.nc"]
+
+
+def test_a_fields_folder_with_no_run_behind_it_is_left_alone(tmp_path):
     orphan = tmp_path / "NEW_fields"
     orphan.mkdir()
     (orphan / "keep.txt").write_text("mine")

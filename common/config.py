@@ -273,6 +273,16 @@ def _num(v):
     return v
 
 
+def refuse_table_keys(history: dict, prefix: str):
+    """A velocity history's ``t`` and ``values`` belong to ``shape: table``; with another
+    shape they would be ignored, so they are refused by name (``prefix``: the history's
+    dotted path, e.g. drive[0].history)."""
+    for key in ("t", "values"):
+        if history["shape"] != "table" and key in history:
+            raise ConfigError(f"{prefix}.{key}", history[key], f"absent when {prefix}.shape is "
+                              f"{history['shape']!r} (a table is used only with shape: table)")
+
+
 def _whole(types, value) -> str:
     """The hint for 6.0 where an integer is asked for (``type`` errors only)."""
     types = [types] if isinstance(types, str) else list(types)

@@ -123,10 +123,7 @@ def resolve(cfg: dict | None) -> dict:
     derived = _material(cfg["material"])
 
     drv = cfg["drive"]
-    for key in ("t", "values"):
-        if drv["shape"] != "table" and key in drv:
-            raise ConfigError(f"drive.{key}", drv[key], f"absent when drive.shape is {drv['shape']!r} "
-                              "(a table is used only with shape: table)")
+    _c.refuse_table_keys(drv, "drive")
     if drv["shape"] == "table":
         t = np.asarray(drv["t"], float)
         if len(drv["values"]) != t.size:

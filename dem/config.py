@@ -95,10 +95,7 @@ def _check(full: dict):
                               "is already called so; the output lists the sets by name)")
         seen[name] = k
         h = d["history"]
-        for key in ("t", "values"):
-            if h["shape"] != "table" and key in h:
-                raise ConfigError(f"drive[{k}].history.{key}", h[key], f"absent when drive[{k}].history."
-                                  f"shape is {h['shape']!r} (a table is used only with shape: table)")
+        _c.refuse_table_keys(h, f"drive[{k}].history")
         if h["shape"] == "table":
             if len(h["values"]) != len(h["t"]):
                 raise ConfigError(f"drive[{k}].history.values", h["values"],

@@ -155,9 +155,3 @@ def shear_stiffness(a11, a12, a22, length):
     """k_s: tangential force per unit relative tangential translation, rotations held."""
     return (np.asarray(a11) + 2 * np.asarray(a12) + np.asarray(a22)) / np.asarray(length) ** 2
 
-
-def griffith_threshold(T, E, nu, c):
-    """Right-hand side of Eq. 2: pi T E / (2 (1 - nu^2) c) in Pa^2 (inf for c = 0)."""
-    c = np.asarray(c, dtype=float)
-    with np.errstate(divide="ignore"):
-        return np.pi * T * E / (2.0 * (1.0 - nu ** 2) * c)

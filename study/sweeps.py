@@ -29,7 +29,6 @@ from functools import lru_cache
 from importlib import resources
 from pathlib import Path
 
-import jsonschema
 import yaml
 
 from common.config import set_dotted
@@ -116,19 +115,17 @@ def read(path) -> dict:
     path = Path(path)
     if not path.is_file():
         raise SweepError(f"sweep file {path}: not found")
-    from common.config import read_text, load_yaml   # YAML 1.2 floats: 1e10 is a number
+    from common.config import read_text, load_yaml, validate  # YAML 1.2: 1e10 is a number
     from common.errors import ConfigError
     try:                                  # syntax, duplicate keys, not UTF-8: named, no traceback
         raw = load_yaml(read_text(path), str(path))
     except ConfigError as exc:
         raise SweepError(f"sweep {exc}") from None
     raw = {} if raw is None else raw
-    errors = sorted(jsonschema.Draft202012Validator(_sweep_schema()).iter_errors(raw),
-                    key=lambda e: list(e.absolute_path))
-    if errors:
-        e = errors[0]
-        field = ".".join(str(p) for p in e.absolute_path) or "(top level)"
-        raise SweepError(f"sweep {path}: {field}: {e.message}")
+    try:                                  # the run configs' validator: 6.0 is not an integer
+        validate(raw, _sweep_schema())
+    except ConfigError as exc:
+        raise SweepError(f"sweep {path}: {exc}") from None
     raw = _with_defaults(copy.deepcopy(raw), _sweep_schema())
     raw["_file"] = str(path.resolve())
     base = path.parent / raw["base"]

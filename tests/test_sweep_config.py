@@ -94,6 +94,21 @@ def test_schema_errors_name_the_field(tmp_path):
         sweeps.load(_write(tmp_path, grid={"seed": [0, 1]}))
 
 
+@pytest.mark.parametrize("changes, words", [
+    ({"batch": 6.0}, ["batch = 6.0", "integer", "without a decimal point (6, not 6.0)"]),
+    ({"seeds": [0, 1.0]}, ["seeds[1] = 1.0", "integer"]),
+    ({"batch": True}, ["batch = True", "integer"]),
+    ({"seeds": [0, float("nan")]}, ["seeds", "nan"]),
+], ids=["float_batch", "float_seed", "bool_batch", "nan_seed"])
+def test_sweep_integers_are_checked_as_in_run_configs(tmp_path, changes, words):
+    """Plain JSON Schema takes 6.0 (and True) as an integer; the run configs' validator does not,
+    and the sweep file is read with it (batches(rows, 6.0) failed deep in a slice)."""
+    with pytest.raises(sweeps.SweepError) as exc:
+        sweeps.read(_write(tmp_path, **changes))
+    for w in words:
+        assert w in str(exc.value), (w, str(exc.value))
+
+
 def test_point_config_order_base_alpha_rho_swept_seed(tmp_path):
     s = sweeps.load(_write(tmp_path, grid={"bonds.alpha": [0.5]}))
     raw = sweeps.point_config(s, s["rows"][1], None, 2400.0)
@@ -140,5 +155,5 @@ def test_missing_base_is_named(tmp_path):
 
 def test_repeated_explicit_point_is_refused(tmp_path):
     p = _write(tmp_path, grid=None, points=[{"bonds.modulus": 1e10}, {"bonds.modulus": 1e10}])
-    with pytest.raises(sweeps.SweepError, match="points: .* non-unique"):
+    with pytest.raises(sweeps.SweepError, match=r"points = .*: must be a list without repeated items"):
         sweeps.read(p)

@@ -23,8 +23,8 @@ cache directory: the revision's ``dem/`` exported with ``git archive`` (``dem_<s
 working tree's (uncommitted edits included) under a hash of its sources. Their modules import
 one another relatively, so each copy runs as its own package; ``common/`` is the working
 tree's for both. Both engines run the same steps from the same state, so the report ends
-with whether their trajectories are bit-identical: a check of a refactor meant to change no
-number.
+with whether their trajectories (and their raw peak arrays) are bit-identical: a check of a
+refactor meant to change no number.
 """
 from __future__ import annotations
 
@@ -225,8 +225,10 @@ def compare(pkg_a: str, pkg_b: str, n: int, threads: int, rounds: int, steps: in
     assert sa.step == sb.step, (sa.step, sb.step)
     out["same_trajectory"] = bool(all(np.array_equal(getattr(sa.particles, f),
                                                      getattr(sb.particles, f))
-                                      for f in ("pos", "vel", "theta", "omega"))
-                                  and np.array_equal(sa.bonds.peak, sb.bonds.peak))
+                                      for f in ("pos", "vel", "theta", "omega")))
+    # the raw peak arrays: equal only where both engines track the same measure (the ratio
+    # until the division-free kernels.griffith_measure replaced it)
+    out["same_peaks"] = bool(np.array_equal(sa.bonds.peak, sb.bonds.peak))
     return out
 
 
@@ -256,7 +258,9 @@ def report(runs: list, name_a: str, name_b: str) -> str:
         lines.append(f" a / b speed on {t} thread{'s' if t > 1 else ''}, both load orders: "
                      f"{g:.3f} (geometric mean of the two medians)")
     same = all(res["same_trajectory"] for res in runs)
-    lines.append(f" bit-identical trajectories: {'yes' if same else 'no'}")
+    peaks = all(res.get("same_peaks", True) for res in runs)
+    lines.append(f" bit-identical trajectories: {'yes' if same else 'no'}; "
+                 f"bit-identical peak arrays: {'yes' if peaks else 'no'}")
     return "\n".join(lines)
 
 

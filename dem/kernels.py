@@ -119,8 +119,8 @@ def _bond_loads(pos, theta, vel, omega, radius, bi, bj, bp, active, width, beta_
     Elastic: the bond law on the generalised displacements; if beta_k > 0 also the damping:
     the same law on their rates, times beta_k. The displacements go to ``q`` only if
     ``keep_q`` (crack growth, or energies summed by ``strain_energies``). If ``track``
-    (fracture off), the bond's peak Griffith ratio is updated here too, while its row is in
-    cache (``radius``: the discs' radii, read only then). If ``sum_energy`` (one chunk
+    (fracture off), the bond's peak Griffith measure (``griffith_measure``) is updated here
+    too, while its row is in cache (``radius``: the discs' radii, read only then). If ``sum_energy`` (one chunk
     only: the sums run in bond order), ``energy`` gets the strain energies as
     ``strain_energies`` sums them: block by block of BLOCK bonds into ``e_block``, then the
     blocks in order.
@@ -133,6 +133,7 @@ def _bond_loads(pos, theta, vel, omega, radius, bi, bj, bp, active, width, beta_
     loop is one chunk of every bond. Without ``scatter`` (one chunk) each bond writes only
     its rows of f_el, m_el (and f_d, m_d).
     """
+    kappa = griffith_kappa(nu)
     if sum_energy:
         e_block[:] = 0.0
     if scatter:
@@ -226,11 +227,11 @@ def _bond_loads(pos, theta, vel, omega, radius, bi, bj, bp, active, width, beta_
                                             or psi_j != 0.0):
                 # Last in the body, where the loads are no longer live (2-3 % faster than in
                 # the active branch). A bond with no displacement (at rest, ahead of a wave
-                # front) has LHS 0, which passes no peak (>= 0): its ratio is skipped.
-                ratio = ratio_if_above(bp, b, radius[i], radius[j], dl, roll, psi_i, psi_j, E,
-                                       nu, T, peak[b])
-                if ratio > peak[b]:
-                    peak[b] = ratio
+                # front) has measure 0, which passes no peak (>= 0): it is skipped.
+                gq = griffith_measure(bp, b, radius[i], radius[j], dl, roll, psi_i, psi_j,
+                                      kappa)
+                if gq > peak[b]:
+                    peak[b] = gq
     if sum_energy:
         block_totals(e_block, energy)
 
@@ -373,16 +374,49 @@ def criterion(bp, b, r1, r2, dl, roll, psi_i, psi_j, E, nu, T):
 
 
 @njit(cache=True)
-def ratio_if_above(bp, b, r1, r2, dl, roll, psi_i, psi_j, E, nu, T, peak):
-    """criterion's ratio where it may pass ``peak`` (>= 0), else 0: the ratio's two divisions
-    are made only there. lhs / (num / den) > peak implies lhs den > peak num (1 - 4u) and
-    more, so the test with 1 - 1e-12 never hides a rise, and a rise is criterion's number."""
-    if bp[b, BETA] <= 0.0:
+def griffith_kappa(nu):
+    """kappa = 1 / (2 (1 + nu))^3 of ``griffith_measure``: the shear term's weight (1)."""
+    h = 1.0 / (2.0 * (1.0 + nu))
+    return h * h * h
+
+
+@njit(cache=True)
+def griffith_measure(bp, b, r1, r2, dl, roll, psi_i, psi_j, kappa):
+    """Q = (h_t / E)^2 LHS of Eq. 2 at the worse crack tip of bond b (m^2; 0 if beta = 0):
+    a^2 + kappa s^2, a = max(dl + y_t roll, dl - y_t roll, 0), s = psi_i x1 + psi_j x2, kappa
+    from ``griffith_kappa``; griffith_terms' LHS with the factors a bond keeps while its crack
+    is fixed taken out. For such a bond the ratio LHS/RHS is Q times a constant of the bond
+    (``peak_ratios``), so the peak of Q (fracture off) gives the peak ratio, without the
+    ratio's four divisions, and for equal radii without a square root (x1 = x2, and
+    x1^2 = R^2 - y_t^2). It measured a third of the bond loop's time at 10^5 loaded bonds."""
+    beta = bp[b, BETA]
+    if beta <= 0.0:
         return 0.0
-    lhs, _, num, den = griffith_terms(bp, b, r1, r2, dl, roll, psi_i, psi_j, E, nu, T)
-    if lhs * den > peak * num * (1.0 - 1e-12):
-        return lhs / (num / den)
-    return 0.0
+    y = beta * min(r1, r2)
+    a = max(dl + y * roll, dl - y * roll, 0.0)
+    if r1 == r2:
+        s = psi_i + psi_j
+        return a * a + kappa * ((r1 * r1 - y * y) * (s * s))
+    s = psi_i * math.sqrt(r1 * r1 - y * y) + psi_j * math.sqrt(r2 * r2 - y * y)
+    return a * a + kappa * (s * s)
+
+
+@njit(cache=True)
+def peak_ratios(bp, bi, bj, radius, measure, E, nu, T, out):
+    """out[b] = the Griffith ratio LHS/RHS of bond b at measure[b] (``griffith_measure``):
+    (E / h_t)^2 Q / RHS, criterion's ratio to rounding (0 if beta = 0)."""
+    for b in range(bi.size):
+        beta = bp[b, BETA]
+        if beta <= 0.0 or measure[b] == 0.0:
+            out[b] = 0.0
+            continue
+        r1 = radius[bi[b]]
+        r2 = radius[bj[b]]
+        yt, ht, x1t, x2t = _bonds.tip_geometry(r1, r2, bond_gap(bp[b, L0], r1, r2), beta)
+        e_h = E / ht
+        c = beta * min(r1, r2)
+        out[b] = (e_h * e_h * measure[b]) / (math.pi * T * E / (2.0 * (1.0 - nu * nu) * c))
+    return out
 
 
 @njit(cache=True)

@@ -52,6 +52,19 @@ def series(dt, out_steps, hist_v, energies, snap_steps, snaps):
     return data, coords
 
 
+def peak_ratios(model, state) -> np.ndarray:
+    """(nb,) peak Griffith ratios LHS/RHS (Eq. 2). Under fracture "grow" Bonds.peak holds them;
+    under "off" it holds the peak of kernels.griffith_measure, converted here; zeros where
+    they could not leave 0 (Bonds.peak has 0 rows)."""
+    B, mat = state.bonds, model.material
+    if B.peak.size != B.i.size:
+        return np.zeros(B.i.size)
+    if mat.grow:
+        return B.peak
+    return _k.peak_ratios(B.bp, B.i, B.j, state.particles.radius, B.peak, mat.E, mat.nu, mat.T,
+                          np.empty(B.i.size))
+
+
 def static(model, state, with_attrs=True, initial=True):
     """(data_vars, coords, attrs): everything but the time series, at the current state.
 
@@ -106,7 +119,7 @@ def static(model, state, with_attrs=True, initial=True):
         "final_y": _var("particle", state.pos[:, 1], "m", "final y position"),
         "final_theta": _var("particle", state.theta, "rad", "final rotation"),
         "bond_beta_final": _var("bond", bp[:, _k.BETA], "1", "final beta"),
-        "bond_peak_ratio": _var("bond", state.peak, "1", "peak Griffith criterion ratio (Eq. 2 LHS/RHS)"),
+        "bond_peak_ratio": _var("bond", peak_ratios(model, state), "1", "peak Griffith criterion ratio (Eq. 2 LHS/RHS)"),
         "bond_intact": _var("bond", state.active, "1", "1 if the bond is unbroken at the end"),
         "event_time": _var("event", ev[:, 0], "s", "time of crack growth or break"),
         "event_bond": _var("event", ev[:, 1].astype(np.int64), "1", "bond index"),

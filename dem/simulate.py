@@ -100,11 +100,6 @@ class State:
     omega = property(lambda self: self.particles.omega)
     bp = property(lambda self: self.bonds.bp)
     active = property(lambda self: self.bonds.active)
-    @property
-    def peak(self):
-        """(nb,) peak Griffith ratios (zeros where they could not leave 0: Bonds.peak has 0 rows)."""
-        p = self.bonds.peak
-        return p if p.size == self.bonds.i.size else np.zeros(self.bonds.i.size)
 
 
 # --- building ---------------------------------------------------------------------------

@@ -1,9 +1,11 @@
-"""The Griffith ratio's cheaper forms give criterion's very numbers: one division for the tip stress
-(max(u, w) / h for max(u / h, w / h)), and the peak tracking's test that skips the ratio's
-divisions where it cannot pass the peak. Both are checked against Eq. 2 as first written."""
+"""The Griffith ratio's cheaper forms against Eq. 2 as first written: criterion's one division
+for the tip stress (max(u, w) / h for max(u / h, w / h)) gives its very numbers; the peak
+tracking's division-free measure (kernels.griffith_measure) is the ratio times a constant of
+the bond, so its peak converted (kernels.peak_ratios) is the peak ratio to rounding."""
 import math
 
 import numpy as np
+import pytest
 from numba import njit
 
 from dem import bonds, kernels as K
@@ -52,30 +54,59 @@ def test_criterion_equals_eq2_as_written_bit_for_bit():
         assert got == want and 0.0 <= share <= 1.0, b
 
 
-def test_the_peak_test_never_hides_a_rise_and_a_rise_is_criterions_number():
+def _measure_and_ratio(bp, r1, r2, q, E, nu, T):
+    kappa = K.griffith_kappa(nu)
+    n = bp.shape[0]
+    Q = np.array([K.griffith_measure(bp, b, r1[b], r2[b], *q[b], kappa) for b in range(n)])
+    radius = np.concatenate([r1, r2])
+    conv = K.peak_ratios(bp, np.arange(n), np.arange(n, 2 * n), radius, Q, E, nu, T, np.empty(n))
+    want = np.array([_eq2_as_written(r1[b], r2[b], bp[b, K.L0] - r1[b] - r2[b], bp[b, K.BETA],
+                                     *q[b], E, nu, T) for b in range(n)])
+    return Q, conv, want
+
+
+def test_the_measure_converted_is_eq2s_ratio_for_equal_and_unequal_radii():
+    """Stretch, roll and turns together, each alone (the tension and the shear terms, so a wrong
+    kappa or tip factor fails), compressed, and uncracked bonds."""
     rng = np.random.default_rng(4)
-    r1, r2, gap, bp, q = _bonds(4000, rng)
+    r1, r2, gap, bp, q = _bonds(6000, rng)
+    r2[::2] = r1[::2]                                   # equal radii: the square-root-free form
+    bp[:, K.L0] = r1 + r2 + gap
+    q[1::5, 1:] = 0.0                                   # stretch only
+    q[2::5, 0] = 0.0                                    # no stretch: roll and turns
+    q[2::5, 1] = 0.0
+    q[3::5, :2] = 0.0                                   # turns only, one disc
+    q[3::5, 3] = 0.0
     E, nu, T = 1e9, 0.2, 0.05
-    rises = skips = 0
-    for b in range(bp.shape[0]):
-        ratio = K.criterion(bp, b, r1[b], r2[b], *q[b], E, nu, T)[0]
-        # peaks at, just below and just above the ratio, far from it, and 0
-        peaks = [0.0, ratio, np.nextafter(ratio, 0.0), np.nextafter(ratio, np.inf),
-                 ratio * (1 - 1e-9), ratio * (1 + 1e-9), 0.5 * ratio, 2.0 * ratio + 1e-3]
-        for pk in peaks:
-            got = K.ratio_if_above(bp, b, r1[b], r2[b], *q[b], E, nu, T, pk)
-            assert (got > pk) == (ratio > pk), (b, pk)
-            if got > pk:
-                assert got == ratio
-                rises += 1
-            elif got == 0.0 and ratio > 0.0:
-                skips += 1
-    assert rises > 4000 and skips > 4000          # both branches were taken
+    Q, conv, want = _measure_and_ratio(bp, r1, r2, q, E, nu, T)
+    cracked = bp[:, K.BETA] > 0
+    assert np.all(Q[~cracked] == 0.0) and np.all(conv[~cracked] == 0.0)
+    # zero exactly where Eq. 2's LHS is (a compressed bond, stretch only), positive elsewhere
+    assert np.array_equal(Q == 0.0, want == 0.0) and np.sum(want[cracked] > 0) > 4000
+    np.testing.assert_allclose(conv, want, rtol=1e-13, atol=0.0)
+
+
+def test_the_measures_order_is_the_ratios_order_on_one_bond():
+    """The peak of the measure is the peak of the ratio: along a history of one bond's
+    displacements, the step of the largest measure is the step of the largest ratio."""
+    rng = np.random.default_rng(7)
+    E, nu, T = 1e9, 0.2, 0.05
+    for trial in range(200):
+        r1, r2, gap, bp, q = _bonds(1, rng)
+        if trial % 2:
+            r2[:] = r1
+            bp[:, K.L0] = r1 + r2 + gap
+        bp[:, K.BETA] = rng.uniform(1e-3, 0.85)
+        hist = rng.standard_normal((300, 4)) * np.array([1e-6, 1e-3, 1e-3, 1e-3])
+        n = hist.shape[0]
+        Q, conv, want = _measure_and_ratio(np.repeat(bp, n, 0), np.repeat(r1, n), np.repeat(r2, n),
+                                           hist, E, nu, T)
+        assert np.argmax(Q) == np.argmax(want) and conv.max() == pytest.approx(want.max(), rel=1e-13)
 
 
 def test_the_bond_loop_tracks_each_bonds_ratio_and_skips_only_bonds_at_rest():
-    """Peaks written by the bond loop (fracture off) are max(old peak, criterion's ratio) of each
-    bond's own displacements. Bonds at their bonded state (all four displacements 0) are
+    """Peaks written by the bond loop (fracture off) are max(old peak, griffith_measure) of each
+    bond's own displacements, and converted they are criterion's ratios. Bonds at their bonded state (all four displacements 0) are
     skipped; a bond displaced in one coordinate only (a stretch, a roll, a turn of one disc)
     must not be."""
     from dem import simulate
@@ -93,7 +124,7 @@ def test_the_bond_loop_tracks_each_bonds_ratio_and_skips_only_bonds_at_rest():
     P.pos[: n // 4] += rng.normal(0.0, 1e-8, (n // 4, 2))
     P.theta[n // 4: n // 2] += rng.normal(0.0, 1e-4, n // 2 - n // 4)
     P.pos[n // 2, 0] += 3e-9
-    old = np.where(rng.random(B.i.size) < 0.5, 0.0, rng.uniform(0.0, 5.0, B.i.size))
+    old = np.where(rng.random(B.i.size) < 0.5, 0.0, rng.uniform(0.0, 1e-18, B.i.size))
     B.peak[:] = old
     nb = B.i.size
     f_b, m_b, q = np.zeros((nb, 2)), np.zeros((nb, 2)), np.zeros((nb, 4))
@@ -102,9 +133,15 @@ def test_the_bond_loop_tracks_each_bonds_ratio_and_skips_only_bonds_at_rest():
                  B.peak, False, W.e_bond, W.e_block, False, W.force, W.moment, W.fdamp, W.mdamp,
                  B.part_ptr[:0], B.part_bond[:0], B.part_role[:0])
     r = P.radius
-    want = np.array([max(old[b], K.criterion(B.bp, b, r[B.i[b]], r[B.j[b]], *q[b], mat.E, mat.nu,
-                                             mat.T)[0]) for b in range(nb)])
+    kappa = K.griffith_kappa(mat.nu)
+    want = np.array([max(old[b], K.griffith_measure(B.bp, b, r[B.i[b]], r[B.j[b]], *q[b], kappa))
+                     for b in range(nb)])
     assert np.array_equal(B.peak, want)
+    rose = B.peak > old
+    ratio = K.peak_ratios(B.bp, B.i, B.j, r, B.peak, mat.E, mat.nu, mat.T, np.empty(nb))
+    crit = np.array([K.criterion(B.bp, b, r[B.i[b]], r[B.j[b]], *q[b], mat.E, mat.nu, mat.T)[0]
+                     for b in range(nb)])
+    np.testing.assert_allclose(ratio[rose], crit[rose], rtol=1e-13, atol=0.0)
     at_rest = np.all(q == 0.0, axis=1)
     moved = ~at_rest
     assert 0 < at_rest.sum() < nb and np.all(B.peak[at_rest] == old[at_rest])

@@ -160,7 +160,7 @@ class StreamedNetCDF:
         avail = free_bytes(self.path.parent)
         if avail is not None and need + _MARGIN > avail:
             raise DiskFullError(self.path, int(need), avail)
-        self.grow = dict(grow)
+        self.grow, self.row_chunk = dict(grow), row_chunk
         chunk = {**(late or {}), **self.grow}
         enc = {}
         for name, v in skeleton.variables.items():
@@ -237,7 +237,14 @@ class StreamedNetCDF:
                     else:
                         raise OutputError(f"output {self.path}: {name} changed its shape; nothing "
                                           "was written")
-            f.variables[name][...] = v.values
+            vals = v.values
+            if vals.ndim and vals.shape[0] > self.row_chunk:
+                # in blocks of rows: a strided view (final_x, a bond-table column) is copied by
+                # h5py, and whole it would be a bond-sized copy at the run's memory peak
+                for a in range(0, vals.shape[0], self.row_chunk):
+                    f.variables[name][a:a + self.row_chunk] = vals[a:a + self.row_chunk]
+            else:
+                f.variables[name][...] = vals
         for key in list(f.attrs):
             if key not in final.attrs and not key.startswith("_"):
                 del f.attrs[key]

@@ -61,6 +61,10 @@ def peak_ratios(model, state) -> np.ndarray:
         return np.zeros(B.i.size)
     if mat.grow:
         return B.peak
+    if not B.peak.any():
+        # a run's start (a streamed file's skeleton): np.zeros' pages cost no memory until
+        # written, the converted copy would (24 MB at 10^6 discs, at the run's memory peak)
+        return np.zeros(B.i.size)
     return _k.peak_ratios(B.bp, B.i, B.j, state.particles.radius, B.peak, mat.E, mat.nu, mat.T,
                           np.empty(B.i.size))
 

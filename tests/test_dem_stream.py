@@ -69,6 +69,23 @@ def test_streamed_run_is_the_same_run(pair):
         assert np.array_equal(ref[name].values, b[name].values), name
 
 
+def test_fracture_off_streamed_in_row_blocks_is_the_in_memory_file(tmp_path, monkeypatch):
+    """Fracture off: the bond loop tracks the Griffith measure, converted to the peak ratio on
+    output; the final variables (strided views of the state) are written in blocks of 7 rows."""
+    import copy
+    cfg = copy.deepcopy(CFG)
+    cfg["bonds"].update(fracture="off", intact_fraction=0.6)
+    cfg["output"]["snapshots"] = [1e-5]
+    monkeypatch.setattr(stream, "ROW_CHUNK", 7)
+    lattice = lambda: assembly.hex_lattice(NX, NY, 1e-3, 1e-4)
+    stream.run_to_file(*simulate.build(cfg, lattice()), tmp_path / "memory.nc", stream=False)
+    stream.run_to_file(*simulate.build(cfg, lattice()), tmp_path / "streamed.nc", stream=True)
+    a = cio.read_netcdf(tmp_path / "memory.nc")
+    b = cio.read_netcdf(tmp_path / "streamed.nc")
+    assert a.identical(b) and a.sizes["bond"] > 7 * 10 and a.sizes["particle"] > 7 * 10
+    assert b.bond_peak_ratio.max() > 0 and b.bond_peak_ratio.attrs["units"] == "1"
+
+
 def test_interrupted_streamed_run_leaves_no_file(tmp_path, monkeypatch):
     old = b"an earlier result\n"
     target = tmp_path / "run.nc"

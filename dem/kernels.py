@@ -120,10 +120,10 @@ def _bond_loads(pos, theta, vel, omega, radius, bi, bj, bp, active, width, beta_
     the same law on their rates, times beta_k. The displacements go to ``q`` only if
     ``keep_q`` (crack growth, or energies summed by ``strain_energies``). If ``track``
     (fracture off), the bond's peak Griffith measure (``griffith_measure``) is updated here
-    too, while its row is in cache (``radius``: the discs' radii, read only then). If ``sum_energy`` (one chunk
-    only: the sums run in bond order), ``energy`` gets the strain energies as
-    ``strain_energies`` sums them: block by block of BLOCK bonds into ``e_block``, then the
-    blocks in order.
+    too, while its row is in cache (``radius``: the discs' radii, read only then). If
+    ``sum_energy`` (one chunk only: the sums run in bond order), ``energy`` gets the strain
+    energies as ``strain_energies`` sums them: block by block of BLOCK bonds into
+    ``e_block``, then the blocks in order.
 
     With ``scatter`` the loads go straight into force, moment (and fdamp, mdamp), set to
     zero first; each disc receives its bonds' loads in increasing bond index, so the sums
@@ -388,7 +388,8 @@ def griffith_measure(bp, b, r1, r2, dl, roll, psi_i, psi_j, kappa):
     is fixed taken out. For such a bond the ratio LHS/RHS is Q times a constant of the bond
     (``peak_ratios``), so the peak of Q (fracture off) gives the peak ratio, without the
     ratio's four divisions, and for equal radii without a square root (x1 = x2, and
-    x1^2 = R^2 - y_t^2). It measured a third of the bond loop's time at 10^5 loaded bonds."""
+    x1^2 = R^2 - y_t^2). At 10^5 loaded bonds, one thread, tracking the ratio took 9.1 of the
+    bond loop's 28.9 ns/bond, this measure 4.4 of 23.3."""
     beta = bp[b, BETA]
     if beta <= 0.0:
         return 0.0

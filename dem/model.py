@@ -30,7 +30,7 @@ Bonds = namedtuple("Bonds", [
     "active",     # (nb,) int8: 1 while intact
     "peak",       # (nb,) float64: largest Griffith ratio (Eq. 2 LHS/RHS) seen, 1, under fracture
                   # "grow"; under "off" the largest kernels.griffith_measure, m^2 (the ratio:
-                  # simulate.peak_ratios); (0,) when it cannot leave 0 (BondMaterial.track false)
+                  # dem.output.peak_ratios); (0,) when it cannot leave 0 (BondMaterial.track false)
     # the chunks of the parallel bond loop (dem.system.partition, one per thread); 0 rows
     # (one chunk of every bond) until a parallel run needs them (dem.simulate.parallel_arrays)
     "part_ptr",   # (C + 1,) int64: chunk c's entries at part_ptr[c]:part_ptr[c + 1]

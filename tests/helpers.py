@@ -1,4 +1,5 @@
 """Small builders shared by the DEM tests (plain arrays, no generator needed)."""
+import signal
 from types import SimpleNamespace
 
 import numpy as np
@@ -90,3 +91,10 @@ def lattice_column(nx=4, ny=30, gap=1e-4, t_end=6e-4):
     kn, ks = model.bonds.kn[0], model.bonds.ks[0]
     c = math.sqrt(3 / 8 * (3 * kn + ks) * (2 * R + gap) ** 2 / model.mass[0])
     return model, state, c, length
+
+
+def default_sigint():
+    """``preexec_fn`` for a child that a test interrupts with SIGINT. A suite started as a
+    background job without job control inherits SIGINT ignored, and so would the child (Python
+    installs its KeyboardInterrupt handler only where SIGINT is at its default)."""
+    signal.signal(signal.SIGINT, signal.SIG_DFL)

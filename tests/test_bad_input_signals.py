@@ -16,6 +16,7 @@ import yaml
 
 from common import io as cio
 from common.errors import DiskFullError
+from helpers import default_sigint
 
 ROOT = Path(__file__).resolve().parent.parent
 OLD = b"an earlier result that must survive\n"
@@ -31,7 +32,8 @@ def _env():
 
 def _start(module, cfg_path, out, log, extra=()):
     return subprocess.Popen([sys.executable, "-m", module, "run", str(cfg_path), "-o", str(out), *extra],
-                            stdout=subprocess.DEVNULL, stderr=log, env=_env(), cwd=ROOT)
+                            stdout=subprocess.DEVNULL, stderr=log, env=_env(), cwd=ROOT,
+                            preexec_fn=default_sigint)
 
 
 def _wait_for(path, marker, proc, timeout=120):

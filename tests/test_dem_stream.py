@@ -14,6 +14,7 @@ import yaml
 from common import io as cio
 from dem import assembly, simulate, stream
 from dem.config import ConfigError, output_bytes, resolve
+from helpers import default_sigint
 
 ROOT = Path(__file__).resolve().parent.parent
 NX, NY = 10, 12
@@ -120,7 +121,8 @@ def test_sigint_mid_streamed_cli_run_leaves_nothing(tmp_path):
     env = dict(os.environ, PYTHONPATH=str(ROOT) + os.pathsep + os.environ.get("PYTHONPATH", ""))
     with log.open("w") as fh:
         proc = subprocess.Popen([sys.executable, "-m", "dem", "run", str(p), "-o", str(out / "run.nc")],
-                                stdout=subprocess.DEVNULL, stderr=fh, env=env, cwd=ROOT)
+                                stdout=subprocess.DEVNULL, stderr=fh, env=env, cwd=ROOT,
+                                preexec_fn=default_sigint)
         t0 = time.monotonic()
         while "elapsed" not in log.read_text(errors="replace"):
             assert proc.poll() is None and time.monotonic() - t0 < 120, log.read_text()

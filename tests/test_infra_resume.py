@@ -14,6 +14,8 @@ import pytest
 import xarray as xr
 import yaml
 
+from helpers import default_sigint
+
 pytestmark = pytest.mark.long          # three sweep runs: `make test-long`, not `make test`
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -68,7 +70,8 @@ def test_interrupted_sweep_resumes_with_the_same_numbers(tmp_path):
     run = _study_folder(tmp_path / "interrupted")
     with open(run / "interrupted.log", "w") as log:
         p = subprocess.Popen(_cmd("--cores", "1", TARGET), cwd=run, stdout=log,
-                             stderr=subprocess.STDOUT, start_new_session=True)
+                             stderr=subprocess.STDOUT, start_new_session=True,
+                             preexec_fn=default_sigint)
         deadline = time.monotonic() + 300
         while "(Rule: sweep_batch)" not in (run / "interrupted.log").read_text():
             assert p.poll() is None, "the run ended before any batch finished"

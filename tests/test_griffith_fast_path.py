@@ -106,9 +106,9 @@ def test_the_measures_order_is_the_ratios_order_on_one_bond():
 
 def test_the_bond_loop_tracks_each_bonds_ratio_and_skips_only_bonds_at_rest():
     """Peaks written by the bond loop (fracture off) are max(old peak, griffith_measure) of each
-    bond's own displacements, and converted they are criterion's ratios. Bonds at their bonded state (all four displacements 0) are
-    skipped; a bond displaced in one coordinate only (a stretch, a roll, a turn of one disc)
-    must not be."""
+    bond's own displacements, and converted they are criterion's ratios. Bonds at their bonded
+    state (all four displacements 0) are skipped; a bond displaced in one coordinate only (a
+    stretch, a roll, a turn of one disc) must not be."""
     from dem import simulate
     from benchmarks import dem as bench
     asm = bench._assembly("hex", 400)

@@ -258,7 +258,7 @@ def report(runs: list, name_a: str, name_b: str) -> str:
         lines.append(f" a / b speed on {t} thread{'s' if t > 1 else ''}, both load orders: "
                      f"{g:.3f} (geometric mean of the two medians)")
     same = all(res["same_trajectory"] for res in runs)
-    peaks = all(res.get("same_peaks", True) for res in runs)
+    peaks = all(res["same_peaks"] for res in runs)
     lines.append(f" bit-identical trajectories: {'yes' if same else 'no'}; "
                  f"bit-identical peak arrays: {'yes' if peaks else 'no'}")
     return "\n".join(lines)

@@ -62,8 +62,9 @@ def peak_ratios(model, state) -> np.ndarray:
     if mat.grow:
         return B.peak
     if not B.peak.any():
-        # a run's start (a streamed file's skeleton): np.zeros' pages cost no memory until
-        # written, the converted copy would (24 MB at 10^6 discs, at the run's memory peak)
+        # a run's start (a streamed file's skeleton, which xarray copies as it writes):
+        # np.zeros' pages cost no memory until written; the converted array raised a 10^6-disc
+        # streamed run's peak from 571 to 640 B/disc (10 steps, measured)
         return np.zeros(B.i.size)
     return _k.peak_ratios(B.bp, B.i, B.j, state.particles.radius, B.peak, mat.E, mat.nu, mat.T,
                           np.empty(B.i.size))

@@ -49,6 +49,14 @@ A_BOUNDARY, A_BODY, A_DAMPING = range(3)
 OK, NONFINITE, CONTACT_OVERFLOW, BLOWUP = 0, 1, 2, 3
 A_SCALE = 3   # slot of the blow-up guard's energy scale in Accumulators.work
 
+# Speeds below FLUSH (m/s, rad/s) are set to 0 at each step. Ahead of a wave front the discrete
+# precursor decays factorially from disc to disc; without the floor its leading edge runs down
+# into subnormal numbers (below 2.2e-308), on which x86 arithmetic takes a microcoded path, and
+# every bond there costs several times a normal one. With speeds >= 1e-100 every displacement,
+# load and product of two of them stays normal. 1e-100 is some 80 orders below anything
+# physical or printable (round-off is 1e-16 of the signal).
+FLUSH = 1e-100
+
 
 def _move(dt, width, pos, vel, theta, omega, mass, inertia, driven, gravity, mask, set_vals,
           alpha_m, local_c, stiff, force, moment, fdamp, mdamp, block, out_v, out_w, record):
@@ -94,6 +102,13 @@ def _move(dt, width, pos, vel, theta, omega, mass, inertia, driven, gravity, mas
             vx = vel[p, 0] + dt * ftx / m
             vy = vel[p, 1] + dt * fty / m
             wz = omega[p] + dt * mtz / I
+            # a speed below FLUSH is set to 0 (see FLUSH)
+            if abs(vx) < FLUSH:
+                vx = 0.0
+            if abs(vy) < FLUSH:
+                vy = 0.0
+            if abs(wz) < FLUSH:
+                wz = 0.0
             rx = ry = rz = 0.0
             k = driven[p]
             if k >= 0:

@@ -9,6 +9,8 @@
     python -m benchmarks.dem --scaling 1e5 --threads 2   # 1 vs 2 threads, interleaved, each
                                                          # paired with a pure-compute ceiling
     python -m benchmarks.dem --bond-loop 1e4,1e5,2e5 --threads 2   # the bond loop alone, so
+    python -m benchmarks.dem --bond-loop 1e5 --threads 2 --after 1000   # ... after 1000 pulse
+                                                         # steps (loaded bonds), not at rest
 
 Each case runs in its own process (clean peak memory): build (assembly, bond table,
 critical step), one short run that compiles the kernels or loads them from the cache
@@ -381,16 +383,24 @@ def _bond_loop(mdl, state, parallel):
        mat.T, B.peak, False, W.e_bond, W.e_block, True, W.force, W.moment, W.fdamp, W.mdamp, *part)
 
 
-def bond_loop_case(n, rounds, threads):
+def bond_loop_case(n, rounds, threads, after=0):
     """The bond loop alone on an n-disc hex model, 1 thread (serial kernel) against ``threads``
     (parallel kernel), round by round, each timing paired with the pure-compute ceiling as in
     ``scaling_case``: how the loop's speed-up follows the machine, without the rest of the step.
-    Each timing repeats the loop to about 3e5 bond evaluations."""
+    Each timing repeats the loop to about 3e5 bond evaluations, on the state ``after`` steps of
+    the suite's pulse (serial) from rest: at rest (0) every bond is undeformed and the fracture-
+    off peak tracking skips it; behind the front it runs."""
     import numba
     import numpy as np
-    from dem import simulate
+    from dem import integrate, model as M, simulate
     asm = _assembly("hex", n)
     mdl, state = simulate.build(_cfg(asm, threads), asm)
+    if after:
+        nd = mdl.radius.size
+        numba.set_num_threads(1)
+        simulate._steps(mdl, state, after, M.recorder([], [], np.zeros((0, nd), bool), nd,
+                                                      integrate.N_ENERGY), False)
+    tracked = float(np.mean(np.abs(state.particles.vel).max(axis=1) > 0))
     numba.set_num_threads(threads)
     simulate.parallel_arrays(mdl, state)
     nb = int(mdl.bonds.n)
@@ -405,7 +415,8 @@ def bond_loop_case(n, rounds, threads):
     one, many = one / (reps * nb), many / (reps * nb)
     speedup, ceil = one / many, c_one / c_many
     return {"n_discs": int(mdl.radius.size), "n_bonds": nb, "threads": threads,
-            "rounds": rounds, "loops_per_timing": reps,
+            "rounds": rounds, "loops_per_timing": reps, "after_steps": after,
+            "moving_disc_fraction": tracked,
             "ns_per_bond_1_median": float(np.median(one) * 1e9),
             "ns_per_bond_n_median": float(np.median(many) * 1e9),
             "speedup_median": float(np.median(speedup)),
@@ -446,6 +457,9 @@ def main(argv=None):
     p.add_argument("--bond-loop", metavar="SIZES",
                    help="only the bond loop's thread scaling, on hex lattices of these comma-separated "
                         "disc counts (with --threads >= 2), paired with the ceiling as --scaling")
+    p.add_argument("--after", type=int, default=0, metavar="STEPS",
+                   help="--bond-loop: time the loop on the state after STEPS steps of the pulse "
+                        "(default 0: at rest, where the peak tracking skips every bond)")
     p.add_argument("--rounds", type=int, default=10,
                    help="rounds of --scaling or --bond-loop (default 10)")
     p.add_argument("--case", help=argparse.SUPPRESS)
@@ -464,8 +478,8 @@ def main(argv=None):
         print(json.dumps(scaling_case(int(float(n)), int(steps), int(rounds), int(threads))))
         return 0
     if args.case and args.case.startswith("bondloop:"):
-        _, n, rounds, threads = args.case.split(":")
-        print(json.dumps(bond_loop_case(int(float(n)), int(rounds), int(threads))))
+        _, n, rounds, threads, after = args.case.split(":")
+        print(json.dumps(bond_loop_case(int(float(n)), int(rounds), int(threads), int(after))))
         return 0
     check_json(p, args.json)
     for flag, value in (("--scaling", args.scaling), ("--bond-loop", args.bond_loop)):
@@ -473,6 +487,10 @@ def main(argv=None):
             p.error(f"{flag} needs --threads >= 2 (got --threads {args.threads})")
     if args.rounds < 1:
         p.error(f"--rounds {args.rounds}: at least 1")
+    if args.after < 0:
+        p.error(f"--after {args.after}: at least 0 steps")
+    if args.after and not args.bond_loop:
+        p.error(f"--after {args.after}: only with --bond-loop")
     if args.bond_loop:
         try:
             loop_sizes = [int(float(x)) for x in args.bond_loop.split(",")]
@@ -592,10 +610,11 @@ def _special(args, env):
     if args.bond_loop:
         rows = []
         for n in (int(float(x)) for x in args.bond_loop.split(",")):
-            r = _child(f"bondloop:{n}:{args.rounds}:{args.threads}", env)
+            r = _child(f"bondloop:{n}:{args.rounds}:{args.threads}:{args.after}", env)
             rows.append(r)
-            print(f"bond loop, {r['n_discs']:>7d} hex discs, {r['n_bonds']:>7d} bonds, {r['rounds']} "
-                  f"rounds: 1 thread {r['ns_per_bond_1_median']:.1f} ns/bond, {r['threads']} threads "
+            print(f"bond loop, {r['n_discs']:>7d} hex discs, {r['n_bonds']:>7d} bonds, after "
+                  f"{r['after_steps']} steps ({100 * r['moving_disc_fraction']:.0f} % of discs "
+                  f"moving), {r['rounds']} rounds: 1 thread {r['ns_per_bond_1_median']:.1f} ns/bond, {r['threads']} threads "
                   f"{r['ns_per_bond_n_median']:.1f}; speed-up median {r['speedup_median']:.2f} "
                   f"(quartiles {r['speedup_quartiles'][0]:.2f}-{r['speedup_quartiles'][1]:.2f}), "
                   f"ceiling {r['ceiling_median']:.2f}; load {r['load_average'][0]:.2f}", flush=True)

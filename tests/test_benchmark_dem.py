@@ -42,6 +42,8 @@ def test_the_timed_bond_loop_gives_the_steps_loads_on_one_and_two_threads():
     (["--bond-loop", "1e4,abc", "--threads", "2"], "--bond-loop '1e4,abc': comma-separated disc counts"),
     (["--bond-loop", "1", "--threads", "2"], "each at least 2"),
     (["--scaling", "1e5"], "--scaling needs --threads >= 2"),
+    (["--bond-loop", "1e4", "--threads", "2", "--after", "-1"], "--after -1: at least 0 steps"),
+    (["--scaling", "1e5", "--threads", "2", "--after", "100"], "--after 100: only with --bond-loop"),
     (["--scaling", "1e5", "--threads", "2", "--rounds", "0"], "--rounds 0: at least 1"),
 ])
 def test_bad_arguments_are_named(argv, message, capsys):
@@ -62,3 +64,12 @@ def test_an_existing_json_is_refused_and_the_default_is_a_new_file(tmp_path, cap
     first.write_text("{}")
     second = new_json_path(tmp_path / "bench", "dem")
     assert second != first and not second.exists() and second.parent == first.parent
+
+
+def test_bond_loop_after_steps_times_a_deformed_state():
+    """--after: the loop is timed behind the pulse's front, not at rest (where the peak
+    tracking skips every bond)."""
+    rest = bench.bond_loop_case(400, 1, 1)
+    after = bench.bond_loop_case(400, 1, 1, after=40)
+    assert rest["after_steps"] == 0 and rest["moving_disc_fraction"] == 0.0
+    assert after["after_steps"] == 40 and after["moving_disc_fraction"] > 0.2

@@ -8,7 +8,10 @@ Three parts, each its own function:
 * shear-history carry-over: a candidate keeps its shear force while it stays in
   contact; on a rebuild the forces move to the new list by the sorted pair key;
 * the Cundall-Strack law: F_n = k_n * overlap (repulsive only), F_s <- F_s - k_s v_t dt
-  capped at mu F_n (sliding).
+  capped at mu F_n (sliding). The law's pass is skipped in a step where no candidate can
+  touch: none touched in the last pass, and the two largest displacements since the rebuild
+  add up to less than half the smallest surface gap among the candidates at the rebuild
+  (``can_touch``). Skipping it changes no number: the pass would add no load.
 
 All per unit depth (k in N/m per m). Per-candidate loads are gathered per disc through
 a CSR list in pair-key order, so force sums do not depend on the thread count (and
@@ -45,7 +48,11 @@ ContactList = namedtuple("ContactList", [
     "energy",           # (cap,) float64: stored energy of each candidate, J/m
     "slip",             # (cap,) float64: work dissipated by sliding this step, J/m
     "held",             # (cap,) int8: 1 if the candidate's load, energy, slip may be non-zero
-    "flags",            # (2,) int64: [0] 1 = rebuild before the next step, [1] rebuilds so far
+    "flags",            # (4,) int64: [0] 1 = rebuild before the next step, [1] rebuilds so far,
+                        # [2] 1 = no candidate touched in the last pass (every load and shear
+                        # force zero), [3] passes skipped so far (see can_touch)
+    "gap_min",          # (1,) float64: smallest surface gap among the candidates at the last
+                        # rebuild, m (inf if none)
     "top2",             # (B, 2) float64: scratch of the parallel rebuild check, per block of discs
 ])
 
@@ -59,7 +66,8 @@ def make_list(n: int, capacity: int, per_pair: bool = True) -> ContactList:
     return ContactList(i32(capacity), i32(capacity), np.zeros(capacity), i64(1), np.zeros((n, 2)),
                        i64(n + 1 if per_pair else 0), i32(2 * cp), np.zeros(2 * cp, np.int8),
                        np.zeros((cp, 3)), np.zeros(cp), np.zeros(cp), np.ones(cp, np.int8),
-                       np.array([1, 0], np.int64), np.zeros((n_blocks(n), 2)))
+                       np.array([1, 0, 0, 0], np.int64), np.array([np.inf]),
+                       np.zeros((n_blocks(n), 2)))
 
 
 def has_loads(cl: ContactList) -> bool:
@@ -79,6 +87,7 @@ def grow_list(cl: ContactList, capacity: int, per_pair: bool | None = None) -> C
     new.n_nb[0] = m
     new.x_ref[:] = cl.x_ref
     new.flags[1] = cl.flags[1]
+    new.flags[3] = cl.flags[3]
     return new
 
 
@@ -182,23 +191,15 @@ def _beyond_skin(d1, d2, skin):
 
 
 @njit(cache=True)
-def moved_too_far(pos, x_ref, width, skin):
-    """True if the two largest displacements since the last rebuild add up to more than the skin.
-
-    A pair's separation changes by at most |u_i| + |u_j| <= d_1 + d_2 (the two largest),
-    so while d_1 + d_2 < skin no pair outside the list (surface gap >= skin at the
-    rebuild) can touch. One fast disc (a rattler) alone no longer forces a rebuild, as
-    the cruder "some disc moved more than skin / 2" did.
-    """
-    d1, d2 = _top_two(pos, x_ref, width, 0, pos.shape[0])
-    return _beyond_skin(d1, d2, skin)
+def top_two(pos, x_ref, width):
+    """(d_1^2, d_2^2): the two largest squared displacements since the last rebuild."""
+    return _top_two(pos, x_ref, width, 0, pos.shape[0])
 
 
 @njit(cache=True, parallel=True)
-def moved_too_far_par(pos, x_ref, width, skin, top2):
-    """moved_too_far, block by block on the threads: each block's two largest go to top2
-    (B, 2); the two largest of those are the very values of the serial scan, so the answer is
-    the same."""
+def top_two_par(pos, x_ref, width, top2):
+    """top_two, block by block on the threads: each block's two largest go to top2 (B, 2);
+    the two largest of those are the very values of the serial scan."""
     n = pos.shape[0]
     nbk = top2.shape[0]
     for it in prange(nbk):
@@ -209,7 +210,37 @@ def moved_too_far_par(pos, x_ref, width, skin, top2):
     for blk in range(top2.shape[0]):
         d1, d2 = _push(top2[blk, 0], d1, d2)
         d1, d2 = _push(top2[blk, 1], d1, d2)
+    return d1, d2
+
+
+@njit(cache=True)
+def moved_too_far(pos, x_ref, width, skin):
+    """True if the two largest displacements since the last rebuild add up to more than the skin.
+
+    A pair's separation changes by at most |u_i| + |u_j| <= d_1 + d_2 (the two largest),
+    so while d_1 + d_2 < skin no pair outside the list (surface gap >= skin at the
+    rebuild) can touch. One fast disc (a rattler) alone no longer forces a rebuild, as
+    the cruder "some disc moved more than skin / 2" did.
+    """
+    d1, d2 = top_two(pos, x_ref, width)
     return _beyond_skin(d1, d2, skin)
+
+
+@njit(cache=True)
+def moved_too_far_par(pos, x_ref, width, skin, top2):
+    """moved_too_far with the scan on the threads (top_two_par): the same answer."""
+    d1, d2 = top_two_par(pos, x_ref, width, top2)
+    return _beyond_skin(d1, d2, skin)
+
+
+@njit(cache=True)
+def can_touch(d1, d2, gap_min):
+    """False only if no candidate can touch now: d_1 + d_2 (from the squares d1, d2) below half
+    the smallest surface gap among the candidates at the rebuild. As for the skin, no gap can
+    have closed by more than d_1 + d_2; the factor 1/2 leaves room for the round-off of the
+    gaps themselves (1e-16 of the radii against gaps of 1e-4 of them and more)."""
+    half = 0.5 * gap_min
+    return not (half > 0.0 and d1 + d2 + 2.0 * math.sqrt(d1 * d2) < half * half)
 
 
 @njit(cache=True)
@@ -245,6 +276,11 @@ def rebuild(pos, radius, width, skin, cl):
     cl.x_ref[:] = pos
     cl.flags[0] = 0
     cl.flags[1] += 1
+    g = np.inf
+    for k in range(m):
+        dx, dy = pair_branch(pos, cl.nb_i[k], cl.nb_j[k], width)
+        g = min(g, math.sqrt(dx * dx + dy * dy) - radius[cl.nb_i[k]] - radius[cl.nb_j[k]])
+    cl.gap_min[0] = g
     if cl.ptr.size != n + 1:       # a serial list: no CSR
         return m
     # CSR per disc, in key order
@@ -374,12 +410,19 @@ def update(pos, vel, omega, radius, width, dt, kn, ks, mu, skin, cl, force, mome
     stored contact energy. Returns -1 if the candidate list overflowed. ``parallel`` needs a
     list with the per-candidate arrays (make_list(..., per_pair=True)).
     """
-    if cl.flags[0] or (moved_too_far_par(pos, cl.x_ref, width, skin, cl.top2) if parallel
-                       else moved_too_far(pos, cl.x_ref, width, skin)):
+    d1, d2 = (top_two_par(pos, cl.x_ref, width, cl.top2) if parallel
+              else top_two(pos, cl.x_ref, width))
+    if cl.flags[0] or _beyond_skin(d1, d2, skin):
         if rebuild(pos, radius, width, skin, cl) < 0:
             return -1
+        d1 = d2 = 0.0              # the displacements count from the new list's positions
     m = cl.n_nb[0]
-    if m == 0:                     # nothing near: no loads, nothing stored or dissipated
+    if m == 0 or (cl.flags[2] and not can_touch(d1, d2, cl.gap_min[0])):
+        # nothing near, or nothing touched last step and nothing can touch now: every load,
+        # shear force, energy and slip of the pass would be zero
+        if m > 0:
+            cl.flags[3] += 1
+        cl.flags[2] = 1
         if energy:
             acc[C_ENERGY] = 0.0
         return 0
@@ -388,9 +431,11 @@ def update(pos, vel, omega, radius, width, dt, kn, ks, mu, skin, cl, force, mome
                                    cl.nb_j, cl.nb_fs, cl.load, cl.energy, cl.slip, cl.held, cl.ptr,
                                    cl.idx, cl.role, force, moment, False, acc, energy)
     else:                          # serial: the loads go straight to the discs (see _loads)
-        _loads_serial(pos, vel, omega, radius, width, dt, kn, ks, mu, m, cl.nb_i, cl.nb_j,
-                      cl.nb_fs, cl.load, cl.energy, cl.slip, cl.held, cl.ptr, cl.idx, cl.role,
-                      force, moment, True, acc, energy)
+        touching = _loads_serial(pos, vel, omega, radius, width, dt, kn, ks, mu, m, cl.nb_i,
+                                 cl.nb_j, cl.nb_fs, cl.load, cl.energy, cl.slip, cl.held, cl.ptr,
+                                 cl.idx, cl.role, force, moment, True, acc, energy)
+    cl.flags[2] = 1 if touching == 0 else 0
+    if not parallel:
         return 0
     if touching == 0:              # every energy and slip term is zero (see _loads)
         if energy:

@@ -74,3 +74,71 @@ def test_rebuild_rule_is_the_two_largest_displacements():
     z = ref.copy()
     z[3, 0] = 0.01 - 0.2 * skin
     assert not moved_too_far(z, ref, 0.01, skin)
+
+
+def _gas_pairs(v=1.0, gap=2e-4):
+    """Unbonded discs, 2 R + gap apart, at random speeds ~ v: steps with and without a touch."""
+    a = assembly.hex_lattice(8, 6, 1e-3, gap)
+    rng = np.random.default_rng(3)
+    a = assembly.Assembly(a.pos, a.radius, a.width, vel=rng.normal(0, v, (a.n, 2)),
+                          omega=rng.normal(0, 1e2, a.n))
+    cfg = {"bonds": {"pairs": []}, "contacts": {"enabled": True, "friction": 0.3},
+           "drive": [], "time": {"t_end": 1.0}, "output": {"progress": False}}
+    return simulate.build(cfg, a)
+
+
+def test_skipped_contact_pass_changes_no_number():
+    """The pass is skipped only when it would add nothing: a run step by step, and the same run
+    with the pass forced every step (the 'nothing touched' flag cleared), agree to the bit in
+    every disc's state, the shear histories and the energies, over 600 steps in which discs
+    touch in 279 and the pass is skipped in 22."""
+    runs = []
+    for force_pass in (False, True):
+        model, state = _gas_pairs(3.0)
+        touched = 0
+        energies = []
+        for _ in range(600):
+            if force_pass:
+                state.contacts.flags[2] = 0
+            _, _, e = simulate.advance(model, state, 1)
+            energies.append(e.copy())
+            touched += e[5] > 0                    # integrate.U_CONTACT
+        runs.append((state, np.array(energies), touched))
+    (a, ea, ta), (b, eb, tb) = runs
+    assert b.contacts.flags[3] == 0                                  # forced: never skipped
+    assert 100 < ta < 550 and a.contacts.flags[3] > 10           # touches come and go
+    P, Q = a.particles, b.particles
+    for name in ("pos", "vel", "theta", "omega"):
+        assert np.array_equal(getattr(P, name), getattr(Q, name)), name
+    m = int(a.contacts.n_nb[0])
+    assert np.array_equal(a.contacts.nb_fs[:m], b.contacts.nb_fs[:m])
+    assert np.array_equal(ea, eb)
+
+
+def test_can_touch_bound():
+    """No gap can close by more than d_1 + d_2: the pass may be skipped only below half the
+    smallest gap (the rest is room for round-off), never with a pair touching at the rebuild."""
+    from dem.contacts import can_touch
+    g = 1e-4
+    sq = lambda d: d * d
+    assert not can_touch(sq(0.3 * g), sq(0.19 * g), g)           # 0.49 g < g / 2
+    assert can_touch(sq(0.3 * g), sq(0.21 * g), g)               # 0.51 g
+    assert not can_touch(0.0, 0.0, g)
+    assert can_touch(0.0, 0.0, 0.0) and can_touch(0.0, 0.0, -1e-6)   # touching at the rebuild
+
+
+def test_a_bonded_lattice_that_never_touches_skips_the_pass():
+    """The suite's case (bonded hex lattice, gaps 0.1 R, a 1 m/s pulse): its discs never touch,
+    and after the first pass every one is skipped."""
+    a = assembly.hex_lattice(20, 20, 1e-3, 1e-4)
+    y0 = float(a.pos[:, 1].min())
+    cfg = {"bonds": {"cutoff_gap": 1.5e-4}, "contacts": {"enabled": True},
+           "damping": {"type": "none"},
+           "drive": [{"name": "bottom", "select": {"y_below": y0 + 1e-4},
+                      "components": ["vx", "vy", "omega"],
+                      "history": {"shape": "square", "velocity": [0.0, -1.0], "duration": 1e-5}}],
+           "time": {"t_end": 1.0}, "output": {"progress": False}}
+    model, state = simulate.build(cfg, a)
+    simulate.advance(model, state, 200)
+    assert state.contacts.n_nb[0] > 0 and state.contacts.gap_min[0] > 0
+    assert state.contacts.flags[3] == 200 - 1

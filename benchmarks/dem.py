@@ -614,7 +614,8 @@ def _special(args, env):
             rows.append(r)
             print(f"bond loop, {r['n_discs']:>7d} hex discs, {r['n_bonds']:>7d} bonds, after "
                   f"{r['after_steps']} steps ({100 * r['moving_disc_fraction']:.0f} % of discs "
-                  f"moving), {r['rounds']} rounds: 1 thread {r['ns_per_bond_1_median']:.1f} ns/bond, {r['threads']} threads "
+                  f"moving), {r['rounds']} rounds: 1 thread {r['ns_per_bond_1_median']:.1f} "
+                  f"ns/bond, {r['threads']} threads "
                   f"{r['ns_per_bond_n_median']:.1f}; speed-up median {r['speedup_median']:.2f} "
                   f"(quartiles {r['speedup_quartiles'][0]:.2f}-{r['speedup_quartiles'][1]:.2f}), "
                   f"ceiling {r['ceiling_median']:.2f}; load {r['load_average'][0]:.2f}", flush=True)

@@ -51,10 +51,10 @@ A_SCALE = 3   # slot of the blow-up guard's energy scale in Accumulators.work
 
 # Speeds below FLUSH (m/s, rad/s) are set to 0 at each step. Ahead of a wave front the discrete
 # precursor decays factorially from disc to disc; without the floor its leading edge runs down
-# into subnormal numbers (below 2.2e-308), on which x86 arithmetic takes a microcoded path, and
-# every bond there costs several times a normal one. With speeds >= 1e-100 every displacement,
-# load and product of two of them stays normal. 1e-100 is some 80 orders below anything
-# physical or printable (round-off is 1e-16 of the signal).
+# into subnormal numbers (below 2.2e-308), on which x86 arithmetic takes a slow path: the height
+# chunk holding that band took 1.53 x the other's time (docs/dem.md). With speeds >= 1e-100 the
+# displacements, loads and products of two of them stay normal. 1e-100 is some 80 orders below
+# anything physical or printable (round-off is 1e-16 of the signal).
 FLUSH = 1e-100
 
 

@@ -40,9 +40,11 @@ ROOT = Path(__file__).resolve().parents[1]
 # bytes moved per bond-step and per particle-step (reads + writes of the arrays each kernel
 # streams: bond table row 80 B (10 columns), pairs and state 17, peak ratio 8 (the loads go
 # straight to the discs: no per-bond loads or gather); particle state r/w 96, masses/driven
-# 24, summed loads 48; contact candidates ~3 per disc x 90)
+# 24, summed loads 48; contacts: the rebuild check reads positions and reference positions,
+# 32, and a pass that is not skipped ~3 candidates per disc x 90)
 BYTES_PER_BOND = 80 + 17 + 8
 BYTES_PER_DISC = 96 + 24 + 48
+BYTES_PER_DISC_CONTACT_CHECK = 32
 BYTES_PER_DISC_CONTACTS = 3 * 90
 
 
@@ -130,15 +132,19 @@ def run_case(packing, n, steps, contacts, threads):
     t0 = time.perf_counter()
     simulate._steps(mdl, state, 2, rec, parallel)
     t_first = time.perf_counter() - t0
+    skipped0 = int(state.contacts.flags[3])
     t0 = time.perf_counter()
     simulate._steps(mdl, state, steps, rec, parallel)
     wall = time.perf_counter() - t0
+    skipped = int(state.contacts.flags[3]) - skipped0     # contact passes skipped (none touch)
     import numba
     nb = mdl.bonds.n
     peak = _rss_mib()
     now = _rss_now_mib()
     per_step = wall / steps
-    moved = BYTES_PER_BOND * nb + (BYTES_PER_DISC + (BYTES_PER_DISC_CONTACTS if contacts else 0)) * nd
+    contact_bytes = (BYTES_PER_DISC_CONTACT_CHECK + BYTES_PER_DISC_CONTACTS * (1 - skipped / steps)
+                     if contacts else 0.0)
+    moved = BYTES_PER_BOND * nb + (BYTES_PER_DISC + contact_bytes) * nd
     return {"packing": packing, "n_discs": nd, "n_bonds": nb, "contacts": contacts, "steps": steps,
             "threads": numba.get_num_threads(), "parallel_kernels": parallel,
             "particle_steps_per_s": nd / per_step, "bond_steps_per_s": nb / per_step,
@@ -149,7 +155,8 @@ def run_case(packing, n, steps, contacts, threads):
             "bytes_per_disc_above_imports": (now - import_rss) * 2 ** 20 / nd,
             "rss_after_run_mib": now,
             "bytes_moved_per_step": moved, "achieved_gb_s": moved / per_step / 1e9,
-            "load_average": os.getloadavg(), "contact_rebuilds": int(state.contacts.flags[1])}
+            "load_average": os.getloadavg(), "contact_rebuilds": int(state.contacts.flags[1]),
+            "contact_passes_skipped": skipped}
 
 
 def paper_case(repeats=3):

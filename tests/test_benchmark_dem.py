@@ -73,3 +73,13 @@ def test_bond_loop_after_steps_times_a_deformed_state():
     after = bench.bond_loop_case(400, 1, 1, after=40)
     assert rest["after_steps"] == 0 and rest["moving_disc_fraction"] == 0.0
     assert after["after_steps"] == 40 and after["moving_disc_fraction"] > 0.2
+
+
+def test_suite_case_counts_skipped_contact_passes_in_the_bytes_it_moves():
+    """The hex lattice never touches: every timed contact pass is skipped, and the bytes a step
+    moves count the rebuild check only, not the candidates."""
+    r = bench.run_case("hex", 400, 30, True, 1)
+    off = bench.run_case("hex", 400, 30, False, 1)
+    assert r["contact_passes_skipped"] == 30
+    extra = (r["bytes_moved_per_step"] - off["bytes_moved_per_step"]) / r["n_discs"]
+    assert extra == bench.BYTES_PER_DISC_CONTACT_CHECK

@@ -407,7 +407,7 @@ def bond_loop_case(n, rounds, threads, after=0):
         numba.set_num_threads(1)
         simulate._steps(mdl, state, after, M.recorder([], [], np.zeros((0, nd), bool), nd,
                                                       integrate.N_ENERGY), False)
-    tracked = float(np.mean(np.abs(state.particles.vel).max(axis=1) > 0))
+    moving = float(np.mean(np.abs(state.particles.vel).max(axis=1) > 0))
     numba.set_num_threads(threads)
     simulate.parallel_arrays(mdl, state)
     nb = int(mdl.bonds.n)
@@ -423,7 +423,7 @@ def bond_loop_case(n, rounds, threads, after=0):
     speedup, ceil = one / many, c_one / c_many
     return {"n_discs": int(mdl.radius.size), "n_bonds": nb, "threads": threads,
             "rounds": rounds, "loops_per_timing": reps, "after_steps": after,
-            "moving_disc_fraction": tracked,
+            "moving_disc_fraction": moving,
             "ns_per_bond_1_median": float(np.median(one) * 1e9),
             "ns_per_bond_n_median": float(np.median(many) * 1e9),
             "speedup_median": float(np.median(speedup)),

@@ -11,6 +11,7 @@
     python -m benchmarks.dem --bond-loop 1e4,1e5,2e5 --threads 2   # the bond loop alone, so
     python -m benchmarks.dem --bond-loop 1e5 --threads 2 --after 1000   # ... after 1000 pulse
                                                          # steps (loaded bonds), not at rest
+    python -m benchmarks.dem --kernels 1e5 --threads 2 --after 1000   # each of the step's kernels
 
 Each case runs in its own process (clean peak memory): build (assembly, bond table,
 critical step), one short run that compiles the kernels or loads them from the cache
@@ -433,6 +434,88 @@ def bond_loop_case(n, rounds, threads, after=0):
             "load_average": os.getloadavg()}
 
 
+def _step_kernels(mdl, state):
+    """The step's kernels as ``dem.integrate.run_steps`` calls them on a step that records
+    nothing, each a function of ``parallel``: the bond loop; the contact step (rebuild check,
+    then the law's pass unless it may be skipped); the same with the pass forced; the
+    leapfrog update (at dt = 1e-30 s, so repeating it leaves the state as it was); and five
+    whole steps (these do advance the state)."""
+    from dem import contacts as C, integrate as I, simulate
+    import numpy as np
+    P, W, cl, law, drv, damp = (state.particles, state.work, state.contacts, mdl.law, mdl.drive,
+                                mdl.damping)
+    nd = mdl.radius.size
+    from dem import model as M
+    rec = M.recorder([], [], np.zeros((0, nd), bool), nd, I.N_ENERGY)
+
+    def contact(par, force=False):
+        if force:
+            cl.flags[2] = 0                     # "something touched": the pass must run
+        C.update(P.pos, P.vel, P.omega, P.radius, mdl.width, mdl.dt, law.kn, law.ks, law.mu,
+                 law.skin, cl, W.force, W.moment, state.acc.contact, False, par)
+
+    def move(par):
+        (I.move_par if par else I.move)(
+            1e-30, mdl.width, P.pos, P.vel, P.theta, P.omega, P.mass, P.inertia, P.driven,
+            drv.gravity, drv.mask, W.set_vals, damp.alpha_m, damp.local_c, damp.beta_k > 0.0,
+            W.force, W.moment, W.fdamp, W.mdamp, W.block, W.out_v, W.out_w, False)
+
+    return {"bond loop": lambda par: _bond_loop(mdl, state, par),
+            "contact step": contact,
+            "contact law, pass forced": lambda par: contact(par, True),
+            "leapfrog update": move,
+            "whole step x 5": lambda par: simulate._steps(mdl, state, 5, rec, par)}
+
+
+def kernels_case(n, rounds, threads, after=0, target_s=3e-3):
+    """Each of the step's kernels (``_step_kernels``) on an n-disc hex model, 1 thread (serial
+    twin) against ``threads`` (parallel), round by round, each timing paired with the
+    pure-compute ceiling as in ``scaling_case``. A timing repeats its kernel to about
+    ``target_s`` on one thread. The state is the one ``after`` steps of the suite's pulse from
+    rest (serial). Figures per kernel: medians of the per-round ratios, and the best-of-rounds
+    ratio (fastest 1-thread timing over fastest ``threads`` one), which is what the kernel
+    gives in the machine's quietest seconds; the ceiling's likewise."""
+    import numba
+    import numpy as np
+    from dem import integrate, model as M, simulate
+    asm = _assembly("hex", n)
+    mdl, state = simulate.build(_cfg(asm, threads), asm)
+    nd = mdl.radius.size
+    if after:
+        numba.set_num_threads(1)
+        simulate._steps(mdl, state, after, M.recorder([], [], np.zeros((0, nd), bool), nd,
+                                                      integrate.N_ENERGY), False)
+    moving = float(np.mean(np.abs(state.particles.vel).max(axis=1) > 0))
+    numba.set_num_threads(threads)
+    simulate.parallel_arrays(mdl, state)
+    rows = []
+    for name, fn in _step_kernels(mdl, state).items():
+        for par in (False, True):               # load both variants
+            timed(threads if par else 1, lambda: fn(par))
+        reps = max(1, math.ceil(target_s / max(min(timed(1, lambda: fn(False))
+                                                    for _ in range(3)), 1e-9)))
+
+        def run(par, fn=fn, reps=reps):
+            for _ in range(reps):
+                fn(par)
+        one, many, c_one, c_many, _ = _paired_rounds(run, rounds, threads, 0.5)
+        speedup, ceil = one / many, c_one / c_many
+        skipped = int(state.contacts.flags[3])
+        fn(False)                               # does a call skip the contact law's pass?
+        rows.append({"kernel": name, "calls_per_timing": reps,
+                     "contact_passes_skipped_per_call": int(state.contacts.flags[3]) - skipped,
+                     "ms_per_call_1_median": float(np.median(one) / reps * 1e3),
+                     "ms_per_call_n_median": float(np.median(many) / reps * 1e3),
+                     "speedup_median": float(np.median(speedup)),
+                     "speedup_best_of_rounds": float(one.min() / many.min()),
+                     "ceiling_median": float(np.median(ceil)),
+                     "ceiling_best_of_rounds": float(c_one.min() / c_many.min()),
+                     "efficiency_vs_ceiling_median": float(np.median(speedup / ceil))})
+    return {"n_discs": int(nd), "n_bonds": int(mdl.bonds.n), "threads": threads,
+            "rounds": rounds, "after_steps": after, "moving_disc_fraction": moving,
+            "kernels": rows, "load_average": os.getloadavg()}
+
+
 def main(argv=None):
     p = argparse.ArgumentParser(prog="python -m benchmarks.dem", description=__doc__,
                                 formatter_class=argparse.RawDescriptionHelpFormatter)
@@ -464,11 +547,15 @@ def main(argv=None):
     p.add_argument("--bond-loop", metavar="SIZES",
                    help="only the bond loop's thread scaling, on hex lattices of these comma-separated "
                         "disc counts (with --threads >= 2), paired with the ceiling as --scaling")
+    p.add_argument("--kernels", metavar="N",
+                   help="only the thread scaling of each of the step's kernels (bond loop, contact "
+                        "step, leapfrog update, whole step) on an N-disc hex lattice (with "
+                        "--threads >= 2), paired with the ceiling as --scaling")
     p.add_argument("--after", type=int, default=0, metavar="STEPS",
-                   help="--bond-loop: time the loop on the state after STEPS steps of the pulse "
+                   help="--bond-loop, --kernels: time on the state after STEPS steps of the pulse "
                         "(default 0: at rest, where the peak tracking skips every bond)")
     p.add_argument("--rounds", type=int, default=10,
-                   help="rounds of --scaling or --bond-loop (default 10)")
+                   help="rounds of --scaling, --bond-loop or --kernels (default 10)")
     p.add_argument("--case", help=argparse.SUPPRESS)
     args = p.parse_args(argv)
     env = dict(os.environ, NUMBA_NUM_THREADS=str(max(args.threads, 1)))
@@ -484,20 +571,32 @@ def main(argv=None):
         _, n, steps, rounds, threads = args.case.split(":")
         print(json.dumps(scaling_case(int(float(n)), int(steps), int(rounds), int(threads))))
         return 0
+    if args.case and args.case.startswith("kernels:"):
+        _, n, rounds, threads, after = args.case.split(":")
+        print(json.dumps(kernels_case(int(float(n)), int(rounds), int(threads), int(after))))
+        return 0
     if args.case and args.case.startswith("bondloop:"):
         _, n, rounds, threads, after = args.case.split(":")
         print(json.dumps(bond_loop_case(int(float(n)), int(rounds), int(threads), int(after))))
         return 0
     check_json(p, args.json)
-    for flag, value in (("--scaling", args.scaling), ("--bond-loop", args.bond_loop)):
+    for flag, value in (("--scaling", args.scaling), ("--bond-loop", args.bond_loop),
+                        ("--kernels", args.kernels)):
         if value and args.threads < 2:
             p.error(f"{flag} needs --threads >= 2 (got --threads {args.threads})")
     if args.rounds < 1:
         p.error(f"--rounds {args.rounds}: at least 1")
     if args.after < 0:
         p.error(f"--after {args.after}: at least 0 steps")
-    if args.after and not args.bond_loop:
-        p.error(f"--after {args.after}: only with --bond-loop")
+    if args.after and not (args.bond_loop or args.kernels):
+        p.error(f"--after {args.after}: only with --bond-loop or --kernels")
+    if args.kernels:
+        try:
+            kn = int(float(args.kernels))
+        except ValueError:
+            kn = 0
+        if kn < 2:
+            p.error(f"--kernels {args.kernels!r}: a disc count, at least 2")
     if args.bond_loop:
         try:
             loop_sizes = [int(float(x)) for x in args.bond_loop.split(",")]
@@ -507,7 +606,7 @@ def main(argv=None):
             p.error(f"--bond-loop {args.bond_loop!r}: comma-separated disc counts, each at least 2")
     if not args.case and args.json is None:
         args.json = new_json_path(ROOT / "results" / "bench", "dem")
-    if args.full_run or args.stream_memory or args.scaling or args.bond_loop:
+    if args.full_run or args.stream_memory or args.scaling or args.bond_loop or args.kernels:
         return _special(args, env)
     if args.case == "paper":
         print(json.dumps(paper_case()))
@@ -581,7 +680,7 @@ def _child(case, env):
 
 
 def _special(args, env):
-    """--full-run / --stream-memory / --scaling / --bond-loop: each case in its own process;
+    """--full-run / --stream-memory / --scaling / --bond-loop / --kernels: each case in its own process;
     JSON to --json."""
     report = {"date": _dt.datetime.now(_dt.timezone.utc).isoformat(timespec="seconds"), "cpu": _cpu(),
               "uptime_before": subprocess.run(["uptime"], capture_output=True, text=True).stdout.strip()}
@@ -627,6 +726,21 @@ def _special(args, env):
                   f"(quartiles {r['speedup_quartiles'][0]:.2f}-{r['speedup_quartiles'][1]:.2f}), "
                   f"ceiling {r['ceiling_median']:.2f}; load {r['load_average'][0]:.2f}", flush=True)
         report["bond_loop"] = rows
+    if args.kernels:
+        r = _child(f"kernels:{int(float(args.kernels))}:{args.rounds}:{args.threads}:{args.after}", env)
+        report["kernels"] = r
+        print(f"the step's kernels, {r['n_discs']} hex discs, {r['n_bonds']} bonds, after "
+              f"{r['after_steps']} steps ({100 * r['moving_disc_fraction']:.0f} % of discs moving), "
+              f"{r['rounds']} rounds, 1 against {r['threads']} threads; speed-ups as medians of the "
+              f"paired rounds and as best of rounds (fastest over fastest):", flush=True)
+        print(f"  {'kernel':26s} {'ms/call 1t':>10s} {r['threads']}t{'':>7s} {'median':>6s} "
+              f"{'best':>6s} {'ceiling':>7s} {'best':>6s}")
+        for k in r["kernels"]:
+            print(f"  {k['kernel']:26s} {k['ms_per_call_1_median']:10.3f} "
+                  f"{k['ms_per_call_n_median']:9.3f} {k['speedup_median']:6.2f} "
+                  f"{k['speedup_best_of_rounds']:6.2f} {k['ceiling_median']:7.2f} "
+                  f"{k['ceiling_best_of_rounds']:6.2f}", flush=True)
+        print(f"  load {r['load_average'][0]:.2f}", flush=True)
     if args.stream_memory:
         rows = []
         for samples in (1e4, 1e5, 1e6):

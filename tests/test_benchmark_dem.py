@@ -43,7 +43,11 @@ def test_the_timed_bond_loop_gives_the_steps_loads_on_one_and_two_threads():
     (["--bond-loop", "1", "--threads", "2"], "each at least 2"),
     (["--scaling", "1e5"], "--scaling needs --threads >= 2"),
     (["--bond-loop", "1e4", "--threads", "2", "--after", "-1"], "--after -1: at least 0 steps"),
-    (["--scaling", "1e5", "--threads", "2", "--after", "100"], "--after 100: only with --bond-loop"),
+    (["--scaling", "1e5", "--threads", "2", "--after", "100"],
+     "--after 100: only with --bond-loop or --kernels"),
+    (["--kernels", "1e5"], "--kernels needs --threads >= 2 (got --threads 1)"),
+    (["--kernels", "many", "--threads", "2"], "--kernels 'many': a disc count, at least 2"),
+    (["--kernels", "1", "--threads", "2"], "--kernels '1': a disc count, at least 2"),
     (["--scaling", "1e5", "--threads", "2", "--rounds", "0"], "--rounds 0: at least 1"),
 ])
 def test_bad_arguments_are_named(argv, message, capsys):
@@ -83,3 +87,59 @@ def test_suite_case_counts_skipped_contact_passes_in_the_bytes_it_moves():
     assert r["contact_passes_skipped"] == 30
     extra = (r["bytes_moved_per_step"] - off["bytes_moved_per_step"]) / r["n_discs"]
     assert extra == bench.BYTES_PER_DISC_CONTACT_CHECK
+
+
+def test_the_timed_kernels_are_the_steps_and_leave_the_state_as_the_step_would():
+    """--kernels: the contact step skips the law's pass on the untouched lattice and the forced
+    variant runs it; the leapfrog update at dt = 1e-30 s leaves the positions; serial and
+    parallel variants give the same loads; five whole steps advance the step count by 5."""
+    import numba
+    from dem import simulate
+    asm = bench._assembly("hex", 400)
+    model, state = simulate.build(bench._cfg(asm, 2), asm)
+    simulate.advance(model, state, 40)
+    simulate.parallel_arrays(model, state)
+    k = bench._step_kernels(model, state)
+    k["contact step"](False)        # the list's first pass after parallel_arrays' regrowth runs
+    assert list(k) == ["bond loop", "contact step", "contact law, pass forced",
+                       "leapfrog update", "whole step x 5"]
+    threads = numba.get_num_threads()
+    try:
+        numba.set_num_threads(min(2, numba.config.NUMBA_NUM_THREADS))
+        loads = []
+        for par in (False, True):
+            k["bond loop"](par)
+            skipped = int(state.contacts.flags[3])
+            k["contact step"](par)
+            assert state.contacts.flags[3] == skipped + 1          # nothing can touch: skipped
+            k["contact law, pass forced"](par)
+            assert state.contacts.flags[3] == skipped + 1          # forced: the pass ran
+            loads.append((state.work.force.copy(), state.work.moment.copy()))
+        assert np.array_equal(loads[0][0], loads[1][0]) and np.array_equal(loads[0][1], loads[1][1])
+        assert np.abs(loads[0][0]).max() > 0
+        pos, step = state.particles.pos.copy(), state.step
+        k["leapfrog update"](True)
+        # the positions move by dt v ~ 1e-30 m (x re-wrapped: a disc at x = width goes to 0)
+        w = model.width
+        d = state.particles.pos - pos
+        d[:, 0] = (d[:, 0] + w / 2) % w - w / 2
+        vmax = np.abs(state.particles.vel).max()
+        assert 0 < vmax < 10 and np.abs(d).max() <= 1.01e-30 * vmax
+        k["whole step x 5"](True)
+        assert state.step == step + 5
+    finally:
+        numba.set_num_threads(threads)
+
+
+def test_kernels_case_reports_every_kernel():
+    r = bench.kernels_case(400, 2, 1, after=20, target_s=1e-4)
+    assert r["after_steps"] == 20 and r["moving_disc_fraction"] > 0.2
+    rows = {x["kernel"]: x for x in r["kernels"]}
+    assert set(rows) == {"bond loop", "contact step", "contact law, pass forced",
+                         "leapfrog update", "whole step x 5"}
+    for x in rows.values():
+        assert x["ms_per_call_1_median"] > 0 and x["ms_per_call_n_median"] > 0
+        assert x["calls_per_timing"] >= 1 and x["speedup_best_of_rounds"] > 0
+    skipped = {k: x["contact_passes_skipped_per_call"] for k, x in rows.items()}
+    assert skipped == {"bond loop": 0, "contact step": 1, "contact law, pass forced": 0,
+                       "leapfrog update": 0, "whole step x 5": 5}

@@ -337,7 +337,8 @@ def scaling_case(n, steps, rounds, threads):
     return {"n_discs": int(nd), "n_bonds": int(mdl.bonds.n), "threads": threads, "steps": steps,
             "rounds": rounds, "ceiling_iterations": per, "s_per_step_1": one.tolist(),
             "s_per_step_n": many.tolist(), "speedup_per_round": speedup.tolist(),
-            "ceiling_per_round": ceil.tolist(),
+            "ceiling_per_round": ceil.tolist(), "ceiling_s_1": c_one.tolist(),
+            "ceiling_s_n": c_many.tolist(),
             "speedup_median": float(np.median(speedup)), "ceiling_median": float(np.median(ceil)),
             "efficiency_vs_ceiling_median": float(np.median(eff)),
             "efficiency_vs_ceiling_quartiles": [float(x) for x in np.percentile(eff, [25, 75])],
@@ -438,8 +439,9 @@ def _step_kernels(mdl, state):
     """The step's kernels as ``dem.integrate.run_steps`` calls them on a step that records
     nothing, each a function of ``parallel``: the bond loop; the contact step (rebuild check,
     then the law's pass unless it may be skipped); the same with the pass forced; the
-    leapfrog update (at dt = 1e-30 s, so repeating it leaves the state as it was); and five
-    whole steps (these do advance the state)."""
+    leapfrog update (at dt = 1e-30 s, so repeating it leaves the state as it was); and 20
+    whole steps (these do advance the state; the last of a call records the energies, as in
+    every call of ``run_steps``, so a shorter call would weigh that step more)."""
     from dem import contacts as C, integrate as I, simulate
     import numpy as np
     P, W, cl, law, drv, damp = (state.particles, state.work, state.contacts, mdl.law, mdl.drive,
@@ -464,7 +466,7 @@ def _step_kernels(mdl, state):
             "contact step": contact,
             "contact law, pass forced": lambda par: contact(par, True),
             "leapfrog update": move,
-            "whole step x 5": lambda par: simulate._steps(mdl, state, 5, rec, par)}
+            "20 whole steps": lambda par: simulate._steps(mdl, state, 20, rec, par)}
 
 
 def kernels_case(n, rounds, threads, after=0, target_s=3e-3):

@@ -92,7 +92,7 @@ def test_suite_case_counts_skipped_contact_passes_in_the_bytes_it_moves():
 def test_the_timed_kernels_are_the_steps_and_leave_the_state_as_the_step_would():
     """--kernels: the contact step skips the law's pass on the untouched lattice and the forced
     variant runs it; the leapfrog update at dt = 1e-30 s leaves the positions; serial and
-    parallel variants give the same loads; five whole steps advance the step count by 5."""
+    parallel variants give the same loads; the whole steps advance the step count by 20."""
     import numba
     from dem import simulate
     asm = bench._assembly("hex", 400)
@@ -102,7 +102,7 @@ def test_the_timed_kernels_are_the_steps_and_leave_the_state_as_the_step_would()
     k = bench._step_kernels(model, state)
     k["contact step"](False)        # the list's first pass after parallel_arrays' regrowth runs
     assert list(k) == ["bond loop", "contact step", "contact law, pass forced",
-                       "leapfrog update", "whole step x 5"]
+                       "leapfrog update", "20 whole steps"]
     threads = numba.get_num_threads()
     try:
         numba.set_num_threads(min(2, numba.config.NUMBA_NUM_THREADS))
@@ -125,8 +125,8 @@ def test_the_timed_kernels_are_the_steps_and_leave_the_state_as_the_step_would()
         d[:, 0] = (d[:, 0] + w / 2) % w - w / 2
         vmax = np.abs(state.particles.vel).max()
         assert 0 < vmax < 10 and np.abs(d).max() <= 1.01e-30 * vmax
-        k["whole step x 5"](True)
-        assert state.step == step + 5
+        k["20 whole steps"](True)
+        assert state.step == step + 20
     finally:
         numba.set_num_threads(threads)
 
@@ -136,10 +136,22 @@ def test_kernels_case_reports_every_kernel():
     assert r["after_steps"] == 20 and r["moving_disc_fraction"] > 0.2
     rows = {x["kernel"]: x for x in r["kernels"]}
     assert set(rows) == {"bond loop", "contact step", "contact law, pass forced",
-                         "leapfrog update", "whole step x 5"}
+                         "leapfrog update", "20 whole steps"}
     for x in rows.values():
         assert x["ms_per_call_1_median"] > 0 and x["ms_per_call_n_median"] > 0
         assert x["calls_per_timing"] >= 1 and x["speedup_best_of_rounds"] > 0
     skipped = {k: x["contact_passes_skipped_per_call"] for k, x in rows.items()}
     assert skipped == {"bond loop": 0, "contact step": 1, "contact law, pass forced": 0,
-                       "leapfrog update": 0, "whole step x 5": 5}
+                       "leapfrog update": 0, "20 whole steps": 20}
+
+
+def test_scaling_case_reports_its_paired_timings_consistently():
+    r = bench.scaling_case(400, 5, 3, 2)
+    for key in ("s_per_step_1", "s_per_step_n", "ceiling_s_1", "ceiling_s_n"):
+        assert len(r[key]) == 3 and min(r[key]) > 0
+    one, many = np.array(r["s_per_step_1"]), np.array(r["s_per_step_n"])
+    c1, cn = np.array(r["ceiling_s_1"]), np.array(r["ceiling_s_n"])
+    assert np.allclose(r["speedup_per_round"], one / many, rtol=1e-12)
+    assert np.allclose(r["ceiling_per_round"], c1 / cn, rtol=1e-12)
+    assert r["speedup_median"] == np.median(one / many)
+    assert r["particle_steps_per_s_1_median"] == r["n_discs"] / np.median(one)

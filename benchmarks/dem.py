@@ -385,8 +385,8 @@ def _bond_loop(mdl, state, parallel):
     from dem import kernels as K
     P, B, W, mat = state.particles, state.bonds, state.work, mdl.material
     track = B.i.size > 0 and not mat.grow and mat.track
-    fn, part = ((K.bond_loads_par, (B.part_ptr, B.part_bond, B.part_role)) if parallel else
-                (K.bond_loads, (B.part_ptr[:0], B.part_bond[:0], B.part_role[:0])))
+    fn, part = ((K.bond_loads_par, (B.part_ptr, B.part_run, B.part_role)) if parallel else
+                (K.bond_loads, (B.part_ptr[:0], B.part_run[:0], B.part_role[:0])))
     fn(P.pos, P.theta, P.vel, P.omega, P.radius, B.i, B.j, B.bp, B.active, mdl.width,
        mdl.damping.beta_k, W.f_el, W.m_el, W.f_db, W.m_db, W.q, False, track, mat.E, mat.nu,
        mat.T, B.peak, False, W.e_bond, W.e_block, True, W.force, W.moment, W.fdamp, W.mdamp, *part)

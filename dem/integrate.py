@@ -229,14 +229,14 @@ def run_steps(n_steps, step0, dt, width, parallel, P, B, mat, law, cl, drv, damp
             _k.bond_loads_par(P.pos, P.theta, P.vel, P.omega, P.radius, B.i, B.j, B.bp, B.active,
                               width, damp.beta_k, W.f_el, W.m_el, W.f_db, W.m_db, W.q, keep_q,
                               track, mat.E, mat.nu, mat.T, B.peak, False, W.e_bond, W.e_block,
-                              True, W.force, W.moment, W.fdamp, W.mdamp, B.part_ptr, B.part_bond,
+                              True, W.force, W.moment, W.fdamp, W.mdamp, B.part_ptr, B.part_run,
                               B.part_role)
         else:
             # serial: one chunk of every bond (the energies summed on the way, block by block)
             _k.bond_loads(P.pos, P.theta, P.vel, P.omega, P.radius, B.i, B.j, B.bp, B.active, width,
                           damp.beta_k, W.f_el, W.m_el, W.f_db, W.m_db, W.q, keep_q,
                           track, mat.E, mat.nu, mat.T, B.peak, record, W.e_bond, W.e_block, True,
-                          W.force, W.moment, W.fdamp, W.mdamp, B.part_ptr[:0], B.part_bond[:0],
+                          W.force, W.moment, W.fdamp, W.mdamp, B.part_ptr[:0], B.part_run[:0],
                           B.part_role[:0])
         if record and parallel:
             _k.strain_energies_par(B.bp, B.active, W.q, W.e_bond, W.e_block)

@@ -113,7 +113,7 @@ def add_pair_loads(force, moment, i, j, fx, fy, mi, mj):
 
 def _bond_loads(pos, theta, vel, omega, radius, bi, bj, bp, active, width, beta_k, f_el, m_el, f_d,
                 m_d, q, keep_q, track, E, nu, T, peak, sum_energy, energy, e_block, scatter, force,
-                moment, fdamp, mdamp, part_ptr, part_bond, part_role):
+                moment, fdamp, mdamp, part_ptr, part_run, part_role):
     """Loads of every bond: added to the discs (``scatter``), or into row b of per-bond arrays.
 
     Elastic: the bond law on the generalised displacements; if beta_k > 0 also the damping:
@@ -129,8 +129,9 @@ def _bond_loads(pos, theta, vel, omega, radius, bi, bj, bp, active, width, beta_
     zero first; each disc receives its bonds' loads in increasing bond index, so the sums
     are ``gather``'s to the bit (an inactive bond adds its zeros as in the gather), without
     per-bond arrays (f_el, m_el, f_d, m_d may then have 0 rows). Chunks: part_ptr (C + 1,),
-    part_bond, part_role (dem.system.partition); with C = 0 rows (part_ptr of size < 2) the
-    loop is one chunk of every bond. Without ``scatter`` (one chunk) each bond writes only
+    part_run (R, 2), part_role (R,), runs of consecutive bonds with one role
+    (dem.system.partition); with C = 0 rows (part_ptr of size < 2) the loop is one chunk, one
+    run of every bond. Without ``scatter`` (one chunk) each bond writes only
     its rows of f_el, m_el (and f_d, m_d).
     """
     kappa = griffith_kappa(nu)
@@ -149,89 +150,91 @@ def _bond_loads(pos, theta, vel, omega, radius, bi, bj, bp, active, width, beta_
     chunked = n_chunks > 0
     rotated = bp.shape[1] > THI0        # bonding rotations stored (kernels docstring)
     for c in prange(max(n_chunks, 1)):
-        k0 = part_ptr[c] if chunked else 0
-        k1 = part_ptr[c + 1] if chunked else bi.size
-        for k in range(k0, k1):
-            b = part_bond[k] if chunked else k
-            role = part_role[k] if chunked else ROLE_BOTH
+        r0 = part_ptr[c] if chunked else 0
+        r1 = part_ptr[c + 1] if chunked else 1
+        for r in range(r0, r1):
+            b0 = part_run[r, 0] if chunked else 0
+            b1 = part_run[r, 1] if chunked else bi.size
+            role = part_role[r] if chunked else ROLE_BOTH
             owner = role & ROLE_I          # one chunk per bond writes its q and peak ratio
-            fx = fy = mi = mj = 0.0
-            dfx = dfy = dmi = dmj = 0.0
-            dl = roll = psi_i = psi_j = 0.0
-            i = bi[b]
-            j = bj[b]
-            act = active[b]
-            if act:
-                dx, dy, L, nx, ny = pair_frame(pos, i, j, width)
-                dphi = chord_rotation(dx, dy, bp[b, DX0], bp[b, DY0])
-                dl = L - bp[b, L0]
-                # rotations of each disc relative to the line of centres (objective)
-                ti = theta[i]
-                tj = theta[j]
-                if rotated:
-                    ti -= bp[b, THI0]
-                    tj -= bp[b, THJ0]
-                psi_i = wrap_angle(ti - dphi)
-                psi_j = wrap_angle(tj - dphi)
-                roll = ti - tj
-                fn, mr, gi, gj = bond_law(bp, b, 1.0, dl, roll, psi_i, psi_j)
-                if sum_energy:
-                    blk = b // BLOCK
-                    e_block[blk, E_TENSION] += 0.5 * fn * dl
-                    e_block[blk, E_ROLLING] += 0.5 * mr * roll
-                    e_block[blk, E_SHEARING] += 0.5 * (gi * psi_i + gj * psi_j)
-                fx, fy, mi, mj = disc_loads(fn, mr, gi, gj, L, nx, ny)
-                if beta_k > 0.0:
-                    dvx = vel[j, 0] - vel[i, 0]
-                    dvy = vel[j, 1] - vel[i, 1]
-                    rate_l = dvx * nx + dvy * ny
-                    rate_phi = (dvx * -ny + dvy * nx) / L
-                    fn, mr, gi, gj = bond_law(bp, b, beta_k, rate_l, omega[i] - omega[j],
-                                              omega[i] - rate_phi, omega[j] - rate_phi)
-                    dfx, dfy, dmi, dmj = disc_loads(fn, mr, gi, gj, L, nx, ny)
-            if keep_q and owner:
-                q[b, Q_DL] = dl
-                q[b, Q_ROLL] = roll
-                q[b, Q_PSI_I] = psi_i
-                q[b, Q_PSI_J] = psi_j
-            if scatter:
-                # add_pair_loads on the chunk's own discs, written out: the same with branches
-                # in an inlined helper made the serial loop 25 % slower
-                if role & ROLE_I:
-                    force[i, 0] -= fx
-                    force[i, 1] -= fy
-                    moment[i] += mi
+            for b in range(b0, b1):
+                fx = fy = mi = mj = 0.0
+                dfx = dfy = dmi = dmj = 0.0
+                dl = roll = psi_i = psi_j = 0.0
+                i = bi[b]
+                j = bj[b]
+                act = active[b]
+                if act:
+                    dx, dy, L, nx, ny = pair_frame(pos, i, j, width)
+                    dphi = chord_rotation(dx, dy, bp[b, DX0], bp[b, DY0])
+                    dl = L - bp[b, L0]
+                    # rotations of each disc relative to the line of centres (objective)
+                    ti = theta[i]
+                    tj = theta[j]
+                    if rotated:
+                        ti -= bp[b, THI0]
+                        tj -= bp[b, THJ0]
+                    psi_i = wrap_angle(ti - dphi)
+                    psi_j = wrap_angle(tj - dphi)
+                    roll = ti - tj
+                    fn, mr, gi, gj = bond_law(bp, b, 1.0, dl, roll, psi_i, psi_j)
+                    if sum_energy:
+                        blk = b // BLOCK
+                        e_block[blk, E_TENSION] += 0.5 * fn * dl
+                        e_block[blk, E_ROLLING] += 0.5 * mr * roll
+                        e_block[blk, E_SHEARING] += 0.5 * (gi * psi_i + gj * psi_j)
+                    fx, fy, mi, mj = disc_loads(fn, mr, gi, gj, L, nx, ny)
                     if beta_k > 0.0:
-                        fdamp[i, 0] -= dfx
-                        fdamp[i, 1] -= dfy
-                        mdamp[i] += dmi
-                if role & ROLE_J:
-                    force[j, 0] += fx
-                    force[j, 1] += fy
-                    moment[j] += mj
+                        dvx = vel[j, 0] - vel[i, 0]
+                        dvy = vel[j, 1] - vel[i, 1]
+                        rate_l = dvx * nx + dvy * ny
+                        rate_phi = (dvx * -ny + dvy * nx) / L
+                        fn, mr, gi, gj = bond_law(bp, b, beta_k, rate_l, omega[i] - omega[j],
+                                                  omega[i] - rate_phi, omega[j] - rate_phi)
+                        dfx, dfy, dmi, dmj = disc_loads(fn, mr, gi, gj, L, nx, ny)
+                if keep_q and owner:
+                    q[b, Q_DL] = dl
+                    q[b, Q_ROLL] = roll
+                    q[b, Q_PSI_I] = psi_i
+                    q[b, Q_PSI_J] = psi_j
+                if scatter:
+                    # add_pair_loads on the chunk's own discs, written out: the same with branches
+                    # in an inlined helper made the serial loop 25 % slower
+                    if role & ROLE_I:
+                        force[i, 0] -= fx
+                        force[i, 1] -= fy
+                        moment[i] += mi
+                        if beta_k > 0.0:
+                            fdamp[i, 0] -= dfx
+                            fdamp[i, 1] -= dfy
+                            mdamp[i] += dmi
+                    if role & ROLE_J:
+                        force[j, 0] += fx
+                        force[j, 1] += fy
+                        moment[j] += mj
+                        if beta_k > 0.0:
+                            fdamp[j, 0] += dfx
+                            fdamp[j, 1] += dfy
+                            mdamp[j] += dmj
+                else:
+                    f_el[b, 0] = fx
+                    f_el[b, 1] = fy
+                    m_el[b, 0] = mi
+                    m_el[b, 1] = mj
                     if beta_k > 0.0:
-                        fdamp[j, 0] += dfx
-                        fdamp[j, 1] += dfy
-                        mdamp[j] += dmj
-            else:
-                f_el[b, 0] = fx
-                f_el[b, 1] = fy
-                m_el[b, 0] = mi
-                m_el[b, 1] = mj
-                if beta_k > 0.0:
-                    f_d[b, 0] = dfx
-                    f_d[b, 1] = dfy
-                    m_d[b, 0] = dmi
-                    m_d[b, 1] = dmj
-            if track and owner and act and (dl != 0.0 or roll != 0.0 or psi_i != 0.0
-                                            or psi_j != 0.0):
-                # Last in the body, where the loads are no longer live (2-3 % faster than in
-                # the active branch). A bond with no displacement (at rest, ahead of a wave
-                # front) has measure 0, which passes no peak (>= 0): it is skipped.
-                gq = griffith_measure(bp, b, radius[i], radius[j], dl, roll, psi_i, psi_j,
-                                      kappa)
-                if gq > peak[b]:
-                    peak[b] = gq
+                        f_d[b, 0] = dfx
+                        f_d[b, 1] = dfy
+                        m_d[b, 0] = dmi
+                        m_d[b, 1] = dmj
+                if track and owner and act and (dl != 0.0 or roll != 0.0 or psi_i != 0.0
+                                                or psi_j != 0.0):
+                    # Last in the body, where the loads are no longer live (2-3 % faster than in
+                    # the active branch). A bond with no displacement (at rest, ahead of a wave
+                    # front) has measure 0, which passes no peak (>= 0): it is skipped.
+                    gq = griffith_measure(bp, b, radius[i], radius[j], dl, roll, psi_i, psi_j,
+                                          kappa)
+                    if gq > peak[b]:
+                        peak[b] = gq
     if sum_energy:
         block_totals(e_block, energy)
 
@@ -292,7 +295,8 @@ def bond_forces(pos, theta, vel, omega, bi, bj, bp, active, width, beta_k,
     e_block = np.zeros((n_blocks(bi.size), 3))
     bond_loads(pos, theta, vel, omega, none, bi, bj, bp, active, width, beta_k, f_el, m_el, f_d,
                m_d, q, True, False, 1.0, 0.0, 1.0, none, False, energy, e_block, False, none2,
-               none, none2, none, no_part, np.zeros(0, np.int32), np.zeros(0, np.int8))
+               none, none2, none, no_part, np.zeros((0, 2), np.int32),
+               np.zeros(0, np.int8))
     strain_energies(bp, active, q, energy, e_block)
 
 

@@ -33,9 +33,10 @@ Bonds = namedtuple("Bonds", [
                   # dem.output.peak_ratios); (0,) when it cannot leave 0 (BondMaterial.track false)
     # the chunks of the parallel bond loop (dem.system.partition, one per thread); 0 rows
     # (one chunk of every bond) until a parallel run needs them (dem.simulate.parallel_arrays)
-    "part_ptr",   # (C + 1,) int64: chunk c's entries at part_ptr[c]:part_ptr[c + 1]
-    "part_bond",  # (nb + crossing bonds,) int32: bonds touching the chunk's discs, increasing
-    "part_role",  # (same,) int8: kernels.ROLE_I / ROLE_J / ROLE_BOTH, the chunk's discs of it
+    "part_ptr",   # (C + 1,) int64: chunk c's runs at part_ptr[c]:part_ptr[c + 1]
+    "part_run",   # (R, 2) int32: run r's bonds part_run[r, 0] <= b < part_run[r, 1] (consecutive
+                  # bonds touching the chunk's discs, one role; increasing within a chunk)
+    "part_role",  # (R,) int8: kernels.ROLE_I / ROLE_J / ROLE_BOTH, the chunk's discs of run r
 ])
 
 BondMaterial = namedtuple("BondMaterial", [

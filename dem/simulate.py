@@ -300,7 +300,7 @@ def new_state(model: Model, asm) -> State:
                              model.radius, model.driven)
     # the bond table changes only under crack growth; otherwise the state shares the model's
     bp = tb.bp.copy() if model.material.grow else tb.bp
-    no_part = (np.zeros(0, np.int64), np.zeros(0, np.int32), np.zeros(0, np.int8))
+    no_part = (np.zeros(0, np.int64), np.zeros((0, 2), np.int32), np.zeros(0, np.int8))
     # the fracture pass (grow) always reads peak; under "off" only a ratio that can leave 0 is kept
     n_peak = tb.n if (model.material.grow or model.material.track) else 0
     bonds = _m.Bonds(tb.i, tb.j, bp, tb.active.copy(), np.zeros(n_peak), *no_part)
@@ -374,7 +374,7 @@ def parallel_arrays(model: Model, state: State):
     if model.part is None or model.part[0].size != chunks + 1:
         model.part = _sys.partition(model.pos0[:, 1], model.bonds.i, model.bonds.j, chunks)
     if state.bonds.part_ptr.size != chunks + 1:
-        state.bonds = state.bonds._replace(part_ptr=model.part[0], part_bond=model.part[1],
+        state.bonds = state.bonds._replace(part_ptr=model.part[0], part_run=model.part[1],
                                            part_role=model.part[2])
     nb = state.bonds.i.size
     if state.work.q.shape[0] != nb:

@@ -128,13 +128,17 @@ def adjacency(n, i, j):
 
 
 def partition(y, i, j, n_chunks):
-    """Chunks of the parallel bond loop: (ptr (C + 1,) int64, bond (M,) int32, role (M,) int8).
+    """Chunks of the parallel bond loop: (ptr (C + 1,) int64, run (R, 2) int32, role (R,) int8).
 
     The discs are cut by height into ``n_chunks`` bands holding about equal numbers of bond
-    ends (a column's bonds then cross a cut only along its width). Chunk c's bonds are
-    bond[ptr[c]:ptr[c + 1]], in increasing index: every bond with a disc in the chunk, role
-    kernels.ROLE_I / ROLE_J / ROLE_BOTH for which of its discs the chunk owns. The cut
-    changes only which thread does the work, never a sum (dem.kernels)."""
+    ends (a column's bonds then cross a cut only along its width). Chunk c's bonds are every
+    bond with a disc in the chunk, in increasing index, each with the role kernels.ROLE_I /
+    ROLE_J / ROLE_BOTH for which of its discs the chunk owns. They are stored as runs of
+    consecutive indices with one role: runs ptr[c]:ptr[c + 1], run r the bonds
+    run[r, 0] <= b < run[r, 1], role[r]. (The loop then reads b from its counter, not from a
+    list: a list of bond indices cost the parallel loop 5 % per bond. Where the numbering
+    follows height, as in the hex lattice, a chunk is a few long runs and short ones along
+    the cut.) The cut changes only which thread does the work, never a sum (dem.kernels)."""
     y = np.asarray(y, dtype=float)
     i = np.asarray(i, dtype=np.int64)
     j = np.asarray(j, dtype=np.int64)
@@ -153,9 +157,15 @@ def partition(y, i, j, n_chunks):
     role = np.concatenate([np.where(cross, _k.ROLE_I, _k.ROLE_BOTH),
                            np.full(int(cross.sum()), _k.ROLE_J)]).astype(np.int8)
     srt = np.lexsort((bond, part))          # by chunk, then by bond index: the serial order
+    part, bond, role = part[srt], bond[srt], role[srt]
+    start = np.ones(bond.size, bool)        # a run starts at a new chunk, a gap or a new role
+    start[1:] = (part[1:] != part[:-1]) | (bond[1:] != bond[:-1] + 1) | (role[1:] != role[:-1])
+    first = np.flatnonzero(start)
+    last = np.append(first[1:], bond.size) - 1
     ptr = np.zeros(n_chunks + 1, np.int64)
-    ptr[1:] = np.cumsum(np.bincount(part, minlength=n_chunks))
-    return ptr, bond[srt].astype(np.int32), role[srt]
+    ptr[1:] = np.cumsum(np.bincount(part[first], minlength=n_chunks))
+    run = np.stack([bond[first], bond[last] + 1], axis=1).astype(np.int32)
+    return ptr, run, role[first]
 
 
 def bond_matrices(pos, width, table: BondTable, active_only=True):

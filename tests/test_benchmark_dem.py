@@ -24,7 +24,7 @@ def test_the_timed_bond_loop_gives_the_steps_loads_on_one_and_two_threads():
                  model.damping.beta_k, f_b, m_b, W.f_db[:0], W.m_db[:0], W.q, False, False,
                  model.material.E, model.material.nu, model.material.T, B.peak, False, W.e_bond,
                  W.e_block, False, W.force, W.moment, W.fdamp, W.mdamp, B.part_ptr[:0],
-                 B.part_bond[:0], B.part_role[:0])
+                 B.part_run[:0], B.part_role[:0])
     force, moment = np.zeros_like(serial[0]), np.zeros_like(serial[1])
     K.gather(*system.adjacency(P.pos.shape[0], B.i, B.j), f_b, m_b, force, moment)
     assert np.array_equal(force, serial[0]) and np.array_equal(moment, serial[1])

@@ -72,9 +72,13 @@ def test_chunked_scatter_equals_serial_loop_bit_for_bit(chunks):
     active = tb.active.copy()
     active[::9] = 0                                   # some broken bonds add zeros
     part = system.partition(pos0[:, 1], tb.i, tb.j, chunks)
-    counts = np.bincount(part[1], minlength=tb.n)
+    ptr, run, role = part
+    assert ptr.size == chunks + 1 and run.shape == (role.size, 2) and np.all(run[:, 1] > run[:, 0])
+    bonds = [np.concatenate([np.arange(lo, hi) for lo, hi in run[ptr[c]:ptr[c + 1]]])
+             for c in range(chunks)]
+    counts = np.bincount(np.concatenate(bonds), minlength=tb.n)
     assert counts.min() == 1 and (chunks == 1 or counts.max() == 2)
-    assert all(np.all(np.diff(part[1][part[0][c]:part[0][c + 1]]) > 0) for c in range(chunks))
+    assert all(np.all(np.diff(b) > 0) for b in bonds)      # increasing within each chunk
 
     def loop(kernel, p):
         stale = lambda *shape: np.full(shape, np.nan)   # last step's loads: never read
@@ -86,7 +90,7 @@ def test_chunked_scatter_equals_serial_loop_bit_for_bit(chunks):
                np.zeros((1, 3)), True, out["force"], out["moment"], out["fdamp"], out["mdamp"], *p)
         return out
 
-    none = (np.zeros(0, np.int64), np.zeros(0, np.int32), np.zeros(0, np.int8))
+    none = (np.zeros(0, np.int64), np.zeros((0, 2), np.int32), np.zeros(0, np.int8))
     ref = loop(K.bond_loads, none)
     got = loop(K.bond_loads_par, part)
     assert np.abs(ref["force"]).max() > 0 and ref["peak"].max() > 0
@@ -165,7 +169,7 @@ def test_strain_energy_sums_are_blocked_alike_serial_parallel_and_in_the_loop():
     active[::7] = 0
     nbk = -(-tb.n // BLOCK)
     z2, z1 = np.zeros((0, 2)), np.zeros(0)
-    none = (np.zeros(0, np.int64), np.zeros(0, np.int32), np.zeros(0, np.int8))
+    none = (np.zeros(0, np.int64), np.zeros((0, 2), np.int32), np.zeros(0, np.int8))
 
     def in_loop(bi, bj, bp, act, blocks):
         q, e = np.zeros((bi.size, 4)), np.zeros(3)

@@ -161,10 +161,10 @@ def partition(y, i, j, n_chunks):
     start = np.ones(bond.size, bool)        # a run starts at a new chunk, a gap or a new role
     start[1:] = (part[1:] != part[:-1]) | (bond[1:] != bond[:-1] + 1) | (role[1:] != role[:-1])
     first = np.flatnonzero(start)
-    last = np.append(first[1:], bond.size) - 1
+    last = np.append(first[1:], bond.size)[:first.size] - 1      # no bonds: no runs
     ptr = np.zeros(n_chunks + 1, np.int64)
     ptr[1:] = np.cumsum(np.bincount(part[first], minlength=n_chunks))
-    run = np.stack([bond[first], bond[last] + 1], axis=1).astype(np.int32)
+    run = np.stack([bond[first], bond[last] + 1], axis=1).astype(np.int32).reshape(-1, 2)
     return ptr, run, role[first]
 
 

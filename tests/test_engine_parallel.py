@@ -203,3 +203,39 @@ def test_strain_energy_sums_are_blocked_alike_serial_parallel_and_in_the_loop():
             run[1] += 0.5 * mr * q1[b, 1]
             run[2] += 0.5 * (gi * q1[b, 2] + gj * q1[b, 3])
     assert np.array_equal(e1, run)
+
+
+def test_partition_of_no_bonds_and_of_a_two_bond_chain():
+    """Runs: none without bonds; a chain 0-1-2 cut between discs 0 and 1 gives chunk 0 bond 0
+    (its disc i only) and chunk 1 bond 0 (disc j) then bond 1 (both discs)."""
+    from dem import kernels as K, system
+    y = np.array([0.0, 1.0, 2.0])
+    ptr, run, role = system.partition(y, np.zeros(0, np.int64), np.zeros(0, np.int64), 2)
+    assert ptr.tolist() == [0, 0, 0] and run.shape == (0, 2) and role.size == 0
+    ptr, run, role = system.partition(y, np.array([0, 1]), np.array([1, 2]), 2)
+    assert ptr.tolist() == [0, 1, 3]
+    assert run.tolist() == [[0, 1], [0, 1], [1, 2]]
+    assert role.tolist() == [K.ROLE_I, K.ROLE_J, K.ROLE_BOTH]
+
+
+@pytest.mark.skipif(numba.config.NUMBA_NUM_THREADS < 2, reason="needs 2 numba threads")
+def test_a_bondless_packing_runs_on_two_threads_as_on_one():
+    """No bonds (a granular gas, contacts only): the parallel path's empty partition."""
+    asm = assembly.hex_lattice(12, 10, 1e-3, 1e-4)
+    def run(threads):
+        cfg = {"threads": threads, "bonds": {"cutoff_gap": 1e-6}, "contacts": {"enabled": True},
+               "drive": [{"select": {"lowest": 12}, "components": ["vx", "vy"],
+                          "history": {"shape": "square", "velocity": [0.0, 20.0],
+                                      "duration": 1e-3}}],
+               "time": {"t_end": 1e-3}, "output": {"progress": False}}
+        with pytest.warns(Warning, match="has no bonds"):
+            model, state = simulate.build(cfg, asm)
+        assert model.bonds.n == 0
+        model.parallel_min = 0                          # the parallel path at 120 discs
+        simulate.advance(model, state, 300)
+        assert model.parallel_used == (threads > 1)
+        assert state.contacts.flags[3] < 300           # discs touched: the law's pass ran
+        return state.particles.pos.copy(), state.particles.vel.copy()
+    one, two = run(1), run(2)
+    assert np.abs(one[1][12:]).max() > 0               # undriven discs were hit
+    assert np.array_equal(one[0], two[0]) and np.array_equal(one[1], two[1])

@@ -136,9 +136,9 @@ def partition(y, i, j, n_chunks):
     ROLE_J / ROLE_BOTH for which of its discs the chunk owns. They are stored as runs of
     consecutive indices with one role: runs ptr[c]:ptr[c + 1], run r the bonds
     run[r, 0] <= b < run[r, 1], role[r]. (The loop then reads b from its counter, not from a
-    list: a list of bond indices cost the parallel loop 5 % per bond. Where the numbering
-    follows height, as in the hex lattice, a chunk is a few long runs and short ones along
-    the cut.) The cut changes only which thread does the work, never a sum (dem.kernels)."""
+    list: a list of bond indices and roles cost the parallel loop 7 % per bond. Where the
+    numbering follows height, as in the hex lattice, a chunk is a few long runs and short ones
+    along the cut.) The cut changes only which thread does the work, never a sum (dem.kernels)."""
     y = np.asarray(y, dtype=float)
     i = np.asarray(i, dtype=np.int64)
     j = np.asarray(j, dtype=np.int64)

@@ -442,12 +442,11 @@ def _step_kernels(mdl, state):
     leapfrog update (at dt = 1e-30 s, so repeating it leaves the state as it was); and 20
     whole steps (these do advance the state; the last of a call records the energies, as in
     every call of ``run_steps``, so a shorter call would weigh that step more)."""
-    from dem import contacts as C, integrate as I, simulate
     import numpy as np
+    from dem import contacts as C, integrate as I, model as M, simulate
     P, W, cl, law, drv, damp = (state.particles, state.work, state.contacts, mdl.law, mdl.drive,
                                 mdl.damping)
     nd = mdl.radius.size
-    from dem import model as M
     rec = M.recorder([], [], np.zeros((0, nd), bool), nd, I.N_ENERGY)
 
     def contact(par, force=False):

@@ -392,13 +392,9 @@ def _bond_loop(mdl, state, parallel):
        mat.T, B.peak, False, W.e_bond, W.e_block, True, W.force, W.moment, W.fdamp, W.mdamp, *part)
 
 
-def bond_loop_case(n, rounds, threads, after=0):
-    """The bond loop alone on an n-disc hex model, 1 thread (serial kernel) against ``threads``
-    (parallel kernel), round by round, each timing paired with the pure-compute ceiling as in
-    ``scaling_case``: how the loop's speed-up follows the machine, without the rest of the step.
-    Each timing repeats the loop to about 3e5 bond evaluations, on the state ``after`` steps of
-    the suite's pulse (serial) from rest: at rest (0) every bond is undeformed and the fracture-
-    off peak tracking skips it; behind the front it runs."""
+def _pulsed_model(n, threads, after):
+    """An n-disc hex model of the suite's case after ``after`` serial steps of its pulse from
+    rest, ready for the parallel kernels on ``threads``: (model, state, moving-disc fraction)."""
     import numba
     import numpy as np
     from dem import integrate, model as M, simulate
@@ -412,6 +408,18 @@ def bond_loop_case(n, rounds, threads, after=0):
     moving = float(np.mean(np.abs(state.particles.vel).max(axis=1) > 0))
     numba.set_num_threads(threads)
     simulate.parallel_arrays(mdl, state)
+    return mdl, state, moving
+
+
+def bond_loop_case(n, rounds, threads, after=0):
+    """The bond loop alone on an n-disc hex model, 1 thread (serial kernel) against ``threads``
+    (parallel kernel), round by round, each timing paired with the pure-compute ceiling as in
+    ``scaling_case``: how the loop's speed-up follows the machine, without the rest of the step.
+    Each timing repeats the loop to about 3e5 bond evaluations, on the state ``after`` steps of
+    the suite's pulse (serial) from rest: at rest (0) every bond is undeformed and the fracture-
+    off peak tracking skips it; behind the front it runs."""
+    import numpy as np
+    mdl, state, moving = _pulsed_model(n, threads, after)
     nb = int(mdl.bonds.n)
     reps = max(1, 300_000 // max(nb, 1))
     def loops(par):
@@ -476,19 +484,9 @@ def kernels_case(n, rounds, threads, after=0, target_s=3e-3):
     rest (serial). Figures per kernel: medians of the per-round ratios, and the best-of-rounds
     ratio (fastest 1-thread timing over fastest ``threads`` one), which is what the kernel
     gives in the machine's quietest seconds; the ceiling's likewise."""
-    import numba
     import numpy as np
-    from dem import integrate, model as M, simulate
-    asm = _assembly("hex", n)
-    mdl, state = simulate.build(_cfg(asm, threads), asm)
+    mdl, state, moving = _pulsed_model(n, threads, after)
     nd = mdl.radius.size
-    if after:
-        numba.set_num_threads(1)
-        simulate._steps(mdl, state, after, M.recorder([], [], np.zeros((0, nd), bool), nd,
-                                                      integrate.N_ENERGY), False)
-    moving = float(np.mean(np.abs(state.particles.vel).max(axis=1) > 0))
-    numba.set_num_threads(threads)
-    simulate.parallel_arrays(mdl, state)
     rows = []
     for name, fn in _step_kernels(mdl, state).items():
         for par in (False, True):               # load both variants

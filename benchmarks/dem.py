@@ -1,6 +1,6 @@
 """DEM engine benchmark suite: fixed steps on hex-lattice and random-generator packings.
 
-    python -m benchmarks.dem                       # 272, 1e4, 1e5 hex; 272, 1e4 random; JSON + BENCHMARKS.md
+    python -m benchmarks.dem                       # 272, 1e4, 1e5 hex and random; JSON + BENCHMARKS.md
     python -m benchmarks.dem --sizes 1e6 --steps 1000 --packing hex
     python -m benchmarks.dem --threads 2 --no-markdown
     python -m benchmarks.dem --full-run 1e6:1000      # one complete streamed run: build, steps, file
@@ -98,8 +98,12 @@ def _assembly(packing, n, seed=0):
         nx = int(round(math.sqrt(n)))
         ny = int(round(n / nx))
         return A.hex_lattice(nx, ny, 1e-3, 1e-4)
-    # the paper's sample scaled in both directions: 270 discs in 32 mm x ~7 mm
-    return A.random_assembly(n=n, radius=1e-3, length=32e-3 * math.sqrt(n / 270), seed=seed)
+    # the paper's sample scaled in both directions (270 discs in 32 mm x 47 mm), as one deposit:
+    # the height fit would redraw whole deposits until the top lands within R/2 of the length
+    # (at 1e6 discs some 45 of them, 195 s), a cost of preparing a sample, not of the generator
+    length = 32e-3 * math.sqrt(n / 270)
+    return A.random_assembly(n=n, radius=1e-3, length=None, seed=seed,
+                             width=A.default_width(n, 1e-3, length))
 
 
 def _cfg(asm, threads, contacts=True, cutoff=1.5e-4, pulse=1.0, **output):
@@ -519,7 +523,7 @@ def main(argv=None):
     p = argparse.ArgumentParser(prog="python -m benchmarks.dem", description=__doc__,
                                 formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--sizes", default="272,1e4,1e5", help="comma-separated disc counts (default %(default)s)")
-    p.add_argument("--random-sizes", default="272,1e4",
+    p.add_argument("--random-sizes", default="272,1e4,1e5",
                    help="sizes for the random generator's packings (default %(default)s; '' for none)")
     p.add_argument("--packing", choices=("hex", "random", "both"), default="both")
     p.add_argument("--steps", type=int, default=400, help="timed steps per case (default %(default)s)")

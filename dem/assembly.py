@@ -31,6 +31,7 @@ from scipy.spatial import cKDTree
 
 from common.errors import ConfigError
 
+from . import pcg64 as _pcg
 from .geometry import branch, min_image
 
 # --- calibrated defaults of the random generator (see docs/assembly.md) -------------------
@@ -160,8 +161,39 @@ class Assembly:
 _mi = min_image   # the deposition box is always periodic (w > 0)
 
 
+@njit(cache=True, inline="always")
+def _column(x, w, cw, nxc):
+    """Grid column of abscissa x (any image), in [0, nxc)."""
+    return min(max(int((x - w * np.floor(x / w)) / cw), 0), nxc - 1)
+
+
+@njit(cache=True, inline="always")
+def _row(y, ch):
+    """Grid row of height y (rows below 0 count as row 0)."""
+    return max(int(np.floor(y / ch)), 0)
+
+
 @njit(cache=True)
-def _deposit(n, w, r0, y_cap, g_min, g_max, p_stick, floor_rough, u, max_drops, max_events):
+def _columns_near(c, reach, nxc, out):
+    """The distinct columns within ``reach`` of column c (periodic) into out; their count."""
+    if 2 * reach + 1 >= nxc:
+        for q in range(nxc):
+            out[q] = q
+        return nxc
+    for d in range(-reach, reach + 1):
+        out[d + reach] = (c + d) % nxc
+    return 2 * reach + 1
+
+
+@njit(cache=True, inline="always")
+def _rand(lo, hi, bh, bl, j):
+    """The j-th double (0-based) after the state (bh, bl) of numpy's PCG64 stream."""
+    sh, sl = _pcg.jump(lo, hi, bh, bl, j + 1)
+    return _pcg.double_of(sh, sl)
+
+
+@njit(cache=True)
+def _deposit(n, w, r0, y_cap, g_min, g_max, p_stick, floor_rough, state, max_drops, max_events):
     """Rain-model deposition of n equal discs of radius r0, periodic in x (period w).
 
     Each drop: a disc enters above the pile at a random x and falls straight down.
@@ -174,11 +206,15 @@ def _deposit(n, w, r0, y_cap, g_min, g_max, p_stick, floor_rough, u, max_drops, 
     support if rolling there separates it from the old one, and is wedged (stops) if not.
     A disc whose rest centre is above y_cap is discarded and another one dropped.
 
-    Randoms come from ``u`` (uniform [0, 1)). Returns (pos, m placed, randoms used,
-    drops, status): status 0 done, 1 out of randoms, 2 too many drops.
+    Randoms: numpy's PCG64 stream from ``state`` (dem.pcg64.initial_state), read in the order
+    of the plain algorithm: per drop, g_k of every deposited disc k in index order, then x,
+    the floor height and the stick draws. Only the g_k of discs near the drop are computed
+    (dem.pcg64 reads any offset), and the discs are found through a cell grid, not by a scan
+    of the pile; ties go to the lowest index, as the scan's first-found. So the placement is
+    the scan's to the bit (tests/test_deposit_grid.py) at O(1) work per drop.
+    Returns (pos, m placed, randoms used, drops, status): status 0 done, 2 too many drops.
     """
     pos = np.zeros((n, 2))
-    dist = np.empty(n)
     m = 0
     ku = 0
     drops = 0
@@ -186,18 +222,28 @@ def _deposit(n, w, r0, y_cap, g_min, g_max, p_stick, floor_rough, u, max_drops, 
     tol = 1e-9
     half_pi = 0.5 * np.pi
     dmin = 2.0 * r0 + g_min
+    # cells a little wider than the largest contact distance 2 r0 + g_max, so a disc that can
+    # meet a falling one is in a neighbouring column, and one that can meet a rolling one
+    # (centres <= 2 (2 r0 + g_max) apart) is within two cells
+    cs = (2.0 * r0 + g_max) * (1.0 + 1e-6)
+    nxc = max(int(w / cs), 1)
+    cw = w / nxc
+    ch = cs
+    nrows = 64
+    head = -np.ones(nrows * nxc, np.int32)
+    nxt = -np.ones(n, np.int32)
+    cols = np.empty(5, np.int64)
+    lo, hi = _pcg.jump_tables(state[2], state[3], (n + max_events + 4) // _pcg.TABLE_LO + 2)
+    bh, bl = state[0], state[1]        # the state before draw number ku
     while m < n:
         if drops >= max_drops:
             return pos, m, ku, drops, 2
-        if ku + m + 2 + max_events > u.size:
-            return pos, m, ku, drops, 1
         drops += 1
-        for k in range(m):
-            dist[k] = 2.0 * r0 + g_min + (g_max - g_min) * u[ku]
-            ku += 1
-        x = u[ku] * w
+        ku0 = ku
+        ku += m                        # g_k of discs 0..m-1: draws ku0 .. ku0 + m - 1
+        x = _rand(lo, hi, bh, bl, ku - ku0) * w
         ku += 1
-        yfl = r0 + floor_rough * u[ku]
+        yfl = r0 + floor_rough * _rand(lo, hi, bh, bl, ku - ku0)
         ku += 1
         y = max(ymax, yfl) + 4.0 * r0
         mode = 0          # 0 falling, 1 rolling around `sup`
@@ -208,18 +254,29 @@ def _deposit(n, w, r0, y_cap, g_min, g_max, p_stick, floor_rough, u, max_drops, 
             if mode == 0:
                 best = yfl
                 bi = -1
-                for k in range(m):
-                    dx = _mi(x - pos[k, 0], w)
-                    if abs(dx) < dist[k]:
-                        yc = pos[k, 1] + np.sqrt(dist[k] * dist[k] - dx * dx)
-                        if yc > best and yc <= y + tol * r0:
-                            best = yc
-                            bi = k
+                ytop = y + tol * r0
+                nc = _columns_near(_column(x, w, cw, nxc), 1, nxc, cols)
+                r = min(_row(ytop, ch), nrows - 1)
+                # rows downwards; a disc in row r lies below (r + 1) ch, so meets below that + cs
+                while r >= 0 and (r + 1) * ch + cs > best:
+                    for q in range(nc):
+                        k = head[r * nxc + cols[q]]
+                        while k >= 0:
+                            dx = _mi(x - pos[k, 0], w)
+                            dk = 2.0 * r0 + g_min + (g_max - g_min) * _rand(lo, hi, bh, bl, k)
+                            if abs(dx) < dk:
+                                yc = pos[k, 1] + np.sqrt(dk * dk - dx * dx)
+                                if yc <= ytop and (yc > best or (yc == best and bi >= 0
+                                                                 and k < bi)):
+                                    best = yc
+                                    bi = k
+                            k = nxt[k]
+                    r -= 1
                 y = best
                 if bi < 0:            # on the floor
                     done = True
                     break
-                if u[ku] < p_stick:
+                if _rand(lo, hi, bh, bl, ku - ku0) < p_stick:
                     ku += 1
                     done = True
                     break
@@ -236,7 +293,7 @@ def _deposit(n, w, r0, y_cap, g_min, g_max, p_stick, floor_rough, u, max_drops, 
             else:
                 cx = pos[sup, 0]
                 cy = pos[sup, 1]
-                rr = dist[sup]
+                rr = 2.0 * r0 + g_min + (g_max - g_min) * _rand(lo, hi, bh, bl, sup)
                 dx = _mi(x - cx, w)
                 th0 = np.arctan2(s * dx, y - cy)
                 thbest = half_pi
@@ -247,32 +304,42 @@ def _deposit(n, w, r0, y_cap, g_min, g_max, p_stick, floor_rough, u, max_drops, 
                     if thf > th0 + tol and thf < thbest:
                         thbest = thf
                         ev = -1
-                for k in range(m):
-                    if k == sup:
-                        continue
-                    kx = cx + _mi(pos[k, 0] - cx, w)
-                    ky = pos[k, 1]
-                    ex = kx - cx
-                    ey = ky - cy
-                    d2 = ex * ex + ey * ey
-                    rk = dist[k]
-                    if d2 > (rr + rk) * (rr + rk) or d2 == 0.0:
-                        continue
-                    d = np.sqrt(d2)
-                    if d < abs(rr - rk):
-                        continue
-                    a = (rr * rr - rk * rk + d2) / (2.0 * d)
-                    h = np.sqrt(max(rr * rr - a * a, 0.0))
-                    mx = a * ex / d
-                    my = a * ey / d
-                    for q in range(2):
-                        sg = 1.0 if q == 0 else -1.0
-                        px = mx + sg * h * ey / d
-                        py = my - sg * h * ex / d
-                        th = np.arctan2(s * px, py)
-                        if th > th0 + tol and th < thbest:
-                            thbest = th
-                            ev = k
+                nc = _columns_near(_column(cx, w, cw, nxc), 2, nxc, cols)
+                for r in range(_row(cy - 2.0 * cs, ch), min(_row(cy + 2.0 * cs, ch), nrows - 1) + 1):
+                    for qc in range(nc):
+                        k = head[r * nxc + cols[qc]]
+                        while k >= 0:
+                            if k == sup:
+                                k = nxt[k]
+                                continue
+                            kx = cx + _mi(pos[k, 0] - cx, w)
+                            ky = pos[k, 1]
+                            ex = kx - cx
+                            ey = ky - cy
+                            d2 = ex * ex + ey * ey
+                            rk = 2.0 * r0 + g_min + (g_max - g_min) * _rand(lo, hi, bh, bl, k)
+                            if d2 > (rr + rk) * (rr + rk) or d2 == 0.0:
+                                k = nxt[k]
+                                continue
+                            d = np.sqrt(d2)
+                            if d < abs(rr - rk):
+                                k = nxt[k]
+                                continue
+                            a = (rr * rr - rk * rk + d2) / (2.0 * d)
+                            h = np.sqrt(max(rr * rr - a * a, 0.0))
+                            mx = a * ex / d
+                            my = a * ey / d
+                            for q in range(2):
+                                sg = 1.0 if q == 0 else -1.0
+                                px = mx + sg * h * ey / d
+                                py = my - sg * h * ex / d
+                                th = np.arctan2(s * px, py)
+                                # the scan's first-found minimum: ties to the lower index
+                                if th > th0 + tol and (th < thbest or (th == thbest and ev >= 0
+                                                                        and k < ev)):
+                                    thbest = th
+                                    ev = k
+                            k = nxt[k]
                 x = cx + s * rr * np.sin(thbest)
                 y = cy + rr * np.cos(thbest)
                 if ev == -2:           # past the equator: fall again
@@ -289,7 +356,7 @@ def _deposit(n, w, r0, y_cap, g_min, g_max, p_stick, floor_rough, u, max_drops, 
                 if dxs * dxe < 0.0:    # cradled between the two: stable
                     done = True
                     break
-                if u[ku] < p_stick:
+                if _rand(lo, hi, bh, bl, ku - ku0) < p_stick:
                     ku += 1
                     done = True
                     break
@@ -307,24 +374,38 @@ def _deposit(n, w, r0, y_cap, g_min, g_max, p_stick, floor_rough, u, max_drops, 
                     break
                 sup = ev
                 s = se
+        bh, bl = _pcg.jump(lo, hi, bh, bl, ku - ku0)       # the next drop's first draw
         if not done:
             continue
         if y > y_cap:
             continue
         # safety: keep the minimum gap (guards against rounding in the event geometry)
         ok = True
-        for k in range(m):
-            dx = _mi(x - pos[k, 0], w)
-            dy = y - pos[k, 1]
-            if dx * dx + dy * dy < dmin * dmin * (1.0 - 1e-12):
-                ok = False
-                break
+        nc = _columns_near(_column(x, w, cw, nxc), 1, nxc, cols)
+        for r in range(_row(y - cs, ch), min(_row(y + cs, ch), nrows - 1) + 1):
+            for q in range(nc):
+                k = head[r * nxc + cols[q]]
+                while k >= 0:
+                    dx = _mi(x - pos[k, 0], w)
+                    dy = y - pos[k, 1]
+                    if dx * dx + dy * dy < dmin * dmin * (1.0 - 1e-12):
+                        ok = False
+                    k = nxt[k]
         if not ok:
             continue
         pos[m, 0] = x - w * np.floor(x / w)
         pos[m, 1] = y
         if y > ymax:
             ymax = y
+        r = _row(y, ch)
+        if r >= nrows:                 # the pile outgrew the grid: more rows
+            grown = -np.ones(max(2 * nrows, r + 1) * nxc, np.int32)
+            grown[:head.size] = head
+            head = grown
+            nrows = head.size // nxc
+        cell = r * nxc + _column(pos[m, 0], w, cw, nxc)
+        nxt[m] = head[cell]
+        head[cell] = m
         m += 1
     return pos, m, ku, drops, 0
 
@@ -343,17 +424,13 @@ def default_width(n: int = 270, radius: float = 1e-3, length: float = 32e-3) -> 
 
 def _deposit_lowest(n, width, radius, g_min, g_max, p_stick, floor_roughness, entropy,
                     max_drops_per_disc):
-    """The n lowest discs of a deposit of EXTRA * n, shifted so the lowest bottom is y = 0."""
+    """The n lowest discs of a deposit of EXTRA * n, shifted so the lowest bottom is y = 0.
+    Randoms: ``np.random.default_rng(entropy)``'s stream (read at the offsets of _deposit)."""
     n_dep = int(math.ceil(EXTRA * n))
     max_drops = int(max_drops_per_disc) * n_dep
-    size = 2 * (n_dep * (n_dep + 1) // 2 + 80 * n_dep) + 1024
-    while True:
-        u = np.random.default_rng(entropy).random(size)   # a prefix of the same stream each time
-        pos, m, _used, drops, status = _deposit(n_dep, width, radius, np.inf, g_min, g_max,
-                                                p_stick, floor_roughness, u, max_drops, 64)
-        if status != 1:
-            break
-        size *= 2
+    state = np.array(_pcg.initial_state(entropy), np.uint64)
+    pos, m, _used, drops, status = _deposit(n_dep, width, radius, np.inf, g_min, g_max, p_stick,
+                                            floor_roughness, state, max_drops, 64)
     if status == 2:
         raise ValueError(f"random_assembly: placed only {m} of {n_dep} discs after {drops} drops "
                          f"(width {width!r} m); raise max_drops_per_disc or p_stick")

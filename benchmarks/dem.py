@@ -92,6 +92,8 @@ def stream_triad(n=40_000_000, repeats=5):
 
 
 def _assembly(packing, n, seed=0):
+    """"hex": a near-square lattice; "random" / "random-bands": one deposit of the random
+    generator, numbered as it landed / in rows (random_assembly's ``order``)."""
     import math
     from dem import assembly as A
     if packing == "hex":
@@ -103,7 +105,8 @@ def _assembly(packing, n, seed=0):
     # (at 1e6 discs some 45 of them, 195 s), a cost of preparing a sample, not of the generator
     length = 32e-3 * math.sqrt(n / 270)
     return A.random_assembly(n=n, radius=1e-3, length=None, seed=seed,
-                             width=A.default_width(n, 1e-3, length))
+                             width=A.default_width(n, 1e-3, length),
+                             order="bands" if packing == "random-bands" else "deposition")
 
 
 def _cfg(asm, threads, contacts=True, cutoff=1.5e-4, pulse=1.0, **output):
@@ -125,7 +128,7 @@ def run_case(packing, n, steps, contacts, threads):
     t0 = time.perf_counter()
     asm = _assembly(packing, n)
     t_asm = time.perf_counter() - t0
-    cfg = _cfg(asm, threads, contacts, 2.5e-4 if packing == "random" else 1.5e-4)
+    cfg = _cfg(asm, threads, contacts, 1.5e-4 if packing == "hex" else 2.5e-4)
     import_rss = _rss_now_mib()
     t0 = time.perf_counter()
     mdl, state = simulate.build(cfg, asm)
@@ -526,6 +529,9 @@ def main(argv=None):
     p.add_argument("--random-sizes", default="272,1e4,1e5",
                    help="sizes for the random generator's packings (default %(default)s; '' for none)")
     p.add_argument("--packing", choices=("hex", "random", "both"), default="both")
+    p.add_argument("--random-order", choices=("deposition", "bands", "both"), default="deposition",
+                   help="numbering of the random packings (random_assembly's order; default "
+                        "%(default)s, the generator's)")
     p.add_argument("--steps", type=int, default=400, help="timed steps per case (default %(default)s)")
     p.add_argument("--threads", type=int, default=1, help="numba threads (default %(default)s)")
     p.add_argument("--contacts", choices=("on", "off", "both"), default="both")
@@ -621,8 +627,11 @@ def main(argv=None):
     sizes = [int(float(s)) for s in args.sizes.split(",") if s]
     rsizes = [int(float(s)) for s in args.random_sizes.split(",") if s]
     cases = []
-    for packing, ns in (("hex", sizes), ("random", rsizes)):
-        if args.packing not in (packing, "both"):
+    orders = ("deposition", "bands") if args.random_order == "both" else (args.random_order,)
+    kinds = [("hex", "hex", sizes)] + [("random", "random" if o == "deposition" else "random-bands",
+                                        rsizes) for o in orders]
+    for family, packing, ns in kinds:
+        if args.packing not in (family, "both"):
             continue
         for n in ns:
             for c in (("on", "off") if args.contacts == "both" else (args.contacts,)):
@@ -636,7 +645,7 @@ def main(argv=None):
             continue
         row = json.loads(out.stdout.strip().splitlines()[-1])
         rows.append(row)
-        print(f"{packing:6s} N={row['n_discs']:>8d} bonds={row['n_bonds']:>8d} contacts {c:3s}: "
+        print(f"{packing:12s} N={row['n_discs']:>8d} bonds={row['n_bonds']:>8d} contacts {c:3s}: "
               f"{row['particle_steps_per_s']:.3g} particle-steps/s, {row['bond_steps_per_s']:.3g} bond-steps/s, "
               f"{row['s_per_step'] * 1e3:.3g} ms/step, build {row['build_s']:.2f} s, "
               f"first call {row['first_call_s']:.2f} s, peak {row['peak_rss_mib']:.0f} MiB "

@@ -439,6 +439,17 @@ def _deposit_lowest(n, width, radius, g_min, g_max, p_stick, floor_roughness, en
     return pos
 
 
+ORDERS = ("deposition", "bands")    # disc numberings of random_assembly
+
+
+def band_order(pos, band: float) -> np.ndarray:
+    """The permutation numbering discs row by row: rows ``band`` m high from y = 0 upwards, x
+    increasing within a row (ties keep their order). Bonded neighbours then sit within about
+    two rows of discs in memory, as in the hex lattice."""
+    pos = np.asarray(pos, float)
+    return np.lexsort((pos[:, 0], np.floor(pos[:, 1] / band)))
+
+
 class HeightFitError(ValueError):
     """No deposit of a seed's ``max_trials`` topped out within the length tolerance."""
 
@@ -446,7 +457,7 @@ class HeightFitError(ValueError):
 def random_assembly(n: int = 270, radius: float = 1e-3, length=32e-3, width=None,
                     seed: int = 0, g_min=None, g_max=None, p_stick: float = P_STICK,
                     floor_roughness=None, length_tolerance=None, max_trials: int = 200,
-                    max_drops_per_disc: int = 20) -> Assembly:
+                    max_drops_per_disc: int = 20, order: str = "deposition") -> Assembly:
     """A random, non-touching assembly of ``n`` equal discs, periodic in x.
 
     Rain-model deposition with restructuring (see :func:`_deposit` and docs/assembly.md):
@@ -467,6 +478,12 @@ def random_assembly(n: int = 270, radius: float = 1e-3, length=32e-3, width=None
     length_tolerance  accepted shortfall of the top below L, m (None: R / 2)
     max_trials       deposits tried for the height fit before a ValueError
     max_drops_per_disc  give up (ValueError) after 1.75 n times this many drops
+    order      disc numbering: "deposition" (the order the discs landed in, roughly by height;
+               the default, which every study so far used) or "bands" (:func:`band_order`: rows
+               one diameter high, x within a row). The packing is the same; "bands" keeps
+               neighbours close in memory, so the engine's steps run 1.4-1.5 x faster at 1e5-1e6
+               discs (BENCHMARKS.md). Elastic runs agree to round-off; where bonds break and
+               discs collide the round-off then grows, as in any such run (tests/test_numbering.py)
 
     With the defaults, over seeds 0-19, the bond counts are 402 +/- 7 at a gap cutoff of
     R/4 and 482 +/- 6 at R/2 (Trent's Figs. 2 and 3: 397 and 480); docs/assembly.md has
@@ -475,6 +492,8 @@ def random_assembly(n: int = 270, radius: float = 1e-3, length=32e-3, width=None
     n = int(n)
     if n < 1:
         raise ValueError(f"random_assembly.n = {n!r}: need at least one disc")
+    if order not in ORDERS:
+        raise ValueError(f"random_assembly.order = {order!r}: must be one of {', '.join(ORDERS)}")
     seed = int(seed)
     if seed < 0:
         raise ValueError(f"random_assembly.seed = {seed!r}: must be an integer >= 0")
@@ -515,6 +534,8 @@ def random_assembly(n: int = 270, radius: float = 1e-3, length=32e-3, width=None
         raise HeightFitError(f"random_assembly: in {max_trials} deposits the top of {n} discs in a "
                          f"width of {width:.4g} m never fell in [{length - tol:.4g}, {length:.4g}] m "
                          f"(mean {np.mean(tops):.4g} m); adjust width or length_tolerance")
+    if order == "bands":
+        pos = pos[band_order(pos, 2.0 * radius)]
     asm = Assembly(pos, np.full(n, radius), width)
     g = min_gap(asm)
     if not g >= g_min * (1 - 1e-9):            # pragma: no cover - guarded in the kernel

@@ -322,3 +322,24 @@ def test_snapshot_series_pvd_lists_every_file(tmp_path, default):
     assert np.allclose(last.point_data["velocity"][:, 1], -30.0)
     with pytest.raises(ValueError, match="velocities shape"):
         export.snapshot_series(tmp_path / "x", default, i, j, times, vel[:2])
+
+
+def test_band_order_numbers_the_same_discs_row_by_row():
+    dep = A.random_assembly(n=400, seed=5, length=None)
+    bands = A.random_assembly(n=400, seed=5, length=None, order="bands")
+    key = lambda p: p[np.lexsort((p[:, 1], p[:, 0]))]
+    assert np.array_equal(key(dep.pos), key(bands.pos)) and bands.width == dep.width
+    row = np.floor(bands.pos[:, 1] / (2 * R))
+    assert np.all(np.diff(row) >= 0)
+    same_row = np.diff(row) == 0
+    assert np.all(np.diff(bands.pos[:, 0])[same_row] > 0)
+    assert not np.array_equal(dep.pos, bands.pos)         # deposition order is another one
+    # bonded neighbours sit within a few rows of discs in memory
+    spread = {}
+    for name, asm in (("deposition", dep), ("bands", bands)):
+        i, j, _ = A.find_pairs(asm, 0.25 * R)
+        spread[name] = int(np.abs(i.astype(int) - j).max())
+    per_row = bands.n / (row.max() + 1)
+    assert spread["bands"] < 4 * per_row < spread["deposition"]
+    with pytest.raises(ValueError, match=r"order = 'rows': must be one of deposition, bands"):
+        A.random_assembly(n=40, length=None, order="rows")

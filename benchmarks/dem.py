@@ -12,6 +12,8 @@
     python -m benchmarks.dem --bond-loop 1e5 --threads 2 --after 1000   # ... after 1000 pulse
                                                          # steps (loaded bonds), not at rest
     python -m benchmarks.dem --kernels 1e5 --threads 2 --after 1000   # each of the step's kernels
+    python -m benchmarks.dem --numbering 1e5 --threads 2   # a random packing numbered as deposited
+                                                         # against row by row, paired
 
 Each case runs in its own process (clean peak memory): build (assembly, bond table,
 critical step), one short run that compiles the kernels or loads them from the cache
@@ -522,6 +524,49 @@ def kernels_case(n, rounds, threads, after=0, target_s=3e-3):
             "kernels": rows, "load_average": os.getloadavg()}
 
 
+def numbering_case(n, rounds, threads, after=200):
+    """Whole steps of the random generator's n-disc packing numbered as deposited and row by
+    row (random_assembly's ``order``), interleaved round by round on 1 and on ``threads``
+    threads: per round the time ratio deposition / bands of the same steps in the same
+    seconds. Both start from ``after`` serial steps of the suite's pulse."""
+    import numba
+    import numpy as np
+    from dem import integrate, model as M, simulate
+    models = {}
+    for order, packing in (("deposition", "random"), ("bands", "random-bands")):
+        asm = _assembly(packing, n)
+        mdl, state = simulate.build(_cfg(asm, threads, True, 2.5e-4), asm)
+        nd = mdl.radius.size
+        rec = M.recorder([], [], np.zeros((0, nd), bool), nd, integrate.N_ENERGY)
+        numba.set_num_threads(1)
+        simulate._steps(mdl, state, after, rec, False)
+        simulate.parallel_arrays(mdl, state)
+        models[order] = (mdl, state, rec, asm.pos)
+    key = lambda p: p[np.lexsort((p[:, 1], p[:, 0]))]
+    same = bool(np.array_equal(key(models["deposition"][3]), key(models["bands"][3])))
+    counts = sorted({1, threads})
+    steps = max(5, int(2e6 // n))
+    t = {(o, k): [] for o in models for k in counts}
+    for k in counts:                            # load both variants
+        for o, (mdl, state, rec, _) in models.items():
+            timed(k, lambda: simulate._steps(mdl, state, 2, rec, k > 1))
+    for _ in range(rounds):
+        for k in counts:
+            for o, (mdl, state, rec, _) in models.items():
+                t[o, k].append(timed(k, lambda: simulate._steps(mdl, state, steps, rec, k > 1)))
+    rows = []
+    for k in counts:
+        a, b = np.array(t["deposition", k]), np.array(t["bands", k])
+        ratio = a / b
+        rows.append({"threads": k, "particle_steps_per_s_deposition_median": float(n * steps / np.median(a)),
+                     "particle_steps_per_s_bands_median": float(n * steps / np.median(b)),
+                     "time_ratio_deposition_over_bands_median": float(np.median(ratio)),
+                     "time_ratio_quartiles": [float(x) for x in np.percentile(ratio, [25, 75])]})
+    return {"n_discs": int(n), "n_bonds": int(models["bands"][0].bonds.n), "rounds": rounds,
+            "steps_per_timing": steps, "after_steps": after, "same_discs": same, "rows": rows,
+            "load_average": os.getloadavg()}
+
+
 def main(argv=None):
     p = argparse.ArgumentParser(prog="python -m benchmarks.dem", description=__doc__,
                                 formatter_class=argparse.RawDescriptionHelpFormatter)
@@ -560,11 +605,15 @@ def main(argv=None):
                    help="only the thread scaling of each of the step's kernels (bond loop, contact "
                         "step, leapfrog update, whole step) on an N-disc hex lattice (with "
                         "--threads >= 2), paired with the ceiling as --scaling")
+    p.add_argument("--numbering", metavar="N",
+                   help="only whole steps of an N-disc random packing numbered as deposited against "
+                        "row by row (random_assembly's order), interleaved round by round on 1 and "
+                        "--threads threads")
     p.add_argument("--after", type=int, default=0, metavar="STEPS",
                    help="--bond-loop, --kernels: time on the state after STEPS steps of the pulse "
                         "(default 0: at rest, where the peak tracking skips every bond)")
     p.add_argument("--rounds", type=int, default=10,
-                   help="rounds of --scaling, --bond-loop or --kernels (default 10)")
+                   help="rounds of --scaling, --bond-loop, --kernels or --numbering (default 10)")
     p.add_argument("--case", help=argparse.SUPPRESS)
     args = p.parse_args(argv)
     env = dict(os.environ, NUMBA_NUM_THREADS=str(max(args.threads, 1)))
@@ -583,6 +632,10 @@ def main(argv=None):
     if args.case and args.case.startswith("kernels:"):
         _, n, rounds, threads, after = args.case.split(":")
         print(json.dumps(kernels_case(int(float(n)), int(rounds), int(threads), int(after))))
+        return 0
+    if args.case and args.case.startswith("numbering:"):
+        _, n, rounds, threads = args.case.split(":")
+        print(json.dumps(numbering_case(int(float(n)), int(rounds), int(threads))))
         return 0
     if args.case and args.case.startswith("bondloop:"):
         _, n, rounds, threads, after = args.case.split(":")
@@ -606,6 +659,13 @@ def main(argv=None):
             kn = 0
         if kn < 2:
             p.error(f"--kernels {args.kernels!r}: a disc count, at least 2")
+    if args.numbering:
+        try:
+            nn = int(float(args.numbering))
+        except ValueError:
+            nn = 0
+        if nn < 50:
+            p.error(f"--numbering {args.numbering!r}: a disc count, at least 50")
     if args.bond_loop:
         try:
             loop_sizes = [int(float(x)) for x in args.bond_loop.split(",")]
@@ -615,7 +675,8 @@ def main(argv=None):
             p.error(f"--bond-loop {args.bond_loop!r}: comma-separated disc counts, each at least 2")
     if not args.case and args.json is None:
         args.json = new_json_path(ROOT / "results" / "bench", "dem")
-    if args.full_run or args.stream_memory or args.scaling or args.bond_loop or args.kernels:
+    if (args.full_run or args.stream_memory or args.scaling or args.bond_loop or args.kernels
+            or args.numbering):
         return _special(args, env)
     if args.case == "paper":
         print(json.dumps(paper_case()))
@@ -692,7 +753,8 @@ def _child(case, env):
 
 
 def _special(args, env):
-    """--full-run / --stream-memory / --scaling / --bond-loop / --kernels: each case in its own process;
+    """--full-run / --stream-memory / --scaling / --bond-loop / --kernels / --numbering: each case in
+    its own process;
     JSON to --json."""
     report = {"date": _dt.datetime.now(_dt.timezone.utc).isoformat(timespec="seconds"), "cpu": _cpu(),
               "uptime_before": subprocess.run(["uptime"], capture_output=True, text=True).stdout.strip()}
@@ -752,6 +814,19 @@ def _special(args, env):
                   f"{k['ms_per_call_n_median']:9.3f} {k['speedup_median']:6.2f} "
                   f"{k['speedup_best_of_rounds']:6.2f} {k['ceiling_median']:7.2f} "
                   f"{k['ceiling_best_of_rounds']:6.2f}", flush=True)
+        print(f"  load {r['load_average'][0]:.2f}", flush=True)
+    if args.numbering:
+        r = _child(f"numbering:{int(float(args.numbering))}:{args.rounds}:{args.threads}", env)
+        report["numbering"] = r
+        print(f"numbering, random packing of {r['n_discs']} discs, {r['n_bonds']} bonds (same discs: "
+              f"{r['same_discs']}), {r['rounds']} rounds of {r['steps_per_timing']} steps:", flush=True)
+        for row in r["rows"]:
+            print(f"  {row['threads']} thread(s): deposition "
+                  f"{row['particle_steps_per_s_deposition_median']:.3g}, bands "
+                  f"{row['particle_steps_per_s_bands_median']:.3g} particle-steps/s; time "
+                  f"deposition / bands median {row['time_ratio_deposition_over_bands_median']:.2f} "
+                  f"(quartiles {row['time_ratio_quartiles'][0]:.2f}-"
+                  f"{row['time_ratio_quartiles'][1]:.2f})", flush=True)
         print(f"  load {r['load_average'][0]:.2f}", flush=True)
     if args.stream_memory:
         rows = []

@@ -49,6 +49,8 @@ def test_the_timed_bond_loop_gives_the_steps_loads_on_one_and_two_threads():
     (["--kernels", "many", "--threads", "2"], "--kernels 'many': a disc count, at least 2"),
     (["--kernels", "1", "--threads", "2"], "--kernels '1': a disc count, at least 2"),
     (["--scaling", "1e5", "--threads", "2", "--rounds", "0"], "--rounds 0: at least 1"),
+    (["--numbering", "ten"], "--numbering 'ten': a disc count, at least 50"),
+    (["--numbering", "20"], "--numbering '20': a disc count, at least 50"),
 ])
 def test_bad_arguments_are_named(argv, message, capsys):
     with pytest.raises(SystemExit) as e:
@@ -155,3 +157,20 @@ def test_scaling_case_reports_its_paired_timings_consistently():
     assert np.allclose(r["ceiling_per_round"], c1 / cn, rtol=1e-12)
     assert r["speedup_median"] == np.median(one / many)
     assert r["particle_steps_per_s_1_median"] == r["n_discs"] / np.median(one)
+
+
+def test_numbering_case_times_the_same_packing_in_both_numberings():
+    import numba
+    import numpy as np
+    dep, bands = bench._assembly("random", 300), bench._assembly("random-bands", 300)
+    key = lambda p: p[np.lexsort((p[:, 1], p[:, 0]))]
+    assert np.array_equal(key(dep.pos), key(bands.pos)) and not np.array_equal(dep.pos, bands.pos)
+    threads = min(2, numba.config.NUMBA_NUM_THREADS)
+    r = bench.numbering_case(300, 2, threads, after=20)
+    assert r["same_discs"] and r["n_discs"] == 300 and r["n_bonds"] > 300
+    assert [row["threads"] for row in r["rows"]] == sorted({1, threads})
+    for row in r["rows"]:
+        assert row["particle_steps_per_s_deposition_median"] > 0
+        assert row["particle_steps_per_s_bands_median"] > 0
+        lo, hi = row["time_ratio_quartiles"]
+        assert 0 < lo <= row["time_ratio_deposition_over_bands_median"] <= hi

@@ -111,6 +111,12 @@ def _assembly(packing, n, seed=0):
                              order="bands" if packing == "random-bands" else "deposition")
 
 
+def _cutoff(packing):
+    """The bond gap cutoff of the suite's packings, m: the lattice's gap 1e-4 is bonded at 1.5e-4;
+    a random packing at R/4, as the paper's Fig. 2."""
+    return 1.5e-4 if packing == "hex" else 2.5e-4
+
+
 def _cfg(asm, threads, contacts=True, cutoff=1.5e-4, pulse=1.0, **output):
     """The suite's run config: undamped, the bottom layer pulled down at ``pulse`` m/s (1) for
     10 us."""
@@ -130,7 +136,7 @@ def run_case(packing, n, steps, contacts, threads):
     t0 = time.perf_counter()
     asm = _assembly(packing, n)
     t_asm = time.perf_counter() - t0
-    cfg = _cfg(asm, threads, contacts, 1.5e-4 if packing == "hex" else 2.5e-4)
+    cfg = _cfg(asm, threads, contacts, _cutoff(packing))
     import_rss = _rss_now_mib()
     t0 = time.perf_counter()
     mdl, state = simulate.build(cfg, asm)
@@ -310,9 +316,10 @@ def _paired_rounds(run, rounds, threads, share):
     return t[0], t[2], t[1], t[3], per
 
 
-def scaling_case(n, steps, rounds, threads):
-    """1 thread against ``threads`` on one n-disc hex model (contacts on), interleaved in one
-    process, round by round, each engine timing paired with a pure-compute ceiling.
+def scaling_case(n, steps, rounds, threads, packing="hex"):
+    """1 thread against ``threads`` on one n-disc model (contacts on; ``packing`` as in
+    ``_assembly``), interleaved in one process, round by round, each engine timing paired with
+    a pure-compute ceiling.
 
     A shared virtual machine's second core comes and goes: a speed-up taken from two runs
     minutes apart mixes that in. Here each round times ``steps`` steps on 1 thread (serial
@@ -329,8 +336,8 @@ def scaling_case(n, steps, rounds, threads):
     import numba
     import numpy as np
     from dem import integrate, model as M, simulate
-    asm = _assembly("hex", n)
-    mdl, state = simulate.build(_cfg(asm, threads), asm)
+    asm = _assembly(packing, n)
+    mdl, state = simulate.build(_cfg(asm, threads, cutoff=_cutoff(packing)), asm)
     nd = mdl.radius.size
     rec = M.recorder([], [], np.zeros((0, nd), bool), nd, integrate.N_ENERGY)
     numba.set_num_threads(threads)
@@ -343,8 +350,8 @@ def scaling_case(n, steps, rounds, threads):
     one, many = one / steps, many / steps
     speedup, ceil = one / many, c_one / c_many
     eff = speedup / ceil
-    return {"n_discs": int(nd), "n_bonds": int(mdl.bonds.n), "threads": threads, "steps": steps,
-            "rounds": rounds, "ceiling_iterations": per, "s_per_step_1": one.tolist(),
+    return {"packing": packing, "n_discs": int(nd), "n_bonds": int(mdl.bonds.n), "threads": threads,
+            "steps": steps, "rounds": rounds, "ceiling_iterations": per, "s_per_step_1": one.tolist(),
             "s_per_step_n": many.tolist(), "speedup_per_round": speedup.tolist(),
             "ceiling_per_round": ceil.tolist(), "ceiling_s_1": c_one.tolist(),
             "ceiling_s_n": c_many.tolist(),
@@ -401,14 +408,15 @@ def _bond_loop(mdl, state, parallel):
        mat.T, B.peak, False, W.e_bond, W.e_block, True, W.force, W.moment, W.fdamp, W.mdamp, *part)
 
 
-def _pulsed_model(n, threads, after):
-    """An n-disc hex model of the suite's case after ``after`` serial steps of its pulse from
-    rest, ready for the parallel kernels on ``threads``: (model, state, moving-disc fraction)."""
+def _pulsed_model(n, threads, after, packing="hex"):
+    """An n-disc model of the suite's case (``packing`` as in ``_assembly``) after ``after``
+    serial steps of its pulse from rest, ready for the parallel kernels on ``threads``:
+    (model, state, moving-disc fraction)."""
     import numba
     import numpy as np
     from dem import integrate, model as M, simulate
-    asm = _assembly("hex", n)
-    mdl, state = simulate.build(_cfg(asm, threads), asm)
+    asm = _assembly(packing, n)
+    mdl, state = simulate.build(_cfg(asm, threads, cutoff=_cutoff(packing)), asm)
     if after:
         nd = mdl.radius.size
         numba.set_num_threads(1)
@@ -420,7 +428,7 @@ def _pulsed_model(n, threads, after):
     return mdl, state, moving
 
 
-def bond_loop_case(n, rounds, threads, after=0):
+def bond_loop_case(n, rounds, threads, after=0, packing="hex"):
     """The bond loop alone on an n-disc hex model, 1 thread (serial kernel) against ``threads``
     (parallel kernel), round by round, each timing paired with the pure-compute ceiling as in
     ``scaling_case``: how the loop's speed-up follows the machine, without the rest of the step.
@@ -428,7 +436,7 @@ def bond_loop_case(n, rounds, threads, after=0):
     the suite's pulse (serial) from rest: at rest (0) every bond is undeformed and the fracture-
     off peak tracking skips it; behind the front it runs."""
     import numpy as np
-    mdl, state, moving = _pulsed_model(n, threads, after)
+    mdl, state, moving = _pulsed_model(n, threads, after, packing)
     nb = int(mdl.bonds.n)
     reps = max(1, 300_000 // max(nb, 1))
     def loops(par):
@@ -440,7 +448,7 @@ def bond_loop_case(n, rounds, threads, after=0):
     one, many, c_one, c_many, _ = _paired_rounds(loops, rounds, threads, 0.5)
     one, many = one / (reps * nb), many / (reps * nb)
     speedup, ceil = one / many, c_one / c_many
-    return {"n_discs": int(mdl.radius.size), "n_bonds": nb, "threads": threads,
+    return {"packing": packing, "n_discs": int(mdl.radius.size), "n_bonds": nb, "threads": threads,
             "rounds": rounds, "loops_per_timing": reps, "after_steps": after,
             "moving_disc_fraction": moving,
             "ns_per_bond_1_median": float(np.median(one) * 1e9),
@@ -485,7 +493,7 @@ def _step_kernels(mdl, state):
             "20 whole steps": lambda par: simulate._steps(mdl, state, 20, rec, par)}
 
 
-def kernels_case(n, rounds, threads, after=0, target_s=3e-3):
+def kernels_case(n, rounds, threads, after=0, target_s=3e-3, packing="hex"):
     """Each of the step's kernels (``_step_kernels``) on an n-disc hex model, 1 thread (serial
     twin) against ``threads`` (parallel), round by round, each timing paired with the
     pure-compute ceiling as in ``scaling_case``. A timing repeats its kernel to about
@@ -494,7 +502,7 @@ def kernels_case(n, rounds, threads, after=0, target_s=3e-3):
     ratio (fastest 1-thread timing over fastest ``threads`` one), which is what the kernel
     gives in the machine's quietest seconds; the ceiling's likewise."""
     import numpy as np
-    mdl, state, moving = _pulsed_model(n, threads, after)
+    mdl, state, moving = _pulsed_model(n, threads, after, packing)
     nd = mdl.radius.size
     rows = []
     for name, fn in _step_kernels(mdl, state).items():
@@ -519,7 +527,7 @@ def kernels_case(n, rounds, threads, after=0, target_s=3e-3):
                      "ceiling_median": float(np.median(ceil)),
                      "ceiling_best_of_rounds": float(c_one.min() / c_many.min()),
                      "efficiency_vs_ceiling_median": float(np.median(speedup / ceil))})
-    return {"n_discs": int(nd), "n_bonds": int(mdl.bonds.n), "threads": threads,
+    return {"packing": packing, "n_discs": int(nd), "n_bonds": int(mdl.bonds.n), "threads": threads,
             "rounds": rounds, "after_steps": after, "moving_disc_fraction": moving,
             "kernels": rows, "load_average": os.getloadavg()}
 
@@ -573,7 +581,9 @@ def main(argv=None):
     p.add_argument("--sizes", default="272,1e4,1e5", help="comma-separated disc counts (default %(default)s)")
     p.add_argument("--random-sizes", default="272,1e4,1e5",
                    help="sizes for the random generator's packings (default %(default)s; '' for none)")
-    p.add_argument("--packing", choices=("hex", "random", "both"), default="both")
+    p.add_argument("--packing", choices=("hex", "random", "both"), default="both",
+                   help="the suite's packings (default %(default)s); --scaling, --bond-loop, "
+                        "--kernels: the hex lattice unless 'random' (numbered by --random-order)")
     p.add_argument("--random-order", choices=("deposition", "bands", "both"), default="deposition",
                    help="numbering of the random packings (random_assembly's order; default "
                         "%(default)s, the generator's)")
@@ -626,20 +636,23 @@ def main(argv=None):
         print(json.dumps(stream_memory_case(int(float(samples)), int(streamed))))
         return 0
     if args.case and args.case.startswith("scaling:"):
-        _, n, steps, rounds, threads = args.case.split(":")
-        print(json.dumps(scaling_case(int(float(n)), int(steps), int(rounds), int(threads))))
+        _, n, steps, rounds, threads, packing = args.case.split(":")
+        print(json.dumps(scaling_case(int(float(n)), int(steps), int(rounds), int(threads),
+                                      packing)))
         return 0
     if args.case and args.case.startswith("kernels:"):
-        _, n, rounds, threads, after = args.case.split(":")
-        print(json.dumps(kernels_case(int(float(n)), int(rounds), int(threads), int(after))))
+        _, n, rounds, threads, after, packing = args.case.split(":")
+        print(json.dumps(kernels_case(int(float(n)), int(rounds), int(threads), int(after),
+                                      packing=packing)))
         return 0
     if args.case and args.case.startswith("numbering:"):
         _, n, rounds, threads = args.case.split(":")
         print(json.dumps(numbering_case(int(float(n)), int(rounds), int(threads))))
         return 0
     if args.case and args.case.startswith("bondloop:"):
-        _, n, rounds, threads, after = args.case.split(":")
-        print(json.dumps(bond_loop_case(int(float(n)), int(rounds), int(threads), int(after))))
+        _, n, rounds, threads, after, packing = args.case.split(":")
+        print(json.dumps(bond_loop_case(int(float(n)), int(rounds), int(threads), int(after),
+                                        packing)))
         return 0
     check_json(p, args.json)
     for flag, value in (("--scaling", args.scaling), ("--bond-loop", args.bond_loop),
@@ -659,6 +672,10 @@ def main(argv=None):
             kn = 0
         if kn < 2:
             p.error(f"--kernels {args.kernels!r}: a disc count, at least 2")
+    if ((args.scaling or args.bond_loop or args.kernels) and args.packing == "random"
+            and args.random_order == "both"):
+        p.error("--random-order both: only for the suite; --scaling, --bond-loop and --kernels "
+                "take one numbering (deposition or bands)")
     if args.numbering:
         try:
             nn = int(float(args.numbering))
@@ -744,6 +761,14 @@ def main(argv=None):
     return 0
 
 
+def _model_packing(args):
+    """The packing of --scaling, --bond-loop, --kernels: the hex lattice, unless --packing random
+    (numbered by --random-order: deposition or bands)."""
+    if args.packing != "random":
+        return "hex"
+    return "random-bands" if args.random_order == "bands" else "random"
+
+
 def _child(case, env):
     out = subprocess.run([sys.executable, "-m", "benchmarks.dem", "--case", case], cwd=ROOT, env=env,
                          capture_output=True, text=True)
@@ -772,9 +797,10 @@ def _special(args, env):
               f"load {r['load_average'][0]:.2f}", flush=True)
     if args.scaling:
         steps = max(10, int(1e7 // float(args.scaling)))        # about 1e7 particle-steps a round
-        r = _child(f"scaling:{int(float(args.scaling))}:{steps}:{args.rounds}:{args.threads}", env)
+        r = _child(f"scaling:{int(float(args.scaling))}:{steps}:{args.rounds}:{args.threads}:"
+                   f"{_model_packing(args)}", env)
         report["scaling"] = r
-        print(f"thread scaling, {r['n_discs']} hex discs, contacts on, {r['rounds']} rounds of "
+        print(f"thread scaling, {r['n_discs']} {r['packing']} discs, contacts on, {r['rounds']} rounds of "
               f"{r['steps']} steps: 1 thread {r['particle_steps_per_s_1_median']:.3g}, "
               f"{r['threads']} threads {r['particle_steps_per_s_n_median']:.3g} particle-steps/s "
               f"(medians); speed-up median {r['speedup_median']:.2f} (rounds "
@@ -790,9 +816,10 @@ def _special(args, env):
     if args.bond_loop:
         rows = []
         for n in (int(float(x)) for x in args.bond_loop.split(",")):
-            r = _child(f"bondloop:{n}:{args.rounds}:{args.threads}:{args.after}", env)
+            r = _child(f"bondloop:{n}:{args.rounds}:{args.threads}:{args.after}:"
+                       f"{_model_packing(args)}", env)
             rows.append(r)
-            print(f"bond loop, {r['n_discs']:>7d} hex discs, {r['n_bonds']:>7d} bonds, after "
+            print(f"bond loop, {r['n_discs']:>7d} {r['packing']} discs, {r['n_bonds']:>7d} bonds, after "
                   f"{r['after_steps']} steps ({100 * r['moving_disc_fraction']:.0f} % of discs "
                   f"moving), {r['rounds']} rounds: 1 thread {r['ns_per_bond_1_median']:.1f} "
                   f"ns/bond, {r['threads']} threads "
@@ -801,9 +828,10 @@ def _special(args, env):
                   f"ceiling {r['ceiling_median']:.2f}; load {r['load_average'][0]:.2f}", flush=True)
         report["bond_loop"] = rows
     if args.kernels:
-        r = _child(f"kernels:{int(float(args.kernels))}:{args.rounds}:{args.threads}:{args.after}", env)
+        r = _child(f"kernels:{int(float(args.kernels))}:{args.rounds}:{args.threads}:{args.after}:"
+                   f"{_model_packing(args)}", env)
         report["kernels"] = r
-        print(f"the step's kernels, {r['n_discs']} hex discs, {r['n_bonds']} bonds, after "
+        print(f"the step's kernels, {r['n_discs']} {r['packing']} discs, {r['n_bonds']} bonds, after "
               f"{r['after_steps']} steps ({100 * r['moving_disc_fraction']:.0f} % of discs moving), "
               f"{r['rounds']} rounds, 1 against {r['threads']} threads; speed-ups as medians of the "
               f"paired rounds and as best of rounds (fastest over fastest):", flush=True)

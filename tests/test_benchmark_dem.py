@@ -50,6 +50,8 @@ def test_the_timed_bond_loop_gives_the_steps_loads_on_one_and_two_threads():
     (["--kernels", "1", "--threads", "2"], "--kernels '1': a disc count, at least 2"),
     (["--scaling", "1e5", "--threads", "2", "--rounds", "0"], "--rounds 0: at least 1"),
     (["--numbering", "ten"], "--numbering 'ten': a disc count, at least 50"),
+    (["--kernels", "1e4", "--threads", "2", "--packing", "random", "--random-order", "both"],
+     "--random-order both: only for the suite"),
     (["--numbering", "20"], "--numbering '20': a disc count, at least 50"),
 ])
 def test_bad_arguments_are_named(argv, message, capsys):
@@ -174,3 +176,14 @@ def test_numbering_case_times_the_same_packing_in_both_numberings():
         assert row["particle_steps_per_s_bands_median"] > 0
         lo, hi = row["time_ratio_quartiles"]
         assert 0 < lo <= row["time_ratio_deposition_over_bands_median"] <= hi
+
+
+def test_the_scaling_modes_time_a_random_packing_when_asked():
+    """--packing random: the same 300-disc packing (so the same bonds) in either numbering."""
+    k = bench.kernels_case(300, 1, 1, after=10, target_s=1e-4, packing="random-bands")
+    s = bench.scaling_case(300, 5, 2, 1, packing="random")
+    b = bench.bond_loop_case(300, 1, 1, packing="random")
+    hex_bonds = bench.bond_loop_case(300, 1, 1)["n_bonds"]
+    assert [x["packing"] for x in (k, s, b)] == ["random-bands", "random", "random"]
+    assert k["n_discs"] == s["n_discs"] == b["n_discs"] == 300
+    assert k["n_bonds"] == s["n_bonds"] == b["n_bonds"] != hex_bonds

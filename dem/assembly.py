@@ -32,7 +32,7 @@ from scipy.spatial import cKDTree
 from common.errors import ConfigError
 
 from . import pcg64 as _pcg
-from .geometry import branch, min_image
+from .geometry import branch, min_image, wrap_period
 
 # --- calibrated defaults of the random generator (see docs/assembly.md) -------------------
 G_MIN_R = 0.005           # smallest surface gap between any two discs, g_min / R (docs/calibration.md)
@@ -164,7 +164,7 @@ _mi = min_image   # the deposition box is always periodic (w > 0)
 @njit(cache=True, inline="always")
 def _column(x, w, cw, nxc):
     """Grid column of abscissa x (any image), in [0, nxc)."""
-    return min(max(int((x - w * np.floor(x / w)) / cw), 0), nxc - 1)
+    return min(max(int(wrap_period(x, w) / cw), 0), nxc - 1)
 
 
 @njit(cache=True, inline="always")
@@ -393,7 +393,7 @@ def _deposit(n, w, r0, y_cap, g_min, g_max, p_stick, floor_rough, state, max_dro
                     k = nxt[k]
         if not ok:
             continue
-        pos[m, 0] = x - w * np.floor(x / w)
+        pos[m, 0] = wrap_period(x, w)
         pos[m, 1] = y
         if y > ymax:
             ymax = y

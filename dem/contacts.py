@@ -25,7 +25,7 @@ from collections import namedtuple
 import numpy as np
 from numba import njit, prange
 
-from .geometry import min_image, pair_branch, pair_frame
+from .geometry import min_image, pair_branch, pair_frame, wrap_period
 from .kernels import add_pair_loads
 from .model import BLOCK, n_blocks
 from .twin import block_of, parallel_pair
@@ -137,7 +137,7 @@ def search(pos, radius, width, skin, out_i, out_j):
     cx = np.empty(n, dtype=np.int32)
     cy = np.empty(n, dtype=np.int32)
     for p in range(n):
-        x = pos[p, 0] - width * math.floor(pos[p, 0] / width) if periodic else pos[p, 0] - xmin
+        x = wrap_period(pos[p, 0], width) if periodic else pos[p, 0] - xmin
         cx[p] = min(int(x / csx), nxc - 1)
         cy[p] = min(int((pos[p, 1] - ymin) / cs), nyc - 1)
         c = cy[p] * nxc + cx[p]

@@ -24,6 +24,18 @@ def min_image(dx, width):
 
 
 @njit(cache=True)
+def wrap_period(x, width):
+    """x wrapped into the period [0, width) (m); unchanged if width <= 0.
+
+    Inside [0, width) (every disc but one that has just crossed the side) it returns x itself,
+    which is what the formula gives there (x / width rounds below 1, so the floor is 0),
+    without its division."""
+    if width > 0.0 and not (0.0 <= x < width):
+        x -= width * math.floor(x / width)
+    return x
+
+
+@njit(cache=True)
 def wrap_angle(x):
     """Map an angle to (-pi, pi].
 

@@ -31,6 +31,7 @@ from numba import njit, prange
 from . import contacts as _contacts
 from . import drive as _drive
 from . import kernels as _k
+from .geometry import wrap_period
 from .model import BLOCK
 from .twin import block_of, parallel_pair
 
@@ -141,8 +142,7 @@ def _move(dt, width, pos, vel, theta, omega, mass, inertia, driven, gravity, mas
             pos[p, 0] += dt * vx
             pos[p, 1] += dt * vy
             theta[p] += dt * wz
-            if width > 0.0:
-                pos[p, 0] -= width * math.floor(pos[p, 0] / width)
+            pos[p, 0] = wrap_period(pos[p, 0], width)
         b = block[blk]
         b[0] = p_bound_old
         b[1] = p_bound
@@ -165,10 +165,7 @@ def _snapshot_positions(step, width, pos, rec):
     while ks < rec.snap_steps.size and rec.snap_steps[ks] == step:
         sn = rec.snaps[ks]
         for p in range(pos.shape[0]):
-            x = pos[p, 0]
-            if width > 0.0:
-                x -= width * math.floor(x / width)
-            sn[0, p] = x
+            sn[0, p] = wrap_period(pos[p, 0], width)
             sn[1, p] = pos[p, 1]
         ks += 1
 

@@ -21,6 +21,13 @@ def _wrap_formula(x):
     return x - 2.0 * math.pi * math.floor((x + math.pi) / (2.0 * math.pi))
 
 
+@njit
+def _period_formula(x, width):
+    if width > 0.0:
+        x -= width * math.floor(x / width)
+    return x
+
+
 def _same(a, b):
     a, b = float(a), float(b)
     return (math.isnan(a) and math.isnan(b)) or (a == b and math.copysign(1, a) == math.copysign(1, b))
@@ -99,3 +106,17 @@ def test_chord_rotation_is_zero_at_the_reference_and_odd():
         assert geometry.chord_rotation(x1, y1, x, y) == -geometry.chord_rotation(x, y, x1, y1)
     # half a turn: pi, as wrap_angle's (-pi, pi] has it
     assert geometry.chord_rotation(-1e-3, 0.0, 1e-3, 0.0) == math.pi
+
+
+def test_wrap_period_equals_the_formula_bit_for_bit():
+    """Including x one ulp below the width, where x / width must not round up to 1."""
+    rng = np.random.default_rng(1)
+    for width in (0.0, 0.66, 3e-2, 1.0, 0.1 * 3):
+        w = width or 1.0
+        xs = np.concatenate([rng.uniform(-1.5 * w, 2.5 * w, 4000), rng.uniform(0, w, 2000),
+                             [0.0, -0.0, w, -w, np.nextafter(w, 0), np.nextafter(w, 2 * w),
+                              np.nextafter(0.0, -1.0), np.nextafter(0.0, 1.0), 5e-324, 2 * w,
+                              np.nan, np.inf, -np.inf]])
+        xs = np.concatenate([xs, [np.nextafter(w, 0) * f for f in (1.0, 1 - 2 ** -52)]])
+        for x in xs:
+            assert _same(geometry.wrap_period(float(x), width), _period_formula(float(x), width)), (x, width)

@@ -429,7 +429,7 @@ def _pulsed_model(n, threads, after, packing="hex"):
 
 
 def bond_loop_case(n, rounds, threads, after=0, packing="hex"):
-    """The bond loop alone on an n-disc hex model, 1 thread (serial kernel) against ``threads``
+    """The bond loop alone on an n-disc model (``packing``, as in ``_assembly``), 1 thread (serial kernel) against ``threads``
     (parallel kernel), round by round, each timing paired with the pure-compute ceiling as in
     ``scaling_case``: how the loop's speed-up follows the machine, without the rest of the step.
     Each timing repeats the loop to about 3e5 bond evaluations, on the state ``after`` steps of
@@ -494,7 +494,7 @@ def _step_kernels(mdl, state):
 
 
 def kernels_case(n, rounds, threads, after=0, target_s=3e-3, packing="hex"):
-    """Each of the step's kernels (``_step_kernels``) on an n-disc hex model, 1 thread (serial
+    """Each of the step's kernels (``_step_kernels``) on an n-disc model (``packing``), 1 thread (serial
     twin) against ``threads`` (parallel), round by round, each timing paired with the
     pure-compute ceiling as in ``scaling_case``. A timing repeats its kernel to about
     ``target_s`` on one thread. The state is the one ``after`` steps of the suite's pulse from
@@ -543,7 +543,7 @@ def numbering_case(n, rounds, threads, after=200):
     models = {}
     for order, packing in (("deposition", "random"), ("bands", "random-bands")):
         asm = _assembly(packing, n)
-        mdl, state = simulate.build(_cfg(asm, threads, True, 2.5e-4), asm)
+        mdl, state = simulate.build(_cfg(asm, threads, True, _cutoff(packing)), asm)
         nd = mdl.radius.size
         rec = M.recorder([], [], np.zeros((0, nd), bool), nd, integrate.N_ENERGY)
         numba.set_num_threads(1)
@@ -566,7 +566,8 @@ def numbering_case(n, rounds, threads, after=200):
     for k in counts:
         a, b = np.array(t["deposition", k]), np.array(t["bands", k])
         ratio = a / b
-        rows.append({"threads": k, "particle_steps_per_s_deposition_median": float(n * steps / np.median(a)),
+        rows.append({"threads": k,
+                     "particle_steps_per_s_deposition_median": float(n * steps / np.median(a)),
                      "particle_steps_per_s_bands_median": float(n * steps / np.median(b)),
                      "time_ratio_deposition_over_bands_median": float(np.median(ratio)),
                      "time_ratio_quartiles": [float(x) for x in np.percentile(ratio, [25, 75])]})
@@ -605,16 +606,17 @@ def main(argv=None):
     p.add_argument("--stream-memory", action="store_true",
                    help="only the peak memory of runs of 1e4..1e6 history samples, streamed and in memory")
     p.add_argument("--scaling", metavar="N",
-                   help="only the thread scaling on an N-disc hex lattice (with --threads >= 2): "
-                        "1 vs --threads interleaved round by round, each timing paired with a "
-                        "pure-compute ceiling")
+                   help="only the thread scaling on an N-disc hex lattice (or random packing, with "
+                        "--packing random), with --threads >= 2: 1 vs --threads interleaved round "
+                        "by round, each timing paired with a pure-compute ceiling")
     p.add_argument("--bond-loop", metavar="SIZES",
-                   help="only the bond loop's thread scaling, on hex lattices of these comma-separated "
-                        "disc counts (with --threads >= 2), paired with the ceiling as --scaling")
+                   help="only the bond loop's thread scaling, on hex lattices (or random packings) "
+                        "of these comma-separated disc counts (with --threads >= 2), paired with "
+                        "the ceiling as --scaling")
     p.add_argument("--kernels", metavar="N",
                    help="only the thread scaling of each of the step's kernels (bond loop, contact "
-                        "step, leapfrog update, whole step) on an N-disc hex lattice (with "
-                        "--threads >= 2), paired with the ceiling as --scaling")
+                        "step, leapfrog update, whole step) on an N-disc hex lattice (or random "
+                        "packing; with --threads >= 2), paired with the ceiling as --scaling")
     p.add_argument("--numbering", metavar="N",
                    help="only whole steps of an N-disc random packing numbered as deposited against "
                         "row by row (random_assembly's order), interleaved round by round on 1 and "

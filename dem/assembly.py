@@ -481,7 +481,7 @@ def random_assembly(n: int = 270, radius: float = 1e-3, length=32e-3, width=None
     order      disc numbering: "deposition" (the order the discs landed in, roughly by height;
                the default, which every study so far used) or "bands" (:func:`band_order`: rows
                one diameter high, x within a row). The packing is the same; "bands" keeps
-               neighbours close in memory, so the engine's steps run 1.4-1.6 x faster at 1e5-1e6
+               neighbours close in memory, so the engine's steps run 1.36-1.61 x faster at 1e5-1e6
                discs (BENCHMARKS.md). Elastic runs agree to round-off; where bonds break and
                discs collide the round-off then grows, as in any such run (tests/test_numbering.py)
 

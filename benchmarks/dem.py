@@ -411,7 +411,7 @@ def _bond_loop(mdl, state, parallel):
 def _pulsed_model(n, threads, after, packing="hex"):
     """An n-disc model of the suite's case (``packing`` as in ``_assembly``) after ``after``
     serial steps of its pulse from rest, ready for the parallel kernels on ``threads``:
-    (model, state, moving-disc fraction)."""
+    (model, state, moving-disc fraction, assembly)."""
     import numba
     import numpy as np
     from dem import integrate, model as M, simulate
@@ -425,7 +425,7 @@ def _pulsed_model(n, threads, after, packing="hex"):
     moving = float(np.mean(np.abs(state.particles.vel).max(axis=1) > 0))
     numba.set_num_threads(threads)
     simulate.parallel_arrays(mdl, state)
-    return mdl, state, moving
+    return mdl, state, moving, asm
 
 
 def bond_loop_case(n, rounds, threads, after=0, packing="hex"):
@@ -436,7 +436,7 @@ def bond_loop_case(n, rounds, threads, after=0, packing="hex"):
     the suite's pulse (serial) from rest: at rest (0) every bond is undeformed and the fracture-
     off peak tracking skips it; behind the front it runs."""
     import numpy as np
-    mdl, state, moving = _pulsed_model(n, threads, after, packing)
+    mdl, state, moving, _ = _pulsed_model(n, threads, after, packing)
     nb = int(mdl.bonds.n)
     reps = max(1, 300_000 // max(nb, 1))
     def loops(par):
@@ -502,7 +502,7 @@ def kernels_case(n, rounds, threads, after=0, target_s=3e-3, packing="hex"):
     ratio (fastest 1-thread timing over fastest ``threads`` one), which is what the kernel
     gives in the machine's quietest seconds; the ceiling's likewise."""
     import numpy as np
-    mdl, state, moving = _pulsed_model(n, threads, after, packing)
+    mdl, state, moving, _ = _pulsed_model(n, threads, after, packing)
     nd = mdl.radius.size
     rows = []
     for name, fn in _step_kernels(mdl, state).items():
@@ -537,18 +537,13 @@ def numbering_case(n, rounds, threads, after=200):
     row (random_assembly's ``order``), interleaved round by round on 1 and on ``threads``
     threads: per round the time ratio deposition / bands of the same steps in the same
     seconds. Both start from ``after`` serial steps of the suite's pulse."""
-    import numba
     import numpy as np
     from dem import integrate, model as M, simulate
     models = {}
     for order, packing in (("deposition", "random"), ("bands", "random-bands")):
-        asm = _assembly(packing, n)
-        mdl, state = simulate.build(_cfg(asm, threads, True, _cutoff(packing)), asm)
+        mdl, state, _, asm = _pulsed_model(n, threads, after, packing)
         nd = mdl.radius.size
         rec = M.recorder([], [], np.zeros((0, nd), bool), nd, integrate.N_ENERGY)
-        numba.set_num_threads(1)
-        simulate._steps(mdl, state, after, rec, False)
-        simulate.parallel_arrays(mdl, state)
         models[order] = (mdl, state, rec, asm.pos)
     key = lambda p: p[np.lexsort((p[:, 1], p[:, 0]))]
     same = bool(np.array_equal(key(models["deposition"][3]), key(models["bands"][3])))
@@ -667,24 +662,16 @@ def main(argv=None):
         p.error(f"--after {args.after}: at least 0 steps")
     if args.after and not (args.bond_loop or args.kernels):
         p.error(f"--after {args.after}: only with --bond-loop or --kernels")
+    if args.scaling:
+        _check_disc_count(p, "--scaling", args.scaling, 2)
     if args.kernels:
-        try:
-            kn = int(float(args.kernels))
-        except ValueError:
-            kn = 0
-        if kn < 2:
-            p.error(f"--kernels {args.kernels!r}: a disc count, at least 2")
+        _check_disc_count(p, "--kernels", args.kernels, 2)
     if ((args.scaling or args.bond_loop or args.kernels) and args.packing == "random"
             and args.random_order == "both"):
         p.error("--random-order both: only for the suite; --scaling, --bond-loop and --kernels "
                 "take one numbering (deposition or bands)")
     if args.numbering:
-        try:
-            nn = int(float(args.numbering))
-        except ValueError:
-            nn = 0
-        if nn < 50:
-            p.error(f"--numbering {args.numbering!r}: a disc count, at least 50")
+        _check_disc_count(p, "--numbering", args.numbering, 50)
     if args.bond_loop:
         try:
             loop_sizes = [int(float(x)) for x in args.bond_loop.split(",")]
@@ -761,6 +748,16 @@ def main(argv=None):
     if not args.no_markdown:
         _markdown(report)
     return 0
+
+
+def _check_disc_count(parser, flag, value, least):
+    """Refuse (exit 2, naming the flag and value) a disc count that is not a number >= least."""
+    try:
+        n = int(float(value))
+    except ValueError:
+        n = least - 1
+    if n < least:
+        parser.error(f"{flag} {value!r}: a disc count, at least {least}")
 
 
 def _model_packing(args):

@@ -50,6 +50,7 @@ def test_the_timed_bond_loop_gives_the_steps_loads_on_one_and_two_threads():
     (["--kernels", "1", "--threads", "2"], "--kernels '1': a disc count, at least 2"),
     (["--scaling", "1e5", "--threads", "2", "--rounds", "0"], "--rounds 0: at least 1"),
     (["--numbering", "ten"], "--numbering 'ten': a disc count, at least 50"),
+    (["--scaling", "many", "--threads", "2"], "--scaling 'many': a disc count, at least 2"),
     (["--kernels", "1e4", "--threads", "2", "--packing", "random", "--random-order", "both"],
      "--random-order both: only for the suite"),
     (["--numbering", "20"], "--numbering '20': a disc count, at least 50"),

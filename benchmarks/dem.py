@@ -896,16 +896,23 @@ def _lammps(rows, steps, env):
     return out_rows
 
 
+def other_load(cases):
+    """The largest one-minute load average of ``cases`` beyond each case's own threads (a
+    timed process counts in the load it reads: one thread at full speed reads about 1)."""
+    return max((r["load_average"][0] - r["threads"] for r in cases), default=0.0)
+
+
 def _markdown(report):
     """Replace the generated table in BENCHMARKS.md (between the markers) with this session's."""
     path = ROOT / "BENCHMARKS.md"
     start, end = "<!-- bench-dem:start -->", "<!-- bench-dem:end -->"
-    loaded = max(r["load_average"][0] for r in report["cases"]) if report["cases"] else 0
+    loaded = other_load(report["cases"])
     lines = [start, "", f"`{report['command']}` — {report['date']}, {report['cpu']} ({report['cores']} cores), "
              f"Python {report['python']}; stream triad {report['stream_triad_gb_s']:.1f} GB/s; "
              f"`uptime`: {report['uptime']}.",
-             "" if loaded < 0.5 else f"**Taken under load** (load average up to {loaded:.2f} on "
-             f"{report['cores']} cores, shared with other jobs): figures are lower bounds.", "",
+             "" if loaded < 0.5 else f"**Taken under load** (load average up to {loaded:.2f} above the "
+             f"benchmark's own threads, on {report['cores']} cores, shared with other jobs): figures "
+             "are lower bounds.", "",
              "| packing | N | bonds | contacts | threads | particle-steps/s | bond-steps/s | s/step | build s "
              "| first call s (cache load + 2 steps) | peak RSS MiB | B/disc above imports | GB/s moved (of triad) | load |",
              "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]

@@ -188,3 +188,13 @@ def test_the_scaling_modes_time_a_random_packing_when_asked():
     assert [x["packing"] for x in (k, s, b)] == ["random-bands", "random", "random"]
     assert k["n_discs"] == s["n_discs"] == b["n_discs"] == 300
     assert k["n_bonds"] == s["n_bonds"] == b["n_bonds"] != hex_bonds
+
+
+def test_the_load_flag_discounts_the_benchmarks_own_threads():
+    from benchmarks.dem import other_load
+    quiet = [{"load_average": (1.1, 1.0, 0.7), "threads": 1},
+             {"load_average": (2.3, 1.9, 1.2), "threads": 2}]
+    assert other_load(quiet) < 0.5          # its own threads only: not "under load"
+    busy = quiet + [{"load_average": (2.7, 2.0, 1.5), "threads": 1}]
+    assert abs(other_load(busy) - 1.7) < 1e-12
+    assert other_load([]) == 0.0

@@ -359,6 +359,8 @@ def scaling_case(n, steps, rounds, threads, packing="hex"):
             "efficiency_vs_ceiling_median": float(np.median(eff)),
             "efficiency_vs_ceiling_quartiles": [float(x) for x in np.percentile(eff, [25, 75])],
             "implied_speedup_at_ideal_ceiling": float(threads * np.median(eff)),
+            # the machine's pace: on one thread the ceiling runs ``threads`` x ``per`` iterations
+            "ceiling_ns_per_iteration_1_median": float(np.median(c_one) / (threads * per) * 1e9),
             "corr_engine_ceiling_1": float(np.corrcoef(one, c_one)[0, 1]),
             "corr_engine_ceiling_n": float(np.corrcoef(many, c_many)[0, 1]),
             "particle_steps_per_s_1_median": float(nd / np.median(one)),
@@ -811,7 +813,9 @@ def _special(args, env):
               f"{r['efficiency_vs_ceiling_quartiles'][1]:.3f}; correlation of paired timings "
               f"{r['corr_engine_ceiling_1']:.2f} / {r['corr_engine_ceiling_n']:.2f}), so "
               f"{r['implied_speedup_at_ideal_ceiling']:.2f} x where the cores give "
-              f"{r['threads']} x (inferred); load {r['load_average'][0]:.2f}", flush=True)
+              f"{r['threads']} x (inferred); the ceiling loop at "
+              f"{r['ceiling_ns_per_iteration_1_median']:.1f} ns an iteration on one thread (the "
+              f"machine's pace: compare sessions by it); load {r['load_average'][0]:.2f}", flush=True)
     if args.bond_loop:
         rows = []
         for n in (int(float(x)) for x in args.bond_loop.split(",")):

@@ -160,6 +160,9 @@ def test_scaling_case_reports_its_paired_timings_consistently():
     assert np.allclose(r["ceiling_per_round"], c1 / cn, rtol=1e-12)
     assert r["speedup_median"] == np.median(one / many)
     assert r["particle_steps_per_s_1_median"] == r["n_discs"] / np.median(one)
+    # the pace: one thread runs the ceiling's work of both threads, 2 x its iterations
+    pace = np.median(c1) / (2 * r["ceiling_iterations"]) * 1e9
+    assert r["ceiling_ns_per_iteration_1_median"] == pytest.approx(pace, rel=1e-12)
 
 
 def test_numbering_case_times_the_same_packing_in_both_numberings():

@@ -106,6 +106,41 @@ def sequential_seeds(evaluate, stop_on, *, target=0.03, min_seeds=3, max_seeds=2
     return seeds, values, reached
 
 
+def _stop_and_cover(x, target, min_seeds, level=0.95, truth=1.0):
+    """``sequential_seeds``' rule on each row of ``x`` (reps, max_seeds), vectorised: the seeds
+    it uses (its stopping n, or max_seeds) and whether that n's t-interval holds ``truth``."""
+    from scipy import stats
+    x = np.asarray(x, float)
+    reps, n_max = x.shape
+    n = np.arange(1, n_max + 1)
+    y = x - truth                     # centred sums: the variance without cancellation
+    ybar = np.cumsum(y, 1) / n
+    var = (np.cumsum(y * y, 1) - n * ybar * ybar) / np.maximum(n - 1, 1)
+    m = truth + ybar
+    half = stats.t.ppf(0.5 + level / 2, np.maximum(n - 1, 1)) * np.sqrt(np.maximum(var, 0.0) / n)
+    ok = (n >= max(int(min_seeds), 2)) & (half <= target * np.abs(m))
+    stop = np.where(ok.any(1), ok.argmax(1), n_max - 1)
+    r = np.arange(reps)
+    return stop + 1, np.abs(m[r, stop] - truth) <= half[r, stop]
+
+
+def stopping_coverage(cv, *, target=0.03, min_seeds=5, max_seeds=200, level=0.95, reps=20000,
+                      seed=0):
+    """What ``sequential_seeds`` does to its interval: the fraction of ``reps`` runs on normal
+    samples (mean 1, relative spread ``cv``) whose reported ``level`` t-interval holds the mean.
+
+    Stopping when the interval first looks narrow enough favours samples whose spread came out
+    low, so the coverage falls below ``level`` (docs/size_convergence.md). Returns {"coverage",
+    "coverage_se", "median_seeds", "capped"} (capped: the share that reached ``max_seeds``)."""
+    if not (cv > 0 and reps >= 1):
+        raise ValueError(f"stopping_coverage: cv = {cv!r} must be > 0 and reps = {reps!r} >= 1")
+    x = 1.0 + cv * np.random.default_rng(seed).standard_normal((int(reps), int(max_seeds)))
+    used, covered = _stop_and_cover(x, target, min_seeds, level)
+    c = float(covered.mean())
+    return {"coverage": c, "coverage_se": math.sqrt(c * (1 - c) / covered.size),
+            "median_seeds": float(np.median(used)), "capped": float(np.mean(used == max_seeds))}
+
+
 # --- columns ---------------------------------------------------------------------------------
 def column_discs(length, width_factor):
     """Discs of a column of ``length`` (m) at ``width_factor`` x the paper's width, at the

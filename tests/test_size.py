@@ -227,3 +227,36 @@ def test_a_seed_without_an_assembly_is_skipped_counted_and_not_a_sample():
     from dem.assembly import HeightFitError, random_assembly
     with pytest.raises(HeightFitError):
         random_assembly(n=270, length=0.032, width=0.047, seed=0, max_trials=1, length_tolerance=1e-9)
+
+
+def test_the_vectorised_stopping_rule_is_sequential_seeds_itself():
+    # the coverage study below must simulate the rule the study runs, seed for seed
+    rng = np.random.default_rng(3)
+    for cv, target in ((0.05, 0.03), (0.15, 0.03), (0.02, 0.01)):
+        x = 1.0 + cv * rng.standard_normal((40, 60))
+        used, covered = size._stop_and_cover(x, target, 5)
+        for row, n, cov in zip(x, used, covered):
+            seeds, vals, _ = size.sequential_seeds(lambda s: {"a": row[s]}, ["a"], target=target,
+                                                   min_seeds=5, max_seeds=60, log=None)
+            assert len(seeds) == n
+            m, lo, hi, _ = size.mean_interval(vals["a"])
+            assert (lo <= 1.0 <= hi) == cov
+
+
+def test_the_interval_covers_at_its_level_without_stopping_and_below_it_with():
+    # a fixed number of seeds (the target is never met): the t-interval's own 95 %
+    fixed = size.stopping_coverage(0.1, target=1e-9, max_seeds=8, reps=40000)
+    assert fixed["capped"] == 1.0
+    assert abs(fixed["coverage"] - 0.95) < 4 * fixed["coverage_se"]
+    # stopping on the data: optimistic, most where it stops after a dozen seeds (the 2x
+    # columns, 13-16 seeds), hardly where it needs a hundred (the 1x columns)
+    mid = size.stopping_coverage(0.05, reps=40000)
+    wide = size.stopping_coverage(0.15, reps=40000)
+    assert 10 <= mid["median_seeds"] <= 15 and 80 <= wide["median_seeds"] <= 120
+    assert mid["coverage"] < 0.95 - 6 * mid["coverage_se"]
+    assert mid["coverage"] < wide["coverage"] - 4 * wide["coverage_se"]
+    # fewer seeds before the rule may stop make it worse
+    early = size.stopping_coverage(0.05, min_seeds=2, reps=40000)
+    assert early["coverage"] < mid["coverage"] - 6 * mid["coverage_se"]
+    with pytest.raises(ValueError, match="cv"):
+        size.stopping_coverage(0.0)

@@ -295,31 +295,40 @@ def _ceiling_kernel():
     return ceiling
 
 
-def _paired_rounds(run, rounds, threads, share):
+def _paired_rounds(run, rounds, threads, share, reset=lambda par: None):
     """``rounds`` rounds of: run(False) on 1 thread, the ceiling on 1, run(True) on ``threads``,
     the ceiling on ``threads``. The ceiling is sized to ``share`` of a 1-thread run, so each of
-    its timings sits next to the engine's. Returns the four (rounds,) arrays of seconds and
-    the ceiling's iterations."""
+    its timings sits next to the engine's. ``reset(par)`` runs before every engine timing, untimed.
+    Returns the four (rounds,) arrays of seconds and the ceiling's iterations."""
     import numpy as np
     ceiling = _ceiling_kernel()
     work = np.zeros(threads)
     ceiling(10, work)
     probe = 200_000
     t_probe = min(timed(1, lambda: ceiling(probe, work)) for _ in range(3))
+    reset(False)
     per = max(probe // 4, int(probe * share * timed(1, lambda: run(False)) / t_probe))
     t = np.zeros((4, rounds))
     for r in range(rounds):
+        reset(False)
         t[0, r] = timed(1, lambda: run(False))
         t[1, r] = timed(1, lambda: ceiling(per, work))
+        reset(True)
         t[2, r] = timed(threads, lambda: run(True))
         t[3, r] = timed(threads, lambda: ceiling(per, work))
     return t[0], t[2], t[1], t[3], per
 
 
-def scaling_case(n, steps, rounds, threads, packing="hex"):
+def scaling_case(n, steps, rounds, threads, packing="hex", after=None):
     """1 thread against ``threads`` on one n-disc model (contacts on; ``packing`` as in
     ``_assembly``), interleaved in one process, round by round, each engine timing paired with
     a pure-compute ceiling.
+
+    ``after`` None: the state runs on from rest through every timing (at 10^5 hex discs the
+    lattice is fully loaded after about 600 steps). ``after`` = k: before every timing the
+    state k serial steps of the pulse from rest is restored (``_restorer``) and one untimed
+    step of the timed variant run, so each round times the same steps, steps k + 1 on, e.g.
+    with the wave front halfway up the column.
 
     A shared virtual machine's second core comes and goes: a speed-up taken from two runs
     minutes apart mixes that in. Here each round times ``steps`` steps on 1 thread (serial
@@ -336,22 +345,32 @@ def scaling_case(n, steps, rounds, threads, packing="hex"):
     import numba
     import numpy as np
     from dem import integrate, model as M, simulate
-    asm = _assembly(packing, n)
-    mdl, state = simulate.build(_cfg(asm, threads, cutoff=_cutoff(packing)), asm)
+    mdl, state, moving, _ = _pulsed_model(n, threads, after or 0, packing)
     nd = mdl.radius.size
     rec = M.recorder([], [], np.zeros((0, nd), bool), nd, integrate.N_ENERGY)
-    numba.set_num_threads(threads)
-    simulate.parallel_arrays(mdl, state)
+    restore = _restorer(state) if after is not None else (lambda: None)
     for par in (False, True):                   # load the kernels of both variants
         numba.set_num_threads(threads if par else 1)
         simulate._steps(mdl, state, 2, rec, par)
+        restore()
+    reset = lambda par: None
+    if after is not None:
+        def reset(par):
+            # the saved state, then one untimed step of the variant to be timed: copying the
+            # state back leaves the caches holding the copy, which would slow the timing's start
+            restore()
+            numba.set_num_threads(threads if par else 1)
+            simulate._steps(mdl, state, 1, rec, par)
     one, many, c_one, c_many, per = _paired_rounds(
-        lambda par: simulate._steps(mdl, state, steps, rec, par), rounds, threads, 0.25)
+        lambda par: simulate._steps(mdl, state, steps, rec, par), rounds, threads, 0.25, reset)
     one, many = one / steps, many / steps
     speedup, ceil = one / many, c_one / c_many
     eff = speedup / ceil
     return {"packing": packing, "n_discs": int(nd), "n_bonds": int(mdl.bonds.n), "threads": threads,
-            "steps": steps, "rounds": rounds, "ceiling_iterations": per, "s_per_step_1": one.tolist(),
+            "steps": steps, "rounds": rounds, "after_steps": after,
+            "state": "evolving" if after is None else "restored",
+            "moving_disc_fraction": moving,
+            "ceiling_iterations": per, "s_per_step_1": one.tolist(),
             "s_per_step_n": many.tolist(), "speedup_per_round": speedup.tolist(),
             "ceiling_per_round": ceil.tolist(), "ceiling_s_1": c_one.tolist(),
             "ceiling_s_n": c_many.tolist(),
@@ -428,6 +447,29 @@ def _pulsed_model(n, threads, after, packing="hex"):
     numba.set_num_threads(threads)
     simulate.parallel_arrays(mdl, state)
     return mdl, state, moving, asm
+
+
+def _restorer(state):
+    """A function that puts ``state`` back, bit for bit, as it is now: its arrays are copied
+    back in place (a contact list grown meanwhile is swapped for a copy of the saved one)."""
+    import numpy as np
+    parts = ("particles", "bonds", "contacts", "acc", "work")
+    saved = {k: type(getattr(state, k))(*(a.copy() if isinstance(a, np.ndarray) else a
+                                          for a in getattr(state, k))) for k in parts}
+    step0 = state.step
+
+    def restore():
+        for k in parts:
+            now, then = getattr(state, k), saved[k]
+            if all(not isinstance(a, np.ndarray) or a.shape == b.shape for a, b in zip(now, then)):
+                for a, b in zip(now, then):
+                    if isinstance(a, np.ndarray):
+                        np.copyto(a, b)
+            else:
+                setattr(state, k, type(then)(*(b.copy() if isinstance(b, np.ndarray) else b
+                                               for b in then)))
+        state.step = step0
+    return restore
 
 
 def bond_loop_case(n, rounds, threads, after=0, packing="hex"):
@@ -618,9 +660,11 @@ def main(argv=None):
                    help="only whole steps of an N-disc random packing numbered as deposited against "
                         "row by row (random_assembly's order), interleaved round by round on 1 and "
                         "--threads threads")
-    p.add_argument("--after", type=int, default=0, metavar="STEPS",
+    p.add_argument("--after", type=int, default=None, metavar="STEPS",
                    help="--bond-loop, --kernels: time on the state after STEPS steps of the pulse "
-                        "(default 0: at rest, where the peak tracking skips every bond)")
+                        "(default 0: at rest, where the peak tracking skips every bond); --scaling: "
+                        "start every timing from that state, restored (default: the state runs on "
+                        "from rest through all rounds)")
     p.add_argument("--rounds", type=int, default=10,
                    help="rounds of --scaling, --bond-loop, --kernels or --numbering (default 10)")
     p.add_argument("--case", help=argparse.SUPPRESS)
@@ -635,9 +679,9 @@ def main(argv=None):
         print(json.dumps(stream_memory_case(int(float(samples)), int(streamed))))
         return 0
     if args.case and args.case.startswith("scaling:"):
-        _, n, steps, rounds, threads, packing = args.case.split(":")
+        _, n, steps, rounds, threads, packing, after = args.case.split(":")
         print(json.dumps(scaling_case(int(float(n)), int(steps), int(rounds), int(threads),
-                                      packing)))
+                                      packing, None if after == "none" else int(after))))
         return 0
     if args.case and args.case.startswith("kernels:"):
         _, n, rounds, threads, after, packing = args.case.split(":")
@@ -660,10 +704,10 @@ def main(argv=None):
             p.error(f"{flag} needs --threads >= 2 (got --threads {args.threads})")
     if args.rounds < 1:
         p.error(f"--rounds {args.rounds}: at least 1")
-    if args.after < 0:
+    if args.after is not None and args.after < 0:
         p.error(f"--after {args.after}: at least 0 steps")
-    if args.after and not (args.bond_loop or args.kernels):
-        p.error(f"--after {args.after}: only with --bond-loop or --kernels")
+    if args.after is not None and not (args.bond_loop or args.kernels or args.scaling):
+        p.error(f"--after {args.after}: only with --bond-loop, --kernels or --scaling")
     if args.scaling:
         _check_disc_count(p, "--scaling", args.scaling, 2)
     if args.kernels:
@@ -799,10 +843,13 @@ def _special(args, env):
     if args.scaling:
         steps = max(10, int(1e7 // float(args.scaling)))        # about 1e7 particle-steps a round
         r = _child(f"scaling:{int(float(args.scaling))}:{steps}:{args.rounds}:{args.threads}:"
-                   f"{_model_packing(args)}", env)
+                   f"{_model_packing(args)}:{'none' if args.after is None else args.after}", env)
         report["scaling"] = r
+        state = ("the state running on from rest" if r["after_steps"] is None else
+                 f"each from the state after {r['after_steps']} steps "
+                 f"({100 * r['moving_disc_fraction']:.0f} % of discs moving), restored")
         print(f"thread scaling, {r['n_discs']} {r['packing']} discs, contacts on, {r['rounds']} rounds of "
-              f"{r['steps']} steps: 1 thread {r['particle_steps_per_s_1_median']:.3g}, "
+              f"{r['steps']} steps, {state}: 1 thread {r['particle_steps_per_s_1_median']:.3g}, "
               f"{r['threads']} threads {r['particle_steps_per_s_n_median']:.3g} particle-steps/s "
               f"(medians); speed-up median {r['speedup_median']:.2f} (rounds "
               f"{' '.join(f'{x:.2f}' for x in r['speedup_per_round'])}); the machine's "
@@ -819,7 +866,7 @@ def _special(args, env):
     if args.bond_loop:
         rows = []
         for n in (int(float(x)) for x in args.bond_loop.split(",")):
-            r = _child(f"bondloop:{n}:{args.rounds}:{args.threads}:{args.after}:"
+            r = _child(f"bondloop:{n}:{args.rounds}:{args.threads}:{args.after or 0}:"
                        f"{_model_packing(args)}", env)
             rows.append(r)
             print(f"bond loop, {r['n_discs']:>7d} {r['packing']} discs, {r['n_bonds']:>7d} bonds, after "
@@ -831,7 +878,7 @@ def _special(args, env):
                   f"ceiling {r['ceiling_median']:.2f}; load {r['load_average'][0]:.2f}", flush=True)
         report["bond_loop"] = rows
     if args.kernels:
-        r = _child(f"kernels:{int(float(args.kernels))}:{args.rounds}:{args.threads}:{args.after}:"
+        r = _child(f"kernels:{int(float(args.kernels))}:{args.rounds}:{args.threads}:{args.after or 0}:"
                    f"{_model_packing(args)}", env)
         report["kernels"] = r
         print(f"the step's kernels, {r['n_discs']} {r['packing']} discs, {r['n_bonds']} bonds, after "

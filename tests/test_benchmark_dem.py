@@ -43,8 +43,8 @@ def test_the_timed_bond_loop_gives_the_steps_loads_on_one_and_two_threads():
     (["--bond-loop", "1", "--threads", "2"], "each at least 2"),
     (["--scaling", "1e5"], "--scaling needs --threads >= 2"),
     (["--bond-loop", "1e4", "--threads", "2", "--after", "-1"], "--after -1: at least 0 steps"),
-    (["--scaling", "1e5", "--threads", "2", "--after", "100"],
-     "--after 100: only with --bond-loop or --kernels"),
+    (["--numbering", "1e5", "--threads", "2", "--after", "100"],
+     "--after 100: only with --bond-loop, --kernels or --scaling"),
     (["--kernels", "1e5"], "--kernels needs --threads >= 2 (got --threads 1)"),
     (["--kernels", "many", "--threads", "2"], "--kernels 'many': a disc count, at least 2"),
     (["--kernels", "1", "--threads", "2"], "--kernels '1': a disc count, at least 2"),
@@ -201,3 +201,31 @@ def test_the_load_flag_discounts_the_benchmarks_own_threads():
     busy = quiet + [{"load_average": (2.7, 2.0, 1.5), "threads": 1}]
     assert abs(other_load(busy) - 1.7) < 1e-12
     assert other_load([]) == 0.0
+
+
+def test_a_restored_state_gives_the_same_steps_again_bit_for_bit():
+    # --scaling --after times every round from one saved state: restoring must give it back
+    mdl, state, _, _ = bench._pulsed_model(400, 1, 30)
+    from dem import integrate, model as M, simulate
+    rec = M.recorder([], [], np.zeros((0, 400), bool), 400, integrate.N_ENERGY)
+    restore = bench._restorer(state)
+    before = state.pos.copy(), state.vel.copy(), state.bonds.peak.copy()
+    simulate._steps(mdl, state, 7, rec, False)
+    first = state.pos.copy(), state.vel.copy(), state.bonds.peak.copy(), state.step
+    assert not np.array_equal(first[1], before[1])
+    restore()
+    assert state.step == first[3] - 7
+    for a, b in zip((state.pos, state.vel, state.bonds.peak), before):
+        assert np.array_equal(a, b)
+    simulate._steps(mdl, state, 7, rec, False)
+    for a, b in zip((state.pos, state.vel, state.bonds.peak, state.step), first):
+        assert np.array_equal(a, b)
+
+
+def test_scaling_from_a_restored_state_reports_it():
+    r = bench.scaling_case(400, 5, 2, 2, after=30)
+    assert r["state"] == "restored" and r["after_steps"] == 30
+    assert 0.0 < r["moving_disc_fraction"] <= 1.0
+    assert len(r["speedup_per_round"]) == 2
+    e = bench.scaling_case(400, 5, 2, 2)
+    assert e["state"] == "evolving" and e["after_steps"] is None

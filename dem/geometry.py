@@ -36,6 +36,14 @@ def wrap_period(x, width):
 
 
 @njit(cache=True)
+def wrap_periods(x, width):
+    """``wrap_period`` on every element of the array x, in place; returns x."""
+    for k in range(x.size):
+        x[k] = wrap_period(x[k], width)
+    return x
+
+
+@njit(cache=True)
 def wrap_angle(x):
     """Map an angle to (-pi, pi].
 

@@ -24,6 +24,7 @@ from . import model as _m
 from . import output as _out
 from . import simulate as _sim
 from .config import ConfigError, budget
+from .geometry import wrap_periods
 
 BUFFER = 16 << 20             # bytes of history samples held between two writes
 TIME_CHUNK = 4096             # history samples per HDF5 chunk
@@ -123,10 +124,8 @@ def _streamed(model, state, path, overwrite, need, buffer) -> dict:
             same = int(np.searchsorted(snaps, s, side="right"))   # snapshots c..same-1 at s
             run_through(s - 1)
             # positions live at integer steps: before step s's move they are x_s (wrapped into
-            # [0, width) by the recorder's formula, integrate._snapshot_positions)
-            x = state.pos[:, 0].copy()
-            if model.width > 0.0:
-                x -= model.width * np.floor(x / model.width)
+            # [0, width) as the recorder wraps them, integrate._snapshot_positions)
+            x = wrap_periods(state.pos[:, 0].copy(), model.width)
             for k in range(c, same):
                 write_snapshot(k, "snapshot_x", x)
             del x

@@ -120,3 +120,9 @@ def test_wrap_period_equals_the_formula_bit_for_bit():
         xs = np.concatenate([xs, [np.nextafter(w, 0) * f for f in (1.0, 1 - 2 ** -52)]])
         for x in xs:
             assert _same(geometry.wrap_period(float(x), width), _period_formula(float(x), width)), (x, width)
+
+    # the array form (dem.stream's snapshots) is the scalar one, element by element
+    xs = np.concatenate([rng.uniform(-1.5, 2.5, 3000), [np.nextafter(0.66, 0), -0.0, 0.66]])
+    for width in (0.0, 0.66):
+        got = geometry.wrap_periods(xs.copy(), width)
+        assert all(_same(g, geometry.wrap_period(float(x), width)) for g, x in zip(got, xs))

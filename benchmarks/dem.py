@@ -348,19 +348,19 @@ def scaling_case(n, steps, rounds, threads, packing="hex", after=None):
     mdl, state, moving, _ = _pulsed_model(n, threads, after or 0, packing)
     nd = mdl.radius.size
     rec = M.recorder([], [], np.zeros((0, nd), bool), nd, integrate.N_ENERGY)
-    restore = _restorer(state) if after is not None else (lambda: None)
-    for par in (False, True):                   # load the kernels of both variants
-        numba.set_num_threads(threads if par else 1)
-        simulate._steps(mdl, state, 2, rec, par)
-        restore()
-    reset = lambda par: None
-    if after is not None:
-        def reset(par):
-            # the saved state, then one untimed step of the variant to be timed: copying the
-            # state back leaves the caches holding the copy, which would slow the timing's start
+    restore = _restorer(state) if after is not None else None
+
+    def reset(par):
+        # the saved state, then one untimed step of the variant to be timed: copying the state
+        # back leaves the caches holding the copy, which would slow the timing's start
+        if restore is not None:
             restore()
             numba.set_num_threads(threads if par else 1)
             simulate._steps(mdl, state, 1, rec, par)
+    for par in (False, True):                   # load the kernels of both variants
+        numba.set_num_threads(threads if par else 1)
+        simulate._steps(mdl, state, 2, rec, par)
+        reset(par)
     one, many, c_one, c_many, per = _paired_rounds(
         lambda par: simulate._steps(mdl, state, steps, rec, par), rounds, threads, 0.25, reset)
     one, many = one / steps, many / steps
@@ -453,21 +453,20 @@ def _restorer(state):
     """A function that puts ``state`` back, bit for bit, as it is now: its arrays are copied
     back in place (a contact list grown meanwhile is swapped for a copy of the saved one)."""
     import numpy as np
+    copied = lambda st: type(st)(*(a.copy() if isinstance(a, np.ndarray) else a for a in st))
     parts = ("particles", "bonds", "contacts", "acc", "work")
-    saved = {k: type(getattr(state, k))(*(a.copy() if isinstance(a, np.ndarray) else a
-                                          for a in getattr(state, k))) for k in parts}
+    saved = {k: copied(getattr(state, k)) for k in parts}
     step0 = state.step
 
     def restore():
         for k in parts:
             now, then = getattr(state, k), saved[k]
-            if all(not isinstance(a, np.ndarray) or a.shape == b.shape for a, b in zip(now, then)):
+            if all(np.shape(a) == np.shape(b) for a, b in zip(now, then)):
                 for a, b in zip(now, then):
                     if isinstance(a, np.ndarray):
                         np.copyto(a, b)
             else:
-                setattr(state, k, type(then)(*(b.copy() if isinstance(b, np.ndarray) else b
-                                               for b in then)))
+                setattr(state, k, copied(then))
         state.step = step0
     return restore
 

@@ -18,6 +18,7 @@ One philosophy for the DEM, FEM and workflow configs:
 from __future__ import annotations
 
 import copy
+import difflib
 import json
 import math
 import re
@@ -42,7 +43,63 @@ def package_schema(package: str) -> dict:
 
 __all__ = ["ConfigError", "YamlLoader", "load_yaml", "load_file", "merge", "fill_defaults",
            "defaults", "validate", "check_finite", "field_path", "sub_schema", "parse_override",
-           "set_dotted", "apply_overrides", "markdown_table", "resolve_paths", "workflow_config"]
+           "set_dotted", "apply_overrides", "markdown_table", "resolve_paths", "workflow_config",
+           "suggest", "did_you_mean", "unknown_key", "Placeholder", "placeholders", "strip_placeholders",
+           "changed_from", "annotated_yaml"]
+
+
+# --------------------------------------------------------------------------- names
+def suggest(name, choices, n: int = 3) -> list:
+    """The names in ``choices`` closest to a misspelled ``name`` (``difflib``), best first.
+
+    A dotted name (``bonds.poison``) is compared by its last component with the choices of the
+    same section first, then whole (``bond.poisson``), then by its last component with every
+    choice's (``poisson`` -> ``bonds.poisson``); finally case and underscores are ignored."""
+    name = str(name)
+    choices = [str(c) for c in choices]
+    parent, _, last = name.rpartition(".")
+
+    def tails(pool):
+        groups: dict = {}
+        for c in pool:
+            groups.setdefault(c.rpartition(".")[2], []).append(c)
+        out = []
+        for t in difflib.get_close_matches(last, list(groups), n=n, cutoff=0.6):
+            out += groups[t]
+        return out
+
+    if parent:
+        out = tails([c for c in choices if c.rpartition(".")[0] == parent])
+        if out:
+            return out[:n]
+    out = difflib.get_close_matches(name, choices, n=n, cutoff=0.75 if parent else 0.6)
+    if not out:
+        out = tails(choices)
+    if not out:                     # a case slip or a missing separator: Seeds, intactfraction
+        low = {c.lower().replace("_", ""): c for c in choices}
+        key = name.lower().replace("_", "")
+        out = [low[key]] if key in low else []
+    return out[:n]
+
+
+def did_you_mean(name, choices) -> str:
+    """``"did you mean `seeds`?"`` (or two or three names), or ``""`` when none is close."""
+    close = suggest(name, choices)
+    if not close:
+        return ""
+    names = [f"`{c}`" for c in close]
+    return "did you mean " + (names[0] if len(names) == 1 else
+                              ", ".join(names[:-1]) + " or " + names[-1]) + "?"
+
+
+def unknown_key(field: str, value, key, allowed, where: str = "here") -> ConfigError:
+    """The one message of an unknown key: the key (as ``field = value``), the closest allowed
+    names, then every allowed name at that level. Used for the DEM, FEM and workflow configs,
+    ``--set`` paths and sweep paths."""
+    hint = did_you_mean(key, allowed)
+    allowed = sorted(allowed, key=str)
+    return ConfigError(field, value, f"absent: unknown field; allowed fields {where} are {allowed}"
+                       + (f"; {hint}" if hint else ""))
 
 
 # --------------------------------------------------------------------------- YAML
@@ -297,8 +354,7 @@ def _describe(err: jsonschema.ValidationError, root: dict) -> ConfigError:
     if v == "additionalProperties":
         allowed = sorted(err.schema.get("properties", {}))
         extra = sorted(set(err.instance) - set(allowed), key=str)
-        return ConfigError(field_path(parts + [extra[0]]), err.instance[extra[0]],
-                           f"absent: unknown field; allowed fields here are {allowed}")
+        return unknown_key(field_path(parts + [extra[0]]), err.instance[extra[0]], extra[0], allowed)
     if v == "required":
         missing = [k for k in val if k not in err.instance][0]
         desc = sub_schema(root, parts + [missing]).get("description", "given")
@@ -335,15 +391,20 @@ _Validator = jsonschema.validators.extend(
 
 
 def validate(cfg, sch: dict):
-    """Refuse non-finite numbers, then anything ``sch`` forbids (the deepest error, which
-    is the most specific one). Returns ``cfg``."""
+    """Refuse non-finite numbers, then anything ``sch`` forbids: an unknown key first (a typo
+    such as ``seed:`` for ``seeds:`` also makes the intended field "missing"; the typo is the
+    cause), otherwise the deepest error, which is the most specific one. Returns ``cfg``."""
     if not isinstance(cfg, dict):
         raise ConfigError("<config>", type(cfg).__name__,
                           f"a mapping of sections ({sch.get('title', 'see the schema')})")
     check_finite(cfg)
     errors = list(_Validator(sch).iter_errors(cfg))
     if errors:
-        best = max(errors, key=lambda e: (len(e.absolute_path), e.validator != "additionalProperties"))
+        unknown = [e for e in errors if e.validator == "additionalProperties"]
+        if unknown:
+            best = min(unknown, key=lambda e: len(e.absolute_path))
+        else:
+            best = max(errors, key=lambda e: len(e.absolute_path))
         raise _describe(best, sch) from None
     return cfg
 
@@ -394,9 +455,10 @@ def set_dotted(cfg: dict, path: str, value, sch: dict | None = None) -> dict:
                 props = s.get("properties")
                 if props is None or key not in props:
                     allowed = sorted(props or {})
+                    hint = did_you_mean(key, allowed)
                     raise ConfigError(f"override {path}: unknown field {key!r} in "
                                       f"{field_path(parts[:depth]) or 'the top level'}; allowed "
-                                      f"keys there are {allowed}")
+                                      f"keys there are {allowed}" + (f"; {hint}" if hint else ""))
                 here = props[key]
         last = depth == len(parts) - 1
         if isinstance(key, int):

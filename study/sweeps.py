@@ -106,6 +106,26 @@ def allowed_paths() -> list:
     return sorted(p for p in out if p not in FORBIDDEN and p != "seed")
 
 
+def _unknown_path(path: str) -> str:
+    """Why ``path`` is no sweep path: the closest allowed paths (common.config.did_you_mean),
+    then the allowed paths of its section (not all ~60 of them)."""
+    from common.config import did_you_mean
+    allowed = allowed_paths()
+    if path in FORBIDDEN:
+        why = "a setting that changes what a point is, not a parameter of it (it cannot be swept)"
+    else:
+        why = "not a run parameter of the DEM schema"
+    hint = did_you_mean(path, allowed) if path not in FORBIDDEN else ""
+    head = path.split(".")[0]
+    near = [p for p in allowed if p.split(".")[0] == head]
+    if near:
+        listing = f"the paths under {head} are {', '.join(near)}"
+    else:
+        listing = (f"the sections are {', '.join(sorted({p.split('.')[0] for p in allowed}))}; "
+                   "every path: python -m dem schema --markdown, or docs/dem.md")
+    return f"{why}; " + (f"{hint} " if hint else "") + listing
+
+
 def _error(where, field, value, allowed):
     return SweepError(f"sweep {where}: {field} = {value!r}: {allowed}")
 
@@ -217,8 +237,7 @@ def load(path) -> dict:
         if n == "seed":
             raise _error(where, "grid/points path", n, "the seeds are given by `seeds:`, not as a path")
         if n in FORBIDDEN or not known_path(n):
-            raise _error(where, "grid/points path", n,
-                         f"not a run parameter of the DEM schema; allowed: {', '.join(allowed_paths())}")
+            raise _error(where, "grid/points path", n, _unknown_path(n))
     rows = table(sweep)
     fixed = sweep["alpha_rho"]["source"] == "fixed"
     alpha, rho = alpha_rho(sweep) if fixed else (None, None)

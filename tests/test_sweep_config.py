@@ -44,7 +44,7 @@ def test_defaults_come_from_the_schema(tmp_path):
 
 def test_misspelled_path_is_named_with_the_allowed_ones(tmp_path):
     p = _write(tmp_path, grid={"bonds.cutof_gap": [1e-4]})
-    with pytest.raises(sweeps.SweepError, match=r"bonds\.cutof_gap.*allowed: .*bonds\.cutoff_gap"):
+    with pytest.raises(sweeps.SweepError, match=r"bonds\.cutof_gap.*did you mean `bonds\.cutoff_gap`\?"):
         sweeps.load(p)
 
 

@@ -44,7 +44,7 @@ def package_schema(package: str) -> dict:
 __all__ = ["ConfigError", "YamlLoader", "load_yaml", "load_file", "merge", "fill_defaults",
            "defaults", "validate", "check_finite", "field_path", "sub_schema", "parse_override",
            "set_dotted", "apply_overrides", "markdown_table", "resolve_paths", "workflow_config",
-           "suggest", "did_you_mean", "unknown_key", "Placeholder", "placeholders", "strip_placeholders",
+           "suggest", "did_you_mean", "unknown_key", "Placeholder", "find_placeholders", "strip_placeholders",
            "changed_from", "annotated_yaml"]
 
 
@@ -142,11 +142,68 @@ YamlLoader.add_implicit_resolver(
     list("-+0123456789."))
 
 
+class Placeholder:
+    """A config value marked ``!placeholder`` in its file (``density: !placeholder 27400.0``):
+    a stand-in that the study replaces (config/paper/base.yaml: alpha and rho until the
+    calibration sets them). :func:`load_file` returns the plain value and, on request, where
+    such values stand (:func:`find_placeholders`); a command line warns while one is in use."""
+
+    __slots__ = ("value", "source")
+
+    def __init__(self, value, source: str = ""):
+        self.value, self.source = value, source
+
+    def __eq__(self, other):
+        return isinstance(other, Placeholder) and (self.value, self.source) == (other.value, other.source)
+
+    def __repr__(self):
+        return f"Placeholder({self.value!r})"
+
+
+def _construct_placeholder(loader, node):
+    if not isinstance(node, yaml.ScalarNode):
+        raise yaml.constructor.ConstructorError(None, None, "!placeholder marks one value (a number "
+                                                "or a string), not a list or a mapping", node.start_mark)
+    tag = loader.resolve(yaml.ScalarNode, node.value, (True, False))
+    value = loader.construct_object(yaml.ScalarNode(tag, node.value, node.start_mark, node.end_mark))
+    return Placeholder(value, getattr(loader, "name", ""))
+
+
+YamlLoader.add_constructor("!placeholder", _construct_placeholder)
+
+
+def find_placeholders(node, parts=()) -> list:
+    """``[(dotted path, value, file)]`` of the :class:`Placeholder` values in ``node``."""
+    out = []
+    if isinstance(node, Placeholder):
+        out.append((field_path(parts), node.value, node.source))
+    elif isinstance(node, dict):
+        for k, v in node.items():
+            out += find_placeholders(v, parts + (k,))
+    elif isinstance(node, list):
+        for i, v in enumerate(node):
+            out += find_placeholders(v, parts + (i,))
+    return out
+
+
+def strip_placeholders(node):
+    """``node`` with every :class:`Placeholder` replaced by its plain value (a new tree)."""
+    if isinstance(node, Placeholder):
+        return node.value
+    if isinstance(node, dict):
+        return {k: strip_placeholders(v) for k, v in node.items()}
+    if isinstance(node, list):
+        return [strip_placeholders(v) for v in node]
+    return node
+
+
 def load_yaml(text: str, source: str = "<config>"):
     """Parse YAML text with :class:`YamlLoader`; a syntax error or duplicate key is a
     ConfigError naming ``source`` and the line."""
+    loader = YamlLoader(text)
+    loader.name = source
     try:
-        return yaml.load(text, Loader=YamlLoader)
+        return loader.get_single_data()
     except yaml.YAMLError as exc:
         where = ""
         mark = getattr(exc, "problem_mark", None)
@@ -155,6 +212,8 @@ def load_yaml(text: str, source: str = "<config>"):
         what = getattr(exc, "problem", None) or str(exc).splitlines()[0]
         raise ConfigError(f"config file {source}{where}: not valid YAML ({what}); "
                           "fix the file (keys must be unique, brackets closed)") from None
+    finally:
+        loader.dispose()
 
 
 def merge(base: dict, over: dict) -> dict:
@@ -213,13 +272,23 @@ def resolve_paths(cfg: dict, schema: dict, folder) -> dict:
     return cfg
 
 
-def load_file(path, schema: dict | None = None, _seen=()) -> dict:
+def load_file(path, schema: dict | None = None, _seen=(), placeholders: list | None = None) -> dict:
     """Read a YAML config file: a mapping, following ``include`` (string or list, relative
     to this file; the including file's values win) and, given the ``schema``, making the
     relative paths of ``format: path`` fields relative to the file's folder. Not validated.
 
     An empty file is refused (it would silently mean "all defaults"; write ``{}`` for that).
+    Values marked ``!placeholder`` come back plain; given a list, ``placeholders`` receives
+    ``(dotted path, value, file)`` of each one still in force (not replaced by an including
+    file).
     """
+    data = _load_file(path, schema, _seen)
+    if placeholders is not None:
+        placeholders.extend(find_placeholders(data))
+    return strip_placeholders(data)
+
+
+def _load_file(path, schema: dict | None = None, _seen=()) -> dict:
     path = Path(path)
     key = path.resolve()
     if key in _seen:
@@ -243,7 +312,7 @@ def load_file(path, schema: dict | None = None, _seen=()) -> dict:
                           "of file names (relative to this file)")
     base: dict = {}
     for name in names:
-        base = merge(base, load_file(path.parent / name, schema, _seen + (key,)))
+        base = merge(base, _load_file(path.parent / name, schema, _seen + (key,)))
     return merge(base, data)
 
 
@@ -421,6 +490,11 @@ def _split(path: str) -> list:
     return parts
 
 
+def normalise_path(path: str) -> str:
+    """A dotted path as :func:`field_path` spells it (``drive.0.name`` -> ``drive[0].name``)."""
+    return field_path(_split(path))
+
+
 def parse_override(text: str):
     """``"bonds.alpha=0.5"`` -> ``("bonds.alpha", 0.5)``; the value is read as YAML, so
     ``seeds=[0, 1, 2]`` gives a list of integers and ``dt=null`` gives None."""
@@ -570,3 +644,95 @@ def with_includes(config: dict, configfiles, schema: dict | None = None) -> dict
             base = merge(base, load_file(p, schema))
     out = merge(base, {k: v for k, v in config.items() if k != "include"})
     return out
+
+
+# --------------------------------------------------------------------------- annotated YAML
+_MISSING = object()
+
+
+def _scalar(v) -> str:
+    """One YAML 1.2 scalar as :class:`YamlLoader` reads it back (1e-05 stays a float)."""
+    if v is None:
+        return "null"
+    if isinstance(v, bool):
+        return "true" if v else "false"
+    if isinstance(v, float):
+        text = f"{v:g}"
+        if float(text) != v:
+            text = repr(v)
+        if not any(c in text for c in ".en"):
+            text += ".0"
+        return text
+    if isinstance(v, int):
+        return str(v)
+    return yaml.safe_dump(v, default_flow_style=True, width=10 ** 6).strip().removesuffix("...").strip()
+
+
+def _flow(v) -> str:
+    if isinstance(v, list):
+        return "[" + ", ".join(_flow(x) for x in v) + "]"
+    if isinstance(v, dict):
+        return "{" + ", ".join(f"{_scalar(k)}: {_flow(x)}" for k, x in v.items()) + "}"
+    return _scalar(v)
+
+
+def changed_from(cfg, base):
+    """The part of ``cfg`` that differs from ``base`` (nested mappings compared key by key;
+    a list or a scalar whole), or ``None`` when nothing differs."""
+    if isinstance(cfg, dict) and isinstance(base, dict):
+        out = {}
+        for k, v in cfg.items():
+            d = changed_from(v, base.get(k, _MISSING))
+            if d is not None:
+                out[k] = d
+        return out or None
+    return None if cfg == base else cfg
+
+
+def annotated_yaml(cfg: dict, base: dict, notes: dict | None = None, changed_only: bool = False) -> str:
+    """``cfg`` as block YAML, each value that differs from ``base`` (the defaults) marked with a
+    trailing ``# default: ...`` comment (``# no default`` where the schema has none); ``notes``
+    adds a comment to a dotted path (e.g. ``placeholder``). ``changed_only``: only the values
+    that differ. The text reads back (:func:`load_yaml`) as ``cfg`` (or its changed part)."""
+    notes = notes or {}
+    lines = []
+
+    def comment(path, val, ref):
+        bits = []
+        if ref is _MISSING:
+            bits.append("no default")
+        elif val != ref:
+            bits.append(f"default: {_flow(ref)}")
+        if path in notes:
+            bits.append(notes[path])
+        return ("  # " + "; ".join(bits)) if bits else ""
+
+    def walk(node, ref, indent, prefix, changed_only=changed_only):
+        pad = "  " * indent
+        order = [k for k in ref if k in node] if isinstance(ref, dict) else []
+        for key in order + [k for k in node if k not in order]:
+            val = node[key]
+            path = f"{prefix}.{key}" if prefix else str(key)
+            sub = ref.get(key, _MISSING) if isinstance(ref, dict) else _MISSING
+            if changed_only and sub is not _MISSING and changed_from(val, sub) is None \
+                    and not any(n == path or n.startswith(path + ".") for n in notes):
+                continue
+            if isinstance(val, dict) and val:
+                lines.append(f"{pad}{_scalar(key)}:")
+                walk(val, sub, indent + 1, path, changed_only)
+            elif isinstance(val, list) and val and all(isinstance(x, dict) and x for x in val):
+                extra = "" if isinstance(sub, list) and len(sub) == len(val) else comment(path, val, sub)
+                lines.append(f"{pad}{_scalar(key)}:" + extra)
+                for i, item in enumerate(val):
+                    ref_item = sub[i] if isinstance(sub, list) and i < len(sub) else _MISSING
+                    start = len(lines)
+                    # a list is replaced whole (common.config.merge): shown whole
+                    walk(item, ref_item if isinstance(ref_item, dict) else {}, indent + 2, f"{path}[{i}]",
+                         changed_only=False)
+                    first = lines[start]
+                    lines[start] = f"{pad}  - " + first[len(pad) + 4:]
+            else:
+                lines.append(f"{pad}{_scalar(key)}: {_flow(val)}" + comment(path, val, sub))
+
+    walk(cfg, base, 0, "")
+    return "\n".join(lines) + "\n" if lines else "{}\n"

@@ -1,6 +1,7 @@
 """Code version and parameter records attached to every output."""
 from __future__ import annotations
 
+import contextlib
 import functools
 import json
 import os
@@ -10,6 +11,20 @@ from pathlib import Path
 
 from . import warn
 
+_EXTRA: dict = {}
+
+
+@contextlib.contextmanager
+def recorded(**extra):
+    """Attributes that every output made inside the block records beside its own (e.g. the
+    calibration that ``python -m dem run --calibration`` applied)."""
+    saved = dict(_EXTRA)
+    _EXTRA.update(extra)
+    try:
+        yield
+    finally:
+        _EXTRA.clear()
+        _EXTRA.update(saved)
 
 
 @functools.lru_cache(maxsize=1)
@@ -55,11 +70,13 @@ def flatten(cfg: dict, prefix: str = "") -> dict:
 
 
 def attrs(cfg: dict, **extra) -> dict:
-    """Global attributes: the full config as JSON, flattened copies, the code version and
-    the input warnings of this run (``warnings``, a JSON list; absent when there are none)."""
+    """Global attributes: the full config as JSON, flattened copies, the code version, those
+    of an enclosing :func:`recorded` block and the input warnings of this run (``warnings``, a
+    JSON list; absent when there are none)."""
     out = {"config_json": json.dumps(cfg, sort_keys=True), "code_version": code_version(),
            "units_convention": "SI; 2D quantities are per unit out-of-plane depth (1 m)"}
     out.update({f"param.{k}": v for k, v in flatten(cfg).items()})
+    out.update(_EXTRA)
     out.update(extra)
     pending = warn.drain()
     if pending:

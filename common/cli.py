@@ -72,6 +72,15 @@ def guard(fn, prog: str, failures=()) -> int:
 def _guarded(fn, prog, failures) -> int:
     try:
         return fn()
+    except BrokenPipeError:
+        # the reader of our output went away (`python -m dem validate cfg.yaml | head`): not a
+        # bug; stop writing (and keep Python from complaining at exit about the closed pipe)
+        import os
+        try:
+            os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        except (OSError, ValueError):
+            pass
+        return 0
     except NamedError as exc:
         print(f"{prog}: error: {exc}", file=sys.stderr)
         return EXIT_REFUSED

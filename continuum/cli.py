@@ -1,4 +1,5 @@
-"""Command line: ``python -m continuum run CONFIG.yaml -o FEM.nc [--force] [--set a.b=v]``.
+"""Command line: ``python -m continuum run CONFIG.yaml -o FEM.nc [--force] [--set a.b=v]`` (and
+``validate [--changed|--json]``, ``schema``); every command and option: docs/cli.md.
 
 Exit codes and the error policy are those of every bondwave CLI (``common.cli``): 0
 success; 2 bad command line, config or output target (nothing is written); 130
@@ -29,8 +30,11 @@ def _parser() -> argparse.ArgumentParser:
     r.add_argument("-o", "--output", required=True, metavar="FEM.nc", help="output netCDF file")
     r.add_argument("--force", action="store_true", help="overwrite an existing output")
     r.add_argument("-q", "--quiet", action="store_true", help="no progress lines")
-    v = sub.add_parser("validate", help="validate a config and print it with defaults filled")
+    v = sub.add_parser("validate", help="validate a config and print it as YAML with defaults filled "
+                                        "(the values that differ from the defaults marked)")
     v.add_argument("config", metavar="CONFIG.yaml")
+    v.add_argument("--changed", action="store_true", help="only the values that differ from the defaults")
+    v.add_argument("--json", action="store_true", help="the resolved config as JSON (every value, no marks)")
     for q in (r, v):
         q.add_argument("--set", action="append", default=[], metavar="PATH=VALUE",
                        help="override one config field, e.g. --set mesh.h=1e-3 (value read as "
@@ -71,7 +75,17 @@ def _main(args) -> int:
         return 0
     cfg = cfgmod.load(args.config, args.set)
     if args.command == "validate":
-        print(json.dumps(cfgmod.resolve(cfg), indent=2, sort_keys=True))
+        full = cfgmod.resolve(cfg)
+        if args.json:
+            print(json.dumps(full, indent=2, sort_keys=True))
+            return 0
+        from common.config import annotated_yaml
+        derived = full.pop("material_derived")
+        print(f"# {args.config}, resolved: " + ("the values that differ from the defaults" if args.changed
+              else "every value, those that differ from the defaults marked '# default: ...'"))
+        print(annotated_yaml(full, cfgmod.defaults(), changed_only=args.changed), end="")
+        print("# derived from material (not a config field):\n# " + ", ".join(
+            f"{k} = {v:.6g}" if isinstance(v, float) else f"{k} = {v}" for k, v in derived.items()))
         return 0
     from common.io import check_target
     from .run import run

@@ -176,7 +176,7 @@ def test_dem_cli_set_overrides_and_records_them(tmp_path, capsys):
     from dem.cli import main
     p = tmp_path / "run.yaml"
     p.write_text(yaml.safe_dump(HEX))
-    assert main(["validate", str(p), "--set", "bonds.alpha=0.5", "--set", "seed=3"]) == 0
+    assert main(["validate", "--json", str(p), "--set", "bonds.alpha=0.5", "--set", "seed=3"]) == 0
     cfg = json.loads(capsys.readouterr().out)
     assert cfg["bonds"]["alpha"] == 0.5 and cfg["seed"] == 3
     assert main(["validate", str(p), "--set", "bonds.alhpa=0.5"]) == 2
@@ -190,7 +190,7 @@ def test_continuum_cli_set(tmp_path, capsys):
     from continuum.cli import main
     p = tmp_path / "fem.yaml"
     p.write_text("material: {rho: 2400, E: 20e9, nu: 0.18}\n")
-    assert main(["validate", str(p), "--set", "mesh.h=1e-3"]) == 0
+    assert main(["validate", "--json", str(p), "--set", "mesh.h=1e-3"]) == 0
     assert json.loads(capsys.readouterr().out)["mesh"]["h"] == 1e-3
     assert main(["validate", str(p), "--set", "mesh.size=1e-3"]) == 2
     assert "allowed keys there are ['h']" in capsys.readouterr().err

@@ -5,7 +5,7 @@ BIN     := $(VENV)/bin
 STAMP   := $(VENV)/.installed
 CORES   ?= $(shell nproc 2>/dev/null || echo 2)
 
-.PHONY: run test test-long test-slurm venv bench clean-results sweep report size
+.PHONY: run test test-long test-slurm venv bench clean-results sweep report size stop
 
 $(STAMP): pyproject.toml
 	test -x $(BIN)/python || $(PY) -m venv $(VENV)
@@ -30,6 +30,12 @@ sweep: $(STAMP)
 report: $(STAMP)
 	$(BIN)/snakemake --cores $(CORES) --configfile config/config.yaml $(if $(SWEEPS),--config 'sweeps=[$(foreach s,$(SWEEPS),"$(s)",)]')
 	$(BIN)/snakemake --cores $(CORES) --configfile config/config.yaml $(if $(SWEEPS),--config 'sweeps=[$(foreach s,$(SWEEPS),"$(s)",)]') --report results/report.html
+
+# Stop the workflow running in this folder (or STOP_DIR=folder it was started from) as Ctrl-C
+# would: SIGINT to snakemake and its jobs (Snakemake ignores SIGTERM). Rerun to resume.
+STOP_DIR ?= .
+stop:
+	$(BIN)/python -m study stop $(STOP_DIR)
 
 test: $(STAMP)
 	$(BIN)/python -m pytest -q -m "not long"

@@ -143,10 +143,10 @@ YamlLoader.add_implicit_resolver(
 
 
 class Placeholder:
-    """A config value marked ``!placeholder`` in its file (``density: !placeholder 27400.0``):
-    a stand-in that the study replaces (config/paper/base.yaml: alpha and rho until the
-    calibration sets them). :func:`load_file` returns the plain value and, on request, where
-    such values stand (:func:`find_placeholders`); a command line warns while one is in use."""
+    """A config value that its file declares a stand-in (``placeholders: [material.density]``
+    beside the value; config/paper/base.yaml: alpha and rho until the calibration sets them).
+    :func:`load_file` returns the plain value and, on request, where such values stand; a
+    command line warns while one is in use (docs/cli.md)."""
 
     __slots__ = ("value", "source")
 
@@ -160,16 +160,21 @@ class Placeholder:
         return f"Placeholder({self.value!r})"
 
 
-def _construct_placeholder(loader, node):
-    if not isinstance(node, yaml.ScalarNode):
-        raise yaml.constructor.ConstructorError(None, None, "!placeholder marks one value (a number "
-                                                "or a string), not a list or a mapping", node.start_mark)
-    tag = loader.resolve(yaml.ScalarNode, node.value, (True, False))
-    value = loader.construct_object(yaml.ScalarNode(tag, node.value, node.start_mark, node.end_mark))
-    return Placeholder(value, getattr(loader, "name", ""))
-
-
-YamlLoader.add_constructor("!placeholder", _construct_placeholder)
+def _mark_placeholders(data: dict, marks, path: Path):
+    """Wrap the values that the file's ``placeholders:`` list names (dotted paths of values
+    set in that same file) in :class:`Placeholder`, in place."""
+    if not (isinstance(marks, list) and all(isinstance(m, str) for m in marks)):
+        raise ConfigError(f"config file {path}: placeholders = {marks!r}: must be a list of dotted "
+                          "paths of values set in this file, e.g. [material.density, bonds.alpha]")
+    for k, mark in enumerate(marks):
+        node, parts = data, _split(mark)
+        for part in parts[:-1]:
+            node = node.get(part) if isinstance(node, dict) else None
+        last = parts[-1]
+        if not isinstance(node, dict) or last not in node or isinstance(node[last], (dict, list)):
+            raise ConfigError(f"config file {path}: placeholders[{k}] = {mark!r}: must name a value "
+                              "set in this file (a number or a string, not a section)")
+        node[last] = Placeholder(node[last], str(path))
 
 
 def find_placeholders(node, parts=()) -> list:
@@ -200,10 +205,8 @@ def strip_placeholders(node):
 def load_yaml(text: str, source: str = "<config>"):
     """Parse YAML text with :class:`YamlLoader`; a syntax error or duplicate key is a
     ConfigError naming ``source`` and the line."""
-    loader = YamlLoader(text)
-    loader.name = source
     try:
-        return loader.get_single_data()
+        return yaml.load(text, Loader=YamlLoader)
     except yaml.YAMLError as exc:
         where = ""
         mark = getattr(exc, "problem_mark", None)
@@ -212,8 +215,6 @@ def load_yaml(text: str, source: str = "<config>"):
         what = getattr(exc, "problem", None) or str(exc).splitlines()[0]
         raise ConfigError(f"config file {source}{where}: not valid YAML ({what}); "
                           "fix the file (keys must be unique, brackets closed)") from None
-    finally:
-        loader.dispose()
 
 
 def merge(base: dict, over: dict) -> dict:
@@ -278,9 +279,9 @@ def load_file(path, schema: dict | None = None, _seen=(), placeholders: list | N
     relative paths of ``format: path`` fields relative to the file's folder. Not validated.
 
     An empty file is refused (it would silently mean "all defaults"; write ``{}`` for that).
-    Values marked ``!placeholder`` come back plain; given a list, ``placeholders`` receives
-    ``(dotted path, value, file)`` of each one still in force (not replaced by an including
-    file).
+    A file's ``placeholders:`` list (dotted paths of values it sets) marks those values as
+    stand-ins: they come back plain, and a given list ``placeholders`` receives ``(dotted
+    path, value, file)`` of each one still in force (not replaced by an including file).
     """
     data = _load_file(path, schema, _seen)
     if placeholders is not None:
@@ -303,6 +304,9 @@ def _load_file(path, schema: dict | None = None, _seen=()) -> dict:
                           f"not a {type(data).__name__}")
     if schema is not None:
         _resolve_paths(data, schema, schema, path.parent)
+    marks = data.pop("placeholders", None)
+    if marks is not None:
+        _mark_placeholders(data, marks, path)
     inc = data.pop("include", None)
     if inc is None:
         return data

@@ -2,8 +2,8 @@
 [--calibration calibration.json [--route R]]`` (and ``homogenise``, ``validate``, ``schema``).
 Exit codes and error policy: ``common.cli``; every command and option: docs/cli.md.
 
-A value marked ``!placeholder`` in a config file (config/paper/base.yaml: alpha and rho) is
-a stand-in: while one is in force (not replaced by ``--calibration`` or ``--set``) the
+A value that its config file lists under ``placeholders:`` (config/paper/base.yaml: alpha and
+rho) is a stand-in: while one is in force (not replaced by ``--calibration`` or ``--set``) the
 command prints a warning, which the output also records (attribute ``warnings``).
 """
 from __future__ import annotations
@@ -122,8 +122,8 @@ def _placeholder_warning(held):
     files = sorted({src for _, _, src in held})
     vals = " and ".join(f"{path} = {val!r}" for path, val, _ in held)
     sets = " ".join(f"--set {path}=..." for path, _, _ in held)
-    warn.warn(f"{vals} {'is a placeholder' if len(held) == 1 else 'are placeholders'} (marked "
-              f"!placeholder in {', '.join(files)}), not the study's calibrated values; apply the "
+    warn.warn(f"{vals} {'is a placeholder' if len(held) == 1 else 'are placeholders'} (listed "
+              f"under placeholders: in {', '.join(files)}), not the study's calibrated values; apply the "
               "calibration with --calibration results/paper/calibration.json (written by make run; "
               f"--route picks a route) or give the values ({sets})")
 

@@ -141,14 +141,18 @@ def test_paper_placeholders_are_marked_and_found():
 
 
 def test_a_placeholder_replaced_by_the_including_file_is_not_reported(tmp_path):
-    (tmp_path / "base.yaml").write_text("bonds: {alpha: !placeholder 0.42, poisson: 0.2}\n")
+    (tmp_path / "base.yaml").write_text("placeholders: [bonds.alpha]\nbonds: {alpha: 0.42, poisson: 0.2}\n")
     (tmp_path / "top.yaml").write_text("include: base.yaml\nbonds: {alpha: 0.5}\n")
     found = []
     assert C.load_file(tmp_path / "top.yaml", placeholders=found)["bonds"] == {"alpha": 0.5, "poisson": 0.2}
     assert found == []
-    (tmp_path / "bad.yaml").write_text("bonds: !placeholder {alpha: 0.42}\n")
-    with pytest.raises(ConfigError, match="bad.yaml, line 1.*!placeholder marks one value"):
-        C.load_file(tmp_path / "bad.yaml")
+    found = []
+    assert C.load_file(tmp_path / "base.yaml", placeholders=found)["bonds"] == {"alpha": 0.42, "poisson": 0.2}
+    assert found == [("bonds.alpha", 0.42, str(tmp_path / "base.yaml"))]
+    for marks in ("[bonds.modulus]", "[bonds]", "bonds.alpha"):
+        (tmp_path / "bad.yaml").write_text(f"placeholders: {marks}\nbonds: {{alpha: 0.42}}\n")
+        with pytest.raises(ConfigError, match="bad.yaml: placeholders"):
+            C.load_file(tmp_path / "bad.yaml")
 
 
 def test_validate_warns_about_the_paper_placeholders(capsys):
@@ -165,10 +169,11 @@ def test_validate_warns_about_the_paper_placeholders(capsys):
 
 def _placeholder_config(tmp_path):
     cfg = json.loads(json.dumps(HEX))
-    text = yaml.safe_dump(cfg) + "material: {density: !placeholder 27400.0}\n"
-    text = text.replace("  cutoff_gap: 0.0002\n", "  cutoff_gap: 0.0002\n  alpha: !placeholder 0.42\n")
+    cfg["bonds"]["alpha"] = 0.42
+    cfg["material"] = {"density": 27400.0}
+    cfg["placeholders"] = ["bonds.alpha", "material.density"]
     p = tmp_path / "run.yaml"
-    p.write_text(text)
+    p.write_text(yaml.safe_dump(cfg))
     (tmp_path / "calibration.json").write_text(json.dumps(CAL))
     return p, tmp_path / "calibration.json"
 

@@ -3,13 +3,14 @@
 assembly:
   source: random          # dem.assembly.random_assembly: 270 discs, R = 1 mm, 32 mm long
   random: {n: 270, radius: 1.0e-3, length: 32.0e-3}
-# `!placeholder` marks a stand-in value: the workflow replaces both with the calibrated ones
+# Stand-ins (listed in `placeholders`): the workflow replaces both with the calibrated values
 # (results/paper/calibration.json); `python -m dem run` warns while they are in use, and
 # `--calibration results/paper/calibration.json` applies them (docs/cli.md).
+placeholders: [material.density, bonds.alpha]
 material:
-  density: !placeholder 27400.0   # kg/m^3; the calibration's rho replaces it
+  density: 27400.0        # kg/m^3; the calibration's rho replaces it
 bonds:
-  alpha: !placeholder 0.42        # bond half-width near the admissibility bound; the calibration's alpha replaces it
+  alpha: 0.42             # bond half-width near the admissibility bound; the calibration's alpha replaces it
   poisson: 0.18
   fracture: "off"         # the paper's runs: initial damage only, no growth
 contacts:

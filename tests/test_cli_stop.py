@@ -1,0 +1,57 @@
+"""A sweep started from a script stops cleanly with `python -m study stop FOLDER` (what
+`make stop` runs): SIGINT to that folder's snakemake and its jobs, as Ctrl-C would (Snakemake
+ignores SIGTERM). The script is not in a process group of its own, so the group cannot be
+signalled without hitting the script itself: the stop finds snakemake by its working directory.
+Afterwards no complete-looking partial output is left, and the rerun resumes the sweep."""
+import subprocess
+import sys
+import time
+
+import pytest
+import xarray as xr
+
+from helpers import default_sigint
+from test_infra_resume import BATCHES, TARGET, _cmd, _planned_jobs, _study_folder
+
+pytestmark = pytest.mark.long          # two sweep runs: `make test-long`, not `make test`
+
+
+def test_stop_interrupts_a_scripted_sweep_which_then_resumes(tmp_path):
+    run = _study_folder(tmp_path / "scripted")
+    log_path = run / "sweep.log"
+    with open(log_path, "w") as log:
+        # as a user's script would start it: same session and process group as the caller
+        p = subprocess.Popen(_cmd("--cores", "1", TARGET), cwd=run, stdout=log,
+                             stderr=subprocess.STDOUT, preexec_fn=default_sigint)
+        deadline = time.monotonic() + 300
+        while "(Rule: sweep_batch)" not in log_path.read_text():
+            assert p.poll() is None, "the sweep ended before any batch finished"
+            assert time.monotonic() < deadline, "no batch finished in 300 s"
+            time.sleep(0.05)
+        time.sleep(1.0)                       # the next batch is now under way
+        assert p.poll() is None, "the sweep finished before it could be stopped"
+        r = subprocess.run([sys.executable, "-m", "study", "stop", str(run)], capture_output=True,
+                           text=True, timeout=200)
+        assert r.returncode == 0, r.stderr
+        assert f"pid {p.pid}" in r.stdout and "rerun" in r.stdout
+        assert p.wait(timeout=60) != 0        # stopped, not finished
+    results = run / "results"
+    assert not (run / TARGET).exists()
+    leftovers = [f for f in results.rglob("*") if f.is_file() and "tmp" in f.name]
+    assert not leftovers, f"partial files left behind: {leftovers}"
+    # every batch file that is there and not planned again is complete: it opens and holds points
+    planned, outputs = _planned_jobs(run)
+    done = sorted(set(run.glob(BATCHES)) - outputs)
+    assert done, planned
+    for f in done:
+        with xr.open_dataset(f) as ds:
+            assert ds.sizes, f
+    assert planned.get("sweep_batch", 0) >= 1 and planned["sweep_collect"] == 1, planned
+
+    r = subprocess.run(_cmd("--cores", "2", TARGET), cwd=run, capture_output=True, text=True, timeout=600)
+    assert r.returncode == 0, r.stderr[-3000:]
+    assert (run / TARGET).exists() and _planned_jobs(run) == ({}, set())
+    # nothing of this folder is running any more
+    r = subprocess.run([sys.executable, "-m", "study", "stop", str(run)], capture_output=True, text=True,
+                       timeout=60)
+    assert r.returncode == 2 and "no snakemake process runs in" in r.stderr

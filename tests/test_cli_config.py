@@ -249,3 +249,12 @@ def test_stop_with_nothing_running_is_a_named_error(tmp_path, capsys):
     assert main(["stop", str(tmp_path)]) == 2
     err = capsys.readouterr().err
     assert "no snakemake process runs in" in err and str(tmp_path) in err
+
+
+def test_homogenise_records_the_calibration(tmp_path, capsys):
+    from dem.cli import main
+    p, cal = _placeholder_config(tmp_path)
+    out = tmp_path / "moduli.nc"
+    assert main(["homogenise", str(p), "-o", str(out), "--calibration", str(cal)]) == 0
+    with xr.open_dataset(out) as ds:
+        assert ds.attrs["calibration"] == "admissible" and ds.attrs["calibration_density"] == 18600.0

@@ -113,3 +113,23 @@ def test_measure_module_entry_point(dem_run):
                        text=True, timeout=300)
     assert r.returncode == 0, r.stderr
     assert "tof_threshold" in r.stdout
+
+
+def test_measure_adds_the_mode_based_speeds_of_a_workflow_run(dem_run, tmp_path, capsys):
+    """A run of the workflow (study.cases.run_case) carries line_speed and modal_speed."""
+    with xr.open_dataset(dem_run) as ds:
+        ds = ds.load()
+    s = lambda v, ln: ((), v, {"units": "m s-1", "long_name": ln})
+    ds = ds.assign(line_speed=s(1460.0, "line"), line_speed_uncertainty=s(12.0, "line u"),
+                   modal_speed=s(1500.0, "modal"), modal_speed_uncertainty=s(30.0, "modal u"))
+    ds.attrs.update(calibration="admissible", figure=8, seed=3)
+    run = tmp_path / "seed3.nc"
+    ds.to_netcdf(run, engine="h5netcdf")
+    out = tmp_path / "speeds.nc"
+    assert main(["measure", str(run), "-o", str(out)]) == 0
+    text = capsys.readouterr().out
+    assert "line_modes" in text and "1460" in text and "modal" in text
+    with xr.open_dataset(out) as sp:
+        assert float(sp["wave_speed"].sel(estimator="line_modes")) == 1460.0
+        assert float(sp["wave_speed_uncertainty"].sel(estimator="modal")) == 30.0
+        assert sp.attrs["run_calibration"] == "admissible" and sp.attrs["run_seed"] == 3

@@ -3,11 +3,12 @@
 #            tables, figures and report; DEM -> effective moduli -> FEM run -> comparison;
 #            sweep file -> batches of points -> sweep.nc -> tables, figures.
 import os
+import sys
 
 import yaml
 from snakemake.utils import min_version, validate
 
-from common.config import resolve_paths, validate as validate_named, workflow_config
+from common.config import ConfigError, resolve_paths, validate as validate_named, workflow_config
 from study.sweeps import coerce_cli
 
 min_version("8.0")
@@ -37,7 +38,10 @@ else:
 config.clear()
 config.update(_cfg)
 coerce_cli(config, _SCHEMA_DICT)      # --config seeds=[0,1,2] gives strings
-validate_named(config, _SCHEMA_DICT)  # one named error (field = value: must be ...), not a schema dump
+try:                                  # one named error (field = value: must be ...), not a schema
+    validate_named(config, _SCHEMA_DICT)   # dump, and not inside a traceback (exit 1)
+except ConfigError as _exc:
+    sys.exit(f"error: config: {_exc}")
 validate(config, _SCHEMA)             # and Snakemake's, which fills the defaults
 
 report: "workflow/report/workflow.rst"

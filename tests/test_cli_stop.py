@@ -75,3 +75,4 @@ def test_misspelled_sweep_path_in_the_workflow_suggests_the_name(tmp_path):
     assert r.returncode != 0
     assert "grid/points path = 'bonds.poison'" in text and "did you mean `bonds.poisson`?" in text, text[-3000:]
     assert "time.t_end" not in text and "assembly.random" not in text
+    assert 'File "' not in text, text[-3000:]           # the message alone, no traceback frames

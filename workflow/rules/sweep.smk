@@ -1,10 +1,15 @@
 # Sweeps declared in config files (config/sweeps/*.yaml, study/sweeps.py): every file listed in
 # config["sweeps"] (and paper_sweeps) is validated here, before any job starts. One job per batch of points.
+import sys
+
 from study import sweeps as _sweeps
 
 SWEEPS = {}
 for _f in list(config.get("paper_sweeps", [])) + list(config.get("sweeps", [])):
-    _s = _sweeps.load(_f)            # relative to its config file's folder (Snakefile)
+    try:
+        _s = _sweeps.load(_f)        # relative to its config file's folder (Snakefile)
+    except _sweeps.SweepError as _exc:
+        sys.exit(f"error: {_exc}")   # the named error alone, not inside a traceback (exit 1)
     if _s["name"] in SWEEPS:
         raise ValueError(f"config field sweeps: two sweep files are named {_s['name']!r}")
     SWEEPS[_s["name"]] = _s

@@ -25,7 +25,7 @@ from common.io import check_target, write_netcdf
 from .config import check_extent, defaults, resolve, schema
 
 # The calibration route applied by default: the study's headline (study.paper.CALIBRATIONS[0];
-# the engine does not import the study layer, tests/test_cli_calibration.py checks they agree).
+# the engine does not import the study layer; tests/test_cli_config.py checks that they agree).
 HEADLINE_ROUTE = "admissible"
 
 

@@ -10,10 +10,12 @@ from __future__ import annotations
 import math
 import sys
 import time as _time
+import weakref
 from dataclasses import dataclass
 
 import numpy as np
 import xarray as xr
+from numba.core import event as _numba_event
 
 from common import history as _drive
 from common import regions as _bands
@@ -429,7 +431,8 @@ def advance(model: Model, state: State, n_steps: int):
 
 
 class _Progress:
-    """Progress on stderr: says "compiling" until the first chunk is done, then an honest ETA."""
+    """Progress on stderr: says "compiling" when numba compiles a kernel during the run (not
+    when every kernel loads from the cache), then an honest ETA from the chunks after the first."""
 
     def __init__(self, total, enabled):
         self.total, self.enabled = total, enabled
@@ -437,12 +440,24 @@ class _Progress:
         self.t_first = None         # wall time when the first (compiling) chunk finished
         self.done_first = 0
         self.shown = False
+        self.said = False           # "compiling" written
         self.last = 0.0
+        self.listener = None
 
     def compiling(self):
-        if self.enabled:
+        if self.enabled and not self.said:
             sys.stderr.write("\rcompiling the engine kernels (first run; cached afterwards) ...")
-            self.shown = True
+            self.shown = self.said = True
+
+    def listen(self):
+        """Say "compiling" at the first compilation numba starts until close(). numba's
+        "numba:compile" event fires only on a cache miss (a load from the cache is none)."""
+        if self.enabled and self.listener is None:
+            for old in [x for x in _compile_listeners if x.progress() is None]:
+                _unlisten(old)      # of a run that raised before its close()
+            self.listener = _CompileListener(self)
+            _numba_event.register("numba:compile", self.listener)
+            _compile_listeners.append(self.listener)
 
     def __call__(self, done):
         if not self.enabled:
@@ -461,8 +476,35 @@ class _Progress:
         self.shown = True
 
     def close(self):
+        if self.listener is not None:
+            _unlisten(self.listener)
+            self.listener = None
         if self.shown and self.enabled:
             sys.stderr.write("\n")
+
+
+_compile_listeners = []     # registered by _Progress.listen, not yet unregistered
+
+
+class _CompileListener(_numba_event.Listener):
+    """Calls its progress bar's compiling() when numba starts compiling; holds the bar weakly,
+    so a run that raised before close() leaves no bar alive."""
+
+    def __init__(self, progress):
+        self.progress = weakref.ref(progress)
+
+    def on_start(self, event):
+        bar = self.progress()
+        if bar is not None:
+            bar.compiling()
+
+    def on_end(self, event):
+        pass
+
+
+def _unlisten(listener):
+    _numba_event.unregister("numba:compile", listener)
+    _compile_listeners.remove(listener)
 
 
 def advance_to(model: Model, state: State, end: int, rec: _m.Recorder, parallel: bool,
@@ -482,8 +524,7 @@ def advance_to(model: Model, state: State, end: int, rec: _m.Recorder, parallel:
 
 def start_progress(model: Model, total: int) -> _Progress:
     progress = _Progress(total, model.cfg["output"]["progress"])
-    if not _int.run_steps.signatures:
-        progress.compiling()
+    progress.listen()
     return progress
 
 

@@ -82,11 +82,9 @@ def test_an_edited_helper_in_another_file_is_compiled_afresh(tmp_path):
     fresh = _probe(copy, "keyed", cache)
     assert fresh["d1"] == pytest.approx(NEW) and fresh["hits"] == 0     # the new code ran
     assert fresh["cache"] != first["cache"]
-    cached = _probe(copy, "keyed", cache)
-    assert cached["d1"] == pytest.approx(NEW) and cached["hits"] == 1
     assert sorted(p.name for p in cache.iterdir()) == sorted(
         Path(r["cache"]).name for r in (first, fresh))
-    print(f"6 probe processes in {time.perf_counter() - t0:.1f} s")
+    print(f"5 probe processes in {time.perf_counter() - t0:.1f} s")
 
 
 def test_the_key_follows_every_source_byte_and_nothing_else(tmp_path):

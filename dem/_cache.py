@@ -151,8 +151,12 @@ def configure(package: Path = PACKAGE, environ=os.environ) -> Path:
     environ["NUMBA_CACHE_DIR"] = str(folder)
     if environ is os.environ and "numba" in sys.modules:   # numba read its config at import
         from numba.core import config
-        config.reload_config()
         config.CACHE_DIR = str(folder)
+        seen = getattr(getattr(config, "_env_reloader", None), "old_environ", None)
+        if isinstance(seen, dict):   # so that the next compile's reload_config() does not take
+            seen["NUMBA_CACHE_DIR"] = str(folder)   # this change for a reason to re-read all
+        else:                        # (and undo settings made in numba.config directly)
+            config.reload_config()
     if new:
         prune(folder.parent, folder)
     return folder

@@ -134,6 +134,22 @@ def test_this_process_caches_in_the_keyed_folder():
     assert dem.CACHE_DIR in path.parents
 
 
+def test_numba_imported_first_takes_the_folder_and_keeps_its_settings(tmp_path):
+    code = ("import numba, os\n"
+            "numba.config.FULL_TRACEBACKS = 1\n"
+            "import dem\n"
+            "assert numba.config.CACHE_DIR == str(dem.CACHE_DIR) == os.environ['NUMBA_CACHE_DIR']\n"
+            "assert numba.njit(lambda x: x + 1)(1) == 2\n"       # a compile reloads the config
+            "assert numba.config.CACHE_DIR == str(dem.CACHE_DIR)\n"
+            "assert numba.config.FULL_TRACEBACKS == 1\n"
+            "print(dem.CACHE_DIR)\n")
+    env = dict(os.environ, PYTHONPATH=str(ROOT), NUMBA_CACHE_DIR=str(tmp_path))
+    out = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True,
+                         timeout=300)
+    assert out.returncode == 0, out.stderr[-3000:]
+    assert Path(out.stdout.strip()).parent == tmp_path
+
+
 def test_prune_keeps_the_recent_and_the_recently_used(tmp_path):
     now = time.time()
     ages_h = [0.1, 5, 30, 48, 72, 100]

@@ -7,22 +7,24 @@ linked, from other files: ``integrate.run_steps`` holds ``geometry.min_image``,
 ``dem/geometry.py`` alone therefore left the cached ``run_steps`` running the old helper.
 
 Here the cache lives in ``<base>/dem-<key>/``, where ``key`` hashes the bytes of every
-``dem/**/*.py`` (the kernels call no compiled code outside ``dem/``;
-tests/test_compile_cache.py checks that), the installed numba, llvmlite and numpy versions and
+``dem/**/*.py`` (numba compiles in every njit function a kernel calls and freezes every global
+constant it reads; the kernels take neither from outside ``dem/``, numpy and math, as
+tests/test_compile_cache.py checks), the installed numba, llvmlite and numpy versions and
 the Python version. Any edit to any of those files, or an upgrade, selects a fresh folder, so
 no cached code compiled from other sources can be loaded. numba's own index still keys each
 entry by signature and by CPU (name and features, ``NUMBA_CPU_NAME`` included), so one folder
 serves several CPUs and compile targets.
 
-``<base>`` is the user's ``NUMBA_CACHE_DIR`` if set (and writable); otherwise ``.numba_cache/`` beside
-``dem/`` (the repository root) when that is writable and not an installed ``site-packages``;
-otherwise ``$XDG_CACHE_HOME/bondwave/numba`` (``~/.cache/...``); last, the temporary
-directory. The keyed folder is exported as ``NUMBA_CACHE_DIR``, so child processes use it
-too (a child recognises a ``dem-<key>`` folder as this module's and keys under its parent).
+``<base>`` is the user's ``NUMBA_CACHE_DIR`` if set (and writable); otherwise
+``.numba_cache/`` beside ``dem/`` (the repository root) when that is writable and not an
+installed ``site-packages``; otherwise ``$XDG_CACHE_HOME/bondwave/numba`` (``~/.cache/...``);
+last, the temporary directory. The keyed folder is exported as ``NUMBA_CACHE_DIR``, so child
+processes use it too (a child recognises a ``dem-<key>`` folder as this module's and keys
+under its parent).
 
 Pruning: when a new keyed folder is made, sibling ``dem-*`` folders unused for more than
-``STALE_S`` are deleted, but never the ``KEEP`` most recently used. "Used" is the folder's
-mtime, refreshed at every import of ``dem``.
+``STALE_S`` are deleted, but the ``KEEP`` most recently used (the new one among them) are
+kept. "Used" is the folder's mtime, refreshed at every import of ``dem``.
 
 This module must run before any ``@njit(cache=True)`` decorator of ``dem`` (numba picks a
 function's cache folder when it is decorated): ``dem/__init__.py`` calls :func:`configure`.

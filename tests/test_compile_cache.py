@@ -5,6 +5,7 @@ the helpers it calls from other files. The end-to-end test edits ``geometry.min_
 copy of the package and shows that the next process runs the new code, where numba's own
 (unkeyed) cache, used on the same copy, still runs the old one.
 """
+import ast
 import importlib
 import inspect
 import json
@@ -35,7 +36,7 @@ import dem
 from dem import contacts
 d1, _ = contacts._top_two(np.array([[0.9, 0.0]]), np.zeros((1, 2)), 1.0, 0, 1)
 print(json.dumps({"d1": d1, "hits": sum(contacts._top_two._cache_hits.values()),
-                  "file": dem.__file__, "cache": getattr(dem, "CACHE_DIR", None) and str(dem.CACHE_DIR)}))
+                  "file": dem.__file__, "cache": str(getattr(dem, "CACHE_DIR", ""))}))
 """
 EDIT = ("        dx -= width * math.floor(dx / width + 0.5)",
         "        dx -= 2.0 * width * math.floor(dx / width + 0.5)")
@@ -116,7 +117,8 @@ def test_the_cache_folder_honours_numba_cache_dir_and_its_own_children(tmp_path)
         assert default[0] == ROOT / ".numba_cache"
         default = default[1:]
     assert default[0] == Path.home() / ".cache" / "bondwave" / "numba"
-    assert _cache.bases(environ={"XDG_CACHE_HOME": str(tmp_path)})[-2] == tmp_path / "bondwave" / "numba"
+    xdg = _cache.bases(environ={"XDG_CACHE_HOME": str(tmp_path)})
+    assert xdg[-2] == tmp_path / "bondwave" / "numba"
     env = {"NUMBA_CACHE_DIR": str(user)}
     folder = _cache.configure(environ=env)
     assert folder.parent == user and folder.is_dir() and env["NUMBA_CACHE_DIR"] == str(folder)
@@ -170,7 +172,8 @@ def test_prune_keeps_the_recent_and_the_recently_used(tmp_path):
     assert [p.name for p in gone] == [names[1]]
 
 
-def _njit_callees(fn):
+def _names_in(fn):
+    """Every name a function's code (nested code included) loads: globals and attributes."""
     names = set()
     stack = [fn.__code__]
     while stack:
@@ -180,29 +183,53 @@ def _njit_callees(fn):
     return names
 
 
-def test_the_kernels_call_no_compiled_code_outside_dem():
-    """The key hashes dem/ only: every njit function a dem kernel can call lives in dem/."""
+LIBRARIES = {"numpy", "math", "cmath", "numba"}   # compiled in by numba, versions in the key
+
+
+def _imported_from_outside(path: Path) -> dict:
+    """Names a module imports by ``from X import name`` with X outside dem/ and LIBRARIES."""
+    out = {}
+    for node in ast.walk(ast.parse(path.read_text())):
+        if isinstance(node, ast.ImportFrom) and node.level == 0 and node.module:
+            root = node.module.split(".")[0]
+            if root not in LIBRARIES | {"dem", "__future__"}:
+                out.update({a.asname or a.name: node.module for a in node.names})
+    return out
+
+
+def test_the_kernels_use_no_code_or_constant_from_outside_dem():
+    """The key hashes dem/ only. numba compiles into a kernel every njit function it calls and
+    freezes every global constant it reads, so each must come from dem/ (or numpy, math)."""
     from numba.core.registry import CPUDispatcher
     dem_dir = Path(dem.__file__).resolve().parent
     outside = []
     n = 0
     for info in pkgutil.iter_modules([str(dem_dir)]):
-        if "njit" not in (dem_dir / f"{info.name}.py").read_text():
+        path = dem_dir / f"{info.name}.py"
+        if "njit" not in path.read_text():
             continue
         mod = importlib.import_module(f"dem.{info.name}")
+        foreign = _imported_from_outside(path)
         for disp in [v for v in vars(mod).values() if isinstance(v, CPUDispatcher)]:
             n += 1
             g = disp.py_func.__globals__
-            names = _njit_callees(disp.py_func)
-            for name in names:
-                obj = g.get(name)
-                cands = [obj]
+            names = _names_in(disp.py_func)
+            where = disp.py_func.__qualname__
+            for name in names & g.keys():
+                obj = g[name]
+                if name in foreign:
+                    outside.append(f"{where} uses {name} from {foreign[name]}")
                 if inspect.ismodule(obj):
+                    top = obj.__name__.split(".")[0]
+                    if top not in LIBRARIES | {"dem"}:
+                        outside.append(f"{where} uses the module {obj.__name__}")
                     cands = [getattr(obj, a, None) for a in names]
+                else:
+                    cands = [obj]
                 for c in cands:
                     if isinstance(c, CPUDispatcher):
                         f = Path(inspect.getfile(c.py_func)).resolve()
                         if dem_dir not in f.parents:
-                            outside.append(f"{disp.py_func.__qualname__} -> {f}")
+                            outside.append(f"{where} calls {f}")
     assert n > 50
     assert not outside, outside

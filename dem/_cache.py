@@ -143,7 +143,13 @@ def configure(package: Path = PACKAGE, environ=os.environ) -> Path:
         if _writable(cand):
             folder = cand
             break
-    if folder is None:               # nowhere writable: numba then caches nothing it can load
+    if folder is None:               # not even the temporary directory is writable
+        import warnings
+        tried = ", ".join(map(str, bases(package, environ)))
+        warnings.warn(f"no writable folder for numba's cache (tried {tried}): "
+                      "numba falls back to its own, unkeyed cache, which can run stale code "
+                      "after an edit of dem/; set NUMBA_CACHE_DIR to a writable folder",
+                      RuntimeWarning, stacklevel=2)
         folder = cand
         new = False
     try:

@@ -127,6 +127,12 @@ def test_the_cache_folder_honours_numba_cache_dir_and_its_own_children(tmp_path)
     assert numba.config.CACHE_DIR == str(dem.CACHE_DIR)  # this process's config untouched
 
 
+def test_nowhere_writable_is_said(monkeypatch):
+    monkeypatch.setattr(_cache, "_writable", lambda d: False)
+    with pytest.warns(RuntimeWarning, match="no writable folder for numba's cache"):
+        _cache.configure(environ={"NUMBA_CACHE_DIR": "/nonexistent/x"})
+
+
 def test_this_process_caches_in_the_keyed_folder():
     import numba
     from dem import integrate

@@ -1,12 +1,14 @@
 """The physics does not depend on how the discs are numbered: the same packing numbered as it
-was deposited and row by row (random_assembly's ``order``) gives the same run to round-off."""
+was deposited and row by row (random_assembly's ``order``) gives the same run to round-off,
+judged on the run's own round-off floor (tests/roundoff.py), not on a constant."""
 import numpy as np
 import pytest
 
 from dem import simulate
+from tests import roundoff
 
 
-def _run(order, fracture):
+def _cfg(order, fracture):
     cfg = {"assembly": {"source": "random", "random": {"seed": 3, "order": order}},
            "contacts": {"enabled": True}, "time": {"t_end": 1.5e-4},
            "output": {"interval": 1e-6, "progress": False}}
@@ -15,31 +17,40 @@ def _run(order, fracture):
         cfg["drive"] = [{"select": {"lowest": 20}, "history": {"shape": "square",
                                                              "velocity": [0.0, 60.0],
                                                              "duration": 2e-5}}]
-    return simulate.run(*simulate.build(cfg))
+    return cfg
 
 
+def _run(order, fracture):
+    return simulate.run(*simulate.build(_cfg(order, fracture)))
+
+
+@pytest.mark.roundoff
 @pytest.mark.parametrize("fracture", [False, True])
 def test_deposition_and_band_numbering_give_the_same_run(fracture):
-    """Elastic: the whole run agrees to round-off. With crack growth and contacts the same
-    bonds break at the same steps, and the histories agree to round-off while the cracks
-    spread (the first 50 us); later the round-off grows, by about 10 x per 15 us (6e-8 of
-    the peak speed at 150 us), as in any run of a breaking, colliding packing."""
+    """The two numberings sum the same loads in another order, so they differ by round-off
+    alone: every region history and energy, at every output time, within FACTOR (10) x the
+    round-off floor there (the deposition-numbered run with every initial position moved by
+    one ulp, two seeds). Measured on an AMD EPYC, host and generic builds alike: elastic
+    1.0 x the floor at most (4e-12 of the peak speed), with crack growth and contacts 1.2 x
+    (1.6e-11 at 50 us, 1.8e-6 at 150 us, where the floor is 2e-5: the round-off grows ~10 x
+    per 15 us, as in any run of a breaking, colliding packing). With crack growth the same
+    bonds crack and break at the same steps, exactly: this does not depend on round-off (the
+    1945 events stay at their steps with every position moved by 1e5 ulp; 1e6 moves 3)."""
     dep, bands = _run("deposition", fracture), _run("bands", fracture)
     assert dep.attrs["n_bonds"] == bands.attrs["n_bonds"]
+    assert dep.attrs["n_steps"] == bands.attrs["n_steps"]
     assert not np.array_equal(dep.x0.values, bands.x0.values)    # numbered otherwise
     scale = float(np.abs(dep.vy).max())
     assert scale > 0.1                                    # the pulse is in the sample
-    upto = dep.time.values <= (5e-5 if fracture else np.inf)
-    # region averages: sums over the same discs in another order
-    for v in ("vx", "vy"):
-        assert np.allclose(dep[v].values[upto], bands[v].values[upto], rtol=0,
-                           atol=1e-11 * scale), v
+    floor = roundoff.perturbed(lambda: simulate.build(_cfg("deposition", fracture)),
+                               simulate.run)
+    # region averages (sums over the same discs in another order), judged on the peak speed
+    verdicts = roundoff.judge_all(dep, bands, floor, ("vx", "vy"), scale=scale)
     energies = [v for v in dep.data_vars if v.startswith("energy_")]
     e_scale = max(float(np.abs(dep[v]).max()) for v in energies)
-    for v in energies:
-        assert np.allclose(dep[v].values[upto], bands[v].values[upto], rtol=0,
-                           atol=1e-11 * e_scale), v
+    verdicts += roundoff.judge_all(dep, bands, floor, energies, scale=e_scale)
+    roundoff.assert_within_floor(verdicts, "the band-numbered run")
     assert dep.sizes["event"] == bands.sizes["event"]
     if fracture:
-        assert dep.sizes["event"] > 100
-        assert np.array_equal(np.sort(dep.event_time.values), np.sort(bands.event_time.values))
+        assert dep.sizes["event"] > 100 and int(dep.event_broke.sum()) > 100
+        assert roundoff.event_difference(dep, bands) == ""

@@ -173,6 +173,7 @@ def test_a_bonded_packing_at_rest_stays_at_rest_to_the_bit(threads):
     assert model.parallel_used == (threads > 1 and numba.config.NUMBA_NUM_THREADS > 1)
 
 
+@pytest.mark.roundoff
 def test_periodic_bond_identical_to_interior():
     W = 0.02
     L = 2 * R + 1e-4

@@ -49,8 +49,12 @@ def test_bad_thread_count_names_the_allowed_range():
     assert check_threads(None) is None and check_threads(1) == 1
 
 
+@pytest.mark.roundoff
 @pytest.mark.skipif(numba.config.NUMBA_NUM_THREADS < 2, reason="needs 2 numba threads")
 def test_one_and_two_threads_write_identical_outputs(case, tmp_path):
+    """Every number of the two files is the same: a statement about one build on one machine
+    (both sides run code compiled by the same numba for the same CPU; CI checks it
+    under the host and the generic target, pytest -m roundoff)."""
     runs = {}
     for k in (1, 2):
         out = tmp_path / f"t{k}.nc"

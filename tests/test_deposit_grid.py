@@ -7,6 +7,8 @@ import pytest
 from deposit_reference import deposit_reference
 from dem import assembly as A, pcg64 as P
 
+pytestmark = pytest.mark.roundoff     # bits of two compiled kernels: one build, one machine
+
 R = 1e-3
 
 

@@ -56,9 +56,11 @@ def test_compiled_bond_table_equals_per_bond_geometry():
     np.testing.assert_array_equal(bp, tb.bp)
 
 
+@pytest.mark.roundoff
 def test_peak_ratio_skipped_only_where_it_stays_zero():
     """With beta = 0 on every bond (intact_fraction 1) Eq. 2's ratio is 0 for every bond, so the
-    run skips it and keeps no peak array; forcing the tracking changes no number."""
+    run skips it and keeps no peak array; forcing the tracking changes no number (bit for bit:
+    a statement about one build on one machine, checked under the host and generic targets)."""
     a = assembly.hex_lattice(6, 8, 1e-3, 1e-4)
     cfg = {"bonds": {"cutoff_gap": 1.5e-4, "intact_fraction": 1.0}, "time": {"t_end": 2e-5},
            "drive": [{"name": "bottom", "select": {"lowest": 6}, "components": ["vx", "vy", "omega"],
@@ -79,6 +81,7 @@ def test_peak_ratio_skipped_only_where_it_stays_zero():
     assert simulate.build(cfg, a)[0].material.track
 
 
+@pytest.mark.roundoff
 def test_bonding_rotations_are_stored_only_when_some_disc_was_rotated():
     """A run bonds unrotated discs: its table has NCOL columns. Discs bonded at rotations
     theta0 get NCOL_ROT, and the law then sees only the rotation since bonding: the loads at

@@ -27,8 +27,12 @@ def _run(skin=None, capacity=8):
     return ds, state
 
 
+@pytest.mark.roundoff
 def test_skin_list_equals_a_search_every_step():
-    """A list rebuilt every step (skin ~ 0) and the default skin give identical histories."""
+    """A list rebuilt every step (skin ~ 0) and the default skin give identical histories:
+    a statement about one build on one machine (both sides run code compiled by the same
+    numba for the same CPU; CI checks it under the host and the generic target,
+    pytest -m roundoff)."""
     ref, st_ref = _run(skin=1e-15)
     ds, st = _run()
     assert float(ds.energy_strain_contact.max()) > 0          # discs do touch
@@ -39,7 +43,11 @@ def test_skin_list_equals_a_search_every_step():
         np.testing.assert_array_equal(ds[name].values, ref[name].values, err_msg=name)
 
 
+@pytest.mark.roundoff
 def test_list_grows_on_demand_without_changing_results(monkeypatch):
+    """Bit-identical: a statement about one build on one machine
+    (both sides run code compiled by the same numba for the same CPU; CI checks it
+    under the host and the generic target, pytest -m roundoff)."""
     ref, _ = _run()
     monkeypatch.setattr(simulate, "INITIAL_CANDIDATES_PER_DISC", 0)
     ds, state = _run()
@@ -87,11 +95,14 @@ def _gas_pairs(v=1.0, gap=2e-4):
     return simulate.build(cfg, a)
 
 
+@pytest.mark.roundoff
 def test_skipped_contact_pass_changes_no_number():
     """The pass is skipped only when it would add nothing: a run step by step, and the same run
     with the pass forced every step (the 'nothing touched' flag cleared), agree to the bit in
     every disc's state, the shear histories and the energies, over 600 steps in which discs
-    touch in 279 and the pass is skipped in 22."""
+    touch in 279 and the pass is skipped in 22. Bit-identity is a statement about one build
+    on one machine (both sides run code compiled by the same numba for the same CPU; CI
+    checks it under the host and the generic target, pytest -m roundoff)."""
     runs = []
     for force_pass in (False, True):
         model, state = _gas_pairs(3.0)

@@ -1,4 +1,10 @@
-"""Deterministic parallel kernels: 1 and 2 threads give bit-identical histories."""
+"""Deterministic parallel kernels: 1 and 2 threads give bit-identical histories.
+
+Bit-identity is a statement about one build on one machine (both sides run code compiled
+by the same numba for the same CPU; CI checks it under the host and the generic target,
+pytest -m roundoff): the parallel kernels sum every disc's loads in bond order, as the
+serial ones do, so no rounding differs.
+"""
 import math
 
 import numba
@@ -6,6 +12,8 @@ import numpy as np
 import pytest
 
 from dem import assembly, simulate
+
+pytestmark = pytest.mark.roundoff
 
 
 def _run(threads, nx=80, ny=60):
@@ -191,7 +199,10 @@ def test_strain_energy_sums_are_blocked_alike_serial_parallel_and_in_the_loop():
                               * q[b, 3] + tb.bp[b, K.A22] * q[b, 3] ** 2)]
                       for b in range(tb.n) if active[b]])
     exact = np.array([math.fsum(terms[:, k]) for k in range(3)])
-    assert np.all(exact > 0) and np.allclose(e_loop, exact, rtol=1e-12, atol=0)
+    # recursive summation of n nonnegative terms errs by at most (n - 1) u of the sum
+    # (u = eps / 2), and each term is formed in another order (a few ulp): n eps covers both
+    bound = (terms.shape[0] + 4) * np.finfo(float).eps
+    assert np.all(exact > 0) and np.allclose(e_loop, exact, rtol=bound, atol=0)
     # one block: the plain running sum in bond order
     m = BLOCK - 5
     q1, e1 = in_loop(tb.i[:m], tb.j[:m], tb.bp[:m], active[:m], 1)

@@ -10,6 +10,8 @@ from numba import njit
 
 from dem import bonds, kernels as K
 
+pytestmark = pytest.mark.roundoff     # bits of two compiled forms of one formula
+
 
 @njit
 def _eq2_as_written(r1, r2, gap, beta, dl, roll, psi_i, psi_j, E, nu, T):

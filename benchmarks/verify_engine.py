@@ -18,6 +18,8 @@ a perturbation to 1e-12-4e-12 of their velocities over their 2000-3000 steps, an
 local damping (sign of the velocity) to 1e-2, so no rounding change meets a fixed 1e-12 there.
 With ``--floor F`` a variable passes if its difference is below TOLERANCE or at most
 FLOOR_FACTOR times the floor's; n_steps must match and dt, dt_critical agree to DT_RTOL.
+The test suite judges its own round-off the same way, with this perturbation and this factor
+(tests/roundoff.py; the floor there is measured per output time, over two seeds).
 """
 from __future__ import annotations
 

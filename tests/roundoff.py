@@ -114,7 +114,7 @@ def judge(name, ref, got, env, timed=True, scale=None, factor=FACTOR):
     least = ULPS * np.spacing(scale) if scale > 0 else ULPS * np.finfo(float).tiny
     allowed = factor * np.maximum(env, least)
     ratio = np.where(err > least, err / np.maximum(env, least), 0.0)
-    k = int(np.argmax(ratio))
+    k = int(np.argmax(ratio)) if ratio.max() > 0 else len(ratio) - 1   # none: the largest floor
     norm = scale if scale > 0 else 1.0
     return Verdict(name, float(err.max() / norm), float(env[k] / norm), float(ratio[k]),
                    k if timed else -1, bool(np.all((err <= allowed) | (err <= least))),

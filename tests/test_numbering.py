@@ -55,3 +55,15 @@ def test_deposition_and_band_numbering_give_the_same_run(fracture):
     if fracture:
         assert dep.sizes["event"] > 100 and int(dep.event_broke.sum()) > 100
         assert roundoff.event_difference(dep, bands) == ""
+
+
+@pytest.mark.roundoff
+def test_the_floor_tells_round_off_from_a_change_of_physics():
+    """The same comparison fails for a drive 1e-9 faster: the floor of a breaking, colliding
+    run does not hide a change of the physics."""
+    cfg = _cfg("bands", True)
+    cfg["drive"][0]["history"]["velocity"][1] *= 1 + 1e-9
+    dep, faster = _run("deposition", True), simulate.run(*simulate.build(cfg))
+    floor = roundoff.perturbed(lambda: simulate.build(_cfg("deposition", True)), simulate.run)
+    vy = roundoff.judge_all(dep, faster, floor, ("vy",), scale=float(np.abs(dep.vy).max()))[0]
+    assert not vy.passed and vy.ratio > 100, str(vy)

@@ -34,9 +34,10 @@ def test_deposition_and_band_numbering_give_the_same_run(fracture):
     2.0 x the floor at most (4e-12 of the peak speed; the numberings round differently at
     every step, the floor once), with crack growth and contacts 0.5 x (1.6e-11 at 50 us,
     1.8e-6 at 150 us where the floor is 2e-5: the round-off grows ~10 x per 15 us, as in
-    any run of a breaking, colliding packing). With crack growth the same
-    bonds crack and break at the same steps, exactly: this does not depend on round-off (the
-    1945 events stay at their steps with every position moved by 1e5 ulp; 1e6 moves 3)."""
+    any run of a breaking, colliding packing; the fixed 1e-11 of the peak this test allowed
+    before, set where the suite was written, failed there). With crack growth the same bonds
+    crack and break at the same steps, exactly: this does not depend on round-off (the 1945
+    events stay at their steps with every position moved by 1e5 ulp; 1e6 moves 3)."""
     dep, bands = _run("deposition", fracture), _run("bands", fracture)
     assert dep.attrs["n_bonds"] == bands.attrs["n_bonds"]
     assert dep.attrs["n_steps"] == bands.attrs["n_steps"]

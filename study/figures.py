@@ -1,147 +1,410 @@
-"""Figures of a sweep (matplotlib object API, headless): speed against mechanical coordination
-with one band per damage level, the c / sqrt(E / rho) collapse, DEM against FEM against Eq. 3,
-and the modulus against coordination with the affine bound.
+"""Figures of a sweep (matplotlib object API, headless), laid out from the sweep's own dimensions.
 
-Each takes the rows of ``study.tables.sweep_rows`` (seed means with 95 % intervals) or the
-per-seed frame of ``study.tables.sweep_frame``.
+:func:`view` reads a sweep Dataset into a :class:`SweepView`: the x axis is the mechanical
+coordination z_mech when the bond cut-off is swept (it sets the coordination; the seed mean of
+z_mech per point), else the first swept parameter; the next swept parameter is the colour (one
+colour per level, the same in every panel), the next ones the panels (small multiples); swept
+parameters with one value are named in the title. Every figure names the estimator, the
+statistic and its interval (study.tables.INTERVAL: geometric mean over the valid seeds with its
+95 % log-t interval as error bars, none below study.tables.MIN_SEEDS seeds: a hollow marker),
+and the runs that are not drawn (invalid networks, estimator without a speed).
+
+Figures: the speed against x; the speed per sqrt(E / rho) (with E swept the collapse of the E
+levels is exact by construction, the model being linear in E: checked and said, and the levels
+drawn once); the FEM twin, Eq. 3 and the quasi-static speed over the DEM speed, with the DEM-FEM
+misfit; the P-wave modulus with its affine bound.
 """
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass, field
 
 import numpy as np
 from matplotlib.figure import Figure
+from matplotlib.lines import Line2D
 from matplotlib.ticker import NullFormatter
 
 SIZE = (4.6, 3.2)
+# dimension -> (label, scale, unit) for the shipped sweeps' parameters; any other is named by its
+# config path and its units attribute
+LABELS = {"modulus": ("E", 1e-9, "GPa"), "cutoff_gap": ("cut-off", 1e3, "mm"),
+          "intact_fraction": ("intact fraction", 1.0, "")}
+MARKERS = "osD^vP*X"
 
 
-def _groups(rows, key):
-    vals = sorted({r.get(key) for r in rows}, key=lambda v: (v is None, v))
-    return [(v, [r for r in rows if r.get(key) == v]) for v in vals]
+@dataclass
+class Dim:
+    name: str                   # the Dataset's dimension / coordinate
+    path: str                   # its config path
+    levels: list
+    label: str
+    scale: float = 1.0
+    unit: str = ""
+
+    def text(self, v) -> str:
+        """One level as text: 'E 10 GPa', 'bonds.poisson 0.3'."""
+        return f"{self.label} {float(v) * self.scale:g}" + (f" {self.unit}" if self.unit else "")
+
+    def named(self) -> str:
+        """The label with its config path: 'E [bonds.modulus]', 'bonds.poisson'."""
+        return self.label + (f" [{self.path}]" if self.label != self.path else "")
+
+    def axis(self) -> str:
+        return self.label + (f" ({self.unit})" if self.unit else "") + (
+            f" [{self.path}]" if self.label != self.path else "")
 
 
-def _fig(title, xlabel, ylabel):
-    fig = Figure(figsize=SIZE, layout="constrained")
-    ax = fig.add_subplot()
-    ax.set_title(title, fontsize=8)
-    ax.set_xlabel(xlabel, fontsize=7)
-    ax.set_ylabel(ylabel, fontsize=7)
-    ax.tick_params(labelsize=6)
-    return fig, ax
+@dataclass
+class SweepView:
+    frame: object               # per-run pandas frame of the headline estimator (tables.sweep_frame)
+    estimator: str
+    x: Dim                      # the swept parameter along x, or the cut-off (x = z_mech)
+    x_is_zmech: bool
+    colour: Dim | None
+    facets: list = field(default_factory=list)     # Dims whose level combinations are the panels
+    fixed: list = field(default_factory=list)      # swept with a single value
+    invalid: str = ""                              # the runs not drawn, as text
+    name: str = "sweep"
+    warning: str = ""
+
+    @property
+    def dims(self):
+        return [self.x] + ([self.colour] if self.colour else []) + self.facets
+
+    def panels(self):
+        """[(title, frame)] over the level combinations of the facet dimensions."""
+        import itertools
+        if not self.facets:
+            return [("", self.frame)]
+        out = []
+        for combo in itertools.product(*[d.levels for d in self.facets]):
+            sel = np.ones(len(self.frame), bool)
+            for d, v in zip(self.facets, combo):
+                sel &= np.isclose(self.frame[d.name].to_numpy(float), float(v))
+            out.append((", ".join(d.text(v) for d, v in zip(self.facets, combo)), self.frame[sel]))
+        return out
 
 
-def _finite(rows, *keys):
-    return [r for r in rows if all(math.isfinite(r[k]) for k in keys)]
+def _dim(ds, name) -> Dim:
+    path = ds[name].attrs.get("config_path", name)
+    levels = sorted({float(v) for v in np.asarray(ds[name].values).ravel()})
+    if name in LABELS:
+        lab, sc, unit = LABELS[name]
+    else:
+        u = str(ds[name].attrs.get("units", "1"))
+        lab, sc, unit = path, 1.0, ("" if u == "1" else u)
+    return Dim(name, path, levels, lab, sc, unit)
 
 
-def _ylim_from(values_lo, values_hi, floor=None, pad=0.05):
-    """(low, high) bracketing the finite values with ``pad`` of their span either side;
-    ``floor``: values below it are clipped to it first (a speed is not negative)."""
-    lo = np.asarray([v for v in values_lo if math.isfinite(v)], float)
-    hi = np.asarray([v for v in values_hi if math.isfinite(v)], float)
-    if not lo.size or not hi.size:
-        return None
-    a, b = float(lo.min()), float(hi.max())
-    if floor is not None:
-        a = max(a, floor)
-    span = b - a if b > a else max(abs(b), 1.0)
-    return (a - pad * span if floor is None else max(floor, a - pad * span)), b + pad * span
+def _invalid_text(ds, frame, x: Dim) -> str:
+    """The runs a figure does not draw: invalid networks (with their reason) and valid runs
+    whose estimator gave no speed, counted per level of the x parameter."""
+    parts = []
+    bad = frame[frame["valid"] != 1]
+    for v in x.levels:
+        at = np.isclose(frame[x.name].to_numpy(float), v)
+        nb = int((at & (frame["valid"] != 1).to_numpy()).sum())
+        if nb:
+            parts.append(f"{x.text(v)}: {nb} of {int(at.sum())}")
+    out = []
+    if parts:
+        why = ""
+        if "invalid_reason" in ds and len(bad):
+            flat = [str(r).split(":")[0] for r, ok in zip(np.asarray(ds["invalid_reason"].values).ravel(),
+                                                           np.asarray(ds["valid"].values).ravel()) if ok != 1 and str(r)]
+            why = " (" + "; ".join(sorted(set(flat))) + ")" if flat else ""
+        out.append(f"not drawn, network not rigid{why}: " + ", ".join(parts) + " runs")
+    nospeed = int(((frame["valid"] == 1) & ~np.isfinite(frame["wave_speed"].to_numpy(float))).sum())
+    if nospeed:
+        out.append(f"{nospeed} valid run(s) without a speed from the estimator (estimator_errors in sweep.nc)")
+    return "; ".join(out)
 
 
-def speed_vs_coordination(rows):
-    """c against mechanical coordination: one series per E and intact fraction (own colour,
-    marker per E), mean with its 95 % interval over seeds as error bars and a band. The interval
-    is clipped at 0 (a speed is not negative; with 2-3 seeds Student's t makes it wide), and the
-    y-range brackets the means and the clipped intervals."""
-    fig, ax = _fig("wave speed against mechanical coordination", "mechanical coordination z_mech",
-                   "c (m/s), mean and 95 % interval over seeds")
-    markers, styles = "os^Dv", ("-", "--", ":", "-.")
-    k = 0
-    all_lo, all_hi = [], []
-    for ke, (E, byE) in enumerate(_groups(rows, "modulus")):
-        for frac, sub in _groups(byE, "intact_fraction"):
-            sub = sorted(_finite(sub, "mechanical_coordination", "c_mean_m_s"),
-                         key=lambda r: r["mechanical_coordination"])
-            if not sub:
+def view(ds, estimator=None) -> SweepView:
+    """The layout of a sweep's figures from its dimensions (module docstring)."""
+    from .tables import headline, sweep_frame, swept
+    estimator = estimator or headline(ds)
+    frame = sweep_frame(ds, estimator)
+    dims = [_dim(ds, n) for n in swept(ds)]
+    multi = [d for d in dims if len(d.levels) > 1]
+    fixed = [d for d in dims if len(d.levels) <= 1]
+    cut = [d for d in multi if d.name == "cutoff_gap"]
+    if cut:
+        x, rest, zm = cut[0], [d for d in multi if d.name != "cutoff_gap"], True
+    elif multi:
+        x, rest, zm = multi[0], multi[1:], False
+    else:                        # nothing varies but the seed: one point per figure
+        x, rest, zm = (dims[0] if dims else Dim("seed", "seed", [0.0], "seed")), [], False
+        fixed = [d for d in fixed if d is not x]
+    name = str(ds.attrs.get("title", "sweep")).replace("bondwave sweep ", "")
+    return SweepView(frame, estimator, x, zm, rest[0] if rest else None, rest[1:], fixed,
+                     _invalid_text(ds, frame, x), name, str(ds.attrs.get("alpha_rho_warning", "")))
+
+
+# --- drawing -------------------------------------------------------------------------------------
+def _colours(v: SweepView) -> dict:
+    """level -> colour of the colour dimension, the same in every panel."""
+    if v.colour is None:
+        return {None: "C0"}
+    return {lev: f"C{k % 10}" for k, lev in enumerate(v.colour.levels)}
+
+
+def _series(v: SweepView, frame, quantity):
+    """{colour level: [(x, mean, low, high, n)]} over the x levels: ``quantity(frame) -> array``
+    per run (NaN where none); the valid runs' seed statistics (study.tables._stat)."""
+    from .tables import _stat
+    out = {}
+    levels = v.colour.levels if v.colour else [None]
+    ok = frame[frame["valid"] == 1]
+    for lev in levels:
+        sub = ok if lev is None else ok[np.isclose(ok[v.colour.name].to_numpy(float), lev)]
+        pts = []
+        for xv in v.x.levels:
+            g = sub[np.isclose(sub[v.x.name].to_numpy(float), xv)]
+            if not len(g):
                 continue
-            z = np.array([r["mechanical_coordination"] for r in sub])
-            m = np.array([r["c_mean_m_s"] for r in sub])
-            lo = np.array([max(0.0, r["c_ci_low_m_s"]) if math.isfinite(r["c_ci_low_m_s"]) else r["c_mean_m_s"]
-                           for r in sub])
-            hi = np.array([r["c_ci_high_m_s"] if math.isfinite(r["c_ci_high_m_s"]) else r["c_mean_m_s"]
-                           for r in sub])
-            label = ", ".join(([f"E {E / 1e9:g} GPa"] if E is not None else []) +
-                              ([f"intact {frac:g}"] if frac is not None else [])) or "all points"
-            colour = f"C{k % 10}"
-            ax.errorbar(z, m, yerr=[m - lo, hi - m], fmt=markers[ke % 5], ls=styles[ke % 4], color=colour,
-                        ms=3.5, lw=1, elinewidth=0.9, capsize=2.5, label=label)
-            ax.fill_between(z, lo, hi, color=colour, alpha=0.15, lw=0)
-            all_lo += list(lo) + list(m)
-            all_hi += list(hi) + list(m)
-            k += 1
-    lim = _ylim_from(all_lo, all_hi, floor=0.0)
-    if lim is not None:
-        ax.set_ylim(*lim)
-    if k:
-        ax.legend(fontsize=5, frameon=False)
+            q = np.asarray(quantity(g), float)
+            q = q[np.isfinite(q)]
+            if not q.size:
+                continue
+            m, lo, hi, n = _stat(q, positive=bool((q > 0).all()))
+            x = float(g["mechanical_coordination"].mean()) if v.x_is_zmech else xv * v.x.scale
+            pts.append((x, m, lo, hi, n))
+        out[lev] = sorted(pts)
+    return out
+
+
+def _dodge(v: SweepView, k) -> float:
+    """x offset of the k-th colour level: 1.2 % of the x span per level when x is a swept
+    parameter (discrete levels, where equal means would hide each other); none along z_mech."""
+    if v.x_is_zmech or v.colour is None or len(v.x.levels) < 2:
+        return 0.0
+    span = (max(v.x.levels) - min(v.x.levels)) * v.x.scale
+    return (k - (len(v.colour.levels) - 1) / 2) * 0.012 * span
+
+
+def _draw(ax, pts, colour, marker, ls="-", dx=0.0):
+    """Means joined by a line; 95 % intervals as error bars (filled marker); a mean of fewer
+    than MIN_SEEDS seeds as a hollow marker without a bar."""
+    from .tables import MIN_SEEDS
+    if not pts:
+        return
+    x = np.array([p[0] for p in pts]) + dx
+    m = np.array([p[1] for p in pts])
+    ax.plot(x, m, ls=ls, color=colour, lw=0.9)
+    full = np.array([p[4] >= MIN_SEEDS and math.isfinite(p[2]) for p in pts])
+    if full.any():
+        lo = np.array([p[2] for p in pts])[full]
+        hi = np.array([p[3] for p in pts])[full]
+        ax.errorbar(x[full], m[full], yerr=[m[full] - lo, hi - m[full]], fmt=marker, color=colour,
+                    ms=3.5, elinewidth=0.9, capsize=2.5, ls="none")
+    if (~full).any():
+        ax.plot(x[~full], m[~full], marker, mfc="white", mec=colour, ms=3.5, ls="none")
+
+
+def _grid(v: SweepView, ncols_q=1, width=4.4, height=2.9):
+    """Figure with one row of quantity panels per facet combination (or one panel per facet
+    combination when ``ncols_q`` is 1, wrapped in rows of 3)."""
+    panels = v.panels()
+    if ncols_q == 1:
+        nc = min(3, len(panels))
+        nr = math.ceil(len(panels) / nc)
+    else:
+        nc, nr = ncols_q, len(panels)
+    fig = Figure(figsize=(width * nc ** 0.8 + 1.6, height * nr ** 0.9 + 0.9), layout="constrained")
+    axes = np.atleast_2d(fig.subplots(nr, nc, squeeze=False, sharex=True))
+    for ax in axes.ravel():
+        ax.tick_params(labelsize=6)
+    return fig, axes, panels
+
+
+def _xlabel(v: SweepView) -> str:
+    if v.x_is_zmech:
+        return f"mechanical coordination z_mech (seed mean; set by {v.x.label} [{v.x.path}])"
+    return v.x.axis()
+
+
+def _describe(fig, v: SweepView, title, statistic=True, extra=()):
+    """Title (with the swept dimensions and their roles), legend outside the axes, footnote
+    with the estimator, the statistic and the runs not drawn."""
+    from .tables import INTERVALS, INTERVAL, MIN_SEEDS, estimator_name
+    import textwrap
+    roles = [f"{v.x.named()}: x" + (" (as z_mech)" if v.x_is_zmech else "")]
+    if v.colour:
+        roles.append(f"{v.colour.named()}: colour")
+    roles += [f"{d.named()}: panels" for d in v.facets]
+    roles += [f"{d.text(d.levels[0]) if d.levels else d.label}" + (f" [{d.path}]" if d.label != d.path else "")
+              + ": fixed" for d in v.fixed]
+    width = int(fig.get_figwidth() * 17)
+    head = "\n".join(textwrap.fill(t, width) for t in title.split("\n"))
+    fig.suptitle(head + "\n" + textwrap.fill(f"sweep {v.name}; " + "; ".join(roles), width), fontsize=7)
+    handles = []
+    if v.colour:
+        for lev, c in _colours(v).items():
+            handles.append(Line2D([], [], color=c, marker="o", ms=3.5, lw=0.9, label=v.colour.text(lev)))
+    handles += list(extra)
+    if statistic:
+        handles.append(Line2D([], [], color="0.3", marker="o", ms=3.5, ls="none",
+                              label=f"filled, bar: {MIN_SEEDS}+ seeds, 95 % interval"))
+        handles.append(Line2D([], [], color="0.3", marker="o", mfc="white", ms=3.5, ls="none",
+                              label=f"hollow: < {MIN_SEEDS} seeds, no interval"))
+    if handles:
+        fig.legend(handles=handles, loc="outside right center", fontsize=5.5, frameon=False)
+    notes = [f"estimator {estimator_name(v.estimator)}"]
+    if statistic:
+        notes.append(f"points: {INTERVALS[INTERVAL]}")
+    if v.invalid:
+        notes.append(v.invalid)
+    if v.warning:
+        notes.append("WARNING AlphaRhoMismatch: " + v.warning)
+    lines = [textwrap.fill(n, int(fig.get_figwidth() * 30)) for n in notes]
+    fig.supxlabel("\n".join(lines), fontsize=5, x=0.01, ha="left")
+
+
+def _panel_titles(axes, panels, ncols_q=1, qtitles=()):
+    flat = axes.ravel()
+    if ncols_q == 1:
+        for ax, (t, _) in zip(flat, panels):
+            ax.set_title(t, fontsize=7)
+        for ax in flat[len(panels):]:
+            ax.set_visible(False)
+    else:
+        for r, (t, _) in enumerate(panels):
+            for c in range(ncols_q):
+                axes[r, c].set_title(", ".join(s for s in (qtitles[c], t) if s), fontsize=6.5)
+
+
+def _plot_quantity(v: SweepView, title, ylabel, quantity, extra_notes=(), floor0=True):
+    fig, axes, panels = _grid(v)
+    cols = _colours(v)
+    for ax, (_, frame) in zip(axes.ravel(), panels):
+        for k, (lev, pts) in enumerate(_series(v, frame, quantity).items()):
+            _draw(ax, pts, cols[lev], MARKERS[k % len(MARKERS)] if v.colour else "o", dx=_dodge(v, k))
+        ax.set_ylabel(ylabel, fontsize=6.5)
+        ax.set_xlabel(_xlabel(v), fontsize=6.5)
+        if floor0:
+            ax.set_ylim(bottom=max(0.0, ax.get_ylim()[0]))
+    _panel_titles(axes, panels)
+    _describe(fig, v, title)
+    for n in extra_notes:
+        fig.axes[0].annotate(n, (0.01, 0.01), xycoords="axes fraction", fontsize=5)
     return fig
 
 
-def collapse(rows):
-    """c / sqrt(E / rho) against coordination: all moduli on one curve per damage level."""
-    fig, ax = _fig("normalised speed: the c / sqrt(E/rho) collapse", "mechanical coordination z_mech",
-                   "c / sqrt(E / rho)")
-    markers = "os^Dv"
-    for ke, (E, byE) in enumerate(_groups(rows, "modulus")):
-        for kd, (frac, sub) in enumerate(_groups(byE, "intact_fraction")):
-            sub = _finite(sub, "mechanical_coordination", "c_over_sqrt_E_rho")
-            lo = [r["c_over_sqrt_E_rho"] - r["c_over_sqrt_E_rho_ci_low"] if math.isfinite(r["c_over_sqrt_E_rho_ci_low"]) else 0
-                  for r in sub]
-            hi = [r["c_over_sqrt_E_rho_ci_high"] - r["c_over_sqrt_E_rho"] if math.isfinite(r["c_over_sqrt_E_rho_ci_high"]) else 0
-                  for r in sub]
-            ax.errorbar([r["mechanical_coordination"] for r in sub], [r["c_over_sqrt_E_rho"] for r in sub],
-                        yerr=[lo, hi], fmt=markers[ke % 5], color=f"C{kd}", ms=3, lw=0.7, capsize=1.5,
-                        label=(f"E {E / 1e9:g} GPa" if E is not None else "") +
-                              (f", intact {frac:g}" if frac is not None else ""))
-    ax.legend(fontsize=5, frameon=False)
+# --- the figures ---------------------------------------------------------------------------------
+def speed_vs_coordination(v: SweepView):
+    """The headline DEM speed against x (z_mech or the first swept parameter)."""
+    from .tables import estimator_name
+    what = "mechanical coordination" if v.x_is_zmech else v.x.label
+    return _plot_quantity(v, f"DEM wave speed against {what}",
+                          f"c (m/s), {estimator_name(v.estimator).split()[0]}",
+                          lambda g: g["wave_speed"].to_numpy(float))
+
+
+def _collapse_spread(v: SweepView):
+    """Max relative spread of c / sqrt(E / rho) across the E levels at fixed other parameters
+    and seed (None if E is not swept or not two levels have a speed)."""
+    if not any(d.name == "modulus" for d in v.dims):
+        return None
+    f = v.frame[v.frame["valid"] == 1].copy()
+    f["q"] = f["wave_speed"] / np.sqrt(f["bond_modulus"] / f["disc_density"])
+    keys = [d.name for d in v.dims if d.name != "modulus"] + ["seed"]
+    keys = [k for k in keys if k in f]
+    spread = []
+    for _, g in f.groupby(keys):
+        q = g["q"].to_numpy(float)
+        q = q[np.isfinite(q)]
+        if q.size > 1:
+            spread.append(float((q.max() - q.min()) / q.mean()))
+    return max(spread) if spread else None
+
+
+def collapse(v: SweepView):
+    """c / sqrt(E / rho) against x. With E swept the E levels give the same number to round-off
+    (the model is linear in E: the collapse is exact by construction); that is checked, said on
+    the figure and the levels are drawn once (the lowest E), so the figure shows the speed per
+    unit sqrt(E / rho) against the microstructure."""
+    import dataclasses
+    spread = _collapse_spread(v)
+    w = v
+    title = "normalised speed c / sqrt(E / rho) (E bond modulus, rho disc density)"
+    if spread is not None and spread < 1e-6:
+        E = next(d for d in v.dims if d.name == "modulus")
+        keep = np.isclose(v.frame["modulus"].to_numpy(float), E.levels[0])
+        drop = lambda d: d is None or d.name != "modulus"
+        rest = [d for d in ([v.colour] if v.colour else []) + v.facets if drop(d)]
+        w = dataclasses.replace(v, frame=v.frame[keep], colour=rest[0] if rest else None, facets=rest[1:],
+                                fixed=v.fixed + [dataclasses.replace(E, label=E.label, levels=E.levels)])
+        levels = ", ".join(f"{e * E.scale:g}" for e in E.levels)
+        title += (f"\n{E.label} = {levels} {E.unit} collapse exactly (max relative spread {spread:.1g}): "
+                  "the model is linear in E, so by construction; drawn once")
+        fig = _plot_quantity(w, title, "c / sqrt(E / rho)",
+                             lambda g: g["wave_speed"] / np.sqrt(g["bond_modulus"] / g["disc_density"]))
+        return fig
+    if spread is not None:
+        title += f"\nE levels differ by up to {100 * spread:.2g} % (not a linear model)"
+    return _plot_quantity(w, title, "c / sqrt(E / rho)",
+                          lambda g: g["wave_speed"] / np.sqrt(g["bond_modulus"] / g["disc_density"]))
+
+
+RATIOS = (("fem_speed", "FEM twin / DEM", "FEM twin (M = C22, resonance) / DEM"),
+          ("eq3_speed_fitted", "Eq. 3 fitted / DEM", "Eq. 3 with the fitted E, nu, rho_eff / DEM"),
+          ("static_speed", "quasi-static / DEM", "quasi-static sqrt(C22 / rho_eff) / DEM"))
+
+
+def dem_fem_eq3(v: SweepView):
+    """Per panel row (facet level): the FEM twin's, Eq. 3's and the quasi-static speed over the
+    DEM's (both at the acoustic length; 1 = agreement) and the DEM-FEM misfit of the region
+    histories, against x, coloured by the colour dimension."""
+    qs = [(lambda g, k=k: g[k].to_numpy(float) / g["dem_speed_acoustic"].to_numpy(float), short, long_)
+          for k, short, long_ in RATIOS]
+    qs.append((lambda g: g["misfit"].to_numpy(float), "DEM-FEM misfit", "normalised RMS misfit"))
+    fig, axes, panels = _grid(v, ncols_q=len(qs), width=2.6, height=2.2)
+    cols = _colours(v)
+    ok = v.frame[v.frame["valid"] == 1]
+    med = float(np.nanmedian(ok["misfit"])) if np.isfinite(ok["misfit"]).any() else math.nan
+    n_mis = int(np.isfinite(ok["misfit"].to_numpy(float)).sum())
+    for r, (_, frame) in enumerate(panels):
+        for c, (q, short, long_) in enumerate(qs):
+            ax = axes[r, c]
+            for k, (lev, pts) in enumerate(_series(v, frame, q).items()):
+                _draw(ax, pts, cols[lev], MARKERS[k % len(MARKERS)] if v.colour else "o", dx=_dodge(v, k))
+            if c < len(RATIOS):
+                ax.axhline(1.0, color="k", lw=0.6, ls=":")
+            else:
+                ax.axhline(med, color="0.4", lw=0.6, ls="--")
+            ax.set_ylabel(long_, fontsize=6)
+            ax.set_xlabel("mechanical coordination z_mech" if v.x_is_zmech else v.x.axis(), fontsize=6)
+    _panel_titles(axes, panels, len(qs), [q[1] for q in qs])
+    extra = [Line2D([], [], color="k", lw=0.6, ls=":", label="1: continuum = DEM"),
+             Line2D([], [], color="0.4", lw=0.6, ls="--",
+                    label=f"misfit median {med:.2f} ({n_mis} runs)" if math.isfinite(med) else "no misfit")]
+    _describe(fig, v, "continuum against DEM: speed ratios (acoustic length) and the DEM-FEM misfit"
+              + (f"; median misfit {med:.2f} over {n_mis} valid runs" if math.isfinite(med) else ""), extra=extra)
     return fig
 
 
-def dem_fem_eq3(frame):
-    """Per seed: the FEM twin's and Eq. 3's speeds against the DEM's (acoustic length), 1:1 line."""
-    fig, ax = _fig("DEM against its FEM twin and Eq. 3", "DEM speed (m/s, acoustic length)",
-                   "continuum speed (m/s)")
-    ok = frame[frame["valid"] == 1]
-    x = ok["dem_speed_acoustic"].to_numpy()
-    ax.plot(x, ok["fem_speed"], "o", ms=2.5, color="C0", label="FEM twin (M = C22, resonance)")
-    ax.plot(x, ok["static_speed"], "x", ms=2.5, color="C2", label="quasi-static sqrt(C22 / rho)")
-    ax.plot(x, ok["eq3_speed_fitted"], "s", ms=2.5, mfc="none", color="C1", label="Eq. 3, fitted E, nu, rho")
-    if x.size:
-        lim = [np.nanmin(x) * 0.9, np.nanmax(x) * 1.1]
-        ax.plot(lim, lim, "k-", lw=0.6, label="1:1")
-    ax.legend(fontsize=5, frameon=False)
+def modulus_vs_coordination(v: SweepView):
+    """C22 / E (relaxed, non-affine: solid) and its affine (Voigt) bound (dashed) against x."""
+    fig, axes, panels = _grid(v)
+    cols = _colours(v)
+    for ax, (_, frame) in zip(axes.ravel(), panels):
+        for var, ls, mk in (("C22", "-", "o"), ("C22_affine", "--", "^")):
+            for k, (lev, pts) in enumerate(_series(v, frame, lambda g, var=var: g[var] / g["bond_modulus"]).items()):
+                _draw(ax, pts, cols[lev], mk, ls, dx=_dodge(v, k))
+        ax.set_ylabel("C22 / E (E bond modulus)", fontsize=6.5)
+        ax.set_xlabel(_xlabel(v), fontsize=6.5)
+        ax.set_ylim(bottom=0)
+    _panel_titles(axes, panels)
+    what = "mechanical coordination z_mech" if v.x_is_zmech else v.x.label
+    extra = [Line2D([], [], color="k", marker="o", ms=3.5, lw=0.9, label="relaxed C22 / E (non-affine)"),
+             Line2D([], [], color="k", marker="^", ms=3.5, lw=0.9, ls="--", label="affine (Voigt) bound")]
+    _describe(fig, v, f"P-wave modulus C22 / E against {what}, with the affine bound", extra=extra)
     return fig
 
 
-def modulus_vs_coordination(frame):
-    """C22 / E and its affine (Voigt) bound against mechanical coordination, per seed."""
-    fig, ax = _fig("P-wave modulus against coordination, with the affine bound",
-                   "mechanical coordination z_mech", "C22 / E")
-    ok = frame[frame["valid"] == 1]
-    for kd, frac in enumerate(sorted(ok["intact_fraction"].unique()) if "intact_fraction" in ok else [None]):
-        sub = ok if frac is None else ok[ok["intact_fraction"] == frac]
-        lab = "" if frac is None else f", intact {frac:g}"
-        ax.plot(sub["mechanical_coordination"], sub["C22"] / sub["bond_modulus"], "o", ms=2.5,
-                color=f"C{kd}", label="relaxed (non-affine)" + lab)
-        ax.plot(sub["mechanical_coordination"], sub["C22_affine"] / sub["bond_modulus"], "^", ms=2.5,
-                mfc="none", color=f"C{kd}", label="affine bound" + lab)
-    ax.legend(fontsize=5, frameon=False, ncol=2)
-    return fig
-
-
-FIGURES = {"speed_vs_coordination": ("rows", speed_vs_coordination), "collapse": ("rows", collapse),
-           "dem_fem_eq3": ("frame", dem_fem_eq3), "modulus_vs_coordination": ("frame", modulus_vs_coordination)}
+FIGURES = {"speed_vs_coordination": speed_vs_coordination, "collapse": collapse,
+           "dem_fem_eq3": dem_fem_eq3, "modulus_vs_coordination": modulus_vs_coordination}
 
 
 # --- dispersion (study/dispersion.py) -------------------------------------------------------

@@ -160,8 +160,12 @@ def run_point(raw: dict, min_rigid_fraction=0.9, fem=None, headline="modal", log
          "estimator_errors": _scalar(np.array("; ".join(f"{k}: {v}" for k, v in errors.items()), dtype=object), "1",
                                      "why an estimator of a valid point gave no speed (empty: every one did)"),
          "bond_modulus": _scalar(E_bond, "Pa", "bond material Young's modulus used"),
-         "density": _scalar(float(cfg["material"]["density"]), "kg m-3", "disc density used"),
-         "alpha": _scalar(float(cfg["bonds"]["alpha"]), "1", "bond half-width alpha used"),
+         # named apart from the dimensions a sweep over bonds.alpha or material.density makes
+         # (alpha, density), so that both stay in sweep.nc (study.collect.dim_names)
+         "disc_density": _scalar(float(cfg["material"]["density"]), "kg m-3",
+                                 "disc density used at the point (material.density)"),
+         "bond_alpha": _scalar(float(cfg["bonds"]["alpha"]), "1",
+                               "bond half-width alpha used at the point (bonds.alpha)"),
          "wall_time": _scalar(wall, "s", "wall time of the point"),
          },
         coords={"estimator": ("estimator", list(DEM_ESTIMATORS), est_attrs)})

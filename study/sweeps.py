@@ -191,6 +191,31 @@ def alpha_rho(sweep: dict, calibration: dict | None = None) -> tuple:
     return float(c["alpha"]), float(c["density"])
 
 
+class AlphaRhoMismatch(UserWarning):
+    """A swept ``bonds.alpha`` meets a disc density calibrated (or fixed) for another alpha."""
+
+
+def alpha_rho_warning(sweep: dict, alpha: float, rho: float) -> str:
+    """The :class:`AlphaRhoMismatch` message of a sweep ('' if none): ``bonds.alpha`` is swept,
+    ``material.density`` is not, and some swept alpha differs from the ``alpha`` the density
+    ``rho`` belongs to (the calibration route's, or the fixed pair's)."""
+    import math
+    names = parameters(sweep)
+    if "bonds.alpha" not in names or "material.density" in names:
+        return ""
+    values = sorted({float(p["bonds.alpha"]) for p in points(sweep)})
+    other = [a for a in values if not math.isclose(a, float(alpha), rel_tol=1e-9)]
+    if not other:
+        return ""
+    ar = sweep["alpha_rho"]
+    how = (f"calibrated by route {ar['route']} (calibration.json)" if ar["source"] == "calibration"
+           else "fixed by the sweep's alpha_rho")
+    return (f"bonds.alpha is swept ({', '.join(f'{a:g}' for a in values)}) while the disc density stays "
+            f"{float(rho):g} kg/m3, {how} for alpha = {float(alpha):g}: at alpha = "
+            f"{', '.join(f'{a:g}' for a in other)} the density is not recalibrated, so a speed there "
+            "holds a density chosen for another alpha (sweep material.density too, or calibrate per alpha)")
+
+
 def point_config(sweep: dict, row: dict, alpha: float | None, rho: float | None) -> dict:
     """The raw (unresolved) run config of one job: base <- alpha/rho <- swept values <- seed."""
     from dem.config import load_raw

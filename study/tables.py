@@ -40,16 +40,29 @@ def percent(v) -> str:
     return "0.0 %" if p == 0 else f"{p:+.1f} %"
 
 
-def write_rows(rows, csv_path, md_path=None, columns=None, fmt=None):
+def _comment_lines(title=None, legend=None, notes=()) -> list:
+    """The self-description of a table: its title, one line per column, then notes."""
+    out = [title] if title else []
+    out += [f"{k}: {v}" for k, v in (legend or {}).items()]
+    out += [n for n in notes if n]
+    return out
+
+
+def write_rows(rows, csv_path, md_path=None, columns=None, fmt=None, title=None, legend=None, notes=()):
     """Any list of flat dicts as CSV and (unless ``md_path`` is None) Markdown, atomically.
     CSV keeps 6 significant digits; Markdown uses ``fmt`` (default :func:`human`; a dict
-    {column: formatter} sets some columns, the others use :func:`human`)."""
+    {column: formatter} sets some columns, the others use :func:`human`). ``title``, ``legend``
+    ({column: meaning}) and ``notes`` describe the table: ``# `` comment lines at the top of the
+    CSV (read it with :func:`read_rows`, or pandas ``read_csv(path, comment="#")``), and a
+    heading and a list under the Markdown table."""
     columns = list(columns or rows[0])
     fmt = fmt or human
     plain = lambda v: ("" if isinstance(v, float) and math.isnan(v) else
                        f"{v:.6g}" if isinstance(v, (float, np.floating)) else str(v))
     tmp = str(csv_path) + ".tmp"
     with open(tmp, "w", newline="") as fh:
+        for line in _comment_lines(title, legend, notes):
+            fh.write("# " + " ".join(str(line).split()) + "\n")
         w = csv.DictWriter(fh, columns)
         w.writeheader()
         for r in rows:
@@ -59,19 +72,35 @@ def write_rows(rows, csv_path, md_path=None, columns=None, fmt=None):
         return
     tmp = str(md_path) + ".tmp"
     with open(tmp, "w") as fh:
-        fh.write(markdown(rows, columns, fmt))
+        fh.write(markdown(rows, columns, fmt, title, legend, notes))
     os.replace(tmp, md_path)
 
 
-def markdown(rows, columns=None, fmt=None) -> str:
-    """Flat dicts as a Markdown table; ``fmt`` as in :func:`write_rows`."""
+def read_rows(path) -> list:
+    """The rows of a CSV written by :func:`write_rows` (dicts of strings), skipping its ``#``
+    comment lines."""
+    with open(path, newline="") as fh:
+        return list(csv.DictReader(line for line in fh if not line.startswith("#")))
+
+
+def _describe_md(title=None, legend=None, notes=()):
+    head = f"**{title}**\n\n" if title else ""
+    tail = "".join(f"- `{k}`: {v}\n" for k, v in (legend or {}).items())
+    tail += "".join(f"- {n}\n" for n in notes if n)
+    return head, ("\n" + tail if tail else "")
+
+
+def markdown(rows, columns=None, fmt=None, title=None, legend=None, notes=()) -> str:
+    """Flat dicts as a Markdown table; ``fmt``, ``title``, ``legend``, ``notes`` as in
+    :func:`write_rows`."""
     columns = list(columns or rows[0])
     fmt = fmt or human
     cell = lambda k, v: (fmt[k] if isinstance(fmt, dict) and k in fmt else
                          human if isinstance(fmt, dict) else fmt)(v)
     lines = ["| " + " | ".join(columns) + " |", "|" + "---|" * len(columns)]
     lines += ["| " + " | ".join(cell(k, r.get(k, math.nan)) for k in columns) + " |" for r in rows]
-    return "\n".join(lines) + "\n"
+    head, tail = _describe_md(title, legend, notes)
+    return head + "\n".join(lines) + "\n" + tail
 
 
 TABLE_COLUMNS = ("figure", "route", "estimator", "role", "paper_m_s", "mean_m_s", "ci_low_m_s",
@@ -171,23 +200,42 @@ def write_table(rows, csv_path, md_path):
 
 
 # --- sweeps ---------------------------------------------------------------------------
-def mean_interval(x, level=0.95):
-    """(mean, low, high, n) of the finite values: Student-t interval of the mean.
+MIN_SEEDS = 3          # fewer finite values than this: a mean, no interval (too few to say)
+INTERVALS = {
+    "t": "Student-t 95 % interval of the arithmetic mean over seeds",
+    "log-t": ("95 % interval of the geometric mean over seeds: Student t on the logarithms, "
+              "back-transformed (positive for a positive quantity)"),
+}
 
-    n = 0: all NaN; n = 1: the interval is NaN (one value says nothing about its spread)."""
+
+def mean_interval(x, level=0.95, method="t", min_n=2):
+    """(mean, low, high, n) of the finite values of ``x``; the one home of the seed intervals.
+
+    ``method="t"``: the arithmetic mean with its Student-t interval. ``method="log-t"`` (for a
+    positive quantity: a speed, a modulus, a ratio of two): the geometric mean, and the Student-t
+    interval of the mean of the logarithms taken back by exp, so the interval stays above zero
+    and is asymmetric as the spread of a positive quantity is; a value <= 0 is an error.
+    n = 0: all NaN; n < ``min_n`` (at least 2): the mean with a NaN interval (too few values to
+    say anything about their spread; :data:`MIN_SEEDS` for the sweep tables)."""
     from scipy import stats
     x = np.asarray(x, float)
     x = x[np.isfinite(x)]
     n = x.size
     if not 0.0 < level < 1.0:
         raise ValueError(f"mean_interval: level = {level!r}; need 0 < level < 1")
+    if method not in INTERVALS:
+        raise ValueError(f"mean_interval: method = {method!r}; one of {sorted(INTERVALS)}")
+    if method == "log-t" and (x <= 0).any():
+        raise ValueError(f"mean_interval: method 'log-t' needs positive values, got {x[x <= 0][:3]}")
     if n == 0:
         return math.nan, math.nan, math.nan, 0
-    m = float(x.mean())
-    if n == 1:
-        return m, math.nan, math.nan, 1
-    h = float(stats.t.ppf(0.5 + level / 2, n - 1) * x.std(ddof=1) / math.sqrt(n))
-    return m, m - h, m + h, n
+    y = np.log(x) if method == "log-t" else x
+    m = float(y.mean())
+    back = math.exp if method == "log-t" else float
+    if n < max(2, int(min_n)):
+        return back(m), math.nan, math.nan, n
+    h = float(stats.t.ppf(0.5 + level / 2, n - 1) * y.std(ddof=1) / math.sqrt(n))
+    return back(m), back(m - h), back(m + h), n
 
 
 def headline(ds=None) -> str:
@@ -200,52 +248,83 @@ def headline(ds=None) -> str:
     return str(_sweep_schema()["properties"]["estimator"]["default"])
 
 
+ESTIMATOR_NAMES = {"line_modes": "line_modes (dominant free-surface line of the modes)",
+                   "modal": "modal (band mean of the column modes)"}
+INTERVAL = "log-t"     # the sweep tables' and figures' interval (INTERVALS)
+
+
+def estimator_name(name) -> str:
+    """An estimator's name with a few words on what it is (docs/wavespeed.md)."""
+    return ESTIMATOR_NAMES.get(str(name), str(name))
+
+
+def swept(ds) -> list:
+    """The swept parameters of a sweep Dataset: its coordinates that carry a ``config_path``."""
+    return [c for c in ds.coords if ds[c].attrs.get("config_path")]
+
+
 def sweep_frame(ds, estimator=None):
     """One row per (point, seed) of a sweep Dataset, swept parameters as columns (pandas);
-    ``estimator`` default: :func:`headline`."""
+    ``estimator`` default: :func:`headline`. Files from before the per-point ``bond_alpha`` and
+    ``disc_density`` were kept get them from ``alpha`` / ``density``."""
     sub = ds.sel(estimator=estimator or headline(ds))
     keep = [v for v in sub.data_vars if sub[v].dtype.kind in "fiub" and set(sub[v].dims) == set(sub["valid"].dims)]
     df = sub[keep].to_dataframe().reset_index()
+    for new, old in (("bond_alpha", "alpha"), ("disc_density", "density")):
+        if new not in df and old in df:
+            df[new] = df[old]
     return df
 
 
+def _stat(x, positive=True):
+    """(mean, low, high, n) of one cell of a sweep table: :data:`INTERVAL`, at least
+    :data:`MIN_SEEDS` values for an interval."""
+    x = np.asarray(x, float)
+    return mean_interval(x, method=INTERVAL if positive else "t", min_n=MIN_SEEDS)
+
+
 def sweep_rows(ds, estimator=None) -> list:
-    """Speed against microstructure: one row per parameter point, mean and 95 % interval over
-    seeds of the valid runs; sorted by the swept parameters other than the cut-off, then by
-    the mechanical coordination. Normalised by sqrt(E / rho) and by Eq. 3 of the bond material.
+    """Speed against microstructure: one row per parameter point, the geometric mean over the
+    valid seeds with its 95 % log-t interval (:data:`INTERVAL`; none below :data:`MIN_SEEDS`
+    values) and the number of values behind it (``*_n``); sorted by the swept parameters other
+    than the cut-off, then by the mechanical coordination. Normalised by sqrt(E / rho) (E the
+    bond modulus, rho the disc density) and by Eq. 3 of the bond material.
     ``estimator`` (default :func:`headline`) gives ``c_*``; the modal band mean is kept beside
     it as ``c_modal_*`` (the same numbers as ``c_*`` when the headline is modal)."""
     estimator = estimator or headline(ds)
     df = sweep_frame(ds, estimator)
     modal = sweep_frame(ds, "modal") if "modal" in ds["estimator"].values else None
-    params = [c for c in ds.coords if ds[c].attrs.get("config_path")]
+    params = swept(ds)
     rows = []
     for key, g in df.groupby(params, sort=True):
         key = key if isinstance(key, tuple) else (key,)
         ok = g[g["valid"] == 1]
         c = ok["wave_speed"].to_numpy()
-        m, lo, hi, n = mean_interval(c)
-        norm = c / np.sqrt(ok["bond_modulus"].to_numpy() / ok["density"].to_numpy())
-        n_m, n_lo, n_hi, _ = mean_interval(norm)
-        q_m, q_lo, q_hi, _ = mean_interval(c / ok["eq3_speed_bond"].to_numpy())
+        m, lo, hi, n = _stat(c)
+        norm = c / np.sqrt(ok["bond_modulus"].to_numpy() / ok["disc_density"].to_numpy())
+        n_m, n_lo, n_hi, _ = _stat(norm)
+        q_m, q_lo, q_hi, _ = _stat(c / ok["eq3_speed_bond"].to_numpy())
         row = {p: float(v) for p, v in zip(params, key)}
         row.update({
-            "n_seeds": int(len(g)), "n_valid": n,
+            "n_seeds": int(len(g)), "n_valid": int(len(ok)),
+            "bond_alpha": float(g["bond_alpha"].mean()), "disc_density": float(g["disc_density"].mean()),
             "bond_count": float(g["bond_count"].mean()),
             "coordination": float(g["coordination"].mean()),
-            "mechanical_coordination": float(ok["mechanical_coordination"].mean()) if n else math.nan,
+            "mechanical_coordination": float(ok["mechanical_coordination"].mean()) if len(ok) else math.nan,
+            "estimator": estimator, "c_n": n,
             "c_mean_m_s": m, "c_ci_low_m_s": lo, "c_ci_high_m_s": hi,
             "c_over_sqrt_E_rho": n_m, "c_over_sqrt_E_rho_ci_low": n_lo, "c_over_sqrt_E_rho_ci_high": n_hi,
             "c_over_c_eq3": q_m, "c_over_c_eq3_ci_low": q_lo, "c_over_c_eq3_ci_high": q_hi,
-            "c_fem_m_s": mean_interval(ok["fem_speed"])[0], "misfit": mean_interval(ok["misfit"])[0],
-            "why_invalid": "; ".join(sorted({str(r) for r in _reasons(ds, g)})), "estimator": estimator})
+            "c_fem_m_s": _stat(ok["fem_speed"])[0],
+            "misfit_median": float(np.nanmedian(ok["misfit"])) if np.isfinite(ok["misfit"]).any() else math.nan,
+            "why_invalid": "; ".join(sorted({str(r) for r in _reasons(ds, g)}))})
         if modal is not None:
             sel = np.ones(len(modal), bool)
             for p, v in zip(params, key):
                 sel &= (modal[p] == v).to_numpy()
             mg = modal[sel]
-            mm, mlo, mhi, _ = mean_interval(mg.loc[mg["valid"] == 1, "wave_speed"].to_numpy())
-            row.update({"c_modal_m_s": mm, "c_modal_ci_low_m_s": mlo, "c_modal_ci_high_m_s": mhi})
+            mm, mlo, mhi, mn = _stat(mg.loc[mg["valid"] == 1, "wave_speed"].to_numpy())
+            row.update({"c_modal_n": mn, "c_modal_m_s": mm, "c_modal_ci_low_m_s": mlo, "c_modal_ci_high_m_s": mhi})
         rows.append(row)
     others = [p for p in params if p != "cutoff_gap"]
     rows.sort(key=lambda r: tuple(r[p] for p in others) + (
@@ -263,8 +342,35 @@ def _reasons(ds, g):
     return [str(r).split(":")[0] for r, p in zip(flat, pid) if p in ids and str(r)]
 
 
+def _decimals(v, sig=3) -> int:
+    """Decimals that give ``v`` ``sig`` significant digits (none at 10^sig and above)."""
+    a = abs(v)
+    if not math.isfinite(a) or a == 0:
+        return 0
+    return max(0, sig - 1 - int(math.floor(math.log10(a))))
+
+
+def interval_cell(m, lo, hi, n, sig=3) -> str:
+    """A mean, its interval and its count as one Markdown cell, all to the decimals of the mean
+    (three significant digits): ``1542 [1489, 1600] (n 5)``; below :data:`MIN_SEEDS` values
+    ``1542 (n 2: too few for an interval)``; no value: empty."""
+    if not n or not math.isfinite(m):
+        return ""
+    d = _decimals(m, sig)
+    f = lambda v: f"{v:.{d}f}"
+    if n < MIN_SEEDS or not (math.isfinite(lo) and math.isfinite(hi)):
+        return f"{f(m)} (n {n}: too few for an interval)"
+    return f"{f(m)} [{f(lo)}, {f(hi)}] (n {n})"
+
+
+def _fixed(v, d):
+    return "" if not math.isfinite(v) else f"{v:.{d}f}"
+
+
 def sweep_markdown(rows, params, radius=1e-3) -> list:
-    """The sweep table for people: E in GPa, cut-off in disc radii, speeds with their interval."""
+    """The sweep table for people: E in GPa, cut-off in disc radii, speeds with their interval
+    and seed count (:func:`interval_cell`); coordinations to two decimals, speeds to three
+    significant digits."""
     out = []
     for r in rows:
         o = {}
@@ -277,30 +383,114 @@ def sweep_markdown(rows, params, radius=1e-3) -> list:
         for k in params:
             if k not in ("modulus", "intact_fraction", "cutoff_gap"):
                 o[k] = human(r[k])
-        o["seeds valid"] = f"{r['n_valid']}/{r['n_seeds']}"
-        o["z"] = human(r["coordination"])
-        o["z_mech"] = human(r["mechanical_coordination"])
-        ci = lambda m, lo, hi: "" if not math.isfinite(m) else (
-            human(m) if not math.isfinite(lo) else f"{human(m)} [{human(lo)}, {human(hi)}]")
-        o["estimator"] = r.get("estimator", "")
-        o["c (m/s), 95 % interval"] = ci(r["c_mean_m_s"], r["c_ci_low_m_s"], r["c_ci_high_m_s"])
+        o["alpha"] = human(r["bond_alpha"])
+        o["rho (kg/m3)"] = human(r["disc_density"])
+        o["runs valid"] = f"{r['n_valid']}/{r['n_seeds']}"
+        o["z"] = _fixed(r["coordination"], 2)
+        o["z_mech"] = _fixed(r["mechanical_coordination"], 2)
+        o["c (m/s)"] = interval_cell(r["c_mean_m_s"], r["c_ci_low_m_s"], r["c_ci_high_m_s"], r["c_n"])
         if "c_modal_m_s" in r and r.get("estimator") != "modal":
-            o["c modal band mean (m/s)"] = ci(r["c_modal_m_s"], r["c_modal_ci_low_m_s"], r["c_modal_ci_high_m_s"])
-        o["c / sqrt(E/rho)"] = ci(r["c_over_sqrt_E_rho"], r["c_over_sqrt_E_rho_ci_low"],
-                                  r["c_over_sqrt_E_rho_ci_high"])
-        o["c / c_Eq3"] = ci(r["c_over_c_eq3"], r["c_over_c_eq3_ci_low"], r["c_over_c_eq3_ci_high"])
-        o["c_FEM (m/s)"] = human(r["c_fem_m_s"])
+            o["c modal band mean (m/s)"] = interval_cell(r["c_modal_m_s"], r["c_modal_ci_low_m_s"],
+                                                         r["c_modal_ci_high_m_s"], r["c_modal_n"])
+        o["c / sqrt(E/rho)"] = interval_cell(r["c_over_sqrt_E_rho"], r["c_over_sqrt_E_rho_ci_low"],
+                                             r["c_over_sqrt_E_rho_ci_high"], r["c_n"])
+        o["c / c_Eq3"] = interval_cell(r["c_over_c_eq3"], r["c_over_c_eq3_ci_low"], r["c_over_c_eq3_ci_high"], r["c_n"])
+        o["c_FEM (m/s)"] = "" if not math.isfinite(r["c_fem_m_s"]) else f"{r['c_fem_m_s']:.{_decimals(r['c_fem_m_s'])}f}"
+        o["DEM-FEM misfit"] = _fixed(r["misfit_median"], 2)
         o["why no speed"] = r["why_invalid"]
         out.append(o)
     return out
 
 
-def write_markdown(rows, path):
-    """Pre-formatted rows (strings) as a Markdown table (atomic)."""
+_Z = "mean coordination 2 B / N over every disc (all seeds of the point)"
+_ZM = ("mechanical coordination: bonds per disc on the load-bearing backbone (the spanning "
+       "cluster without dead ends), mean over the valid seeds")
+_RHO = ("rho is the disc density material.density of the point (the calibrated or fixed value, "
+        "column rho / disc_density), not the bond material's 2400 kg/m3 nor rho_eff")
+
+
+def sweep_title(ds, estimator=None) -> str:
+    name = str(ds.attrs.get("title", "sweep")).replace("bondwave sweep ", "")
+    return (f"Sweep {name}: wave speed per point, estimator {estimator_name(estimator or headline(ds))}; "
+            f"geometric mean over the valid seeds with its 95 % interval")
+
+
+def sweep_notes(ds) -> list:
+    """The table's notes: the interval, the seed rule, and the alpha/rho warning if any."""
+    notes = [f"Interval: {INTERVALS[INTERVAL]}; a mean of fewer than {MIN_SEEDS} seeds has no interval "
+             "(too few to estimate a spread). (n k): k seeds behind the cell.",
+             "Empty cells: no valid seed (the network is not rigid; see why no speed), or the estimator "
+             "found no speed on any valid seed."]
+    w = ds.attrs.get("alpha_rho_warning", "")
+    if w:
+        notes.append(f"WARNING {w}")
+    return notes
+
+
+def sweep_legend(ds, estimator=None, markdown=False) -> dict:
+    """{column: meaning} of the sweep table (CSV columns, or the Markdown columns)."""
+    est = estimator_name(estimator or headline(ds))
+    params = swept(ds)
+    if markdown:
+        leg = {"E (GPa)": "bond Young's modulus bonds.modulus", "intact": "intact bond fraction bonds.intact_fraction",
+               "cut-off (R)": "bond cut-off gap bonds.cutoff_gap in disc radii"}
+        for p in params:
+            if p not in ("modulus", "intact_fraction", "cutoff_gap"):
+                leg[p] = f"{ds[p].attrs.get('long_name', p)} ({ds[p].attrs['config_path']}, {ds[p].attrs.get('units', '1')})"
+        leg.update({
+            "alpha": "bond half-width alpha of the point (bonds.alpha)",
+            "rho (kg/m3)": "disc density of the point (material.density)",
+            "runs valid": "seeds whose bond network is rigid / seeds run",
+            "z": _Z, "z_mech": _ZM,
+            "c (m/s)": f"DEM wave speed, estimator {est}, paper's length convention",
+            "c modal band mean (m/s)": "the modal band mean beside the headline",
+            "c / sqrt(E/rho)": f"c over sqrt(E / rho), E the bond modulus; {_RHO}",
+            "c / c_Eq3": "c over Eq. 3 of the bond material (nu 0.18, rho 2400 kg/m3)",
+            "c_FEM (m/s)": "resonance speed of the homogenised FEM twin (acoustic length), geometric mean",
+            "DEM-FEM misfit": "median over the valid seeds of the normalised RMS misfit of the region histories",
+            "why no speed": "first clause of the invalidity reason of the point's invalid seeds"})
+        if estimator == "modal":
+            leg.pop("c modal band mean (m/s)")
+        return leg
+    leg = {p: f"{ds[p].attrs.get('long_name', p)} ({ds[p].attrs['config_path']}, {ds[p].attrs.get('units', '1')})"
+           for p in params}
+    leg.update({
+        "n_seeds": "seeds run", "n_valid": "seeds whose bond network is rigid",
+        "bond_alpha": "bond half-width alpha (1)", "disc_density": "disc density material.density (kg m-3)",
+        "bond_count": "bonds, mean over seeds", "coordination": "z: " + _Z, "mechanical_coordination": "z_mech: " + _ZM,
+        "estimator": f"headline wave-speed estimator: {est}", "c_n": "seeds with a speed behind c_*",
+        "c_mean_m_s": "geometric mean of the DEM speed over the valid seeds (m s-1)",
+        "c_ci_low_m_s": "low end of its 95 % log-t interval (empty below 3 seeds)",
+        "c_ci_high_m_s": "high end of its 95 % log-t interval",
+        "c_over_sqrt_E_rho": f"c / sqrt(E / rho) and interval (_ci_low, _ci_high); {_RHO}",
+        "c_over_c_eq3": "c / Eq. 3 speed of the bond material (nu 0.18, rho 2400 kg m-3) and interval",
+        "c_fem_m_s": "FEM twin resonance speed, geometric mean (m s-1)",
+        "misfit_median": "DEM-FEM normalised RMS misfit, median over the valid seeds (1)",
+        "why_invalid": "invalidity reasons of the invalid seeds",
+        "c_modal_n": "the modal band mean: seeds, geometric mean and interval as c_*"})
+    return leg
+
+
+def write_sweep_table(ds, csv_path, md_path, estimator=None, radius=1e-3):
+    """The sweep table: CSV in SI with ``#`` comment lines (title, column legend, notes) and the
+    Markdown for people with the same title, legend and notes."""
+    estimator = estimator or headline(ds)
+    rows = sweep_rows(ds, estimator)
+    title, notes = sweep_title(ds, estimator), sweep_notes(ds)
+    write_rows(rows, csv_path, None, title=title, legend=sweep_legend(ds, estimator), notes=notes)
+    write_markdown(sweep_markdown(rows, swept(ds), radius), md_path, title,
+                   sweep_legend(ds, estimator, markdown=True), notes)
+    return rows
+
+
+def write_markdown(rows, path, title=None, legend=None, notes=()):
+    """Pre-formatted rows (strings) as a Markdown table (atomic), with an optional title, a
+    legend of the columns present and notes."""
     cols = list(rows[0])
     lines = ["| " + " | ".join(cols) + " |", "|" + "---|" * len(cols)]
     lines += ["| " + " | ".join(str(r.get(c, "")) for c in cols) + " |" for r in rows]
+    head, tail = _describe_md(title, {k: v for k, v in (legend or {}).items() if k in cols}, notes)
     tmp = str(path) + ".tmp"
     with open(tmp, "w") as fh:
-        fh.write("\n".join(lines) + "\n")
+        fh.write(head + "\n".join(lines) + "\n" + tail)
     os.replace(tmp, path)

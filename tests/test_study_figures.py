@@ -1,88 +1,134 @@
-"""Sweep figures: every series is told apart, the intervals are visible, the y-range fits the data."""
+"""Sweep figures follow the sweep's own dimensions: every swept parameter is named on every
+figure (axes, legend, panel or figure titles), one colour per level in every panel, intervals
+as error bars only, the estimator and the runs not drawn named; tested on synthetic sweeps
+(tests/sweep_fixtures.py) over parameters the shipped sweeps do not vary."""
+import logging
 import math
+import warnings
 
 import numpy as np
+import pytest
+from matplotlib.collections import PolyCollection
 from matplotlib.colors import to_rgba
+from matplotlib.text import Text
 
 from study import figures
+from sweep_fixtures import microstructure, poisson_alpha, sweep_dataset
 
 
-def _rows():
-    rows = []
-    for E in (1e10, 2e10):
-        for frac in (1.0, 0.8):
-            for z, c in ((3.1, 1200.0), (3.6, 1500.0), (4.2, 1700.0)):
-                c = c * math.sqrt(E / 1e10) * frac
-                rows.append({"modulus": E, "intact_fraction": frac, "mechanical_coordination": z,
-                             "c_mean_m_s": c, "c_ci_low_m_s": c - 80.0, "c_ci_high_m_s": c + 80.0})
-    # a two-seed point: Student's t gives an interval far below zero
-    rows[0].update(c_ci_low_m_s=-3000.0, c_ci_high_m_s=4000.0)
-    rows.append({"modulus": 1e10, "intact_fraction": 0.6, "mechanical_coordination": 3.5,
-                 "c_mean_m_s": math.nan, "c_ci_low_m_s": math.nan, "c_ci_high_m_s": math.nan})
-    return rows
+def _texts(fig) -> str:
+    """Every text of a figure except tick labels: titles, axis labels, legends, notes."""
+    ticks = {id(t) for ax in fig.axes for t in ax.get_xticklabels() + ax.get_yticklabels()}
+    return "\n".join(t.get_text() for t in fig.findobj(Text) if id(t) not in ticks)
 
 
-def test_speed_vs_coordination_series_have_distinct_colours_and_a_legend():
-    fig = figures.speed_vs_coordination(_rows())
-    ax = fig.axes[0]
-    bars = ax.containers                          # one ErrorbarContainer per series
-    assert len(bars) == 4                         # 2 E x 2 intact fractions with data
-    lines = [b.lines[0] for b in bars]
-    colours = {to_rgba(l.get_color()) for l in lines}
-    assert len(colours) == 4
-    assert len({l.get_marker() for l in lines}) == 2          # one marker per E
-    texts = [t.get_text() for t in ax.get_legend().get_texts()]
-    assert "E 10 GPa, intact 1" in texts and "E 20 GPa, intact 0.8" in texts
-    # the intervals are drawn as error bars (caps), not only as a faint band
-    for b in bars:
-        caps, segments = b.lines[1], b.lines[2]
-        assert len(caps) == 2 and segments[0].get_linewidth()[0] > 0.5
-        assert to_rgba(segments[0].get_color()[0]) == to_rgba(b.lines[0].get_color())
+def _legend(fig):
+    return [t.get_text() for lg in fig.legends for t in lg.get_texts()]
 
 
-def test_speed_vs_coordination_y_range_brackets_the_data_tightly():
-    rows = _rows()
-    fig = figures.speed_vs_coordination(rows)
-    lo, hi = fig.axes[0].get_ylim()
-    ok = [r for r in rows if math.isfinite(r["c_mean_m_s"])]
-    data_lo = min(max(0.0, r["c_ci_low_m_s"]) for r in ok)
-    data_hi = max(r["c_ci_high_m_s"] for r in ok)
-    assert lo >= 0.0                              # the negative Student-t bound is clipped
-    assert lo <= data_lo and hi >= data_hi
-    assert (hi - lo) <= 1.12 * (data_hi - data_lo)
-    assert np.isfinite([lo, hi]).all()
+def _draw_all(ds, caplog):
+    """Every sweep figure of ``ds``; fails on a Matplotlib warning (e.g. 'No artists with labels')."""
+    v = figures.view(ds)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        with caplog.at_level(logging.WARNING, logger="matplotlib"):
+            figs = {k: f(v) for k, f in figures.FIGURES.items()}
+            for fig in figs.values():
+                fig.canvas.draw()            # the layout runs here: legends, constrained layout
+    assert not [r for r in caplog.records if r.name.startswith("matplotlib")], caplog.text
+    return v, figs
 
 
-def test_sweep_rows_default_to_the_headline_estimator_with_modal_beside():
-    """sweep_rows / sweep_frame use the sweep schema's default estimator unless told, and keep
-    the modal band mean beside the headline."""
-    import xarray as xr
-    from study import tables
-    est = ["line_modes", "modal", "resonance"]
-    cut = [2.5e-4, 5e-4]
-    speed = np.array([[[1000.0, 1010.0], [1500.0, 1490.0], [1100.0, 1120.0]],    # cutoff x estimator x seed
-                      [[1300.0, 1320.0], [1800.0, 1820.0], [1400.0, 1390.0]]])
-    shape = (2, 2)
-    var = lambda x: (("cutoff_gap", "seed"), np.asarray(x, float), {"units": "1", "long_name": "x"})
-    ds = xr.Dataset({"wave_speed": (("cutoff_gap", "estimator", "seed"), speed),
-                     "valid": var(np.ones(shape)), "bond_modulus": var(np.full(shape, 1e10)),
-                     "density": var(np.full(shape, 2400.0)), "eq3_speed_bond": var(np.full(shape, 2000.0)),
-                     "bond_count": var(np.full(shape, 400.0)), "coordination": var(np.full(shape, 3.0)),
-                     "mechanical_coordination": var([[3.0, 3.1], [3.6, 3.7]]), "fem_speed": var(np.full(shape, 1.0)),
-                     "misfit": var(np.zeros(shape))},
-                    coords={"cutoff_gap": ("cutoff_gap", cut, {"config_path": "bonds.cutoff_gap"}),
-                            "estimator": est, "seed": [0, 1]})
-    rows = tables.sweep_rows(ds)
-    head = tables.headline(ds)
-    assert rows[0]["estimator"] == head
-    j = est.index(head)
-    assert rows[0]["c_mean_m_s"] == float(np.mean(speed[0, j]))
-    assert head == "line_modes"                   # the sweep schema's default: the headline
-    assert rows[0]["c_modal_m_s"] == float(np.mean(speed[0, 1]))
-    ds.attrs["headline_estimator"] = "resonance"
-    rows = tables.sweep_rows(ds)
-    assert rows[1]["estimator"] == "resonance" and rows[1]["c_mean_m_s"] == float(np.mean(speed[1, 2]))
-    assert rows[1]["c_modal_m_s"] == float(np.mean(speed[1, 1]))
-    md = tables.sweep_markdown(rows, ["cutoff_gap"])
-    assert "c modal band mean (m/s)" in md[0] and md[0]["estimator"] == "resonance"
-    assert set(tables.sweep_frame(ds)["estimator"]) == {"resonance"}
+@pytest.mark.parametrize("make", [poisson_alpha, lambda: sweep_dataset(
+    {"poisson": ("bonds.poisson", [0.1, 0.3], "1"), "alpha": ("bonds.alpha", [0.5, 0.9], "1"),
+     "ratio": ("damping.ratio", [0.0, 0.05, 0.1], "1"), "thickness": ("output.regions.thickness", [1e-3], "m")})],
+    ids=["poisson_x_alpha", "poisson_x_alpha_x_damping_x_fixed"])
+def test_every_swept_dimension_is_named_on_every_figure(make, caplog):
+    ds = make()
+    v, figs = _draw_all(ds, caplog)
+    assert v.x.path == "bonds.poisson" and not v.x_is_zmech and v.colour.path == "bonds.alpha"
+    for name, fig in figs.items():
+        text = _texts(fig)
+        for d in ds.coords:
+            path = ds[d].attrs.get("config_path")
+            if path:
+                assert path in text, (name, path)
+        # x: the swept parameter on the axis; colour: one legend entry per level
+        assert any("bonds.poisson" in ax.get_xlabel() for ax in fig.axes), name
+        legend = _legend(fig)
+        assert "bonds.alpha 0.5" in legend and "bonds.alpha 0.9" in legend, (name, legend)
+        if "ratio" in ds.coords:      # the third dimension: one panel (row) per level
+            titles = [ax.get_title() for ax in fig.axes]
+            for lev in (0, 0.05, 0.1):
+                assert any(f"damping.ratio {lev:g}" in t for t in titles), (name, titles)
+            assert "output.regions.thickness 0.001 m" in text     # swept with one value: named as fixed
+
+
+def test_one_colour_per_level_in_every_panel_and_bars_not_bands(caplog):
+    _, figs = _draw_all(microstructure(), caplog)
+    fig = figs["speed_vs_coordination"]
+    axes = [ax for ax in fig.axes if ax.get_visible()]
+    assert [ax.get_title() for ax in axes] == ["E 10 GPa", "E 20 GPa"]         # E: the panels
+    leg = {t.get_text(): to_rgba(h.get_color()) for lg in fig.legends
+           for t, h in zip(lg.get_texts(), lg.legend_handles) if t.get_text().startswith("intact")}
+    assert set(leg) == {"intact fraction 0.8", "intact fraction 1"} and len(set(leg.values())) == 2
+    for ax in axes:
+        drawn = {to_rgba(b.lines[0].get_color()) for b in ax.containers}
+        assert drawn == set(leg.values())          # the same two colours in both panels
+        assert len(ax.containers) == 2             # one error-bar series per intact fraction
+        for name, f in figs.items():
+            for a in f.axes:
+                assert not [c for c in a.collections if isinstance(c, PolyCollection)], name   # no bands
+        assert ax.get_legend() is None             # the legend sits outside the data
+
+
+def test_figures_name_the_estimator_the_statistic_and_the_runs_not_drawn(caplog):
+    ds = microstructure()
+    _, figs = _draw_all(ds, caplog)
+    for name, fig in figs.items():
+        text = _texts(fig)
+        assert "line_modes" in text and "geometric mean" in text and "95 %" in text, name
+        assert "not drawn, network not rigid (fallen apart): cut-off 0.125 mm: 12 of 12 runs" in text, name
+        assert "mechanical coordination z_mech" in text, name
+    assert "z_mech" in figs["modulus_vs_coordination"]._suptitle.get_text()
+
+
+def test_collapse_says_it_is_exact_and_draws_the_modulus_levels_once(caplog):
+    _, figs = _draw_all(microstructure(), caplog)
+    fig = figs["collapse"]
+    text = _texts(fig)
+    assert "collapse exactly" in text and "linear in E" in text and "E 10 GPa [bonds.modulus]: fixed" in text
+    assert len([ax for ax in fig.axes if ax.get_visible()]) == 1       # not one panel per E
+
+
+def test_dem_fem_figure_shows_the_misfit_and_keeps_the_continuum_speeds_apart(caplog):
+    ds = microstructure()
+    _, figs = _draw_all(ds, caplog)
+    fig = figs["dem_fem_eq3"]
+    ok = ds["misfit"].values[ds["valid"].values == 1]
+    med = float(np.median(ok))
+    assert f"median misfit {med:.2f} over {ok.size} valid runs" in _texts(fig)
+    titles = [ax.get_title() for ax in fig.axes]
+    for q in ("FEM twin / DEM", "Eq. 3 fitted / DEM", "quasi-static / DEM", "DEM-FEM misfit"):
+        assert sum(t.startswith(q) for t in titles) == 2, (q, titles)          # one per E panel row
+    for ax in fig.axes:
+        for b in ax.containers:                    # seed intervals drawn as error bars
+            assert b.has_yerr
+
+
+def test_fewer_than_three_seeds_is_a_hollow_marker_without_a_bar(caplog):
+    _, figs = _draw_all(microstructure(seeds=(0, 1)), caplog)
+    ax = figs["speed_vs_coordination"].axes[0]
+    assert not ax.containers                       # no interval from two seeds
+    hollow = [l for l in ax.lines if l.get_marker() not in ("None", "", None) and l.get_markerfacecolor() == "white"]
+    assert len(hollow) == 2
+    lo, hi = ax.get_ylim()
+    assert lo >= 0 and math.isfinite(hi)
+
+
+def test_a_sweep_of_one_parameter_has_no_empty_legend(caplog):
+    ds = sweep_dataset({"poisson": ("bonds.poisson", [0.1, 0.2], "1")})
+    v, figs = _draw_all(ds, caplog)
+    assert v.colour is None
+    for fig in figs.values():
+        assert "bonds.poisson" in fig.axes[0].get_xlabel()

@@ -91,6 +91,7 @@ rule sweep_collect:
     input:
         sweep=lambda w: SWEEPS[w.sweep]["_file"],
         batches=lambda w: expand(f"{RES}/{w.sweep}/batches/b{{b}}.nc", b=range(len(sweep_batches(w.sweep)))),
+        cal=_sweep_cal,                  # the (alpha, rho) pair, for the AlphaRhoMismatch warning
     output:
         f"{RES}/{{sweep}}/sweep.nc",
     params:

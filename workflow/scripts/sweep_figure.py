@@ -1,15 +1,15 @@
-"""Snakemake: the figures of one sweep (study/figures.py)."""
+"""Snakemake: the figures of one sweep (study/figures.py), laid out from its dimensions."""
 import sys
 from pathlib import Path
 
 from common.io import read_netcdf
 from dem import plots
-from study.figures import FIGURES
-from study.tables import sweep_frame, sweep_rows
+from study.figures import FIGURES, view
 
 sys.stdout = sys.stderr = open(snakemake.log[0], "w")
 ds = read_netcdf(snakemake.input[0])
-data = {"rows": sweep_rows(ds, snakemake.params.estimator), "frame": sweep_frame(ds, snakemake.params.estimator)}
+v = view(ds, snakemake.params.estimator)
+print(f"x: {v.x.path}{' (as z_mech)' if v.x_is_zmech else ''}; colour: {v.colour.path if v.colour else '-'}; "
+      f"panels: {[d.path for d in v.facets]}; fixed: {[d.path for d in v.fixed]}", flush=True)
 for name, path in snakemake.output.items():
-    kind, draw = FIGURES[name]
-    plots.save(draw(data[kind]), str(Path(path).with_suffix("")))
+    plots.save(FIGURES[name](v), str(Path(path).with_suffix("")))

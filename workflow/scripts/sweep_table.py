@@ -1,12 +1,12 @@
-"""Snakemake: speed against mechanical coordination (CSV in SI, Markdown for people)."""
+"""Snakemake: speed against mechanical coordination (CSV in SI with a commented header,
+Markdown for people; both with their title, column legend and notes)."""
 import sys
 
 from common.io import read_netcdf
-from study.tables import sweep_markdown, sweep_rows, write_markdown, write_rows
+from study.tables import write_sweep_table
 
 sys.stdout = sys.stderr = open(snakemake.log[0], "w")
 ds = read_netcdf(snakemake.input[0])
-rows = sweep_rows(ds, snakemake.params.estimator)
-params = [c for c in ds.coords if ds[c].attrs.get("config_path")]
-write_rows(rows, snakemake.output.csv)
-write_markdown(sweep_markdown(rows, params), snakemake.output.md)
+if ds.attrs.get("alpha_rho_warning"):
+    print(f"WARNING AlphaRhoMismatch: {ds.attrs['alpha_rho_warning']}", flush=True)
+write_sweep_table(ds, snakemake.output.csv, snakemake.output.md, snakemake.params.estimator)

@@ -30,6 +30,7 @@ SIZE = (4.6, 3.2)
 LABELS = {"modulus": ("E", 1e-9, "GPa"), "cutoff_gap": ("cut-off", 1e3, "mm"),
           "intact_fraction": ("intact fraction", 1.0, "")}
 MARKERS = "osD^vP*X"
+DODGE = 0.012          # x offset per colour level, as a share of the x range (said on the figure)
 
 
 @dataclass
@@ -175,12 +176,17 @@ def _series(v: SweepView, frame, quantity):
 
 
 def _dodge(v: SweepView, k) -> float:
-    """x offset of the k-th colour level: 1.2 % of the x span per level when x is a swept
-    parameter (discrete levels, where equal means would hide each other); none along z_mech."""
-    if v.x_is_zmech or v.colour is None or len(v.x.levels) < 2:
+    """x offset of the k-th colour level (DODGE of the x range per level, centred), so that equal
+    values of two levels (the E levels of a linear model) do not hide each other."""
+    if v.colour is None or len(v.colour.levels) < 2:
         return 0.0
-    span = (max(v.x.levels) - min(v.x.levels)) * v.x.scale
-    return (k - (len(v.colour.levels) - 1) / 2) * 0.012 * span
+    if v.x_is_zmech:
+        z = v.frame.loc[v.frame["valid"] == 1, "mechanical_coordination"].to_numpy(float)
+        z = z[np.isfinite(z)]
+        span = max(float(z.max() - z.min()), 0.1 * float(abs(z.mean()))) if z.size else 0.0
+    else:
+        span = (max(v.x.levels) - min(v.x.levels)) * v.x.scale
+    return (k - (len(v.colour.levels) - 1) / 2) * DODGE * span
 
 
 def _draw(ax, pts, colour, marker, ls="-", dx=0.0):
@@ -200,6 +206,16 @@ def _draw(ax, pts, colour, marker, ls="-", dx=0.0):
                     ms=3.5, elinewidth=0.9, capsize=2.5, ls="none")
     if (~full).any():
         ax.plot(x[~full], m[~full], marker, mfc="white", mec=colour, ms=3.5, ls="none")
+
+
+def _xlim_floor(axes):
+    """An x range of at least 10 % of its centre (one x level, or seeds of equal z_mech, would
+    otherwise zoom into the dodge offsets)."""
+    for ax in np.ravel(axes):
+        lo, hi = ax.get_xlim()
+        c = 0.5 * (lo + hi)
+        if hi - lo < 0.1 * abs(c):
+            ax.set_xlim(c - 0.05 * abs(c), c + 0.05 * abs(c))
 
 
 def _grid(v: SweepView, ncols_q=1, width=4.4, height=2.9):
@@ -253,11 +269,14 @@ def _describe(fig, v: SweepView, title, statistic=True, extra=()):
     notes = [f"estimator {estimator_name(v.estimator)}"]
     if statistic:
         notes.append(f"points: {INTERVALS[INTERVAL]}")
+    if v.colour is not None and len(v.colour.levels) > 1:
+        notes.append(f"colour levels offset along x by {100 * DODGE:g} % of its range each, so that equal "
+                     "values stay visible")
     if v.invalid:
         notes.append(v.invalid)
     if v.warning:
         notes.append("WARNING AlphaRhoMismatch: " + v.warning)
-    lines = [textwrap.fill(n, int(fig.get_figwidth() * 30)) for n in notes]
+    lines = [textwrap.fill(n, int(fig.get_figwidth() * 24)) for n in notes]
     fig.supxlabel("\n".join(lines), fontsize=5, x=0.01, ha="left")
 
 
@@ -285,6 +304,7 @@ def _plot_quantity(v: SweepView, title, ylabel, quantity, extra_notes=(), floor0
         if floor0:
             ax.set_ylim(bottom=max(0.0, ax.get_ylim()[0]))
     _panel_titles(axes, panels)
+    _xlim_floor(axes)
     _describe(fig, v, title)
     for n in extra_notes:
         fig.axes[0].annotate(n, (0.01, 0.01), xycoords="axes fraction", fontsize=5)
@@ -333,11 +353,10 @@ def collapse(v: SweepView):
         keep = np.isclose(v.frame["modulus"].to_numpy(float), E.levels[0])
         drop = lambda d: d is None or d.name != "modulus"
         rest = [d for d in ([v.colour] if v.colour else []) + v.facets if drop(d)]
-        w = dataclasses.replace(v, frame=v.frame[keep], colour=rest[0] if rest else None, facets=rest[1:],
-                                fixed=v.fixed + [dataclasses.replace(E, label=E.label, levels=E.levels)])
+        w = dataclasses.replace(v, frame=v.frame[keep], colour=rest[0] if rest else None, facets=rest[1:])
         levels = ", ".join(f"{e * E.scale:g}" for e in E.levels)
-        title += (f"\n{E.label} = {levels} {E.unit} collapse exactly (max relative spread {spread:.1g}): "
-                  "the model is linear in E, so by construction; drawn once")
+        title += (f"\n{E.named()} = {levels} {E.unit} collapse exactly (max relative spread {spread:.1g}): "
+                  f"the model is linear in E, so by construction; drawn once, at {E.text(E.levels[0])}")
         fig = _plot_quantity(w, title, "c / sqrt(E / rho)",
                              lambda g: g["wave_speed"] / np.sqrt(g["bond_modulus"] / g["disc_density"]))
         return fig
@@ -376,6 +395,7 @@ def dem_fem_eq3(v: SweepView):
             ax.set_ylabel(long_, fontsize=6)
             ax.set_xlabel("mechanical coordination z_mech" if v.x_is_zmech else v.x.axis(), fontsize=6)
     _panel_titles(axes, panels, len(qs), [q[1] for q in qs])
+    _xlim_floor(axes)
     extra = [Line2D([], [], color="k", lw=0.6, ls=":", label="1: continuum = DEM"),
              Line2D([], [], color="0.4", lw=0.6, ls="--",
                     label=f"misfit median {med:.2f} ({n_mis} runs)" if math.isfinite(med) else "no misfit")]
@@ -396,6 +416,7 @@ def modulus_vs_coordination(v: SweepView):
         ax.set_xlabel(_xlabel(v), fontsize=6.5)
         ax.set_ylim(bottom=0)
     _panel_titles(axes, panels)
+    _xlim_floor(axes)
     what = "mechanical coordination z_mech" if v.x_is_zmech else v.x.label
     extra = [Line2D([], [], color="k", marker="o", ms=3.5, lw=0.9, label="relaxed C22 / E (non-affine)"),
              Line2D([], [], color="k", marker="^", ms=3.5, lw=0.9, ls="--", label="affine (Voigt) bound")]

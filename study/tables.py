@@ -383,8 +383,10 @@ def sweep_markdown(rows, params, radius=1e-3) -> list:
         for k in params:
             if k not in ("modulus", "intact_fraction", "cutoff_gap"):
                 o[k] = human(r[k])
-        o["alpha"] = human(r["bond_alpha"])
-        o["rho (kg/m3)"] = human(r["disc_density"])
+        if "alpha" not in params:           # a swept alpha is its own column (the swept value wins)
+            o["alpha"] = human(r["bond_alpha"])
+        if "density" not in params:
+            o["rho (kg/m3)"] = human(r["disc_density"])
         o["runs valid"] = f"{r['n_valid']}/{r['n_seeds']}"
         o["z"] = _fixed(r["coordination"], 2)
         o["z_mech"] = _fixed(r["mechanical_coordination"], 2)
@@ -423,7 +425,7 @@ def sweep_notes(ds) -> list:
              "found no speed on any valid seed."]
     w = ds.attrs.get("alpha_rho_warning", "")
     if w:
-        notes.append(f"WARNING {w}")
+        notes.append(f"WARNING AlphaRhoMismatch: {w}")
     return notes
 
 
@@ -437,9 +439,9 @@ def sweep_legend(ds, estimator=None, markdown=False) -> dict:
         for p in params:
             if p not in ("modulus", "intact_fraction", "cutoff_gap"):
                 leg[p] = f"{ds[p].attrs.get('long_name', p)} ({ds[p].attrs['config_path']}, {ds[p].attrs.get('units', '1')})"
+        leg.setdefault("alpha", "bond half-width alpha of the point (bonds.alpha)")
+        leg.setdefault("rho (kg/m3)", "disc density of the point (material.density)")
         leg.update({
-            "alpha": "bond half-width alpha of the point (bonds.alpha)",
-            "rho (kg/m3)": "disc density of the point (material.density)",
             "runs valid": "seeds whose bond network is rigid / seeds run",
             "z": _Z, "z_mech": _ZM,
             "c (m/s)": f"DEM wave speed, estimator {est}, paper's length convention",

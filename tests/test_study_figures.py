@@ -97,7 +97,7 @@ def test_collapse_says_it_is_exact_and_draws_the_modulus_levels_once(caplog):
     _, figs = _draw_all(microstructure(), caplog)
     fig = figs["collapse"]
     text = _texts(fig)
-    assert "collapse exactly" in text and "linear in E" in text and "E 10 GPa [bonds.modulus]: fixed" in text
+    assert "collapse exactly" in text and "linear in E" in text and "E [bonds.modulus] = 10, 20 GPa" in text
     assert len([ax for ax in fig.axes if ax.get_visible()]) == 1       # not one panel per E
 
 

@@ -75,8 +75,13 @@ def test_non_rigid_points_have_nan_speeds_and_a_reason(tiny):
 
 def test_tables_are_for_people(tiny):
     md = (tiny / "tiny_sweep" / "speed_vs_coordination.md").read_text()
-    assert "c (m/s), 95 % interval" in md and "e+" not in md and "e-" not in md
-    csv = (tiny / "tiny_sweep" / "speed_vs_coordination.csv").read_text().splitlines()
+    assert md.startswith("**Sweep tiny_sweep: wave speed per point, estimator line_modes")
+    assert "| c (m/s) |" in md and "e+" not in md and "e-" not in md and "[-" not in md
+    assert "(n 1: too few for an interval)" in md or "(n 2: too few for an interval)" in md   # 2 seeds
+    assert "- `z_mech`:" in md and "Student t on the logarithms" in md
+    text = (tiny / "tiny_sweep" / "speed_vs_coordination.csv").read_text().splitlines()
+    assert text[0].startswith("# Sweep tiny_sweep")            # self-describing: # comment lines
+    csv = [l for l in text if not l.startswith("#")]
     assert csv[0].startswith("cutoff_gap,intact_fraction,modulus,n_seeds,n_valid")
     assert len(csv) == 1 + 4
     # the headline estimator (the sweep schema's default, line_modes), the modal band mean beside

@@ -41,9 +41,12 @@ class Dim:
     label: str
     scale: float = 1.0
     unit: str = ""
+    cats: list = None           # non-numeric values (damping.type): levels are their indices
 
     def text(self, v) -> str:
-        """One level as text: 'E 10 GPa', 'bonds.poisson 0.3'."""
+        """One level as text: 'E 10 GPa', 'bonds.poisson 0.3', 'damping.type rayleigh'."""
+        if self.cats:
+            return f"{self.label} {self.cats[int(v)]}"
         return f"{self.label} {float(v) * self.scale:g}" + (f" {self.unit}" if self.unit else "")
 
     def named(self) -> str:
@@ -88,7 +91,11 @@ class SweepView:
 
 def _dim(ds, name) -> Dim:
     path = ds[name].attrs.get("config_path", name)
-    levels = sorted({float(v) for v in np.asarray(ds[name].values).ravel()})
+    raw = np.asarray(ds[name].values).ravel()
+    if raw.dtype.kind not in "fiub":
+        cats = sorted({str(v) for v in raw})
+        return Dim(name, path, [float(k) for k in range(len(cats))], path, cats=cats)
+    levels = sorted({float(v) for v in raw})
     if name in LABELS:
         lab, sc, unit = LABELS[name]
     else:
@@ -127,6 +134,9 @@ def view(ds, estimator=None) -> SweepView:
     estimator = estimator or headline(ds)
     frame = sweep_frame(ds, estimator)
     dims = [_dim(ds, n) for n in swept(ds)]
+    for d in dims:
+        if d.cats:                       # text values: their index, the Dim names them
+            frame[d.name] = frame[d.name].astype(str).map({c: float(k) for k, c in enumerate(d.cats)})
     multi = [d for d in dims if len(d.levels) > 1]
     fixed = [d for d in dims if len(d.levels) <= 1]
     cut = [d for d in multi if d.name == "cutoff_gap"]
@@ -206,6 +216,13 @@ def _draw(ax, pts, colour, marker, ls="-", dx=0.0):
                     ms=3.5, elinewidth=0.9, capsize=2.5, ls="none")
     if (~full).any():
         ax.plot(x[~full], m[~full], marker, mfc="white", mec=colour, ms=3.5, ls="none")
+
+
+def _xticks(axes, v: SweepView):
+    """Text values along x: one tick per value, named."""
+    if v.x.cats and not v.x_is_zmech:
+        for ax in np.ravel(axes):
+            ax.set_xticks(v.x.levels, v.x.cats)
 
 
 def _xlim_floor(axes):
@@ -305,6 +322,7 @@ def _plot_quantity(v: SweepView, title, ylabel, quantity, extra_notes=(), floor0
             ax.set_ylim(bottom=max(0.0, ax.get_ylim()[0]))
     _panel_titles(axes, panels)
     _xlim_floor(axes)
+    _xticks(axes, v)
     _describe(fig, v, title)
     for n in extra_notes:
         fig.axes[0].annotate(n, (0.01, 0.01), xycoords="axes fraction", fontsize=5)
@@ -396,6 +414,7 @@ def dem_fem_eq3(v: SweepView):
             ax.set_xlabel("mechanical coordination z_mech" if v.x_is_zmech else v.x.axis(), fontsize=6)
     _panel_titles(axes, panels, len(qs), [q[1] for q in qs])
     _xlim_floor(axes)
+    _xticks(axes, v)
     extra = [Line2D([], [], color="k", lw=0.6, ls=":", label="1: continuum = DEM"),
              Line2D([], [], color="0.4", lw=0.6, ls="--",
                     label=f"misfit median {med:.2f} ({n_mis} runs)" if math.isfinite(med) else "no misfit")]
@@ -417,6 +436,7 @@ def modulus_vs_coordination(v: SweepView):
         ax.set_ylim(bottom=0)
     _panel_titles(axes, panels)
     _xlim_floor(axes)
+    _xticks(axes, v)
     what = "mechanical coordination z_mech" if v.x_is_zmech else v.x.label
     extra = [Line2D([], [], color="k", marker="o", ms=3.5, lw=0.9, label="relaxed C22 / E (non-affine)"),
              Line2D([], [], color="k", marker="^", ms=3.5, lw=0.9, ls="--", label="affine (Voigt) bound")]

@@ -304,10 +304,12 @@ def sweep_rows(ds, estimator=None) -> list:
         norm = c / np.sqrt(ok["bond_modulus"].to_numpy() / ok["disc_density"].to_numpy())
         n_m, n_lo, n_hi, _ = _stat(norm)
         q_m, q_lo, q_hi, _ = _stat(c / ok["eq3_speed_bond"].to_numpy())
-        row = {p: float(v) for p, v in zip(params, key)}
+        row = {p: (float(v) if isinstance(v, (int, float, np.number, bool, np.bool_)) else str(v))
+               for p, v in zip(params, key)}
         row.update({
             "n_seeds": int(len(g)), "n_valid": int(len(ok)),
-            "bond_alpha": float(g["bond_alpha"].mean()), "disc_density": float(g["disc_density"].mean()),
+            "bond_alpha": float(g["bond_alpha"].mean()) if "bond_alpha" in g else math.nan,
+            "disc_density": float(g["disc_density"].mean()),
             "bond_count": float(g["bond_count"].mean()),
             "coordination": float(g["coordination"].mean()),
             "mechanical_coordination": float(ok["mechanical_coordination"].mean()) if len(ok) else math.nan,

@@ -107,3 +107,37 @@ def test_a_swept_alpha_keeps_the_per_point_alpha_and_density():
     for v in ("bond_alpha", "disc_density"):
         assert ds[v].attrs["units"] and ds[v].attrs["long_name"] and ds[v].dims == ("poisson", "alpha", "seed")
     np.testing.assert_array_equal(ds["bond_alpha"].sel(alpha=0.6).values, 0.6)
+
+
+def test_sweep_rows_default_to_the_headline_estimator_with_modal_beside():
+    """sweep_rows / sweep_frame use the sweep schema's default estimator unless told, and keep
+    the modal band mean beside the headline."""
+    est = ["line_modes", "modal", "resonance"]
+    cut = [2.5e-4, 5e-4]
+    speed = np.array([[[1000.0, 1010.0], [1500.0, 1490.0], [1100.0, 1120.0]],    # cutoff x estimator x seed
+                      [[1300.0, 1320.0], [1800.0, 1820.0], [1400.0, 1390.0]]])
+    shape = (2, 2)
+    var = lambda x: (("cutoff_gap", "seed"), np.asarray(x, float), {"units": "1", "long_name": "x"})
+    ds = xr.Dataset({"wave_speed": (("cutoff_gap", "estimator", "seed"), speed),
+                     "valid": var(np.ones(shape)), "bond_modulus": var(np.full(shape, 1e10)),
+                     "density": var(np.full(shape, 2400.0)), "eq3_speed_bond": var(np.full(shape, 2000.0)),
+                     "bond_count": var(np.full(shape, 400.0)), "coordination": var(np.full(shape, 3.0)),
+                     "mechanical_coordination": var([[3.0, 3.1], [3.6, 3.7]]), "fem_speed": var(np.full(shape, 1.0)),
+                     "misfit": var(np.zeros(shape))},
+                    coords={"cutoff_gap": ("cutoff_gap", cut, {"config_path": "bonds.cutoff_gap"}),
+                            "estimator": est, "seed": [0, 1]})
+    rows = tables.sweep_rows(ds)
+    head = tables.headline(ds)
+    gmean = lambda x: pytest.approx(math.exp(np.mean(np.log(x))))      # the tables' geometric mean
+    assert rows[0]["estimator"] == head
+    j = est.index(head)
+    assert rows[0]["c_mean_m_s"] == gmean(speed[0, j])
+    assert head == "line_modes"                   # the sweep schema's default: the headline
+    assert rows[0]["c_modal_m_s"] == gmean(speed[0, 1])
+    ds.attrs["headline_estimator"] = "resonance"
+    rows = tables.sweep_rows(ds)
+    assert rows[1]["estimator"] == "resonance" and rows[1]["c_mean_m_s"] == gmean(speed[1, 2])
+    assert rows[1]["c_modal_m_s"] == gmean(speed[1, 1])
+    md = tables.sweep_markdown(rows, ["cutoff_gap"])
+    assert "c modal band mean (m/s)" in md[0] and "estimator resonance" in tables.sweep_title(ds)
+    assert set(tables.sweep_frame(ds)["estimator"]) == {"resonance"}

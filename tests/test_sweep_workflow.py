@@ -76,7 +76,7 @@ def test_non_rigid_points_have_nan_speeds_and_a_reason(tiny):
 def test_tables_are_for_people(tiny):
     md = (tiny / "tiny_sweep" / "speed_vs_coordination.md").read_text()
     assert md.startswith("**Sweep tiny_sweep: wave speed per point, estimator line_modes")
-    assert "| c (m/s) |" in md and "e+" not in md and "e-" not in md and "[-" not in md
+    assert "| c (m/s) |" in md and not re.search(r"\de[+-]\d", md) and "[-" not in md    # no 1e+10, no negative bound
     assert "(n 1: too few for an interval)" in md or "(n 2: too few for an interval)" in md   # 2 seeds
     assert "- `z_mech`:" in md and "Student t on the logarithms" in md
     text = (tiny / "tiny_sweep" / "speed_vs_coordination.csv").read_text().splitlines()

@@ -257,7 +257,7 @@ def _xlabel(v: SweepView) -> str:
     return v.x.axis()
 
 
-def _describe(fig, v: SweepView, title, statistic=True, extra=()):
+def _describe(fig, v: SweepView, title, statistic=True, extra=(), markers=MARKERS):
     """Title (with the swept dimensions and their roles), legend outside the axes, footnote
     with the estimator, the statistic and the runs not drawn."""
     from .tables import INTERVALS, INTERVAL, MIN_SEEDS, estimator_name
@@ -273,8 +273,9 @@ def _describe(fig, v: SweepView, title, statistic=True, extra=()):
     fig.suptitle(head + "\n" + textwrap.fill(f"sweep {v.name}; " + "; ".join(roles), width), fontsize=7)
     handles = []
     if v.colour:
-        for lev, c in _colours(v).items():
-            handles.append(Line2D([], [], color=c, marker="o", ms=3.5, lw=0.9, label=v.colour.text(lev)))
+        for k, (lev, c) in enumerate(_colours(v).items()):     # the marker each level is drawn with
+            handles.append(Line2D([], [], color=c, marker=markers[k % len(markers)] if markers else "o", ms=3.5,
+                                  lw=0.9, label=v.colour.text(lev)))
     handles += list(extra)
     if statistic:
         handles.append(Line2D([], [], color="0.3", marker="o", ms=3.5, ls="none",
@@ -339,22 +340,45 @@ def speed_vs_coordination(v: SweepView):
                           lambda g: g["wave_speed"].to_numpy(float))
 
 
-def _collapse_spread(v: SweepView):
-    """Max relative spread of c / sqrt(E / rho) across the E levels at fixed other parameters
-    and seed (None if E is not swept or not two levels have a speed)."""
+def _spread_over_E(v: SweepView, quantity):
+    """Max relative spread of ``quantity`` (per run) across the E levels at fixed other
+    parameters and seed (None if E is not swept or no two E levels have a value)."""
     if not any(d.name == "modulus" for d in v.dims):
         return None
     f = v.frame[v.frame["valid"] == 1].copy()
-    f["q"] = f["wave_speed"] / np.sqrt(f["bond_modulus"] / f["disc_density"])
-    keys = [d.name for d in v.dims if d.name != "modulus"] + ["seed"]
-    keys = [k for k in keys if k in f]
+    f["q"] = np.asarray(quantity(f), float)
+    keys = [k for k in [d.name for d in v.dims if d.name != "modulus"] + ["seed"] if k in f]
     spread = []
     for _, g in f.groupby(keys):
         q = g["q"].to_numpy(float)
         q = q[np.isfinite(q)]
         if q.size > 1:
-            spread.append(float((q.max() - q.min()) / q.mean()))
+            spread.append(float((q.max() - q.min()) / abs(q.mean())))
     return max(spread) if spread else None
+
+
+def _merge_E(v: SweepView, quantity, what):
+    """(view, title line): with E swept and ``quantity`` the same at every E to round-off (the
+    model is linear in E, so a stiffness over E or a speed over sqrt(E) does not move: exact by
+    construction), the E levels drawn once, at the lowest E, and a line saying so; else the view
+    as it is and the spread found."""
+    import dataclasses
+    spread = _spread_over_E(v, quantity)
+    if spread is None:
+        return v, ""
+    if spread >= 1e-6:
+        return v, f"{what} differs by up to {100 * spread:.2g} % between the E levels"
+    E = next(d for d in v.dims if d.name == "modulus")
+    keep = np.isclose(v.frame["modulus"].to_numpy(float), E.levels[0])
+    rest = [d for d in ([v.colour] if v.colour else []) + v.facets if d.name != "modulus"]
+    w = dataclasses.replace(v, frame=v.frame[keep], colour=rest[0] if rest else None, facets=rest[1:])
+    levels = ", ".join(f"{e * E.scale:g}" for e in E.levels)
+    return w, (f"{E.named()} = {levels} {E.unit} collapse exactly (max relative spread {spread:.1g}): "
+               f"the model is linear in E, so by construction; drawn once, at {E.text(E.levels[0])}")
+
+
+def _c_norm(g):
+    return g["wave_speed"] / np.sqrt(g["bond_modulus"] / g["disc_density"])
 
 
 def collapse(v: SweepView):
@@ -362,26 +386,9 @@ def collapse(v: SweepView):
     (the model is linear in E: the collapse is exact by construction); that is checked, said on
     the figure and the levels are drawn once (the lowest E), so the figure shows the speed per
     unit sqrt(E / rho) against the microstructure."""
-    import dataclasses
-    spread = _collapse_spread(v)
-    w = v
-    title = "normalised speed c / sqrt(E / rho) (E bond modulus, rho disc density)"
-    if spread is not None and spread < 1e-6:
-        E = next(d for d in v.dims if d.name == "modulus")
-        keep = np.isclose(v.frame["modulus"].to_numpy(float), E.levels[0])
-        drop = lambda d: d is None or d.name != "modulus"
-        rest = [d for d in ([v.colour] if v.colour else []) + v.facets if drop(d)]
-        w = dataclasses.replace(v, frame=v.frame[keep], colour=rest[0] if rest else None, facets=rest[1:])
-        levels = ", ".join(f"{e * E.scale:g}" for e in E.levels)
-        title += (f"\n{E.named()} = {levels} {E.unit} collapse exactly (max relative spread {spread:.1g}): "
-                  f"the model is linear in E, so by construction; drawn once, at {E.text(E.levels[0])}")
-        fig = _plot_quantity(w, title, "c / sqrt(E / rho)",
-                             lambda g: g["wave_speed"] / np.sqrt(g["bond_modulus"] / g["disc_density"]))
-        return fig
-    if spread is not None:
-        title += f"\nE levels differ by up to {100 * spread:.2g} % (not a linear model)"
-    return _plot_quantity(w, title, "c / sqrt(E / rho)",
-                          lambda g: g["wave_speed"] / np.sqrt(g["bond_modulus"] / g["disc_density"]))
+    w, line = _merge_E(v, _c_norm, "c / sqrt(E / rho)")
+    title = "normalised speed c / sqrt(E / rho) (E bond modulus, rho disc density)" + (f"\n{line}" if line else "")
+    return _plot_quantity(w, title, "c / sqrt(E / rho)", _c_norm)
 
 
 RATIOS = (("fem_speed", "FEM twin / DEM", "FEM twin (M = C22, resonance) / DEM"),
@@ -424,7 +431,9 @@ def dem_fem_eq3(v: SweepView):
 
 
 def modulus_vs_coordination(v: SweepView):
-    """C22 / E (relaxed, non-affine: solid) and its affine (Voigt) bound (dashed) against x."""
+    """C22 / E (relaxed, non-affine: solid) and its affine (Voigt) bound (dashed) against x; with
+    E swept and C22 / E the same at every E (linear model), the E levels drawn once (said)."""
+    v, line = _merge_E(v, lambda g: g["C22"] / g["bond_modulus"], "C22 / E")
     fig, axes, panels = _grid(v)
     cols = _colours(v)
     for ax, (_, frame) in zip(axes.ravel(), panels):
@@ -440,7 +449,9 @@ def modulus_vs_coordination(v: SweepView):
     what = "mechanical coordination z_mech" if v.x_is_zmech else v.x.label
     extra = [Line2D([], [], color="k", marker="o", ms=3.5, lw=0.9, label="relaxed C22 / E (non-affine)"),
              Line2D([], [], color="k", marker="^", ms=3.5, lw=0.9, ls="--", label="affine (Voigt) bound")]
-    _describe(fig, v, f"P-wave modulus C22 / E against {what}, with the affine bound", extra=extra)
+    _describe(fig, v, f"P-wave modulus C22 / E against {what}, with the affine bound"
+              + (f"\n{line}" if line else ""), extra=extra,
+              markers="")
     return fig
 
 

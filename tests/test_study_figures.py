@@ -99,6 +99,18 @@ def test_collapse_says_it_is_exact_and_draws_the_modulus_levels_once(caplog):
     text = _texts(fig)
     assert "collapse exactly" in text and "linear in E" in text and "E [bonds.modulus] = 10, 20 GPa" in text
     assert len([ax for ax in fig.axes if ax.get_visible()]) == 1       # not one panel per E
+    fig = figs["modulus_vs_coordination"]               # C22 / E: the same at every E, drawn once
+    assert "collapse exactly" in _texts(fig) and len([ax for ax in fig.axes if ax.get_visible()]) == 1
+    assert len(figs["speed_vs_coordination"].axes) == 2   # the speed itself: one panel per E
+
+
+def test_an_E_dependence_is_not_merged_away(caplog):
+    ds = microstructure()
+    ds["wave_speed"].loc[{"modulus": 2e10}] *= 1.05      # not linear in E any more
+    _, figs = _draw_all(ds, caplog)
+    text = _texts(figs["collapse"])
+    assert "collapse exactly" not in text and "differs by up to 5 % between the E levels" in text
+    assert len([ax for ax in figs["collapse"].axes if ax.get_visible()]) == 2
 
 
 def test_dem_fem_figure_shows_the_misfit_and_keeps_the_continuum_speeds_apart(caplog):

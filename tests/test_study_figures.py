@@ -106,7 +106,7 @@ def test_collapse_says_it_is_exact_and_draws_the_modulus_levels_once(caplog):
 
 def test_an_E_dependence_is_not_merged_away(caplog):
     ds = microstructure()
-    ds["wave_speed"].loc[{"modulus": 2e10}] *= 1.05      # not linear in E any more
+    ds["wave_speed"].values[:, :, 1] *= 1.05             # E 20 GPa: not linear in E any more
     _, figs = _draw_all(ds, caplog)
     text = _texts(figs["collapse"])
     assert "collapse exactly" not in text and "differs by up to 5 % between the E levels" in text

@@ -109,7 +109,7 @@ def test_an_E_dependence_is_not_merged_away(caplog):
     ds["wave_speed"].values[:, :, 1] *= 1.05             # E 20 GPa: not linear in E any more
     _, figs = _draw_all(ds, caplog)
     text = _texts(figs["collapse"])
-    assert "collapse exactly" not in text and "differs by up to 5 % between the E levels" in text
+    assert "collapse exactly" not in text and "differs by up to 4.9 % between the E levels" in text
     assert len([ax for ax in figs["collapse"].axes if ax.get_visible()]) == 2
 
 

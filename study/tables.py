@@ -194,9 +194,31 @@ def dynamics_rows(ds, cal: dict, scale_draws, roles: dict, n_boot=2000, seed=0) 
     return rows
 
 
+TABLE_TITLE = ("Wave speeds of the paper study per figure, calibration route, estimator and seed role: "
+               "mean with its bootstrap 95 % interval")
+TABLE_LEGEND = {
+    "figure": "figure number in Trent (1989)", "route": "calibration route (docs/calibration.md)",
+    "estimator": "wave-speed estimator (docs/wavespeed.md)",
+    "role": "calibration seeds (fit the route) or validation seeds (held out)",
+    "paper_m_s": "speed the paper reports (m/s)",
+    "mean_m_s": "mean speed over the role's seeds at the route's alpha and rho (m/s)",
+    "ci_low_m_s": "2.5 % percentile of the bootstrap: seeds resampled jointly with the calibration "
+                  "(study.validation.bootstrap), so the interval holds the fitted parameters' uncertainty",
+    "ci_high_m_s": "97.5 % percentile of the same bootstrap", "std_m_s": "standard deviation over the seeds",
+    "n_seeds": "seeds with a speed", "rel_error": "mean / paper - 1",
+    "alpha": "bond half-width alpha of the route; _ci_low/_ci_high: its bootstrap interval where fitted",
+    "density_kg_m3": "disc density rho of the route (kg/m3); _ci_low/_ci_high: its bootstrap interval where fitted",
+    "bond_count": "bonds, mean over the role's seeds", "coordination": "z = 2 B / N, mean over the role's seeds",
+    "detached": "discs without a bond, mean (signal estimators)",
+    "eq3_bond_m_s": "Eq. 3 speed of the bond material (nu 0.18, rho 2400 kg/m3)",
+    "eq3_over_mean": "eq3_bond_m_s / mean_m_s"}
+
+
 def write_table(rows, csv_path, md_path):
-    """wave_speeds.csv and its Markdown twin; written to temporary files and renamed."""
-    write_rows(rows, csv_path, md_path, TABLE_COLUMNS, TABLE_FORMATS)
+    """wave_speeds.csv (with ``#`` comment lines: title and column legend) and its Markdown twin
+    (the same title and legend); written to temporary files and renamed."""
+    write_rows(rows, csv_path, md_path, TABLE_COLUMNS, TABLE_FORMATS, title=TABLE_TITLE,
+               legend={k: v for k, v in TABLE_LEGEND.items() if k in TABLE_COLUMNS})
 
 
 # --- sweeps ---------------------------------------------------------------------------

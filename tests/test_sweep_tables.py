@@ -141,3 +141,14 @@ def test_sweep_rows_default_to_the_headline_estimator_with_modal_beside():
     md = tables.sweep_markdown(rows, ["cutoff_gap"])
     assert "c modal band mean (m/s)" in md[0] and "estimator resonance" in tables.sweep_title(ds)
     assert set(tables.sweep_frame(ds)["estimator"]) == {"resonance"}
+
+
+def test_paper_wave_speed_table_carries_its_title_and_column_legend(tmp_path):
+    row = {k: 1.0 for k in tables.TABLE_COLUMNS}
+    row.update(figure=8, route="admissible", estimator="modal", role="validation", n_seeds=5)
+    tables.write_table([row], tmp_path / "w.csv", tmp_path / "w.md")
+    lines = (tmp_path / "w.csv").read_text().splitlines()
+    assert lines[0] == "# " + tables.TABLE_TITLE and any(l.startswith("# ci_low_m_s: 2.5 % percentile") for l in lines)
+    assert [r["route"] for r in tables.read_rows(tmp_path / "w.csv")] == ["admissible"]
+    md = (tmp_path / "w.md").read_text()
+    assert md.startswith("**Wave speeds of the paper study") and "- `density_kg_m3`: disc density" in md

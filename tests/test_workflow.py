@@ -49,7 +49,8 @@ def test_tiny_study_end_to_end(tmp_path):
         assert "units" in paper[v].attrs and "long_name" in paper[v].attrs, v
     speeds = paper["wave_speed"].sel(estimator="modal").values
     assert (speeds > 0).all()
-    table = (res / "paper" / "wave_speeds.csv").read_text().splitlines()
+    table = [l for l in (res / "paper" / "wave_speeds.csv").read_text().splitlines()
+             if not l.startswith("#")]                     # the title and column legend
     assert table[0].startswith("figure,route,estimator,role,paper_m_s,mean_m_s,ci_low_m_s,ci_high_m_s")
     from study.calibration import MODE_ESTIMATORS
     from study.validation import available_estimators

@@ -9,7 +9,7 @@ import yaml
 from snakemake.utils import min_version, validate
 
 from common.config import ConfigError, resolve_paths, validate as validate_named, workflow_config
-from study.sweeps import coerce_cli
+from study.pipeline.sweeps import coerce_cli
 
 min_version("8.0")
 

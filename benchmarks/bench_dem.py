@@ -9,8 +9,8 @@ import platform
 import resource
 import time
 
-from study.cases import case_config
-from study.paper import figure_config
+from study.paper.cases import case_config
+from study.paper.facts import figure_config
 from dem.simulate import build, run
 
 TARGET_S = 1.0

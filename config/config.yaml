@@ -26,6 +26,6 @@ sweeps: []                       # further sweep files, e.g. [sweeps/microstruct
 continuum:
   enabled: true
   mesh_size: 5.0e-4              # m, P1 triangles
-size_convergence:                # study.size, docs/size_convergence.md; defaults (the schema): the small
+size_convergence:                # study.paper.size, docs/size_convergence.md; defaults (the schema): the small
   figures: [8, 11]               # version of make run (L = 32, 64, 128 mm at 1x width, 3-4 seeds, 32 mm cells).
   full: config/size_full.yaml    # the full study (make size)

@@ -1,21 +1,37 @@
 """bondwave study layer: above ``dem`` (the bonded-disc engine) and ``continuum`` (the FEM twin).
 
-Neither engine imports this package. One concept per module:
+Neither engine imports this package. Its modules are sorted by kind into three folders; a
+module imports from its own folder or from a folder listed before it (tools <- paper <-
+pipeline), never the other way (one exception left: ``tools.tables`` builds the paper's
+speed table and the sweep table, so it imports ``paper`` and ``pipeline`` inside two functions):
 
-``paper``        Trent's (1989) table of facts, figure configs, acceptance checks
-``cases``        a case config (alpha, rho, seed) and one DEM run with its modal resonance
-``runschema``    the run-output schema shared by DEM and FEM runs, and their lengths
-``estimators``   the wave-speed estimators (resonance, cycle count, time of flight)
-``modal``        the modal resonance of the linearised column
-``measure``      measure(): every estimator on one run, DEM or FEM
-``calibration``  identification of alpha and rho from the paper's speeds
-``link``         the homogenised continuum twin of a DEM test (FEM config)
-``compare``      DEM against FEM against Eq. 3
-``validity``     rigidity of a bond network: may a speed be reported at all?
-``sweeps``       sweeps declared in config files: validation and their points
-``point``        one sweep point: DEM, estimators, moduli, FEM twin, validity
-``collect``      collected datasets (paper.nc, sweep.nc)
-``tables``       tables in CSV and Markdown, numbers formatted for people
-``figures``      the sweep figures
-``sensitivity``  the unstated choices of the paper
+``tools/``      general tools: measurement, estimators, tables, statistics (any bonded column,
+                not only Trent's)
+  ``runschema``    the run-output schema shared by DEM and FEM runs, and their lengths
+  ``estimators/``  the wave-speed estimators (line, resonance, cycle count, time of flight)
+  ``modal``        the modal resonance of the linearised column
+  ``measure``      measure(): every estimator on one run, DEM or FEM
+  ``validity``     rigidity of a bond network: may a speed be reported at all?
+  ``link``         the homogenised continuum twin of a DEM test (FEM config)
+  ``compare``      DEM against FEM against Eq. 3
+  ``tables``       tables in CSV and Markdown, numbers formatted for people
+  ``figures``      the sweep figures (and the dispersion and effective-medium figures)
+``paper/``      the paper study: Trent's (1989) facts and the questions asked of his samples
+  ``facts``        Trent's table of facts, figure configs, the Eq. 3 constants
+  ``cases``        a case config (alpha, rho, seed) and one DEM run with its modal resonance
+  ``calibration``  identification of alpha and rho from the paper's speeds
+  ``validation``   calibration and validation speeds from the modes, bootstrap intervals
+  ``cycle_convention``  which cycle convention fits the paper's absolute times
+  ``predictions``  the checks of the paper study, each marked by whether it could have failed
+  ``sensitivity``  the unstated choices of the paper
+  ``dispersion``   Bloch dispersion of the paper's microstructures
+  ``emt``          effective-medium context: moduli and P speed against coordination
+  ``size``         size convergence: when does the column behave as a continuum?
+``pipeline/``   the orchestration the workflow (Snakefile, workflow/) calls
+  ``sweeps``       sweeps declared in config files: validation and their points
+  ``point``        one sweep point: DEM, estimators, moduli, FEM twin, validity
+  ``collect``      collected datasets (paper.nc, sweep.nc)
+  ``codehash``     content hashes of the code, the workflow's rerun trigger
+
+``cli`` (``python -m study measure|stop``) is the package's command line.
 """

@@ -3,8 +3,8 @@
 command and option: docs/cli.md.
 
 ``measure`` reads one run file of either engine (``python -m dem run`` or ``python -m
-continuum run``: the shared run schema, ``study.runschema``), prints every wave-speed
-estimator (``study.measure.measure``) with its one-sigma uncertainty and, with ``-o``, writes
+continuum run``: the shared run schema, ``study.tools.runschema``), prints every wave-speed
+estimator (``study.tools.measure.measure``) with its one-sigma uncertainty and, with ``-o``, writes
 them as a small netCDF (``.nc``) or CSV (``.csv``) file, atomically and never over an
 existing file without ``--force``.
 
@@ -42,7 +42,7 @@ def read_run(path) -> "xr.Dataset":
     """A run file's Dataset (loaded, file closed); a RunFileError naming the file otherwise."""
     import xarray as xr
 
-    from .runschema import check_run, is_particle_run
+    from study.tools.runschema import check_run, is_particle_run
     path = Path(path)
     if not path.exists():
         raise RunFileError(f"run file {path} does not exist; give the netCDF a run wrote "
@@ -68,11 +68,11 @@ def read_run(path) -> "xr.Dataset":
 
 
 def estimates(ds) -> dict:
-    """{name: Estimate}: every record-based estimator (study.measure.measure), then the
+    """{name: Estimate}: every record-based estimator (study.tools.measure.measure), then the
     mode-based ones when the run carries them (the workflow's runs: ``line_modes``, the
     headline, and ``modal``)."""
-    from .estimators import Estimate
-    from .measure import measure
+    from study.tools.estimators import Estimate
+    from study.tools.measure import measure
     est = measure(ds)
     if "line_speed" in ds:
         est["line_modes"] = Estimate(float(ds["line_speed"]), float(ds["line_speed_uncertainty"]),
@@ -91,8 +91,8 @@ def speeds_dataset(ds, est: dict, source) -> "xr.Dataset":
 
     from common import provenance
 
-    from .measure import ESTIMATOR_OPTIONS
-    from .runschema import acoustic_length, is_particle_run, sample_length
+    from study.tools.measure import ESTIMATOR_OPTIONS
+    from study.tools.runschema import acoustic_length, is_particle_run, sample_length
     names = list(est)
     scalar = lambda v, u, ln: ((), float(v), {"units": u, "long_name": ln})
     out = xr.Dataset(
@@ -112,7 +112,7 @@ def speeds_dataset(ds, est: dict, source) -> "xr.Dataset":
            "code_version": str(ds.attrs.get("code_version", "")),
            "estimator_options": ESTIMATOR_OPTIONS}
     out.attrs.update(provenance.attrs({"measure": run}, method="python -m study measure "
-                                      "(study.measure.measure)"))
+                                      "(study.tools.measure.measure)"))
     for key in ("calibration", "figure", "seed", "name", "param.name"):
         if key in ds.attrs:
             out.attrs[f"run_{key.removeprefix('param.')}"] = ds.attrs[key]
@@ -139,7 +139,7 @@ def _csv_text(out) -> str:
 
 
 def _table(path, ds, est) -> str:
-    from .runschema import is_particle_run, sample_length
+    from study.tools.runschema import is_particle_run, sample_length
     engine = "DEM" if is_particle_run(ds) else "FEM"
     lines = [f"{path}: {engine} run, sample length L = {1e3 * sample_length(ds):.4g} mm",
              f"{'estimator':<15} {'speed (m/s)':>12} {'± 1 sigma (m/s)':>16}"]

@@ -1,4 +1,4 @@
-"""A synthetic sweep Dataset shaped as results/<sweep>/sweep.nc (study.collect.collect_sweep), for
+"""A synthetic sweep Dataset shaped as results/<sweep>/sweep.nc (study.pipeline.collect.collect_sweep), for
 cheap tests of the sweep tables and figures: no DEM run."""
 import itertools
 import math

@@ -6,8 +6,8 @@ import numpy as np
 import pytest
 import xarray as xr
 
-from study.calibration import SeedSplitError, check_seed_split
-from study.validation import bootstrap, interval
+from study.paper.calibration import SeedSplitError, check_seed_split
+from study.paper.validation import bootstrap, interval
 
 CAL, VAL = list(range(10)), list(range(10, 20))
 

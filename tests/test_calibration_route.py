@@ -1,9 +1,9 @@
-"""study.calibration.route_parameters: the (alpha, rho) of a named route, or a named error."""
+"""study.paper.calibration.route_parameters: the (alpha, rho) of a named route, or a named error."""
 import json
 
 import pytest
 
-from study.calibration import route_parameters
+from study.paper.calibration import route_parameters
 
 
 def test_route_parameters_reads_the_route_and_names_a_missing_one(tmp_path):

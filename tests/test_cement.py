@@ -68,8 +68,8 @@ def test_network_bound_uses_the_periodic_image_of_each_bond():
 def test_the_paper_networks_are_admissible_only_below_one_half():
     """The random paper packing (seed 0): R/2 bonds limit alpha more than R/4 bonds, and the
     overlap share grows from 0 at the bound to most pairs near alpha = 1 (docs/calibration.md)."""
-    from study import paper
-    from study.calibration import admissibility
+    from study.paper import facts as paper
+    from study.paper.calibration import admissibility
     r4 = admissibility(paper.figure_config(8), [0], alpha=0.98)[0]
     r2 = admissibility(paper.figure_config(11), [0], alpha=0.98)[0]
     assert 0.3 < r2["alpha_max"] < r4["alpha_max"] < 0.5

@@ -68,7 +68,7 @@ def test_dem_and_fem_unknown_keys_suggest(tmp_path):
 
 
 def test_sweep_path_typo_suggests_without_the_whole_list(tmp_path):
-    from study import sweeps
+    from study.pipeline import sweeps
     raw = yaml.safe_load((ROOT / "tests" / "data" / "tiny" / "sweeps" / "tiny.yaml").read_text())
     raw["base"] = str(ROOT / "tests" / "data" / "tiny" / "sweeps" / "base.yaml")
     raw["grid"] = {"bonds.poison": [0.2, 0.25]}
@@ -239,7 +239,7 @@ def test_calibration_errors_are_named(tmp_path, capsys):
 
 def test_the_default_route_is_the_study_headline():
     from dem.cli import HEADLINE_ROUTE
-    from study.calibration import HEADLINE_ROUTE as STUDY_HEADLINE
+    from study.paper.calibration import HEADLINE_ROUTE as STUDY_HEADLINE
     assert HEADLINE_ROUTE == STUDY_HEADLINE
 
 

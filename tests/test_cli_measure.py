@@ -11,7 +11,7 @@ import xarray as xr
 import yaml
 
 from study.cli import main
-from study.measure import measure
+from study.tools.measure import measure
 
 HEX = {"assembly": {"source": "hex", "hex": {"nx": 4, "ny": 12, "radius": 1.0e-3, "gap": 1.0e-4}},
        "bonds": {"cutoff_gap": 2.0e-4, "alpha": 0.5},
@@ -116,7 +116,7 @@ def test_measure_module_entry_point(dem_run):
 
 
 def test_measure_adds_the_mode_based_speeds_of_a_workflow_run(dem_run, tmp_path, capsys):
-    """A run of the workflow (study.cases.run_case) carries line_speed and modal_speed."""
+    """A run of the workflow (study.paper.cases.run_case) carries line_speed and modal_speed."""
     with xr.open_dataset(dem_run) as ds:
         ds = ds.load()
     s = lambda v, ln: ((), v, {"units": "m s-1", "long_name": ln})

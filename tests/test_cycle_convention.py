@@ -3,7 +3,7 @@ import numpy as np
 import pytest
 import xarray as xr
 
-from study import cycle_convention as cc
+from study.paper import cycle_convention as cc
 
 
 def _record(t, v):

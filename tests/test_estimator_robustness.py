@@ -2,7 +2,7 @@
 speed by less than 1 %, on every paper case and seed (contacts off, alpha 0.45, rho 10000;
 speeds scale as 1/sqrt(rho) exactly, so rho does not matter).
 
-Headline: ``study.modal.line_speed`` (the dominant line of the free-surface velocity, from the
+Headline: ``study.tools.modal.line_speed`` (the dominant line of the free-surface velocity, from the
 modes). Its settings: ``share`` (which competing lines set the uncertainty) and, on the sparse
 path, ``cover`` (how far above the line the modes are computed). Its record-based twin
 ``dominant_line`` (estimator ``line``) has more: record length, zero-padding, search-band
@@ -26,10 +26,10 @@ import pytest
 from common.config import merge
 from dem import system as _sys
 from dem.simulate import build, run
-from study import modal
-from study.cases import case_config
-from study.estimators import dominant_line
-from study.paper import figure_config
+from study.tools import modal
+from study.paper.cases import case_config
+from study.tools.estimators import dominant_line
+from study.paper.facts import figure_config
 
 ALPHA, RHO, TOL = 0.45, 10000.0, 0.01
 FIGS = (4, 6, 8, 10, 11, 12)

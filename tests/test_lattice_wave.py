@@ -10,9 +10,9 @@ import math
 
 import pytest
 
-from study import estimators as wavespeed
-from study import modal
-from study.measure import measure
+from study.tools import estimators as wavespeed
+from study.tools import modal
+from study.tools.measure import measure
 from dem.simulate import run
 from tests.helpers import lattice_column
 

@@ -1,8 +1,8 @@
-"""The record-based dominant line (study.estimators.dominant_line, name ``line``).
+"""The record-based dominant line (study.tools.estimators.dominant_line, name ``line``).
 
 Oracles: the exact d'Alembert record of a fixed-free column (lines at odd multiples of
 c / 4L with known amplitudes), and, on contact-free paper columns, the lines that
-study.modal.line_speed computes from the modes without any time integration.
+study.tools.modal.line_speed computes from the modes without any time integration.
 """
 import math
 
@@ -14,10 +14,10 @@ from common.config import merge
 from common.exact import dalembert_fixed_free
 from dem import system as _sys
 from dem.simulate import build, run
-from study import estimators, modal
-from study.cases import case_config
-from study.estimators import dominant_line
-from study.paper import figure_config
+from study.tools import estimators, modal
+from study.paper.cases import case_config
+from study.tools.estimators import dominant_line
+from study.paper.facts import figure_config
 
 C, L = 1437.0, 0.0316
 
@@ -125,8 +125,8 @@ def test_mode_line_amplitude_is_the_record_amplitude_in_the_linear_regime(paper_
 
 
 def test_run_case_and_speed_dataset_carry_the_line():
-    from study.cases import run_case
-    from study.measure import speed_dataset
+    from study.paper.cases import run_case
+    from study.tools.measure import speed_dataset
     raw = merge(figure_config(8), {"contacts": {"enabled": False}, "time": {"t_end": 2e-5},
                                    "output": {"snapshots": []}})
     cfg = case_config(raw, 0.45, 10000.0, 0)

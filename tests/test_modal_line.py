@@ -1,4 +1,4 @@
-"""The mode-based line speed (study.modal.line_speed) and the sparse eigensolver path.
+"""The mode-based line speed (study.tools.modal.line_speed) and the sparse eigensolver path.
 
 Oracles: (1) the drive's acceleration spectrum of a square pulse is 2 V |sin(w T / 2)|, and
 that of any sampled history equals a direct quadrature; (2) on a uniform triangular-lattice
@@ -16,9 +16,9 @@ from common import history as _hist
 from common.config import merge
 from dem import system as _sys
 from dem.simulate import build, run
-from study import modal
-from study.cases import case_config
-from study.paper import figure_config
+from study.tools import modal
+from study.paper.cases import case_config
+from study.paper.facts import figure_config
 from tests.helpers import lattice_column
 
 NX, NY, GAP, TAU = 4, 30, 1e-4, 2e-5

@@ -5,8 +5,8 @@ import numpy as np
 import pytest
 import xarray as xr
 
-from study import predictions as pr
-from study.tables import human, percent
+from study.paper import predictions as pr
+from study.tools.tables import human, percent
 
 CAL, VAL = list(range(10)), list(range(10, 20))
 

@@ -1,7 +1,7 @@
 """Numbers that do not drift silently: the current code against the stored reference results.
 
 tests/reference/ holds one DEM run's region histories (Fig. 8 cut to 300 us), its wave-speed
-table (study.measure.measure) and the relaxed moduli of its packing
+table (study.tools.measure.measure) and the relaxed moduli of its packing
 (dem.homogenise.effective_moduli), each with its round-off floor and how it was measured
 (tests/reference/cases.py). Every quantity must agree within 10 x its round-off floor, so a
 change of physics fails here with its size, as a multiple of the floor. An intended change

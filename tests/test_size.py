@@ -1,4 +1,4 @@
-"""Size convergence (study.size): statistics, the lattice oracle, the machinery on a tiny case
+"""Size convergence (study.paper.size): statistics, the lattice oracle, the machinery on a tiny case
 and the output schema."""
 import csv
 import math
@@ -9,9 +9,10 @@ from scipy import stats
 
 from common.io import read_netcdf, write_netcdf
 from dem import bloch
-from study import modal, size
-from study.paper import figure_config
-from study.tables import write_rows
+from study.tools import modal
+from study.paper import size
+from study.paper.facts import figure_config
+from study.tools.tables import write_rows
 
 from helpers import lattice_column
 

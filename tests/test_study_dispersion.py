@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 
 from dem import bloch
-from study import dispersion
+from study.paper import dispersion
 
 R, GAP = 1e-3, 1e-4
 
@@ -74,7 +74,7 @@ def test_a_failed_oracle_is_flagged_not_hidden(deposit_parts):
 
 
 def test_dispersion_figure_has_both_branches_and_the_fundamental(deposit_parts):
-    from study.figures import dispersion as draw
+    from study.tools.figures import dispersion as draw
     ds = dispersion.combine(deposit_parts)
     fig = draw(ds, 11)
     ax = fig.axes[0]

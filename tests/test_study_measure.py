@@ -6,8 +6,8 @@ import pytest
 
 from continuum.run import run as fem_run
 from dem.simulate import run
-from study.measure import measure
-from study.runschema import RUN_VARIABLES, check_run, drive_height, sample_length
+from study.tools.measure import measure
+from study.tools.runschema import RUN_VARIABLES, check_run, drive_height, sample_length
 from tests.helpers import lattice_column
 
 NX, NY, R, GAP = 4, 30, 1e-3, 1e-4

@@ -2,7 +2,7 @@
 import pytest
 
 from dem.config import load_raw
-from study.paper import PAPER_CONFIGS, paper_table
+from study.paper.facts import PAPER_CONFIGS, paper_table
 
 TABLE = paper_table()
 

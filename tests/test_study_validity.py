@@ -7,8 +7,8 @@ import pytest
 
 from dem import assembly, topology
 from dem.simulate import build
-from study import validity
-from study.point import run_point
+from study.tools import validity
+from study.pipeline.point import run_point
 
 NX, NY, R, GAP = 3, 8, 1e-3, 1e-4
 

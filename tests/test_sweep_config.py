@@ -4,7 +4,7 @@ from pathlib import Path
 import pytest
 import yaml
 
-from study import sweeps
+from study.pipeline import sweeps
 
 ROOT = Path(__file__).resolve().parent.parent
 TINY = ROOT / "tests" / "data" / "tiny" / "sweeps"

@@ -9,8 +9,10 @@ import pytest
 import xarray as xr
 from scipy import stats
 
-from study import sweeps, tables
-from study.collect import collect_sweep, dim_names
+from study.pipeline import sweeps
+
+from study.tools import tables
+from study.pipeline.collect import collect_sweep, dim_names
 from sweep_fixtures import microstructure, poisson_alpha
 from pathlib import Path
 
@@ -90,7 +92,7 @@ def test_a_swept_alpha_keeps_the_per_point_alpha_and_density():
     """The point's variables never share a name with a swept dimension (alpha, density, ...), so
     collecting a sweep over bonds.alpha keeps both; with units and long_name."""
     from dem.config import load_raw
-    from study.point import run_point
+    from study.pipeline.point import run_point
     raw = load_raw(str(TINY / "base.yaml"))
     raw.update(seed=0, name="t")
     one = run_point(raw, dynamics=False, modal_speed=False, moduli=False, log=lambda m: None)

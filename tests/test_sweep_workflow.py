@@ -9,10 +9,10 @@ import numpy as np
 import pytest
 import xarray as xr
 
-from study import sweeps
-from study.codehash import file_digest
-from study.collect import SweepIncomplete, collect_sweep
-from study.point import DEM_ESTIMATORS
+from study.pipeline import sweeps
+from study.pipeline.codehash import file_digest
+from study.pipeline.collect import SweepIncomplete, collect_sweep
+from study.pipeline.point import DEM_ESTIMATORS
 
 ROOT = Path(__file__).resolve().parent.parent
 SNAKEMAKE = Path(sys.executable).parent / "snakemake"

@@ -1,4 +1,4 @@
-"""Wave-speed estimators (study/estimators) against the exact fixed-free column solution."""
+"""Wave-speed estimators (study/tools/estimators) against the exact fixed-free column solution."""
 import functools
 import math
 
@@ -7,7 +7,7 @@ import pytest
 from scipy import stats
 
 from common.exact import dalembert_fixed_free
-from study import estimators as ws
+from study.tools import estimators as ws
 
 L = 32e-3            # column length, m (Trent 1989)
 DT = 0.1e-6          # sampling step, s

@@ -11,7 +11,7 @@ grid:
   bonds.modulus: [1.0e10, 2.0e10]                                  # Pa
 seeds: [0, 1, 2, 3, 4]
 alpha_rho: {source: calibration, route: admissible}                 # the headline calibration (docs/calibration.md)
-fem: {enabled: true, mesh_size: 1.0e-3}                            # coarse on purpose (study/point.py)
+fem: {enabled: true, mesh_size: 1.0e-3}                            # coarse on purpose (study/pipeline/point.py)
 validity: {min_rigid_fraction: 0.9}
 estimator: line_modes             # the headline (docs/wavespeed.md); the modal band mean beside it
 batch: 10

@@ -4,7 +4,7 @@ One case, the paper's Fig. 8 run (config/paper/fig08.yaml: 270 discs, periodic i
 no contacts) cut to its first 300 us and recorded every 1 us:
 
 * its region histories ``vx``, ``vy`` (time x region);
-* its wave-speed table: every estimator of ``study.measure.measure`` on that run (value and
+* its wave-speed table: every estimator of ``study.tools.measure.measure`` on that run (value and
   uncertainty; NaN where an estimator finds no answer in 300 us);
 * the relaxed moduli of its packing: ``dem.homogenise.effective_moduli`` (the Voigt matrix C
   and the isotropic fit).
@@ -75,7 +75,7 @@ def _moduli(model, state):
 
 
 def _speeds(ds):
-    from study.measure import measure
+    from study.tools.measure import measure
     out = {}
     for name, est in measure(ds).items():
         out[f"{name}.value"] = float(est.value)
@@ -177,7 +177,7 @@ def save(res: dict, reason: str = ""):
                "recorded_with": json.dumps(_host(), sort_keys=True), "reason": reason})
     ds.to_netcdf(HISTORY_FILE, engine="h5netcdf")
     table = {
-        "about": "wave-speed table (study.measure.measure) and relaxed moduli "
+        "about": "wave-speed table (study.tools.measure.measure) and relaxed moduli "
                  "(dem.homogenise.effective_moduli) of the case in " + HISTORY_FILE.name,
         "floor_method": FLOOR_METHOD, "regenerate": "python -m tests.reference.regenerate",
         "reason": reason, "recorded_with": _host(),

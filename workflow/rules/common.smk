@@ -1,7 +1,7 @@
 # Shared names and helpers for the rules.
 import os
 
-from study.codehash import layer_hash
+from study.pipeline.codehash import layer_hash
 
 # BASEDIR (the workflow's folder, also in module use) comes from the Snakefile.
 # Relative paths of the config were resolved against the folder of the file that gave them
@@ -29,19 +29,19 @@ _LAYERS = {
     "dem": (["dem/*.py", "dem/schemas/*.json"] + _COMMON, ("dem/plots.py", "dem/export.py")),
     "plots": (["dem/plots.py", "dem/export.py"], ()),
     "fem": (["continuum/*.py", "continuum/schemas/*.json"] + _COMMON, ()),
-    "cases": (["study/cases.py", "study/modal.py", "study/paper.py", "config/paper_results.csv"], ()),
-    "estimators": (["study/estimators/*.py", "study/measure.py", "study/runschema.py"], ()),
-    "calibration": (["study/calibration.py", "study/validation.py", "study/cycle_convention.py",
-                     "study/predictions.py", "dem/cement.py"], ()),
-    "link": (["study/link.py"], ()),
-    "compare": (["study/compare.py"], ()),
-    "collect": (["study/collect.py", "study/sweeps.py", "workflow/schemas/sweep.schema.yaml"], ()),
-    "tables": (["study/tables.py"], ()),
-    "figures": (["study/figures.py", "study/tables.py"], ()),
-    "sensitivity": (["study/sensitivity.py"], ()),
-    "sweep_point": (["study/point.py", "study/validity.py", "study/sweeps.py"], ()),
-    "dispersion": (["study/dispersion.py"], ()),
-    "emt": (["study/emt.py"], ()),
+    "cases": (["study/paper/cases.py", "study/tools/modal.py", "study/paper/facts.py", "config/paper_results.csv"], ()),
+    "estimators": (["study/tools/estimators/*.py", "study/tools/measure.py", "study/tools/runschema.py"], ()),
+    "calibration": (["study/paper/calibration.py", "study/paper/validation.py", "study/paper/cycle_convention.py",
+                     "study/paper/predictions.py", "dem/cement.py"], ()),
+    "link": (["study/tools/link.py"], ()),
+    "compare": (["study/tools/compare.py"], ()),
+    "collect": (["study/pipeline/collect.py", "study/pipeline/sweeps.py", "workflow/schemas/sweep.schema.yaml"], ()),
+    "tables": (["study/tools/tables.py"], ()),
+    "figures": (["study/tools/figures.py", "study/tools/tables.py"], ()),
+    "sensitivity": (["study/paper/sensitivity.py"], ()),
+    "sweep_point": (["study/pipeline/point.py", "study/tools/validity.py", "study/pipeline/sweeps.py"], ()),
+    "dispersion": (["study/paper/dispersion.py"], ()),
+    "emt": (["study/paper/emt.py"], ()),
 }
 _HASH = {k: layer_hash(BASEDIR, pats, excl) for k, (pats, excl) in _LAYERS.items()}
 

@@ -1,5 +1,5 @@
 # Homogenisation half: effective moduli from the DEM, the FEM twin, the comparison.
-CMP_CAL = "admissible"          # the headline calibration route (study.calibration)
+CMP_CAL = "admissible"          # the headline calibration route (study.paper.calibration)
 
 
 def continuum_outputs():

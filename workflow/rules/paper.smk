@@ -1,7 +1,7 @@
 # The paper study: calibration on the calibration seeds, mode-based speeds of every route on
 # both seed sets, DEM runs of the headline route, tables with bootstrap intervals, the checks
 # that could have failed (predictions), the cycle convention, figures and the report.
-from study.calibration import HEADLINE_ROUTE, check_seed_split
+from study.paper.calibration import HEADLINE_ROUTE, check_seed_split
 
 CAL_SEEDS, VAL_SEEDS = check_seed_split(config["calibration_seeds"], config["validation_seeds"], SEEDS)
 ALL_SEEDS = CAL_SEEDS + VAL_SEEDS
@@ -59,7 +59,7 @@ rule calibrate:
         estimator=config["estimator"],
         bounds=config.get("calibration", {}).get("alpha_bounds", [0.02, 1.0]),
         folder=PAPER_CFG,
-    threads: 2                   # seeds in parallel (study.calibration.parallel); the result does not depend on it
+    threads: 2                   # seeds in parallel (study.paper.calibration.parallel); the result does not depend on it
     log:
         f"{RES}/logs/calibrate.log",
     script:

@@ -1,15 +1,15 @@
 # Size convergence: columns of 32..256 mm at 1x/2x the paper's width against periodic cells
-# (study.size, docs/size_convergence.md). `make run` builds a small version (results/paper/);
+# (study.paper.size, docs/size_convergence.md). `make run` builds a small version (results/paper/);
 # `make size` the full study (config/size_full.yaml) into results/size_full/. Each (length,
 # width) column set and each (height, width) cell set is its own job (parallel, resumable),
 # collected by size_convergence / size_convergence_full. alpha and rho come from the calibration
 # route size_convergence.calibration unless the block fixes both.
-from study.codehash import layer_hash
+from study.pipeline.codehash import layer_hash
 
 SIZE = config.get("size_convergence", {})
-_SIZE_CODE = {"size": layer_hash(BASEDIR, ["study/size.py", "study/modal.py", "study/cases.py",
-                                           "study/dispersion.py", "study/paper.py", "study/calibration.py",
-                                           "study/estimators/*.py", "config/paper/*.yaml"], ()),
+_SIZE_CODE = {"size": layer_hash(BASEDIR, ["study/paper/size.py", "study/tools/modal.py", "study/paper/cases.py",
+                                           "study/paper/dispersion.py", "study/paper/facts.py", "study/paper/calibration.py",
+                                           "study/tools/estimators/*.py", "config/paper/*.yaml"], ()),
               **code("dem")}
 
 

@@ -1,8 +1,8 @@
-# Sweeps declared in config files (config/sweeps/*.yaml, study/sweeps.py): every file listed in
+# Sweeps declared in config files (config/sweeps/*.yaml, study/pipeline/sweeps.py): every file listed in
 # config["sweeps"] (and paper_sweeps) is validated here, before any job starts. One job per batch of points.
 import sys
 
-from study import sweeps as _sweeps
+from study.pipeline import sweeps as _sweeps
 
 SWEEPS = {}
 for _f in list(config.get("paper_sweeps", [])) + list(config.get("sweeps", [])):
@@ -131,7 +131,7 @@ rule sweep_table:
 
 
 rule sweep_figures:
-    """The sweep's figures (study/figures.py), in one job."""
+    """The sweep's figures (study/tools/figures.py), in one job."""
     input:
         f"{RES}/{{sweep}}/sweep.nc",
     output:

@@ -138,7 +138,7 @@ properties:
     type: object
     additionalProperties: false
     default: {}
-    description: size-convergence study (study.size, docs/size_convergence.md); the defaults are the small version of make run
+    description: size-convergence study (study.paper.size, docs/size_convergence.md); the defaults are the small version of make run
     properties:
       figures: {type: array, items: {enum: [4, 6, 8, 10, 11, 12]}, minItems: 1, uniqueItems: true, default: [8, 11]}
       lengths: {type: array, items: {type: number, exclusiveMinimum: 0.004}, minItems: 1, uniqueItems: true,

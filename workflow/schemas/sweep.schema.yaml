@@ -1,6 +1,6 @@
 $schema: "https://json-schema.org/draft/2020-12/schema"
 description: >-
-  A sweep over run parameters (config/sweeps/*.yaml; study/sweeps.py). Paths are dotted DEM
+  A sweep over run parameters (config/sweeps/*.yaml; study/pipeline/sweeps.py). Paths are dotted DEM
   run-config paths (dem/schemas/run.json); every point's full run config is validated too.
 type: object
 additionalProperties: false

@@ -2,8 +2,8 @@
 import sys
 
 from common.io import read_netcdf
-from study.sensitivity import alpha_scan
-from study.tables import write_rows
+from study.paper.sensitivity import alpha_scan
+from study.tools.tables import write_rows
 
 sys.stdout = sys.stderr = open(snakemake.log[0], "w")
 data = {n: read_netcdf(p) for n, p in zip(snakemake.params.names, snakemake.input)}

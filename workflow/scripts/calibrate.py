@@ -6,7 +6,7 @@ os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 import json
 import sys
 
-from study import calibration, paper
+from study.paper import calibration, facts as paper
 
 sys.stdout = sys.stderr = open(snakemake.log[0], "w")
 p = snakemake.params

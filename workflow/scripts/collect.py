@@ -2,7 +2,7 @@
 import itertools
 import sys
 
-from study.collect import collect
+from study.pipeline.collect import collect
 from common.io import write_netcdf
 
 sys.stdout = sys.stderr = open(snakemake.log[0], "w")

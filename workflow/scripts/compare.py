@@ -6,7 +6,7 @@ from pathlib import Path
 
 from dem import plots
 from common.io import read_netcdf
-from study.compare import compare, plot_overlay
+from study.tools.compare import compare, plot_overlay
 
 sys.stdout = sys.stderr = open(snakemake.log[0], "w")
 fig = int(snakemake.wildcards.fig)

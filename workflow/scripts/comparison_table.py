@@ -2,8 +2,8 @@
 import json
 import sys
 
-from study.compare import COLUMNS
-from study.tables import write_rows
+from study.tools.compare import COLUMNS
+from study.tools.tables import write_rows
 
 sys.stdout = sys.stderr = open(snakemake.log[0], "w")
 rows = [json.load(open(p)) for p in snakemake.input.rows]

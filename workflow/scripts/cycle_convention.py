@@ -1,4 +1,4 @@
-"""Snakemake: the cycle-convention decision (study.cycle_convention) as CSV and Markdown."""
+"""Snakemake: the cycle-convention decision (study.paper.cycle_convention) as CSV and Markdown."""
 import os
 
 os.environ.setdefault("OMP_NUM_THREADS", "1")         # one core per job: the scheduler counts them
@@ -6,8 +6,8 @@ os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 import json
 import sys
 
-from study import cycle_convention as cc
-from study.tables import markdown, percent, write_rows
+from study.paper import cycle_convention as cc
+from study.tools.tables import markdown, percent, write_rows
 
 sys.stdout = sys.stderr = open(snakemake.log[0], "w")
 p = snakemake.params

@@ -8,7 +8,7 @@ import sys
 
 from dem.config import load_raw
 from common.io import write_netcdf
-from study.cases import case_config, run_case
+from study.paper.cases import case_config, run_case
 
 sys.stdout = sys.stderr = open(snakemake.log[0], "w")
 w = snakemake.wildcards

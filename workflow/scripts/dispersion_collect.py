@@ -2,7 +2,7 @@
 import sys
 
 from common.io import read_netcdf, write_netcdf
-from study.dispersion import combine
+from study.paper.dispersion import combine
 
 sys.stdout = sys.stderr = open(snakemake.log[0], "w")
 ds = combine([read_netcdf(f) for f in snakemake.input])

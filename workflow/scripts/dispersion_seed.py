@@ -5,8 +5,8 @@ import sys
 from common.config import set_dotted
 from common.io import read_netcdf, write_netcdf
 from dem.config import load_raw, resolve
-from study.calibration import route_parameters
-from study import dispersion
+from study.paper.calibration import route_parameters
+from study.paper import dispersion
 
 sys.stdout = sys.stderr = open(snakemake.log[0], "w")
 p = snakemake.params

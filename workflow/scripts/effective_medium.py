@@ -1,5 +1,5 @@
 """Snakemake: moduli and P speed against coordination on the periodic cells, the affine bound,
-the threshold-law fit (study/emt.py) -> effective_medium.csv/.md, fit CSV and figure."""
+the threshold-law fit (study/paper/emt.py) -> effective_medium.csv/.md, fit CSV and figure."""
 import os
 import sys
 from pathlib import Path
@@ -7,10 +7,10 @@ from pathlib import Path
 from common.io import read_netcdf
 from dem import plots
 from dem.config import load_raw, resolve
-from study.calibration import route_parameters
-from study import dispersion, emt
-from study.figures import effective_medium
-from study.tables import write_rows
+from study.paper.calibration import route_parameters
+from study.paper import dispersion, emt
+from study.tools.figures import effective_medium
+from study.tools.tables import write_rows
 
 sys.stdout = sys.stderr = open(snakemake.log[0], "w")
 p = snakemake.params

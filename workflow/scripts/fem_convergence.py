@@ -7,7 +7,7 @@ from matplotlib.figure import Figure
 
 from continuum.verify import convergence_study, observed_order
 from dem import plots
-from study.tables import write_rows
+from study.tools.tables import write_rows
 
 sys.stdout = sys.stderr = open(snakemake.log[0], "w")
 h, err = convergence_study()

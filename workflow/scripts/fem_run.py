@@ -3,7 +3,7 @@ import sys
 
 from continuum.run import run
 from common.io import read_netcdf
-from study.link import fem_config
+from study.tools.link import fem_config
 
 sys.stdout = sys.stderr = open(snakemake.log[0], "w")
 runs = [read_netcdf(p) for p in snakemake.input.runs]

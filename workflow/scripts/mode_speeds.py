@@ -9,8 +9,8 @@ import sys
 from common import provenance
 from common.io import write_netcdf
 from dem.config import load_raw
-from study.calibration import HEADLINE_ROUTE
-from study.validation import available_estimators, mode_speeds
+from study.paper.calibration import HEADLINE_ROUTE
+from study.paper.validation import available_estimators, mode_speeds
 
 sys.stdout = sys.stderr = open(snakemake.log[0], "w")
 p, w = snakemake.params, snakemake.wildcards

@@ -4,7 +4,7 @@ import sys
 
 from common.io import write_netcdf
 from dem.config import load_raw
-from study.dispersion import cell_dataset, make_cell
+from study.paper.dispersion import cell_dataset, make_cell
 
 sys.stdout = sys.stderr = open(snakemake.log[0], "w")
 raw = dict(load_raw(snakemake.input.base)["assembly"].get("random") or {})

@@ -8,10 +8,10 @@ import json
 import sys
 
 from common.io import read_netcdf
-from study import predictions as pr
-from study.calibration import HEADLINE_ROUTE
-from study.cycle_convention import summary
-from study.tables import markdown, write_rows
+from study.paper import predictions as pr
+from study.paper.calibration import HEADLINE_ROUTE
+from study.paper.cycle_convention import summary
+from study.tools.tables import markdown, write_rows
 
 sys.stdout = sys.stderr = open(snakemake.log[0], "w")
 p = snakemake.params

@@ -4,7 +4,7 @@ import sys
 from pathlib import Path
 
 from common.io import read_netcdf
-from study.calibration import HEADLINE_ROUTE, ROUTES
+from study.paper.calibration import HEADLINE_ROUTE, ROUTES
 
 sys.stdout = sys.stderr = open(snakemake.log[0], "w")
 res = Path(snakemake.output[0]).parent

@@ -5,8 +5,8 @@ import sys
 import time
 
 from common.io import write_netcdf
-from study import size
-from study.tables import write_rows
+from study.paper import size
+from study.tools.tables import write_rows
 
 sys.stdout = sys.stderr = open(snakemake.log[0], "w", buffering=1)
 out = snakemake.output

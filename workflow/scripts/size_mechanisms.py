@@ -1,10 +1,10 @@
-"""Snakemake: diagnostics of the size effect -> size_mechanisms.{nc,md} (study.size)."""
+"""Snakemake: diagnostics of the size effect -> size_mechanisms.{nc,md} (study.paper.size)."""
 import os
 import sys
 
 from common.io import write_netcdf
-from study import size
-from study.paper import figure_config
+from study.paper import size
+from study.paper.facts import figure_config
 
 sys.stdout = sys.stderr = open(snakemake.log[0], "w", buffering=1)
 spec = dict(snakemake.params.spec)

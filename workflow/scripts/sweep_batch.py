@@ -10,8 +10,8 @@ from pathlib import Path   # noqa: E402
 import xarray as xr   # noqa: E402
 
 from common.io import write_netcdf   # noqa: E402
-from study import sweeps          # noqa: E402
-from study.point import run_point  # noqa: E402
+from study.pipeline import sweeps          # noqa: E402
+from study.pipeline.point import run_point  # noqa: E402
 
 sys.stdout = sys.stderr = open(snakemake.log[0], "w")
 sweep = sweeps.read(snakemake.input.sweep)

@@ -8,9 +8,9 @@ import json
 import sys
 
 from common.io import read_netcdf
-from study.calibration import HEADLINE_ROUTE
-from study.tables import dynamics_rows, mode_rows, write_table
-from study.validation import bootstrap
+from study.paper.calibration import HEADLINE_ROUTE
+from study.tools.tables import dynamics_rows, mode_rows, write_table
+from study.paper.validation import bootstrap
 
 sys.stdout = sys.stderr = open(snakemake.log[0], "w")
 p = snakemake.params

@@ -4,7 +4,7 @@ import sys
 import xarray as xr
 
 from common.io import read_netcdf, write_netcdf
-from study.measure import speed_dataset
+from study.tools.measure import speed_dataset
 
 sys.stdout = sys.stderr = open(snakemake.log[0], "w")
 per_seed = [speed_dataset(read_netcdf(p)) for p in snakemake.input.runs]

@@ -5,8 +5,8 @@ coordination z_mech when the bond cut-off is swept (it sets the coordination; th
 z_mech per point), else the first swept parameter; the next swept parameter is the colour (one
 colour per level, the same in every panel), the next ones the panels (small multiples); swept
 parameters with one value are named in the title. Every figure names the estimator, the
-statistic and its interval (study.tables.INTERVAL: geometric mean over the valid seeds with its
-95 % log-t interval as error bars, none below study.tables.MIN_SEEDS seeds: a hollow marker),
+statistic and its interval (study.tools.tables.INTERVAL: geometric mean over the valid seeds with its
+95 % log-t interval as error bars, none below study.tools.tables.MIN_SEEDS seeds: a hollow marker),
 and the runs that are not drawn (invalid networks, estimator without a speed).
 
 Figures: the speed against x; the speed per sqrt(E / rho) (with E swept the collapse of the E
@@ -162,7 +162,7 @@ def _colours(v: SweepView) -> dict:
 
 def _series(v: SweepView, frame, quantity):
     """{colour level: [(x, mean, low, high, n)]} over the x levels: ``quantity(frame) -> array``
-    per run (NaN where none); the valid runs' seed statistics (study.tables._stat)."""
+    per run (NaN where none); the valid runs' seed statistics (study.tools.tables._stat)."""
     from .tables import _stat
     out = {}
     levels = v.colour.levels if v.colour else [None]
@@ -459,7 +459,7 @@ FIGURES = {"speed_vs_coordination": speed_vs_coordination, "collapse": collapse,
            "dem_fem_eq3": dem_fem_eq3, "modulus_vs_coordination": modulus_vs_coordination}
 
 
-# --- dispersion (study/dispersion.py) -------------------------------------------------------
+# --- dispersion (study/paper/dispersion.py) -------------------------------------------------------
 def dispersion(ds, figure):
     """Phase speed and omega against k for P and S along y (sample axis) and x, one figure:
     the median over seeds with the seed range as a band, the continuum line omega = c k of the
@@ -509,7 +509,7 @@ def dispersion(ds, figure):
     return fig
 
 
-# --- effective medium (study/emt.py) ---------------------------------------------------------
+# --- effective medium (study/paper/emt.py) ---------------------------------------------------------
 def effective_medium(rows, fit_rows, modulus):
     """C22 / E and G / E against z_mech (relaxed: filled, affine: open), the fitted threshold
     law per intact fraction, the relaxed / affine ratio, and the P speed (relaxed and affine)."""

@@ -1,6 +1,6 @@
 """Effective-medium context: moduli and P speed of the paper's packings against coordination.
 
-On doubly periodic cells of the column generator's packing (``study.dispersion.make_cell``,
+On doubly periodic cells of the column generator's packing (``study.paper.dispersion.make_cell``,
 one per seed), for each bond cut-off and intact fraction:
 
 * the relaxed (non-affine) moduli C22 and G = C33 of ``dem.bloch.periodic_moduli``: every
@@ -25,7 +25,7 @@ import math
 
 import numpy as np
 
-from .tables import mean_interval
+from study.tools.tables import mean_interval
 
 CUTOFFS_R = (0.125, 0.25, 0.375, 0.5, 0.75)
 INTACT = (1.0, 0.95, 0.8, 0.6)
@@ -164,7 +164,7 @@ def bond_count_effect(rows, a=0.25, b=0.5, intact=1.0) -> dict:
 # --- report ----------------------------------------------------------------------------------
 def markdown(summ, fit_rows, effect, params: dict) -> str:
     """effective_medium.md: what was computed, the table, the threshold fits, the bond-count effect."""
-    from .tables import human
+    from study.tools.tables import human
     ci = lambda r, k: ("" if not math.isfinite(r[k]) else human(r[k]) if not math.isfinite(r[f"{k}_ci_low"])
                        else f"{human(r[k])} [{human(r[f'{k}_ci_low'])}, {human(r[f'{k}_ci_high'])}]")
     E = params["modulus"]

@@ -13,7 +13,7 @@ the calibration seeds (``calibration.json`` ``cycle_readings``):
 3. Fig. 8's first top-velocity (region 6) extremum is predicted; the paper has it at 26 us.
 
 A reading fits when both 2 and 3 agree with the paper (:data:`TOLERANCE` on the time).
-``python -m study.cycle_convention --calibration results/paper/calibration.json --seeds 0 1 2``.
+``python -m study.paper.cycle_convention --calibration results/paper/calibration.json --seeds 0 1 2``.
 """
 from __future__ import annotations
 
@@ -24,8 +24,8 @@ import math
 import numpy as np
 from scipy.optimize import brentq
 
-from study import paper
-from study.cases import case_config
+from study.paper import facts as paper
+from study.paper.cases import case_config
 
 PAPER_FIRST_EXTREMUM = 26e-6     # s, Fig. 8: "(158 - 26) us"
 TOLERANCE = 0.15                 # relative, on the first-extremum time (a plot read by eye)
@@ -126,7 +126,7 @@ def verdict(summ) -> str:
 
 
 def main(argv=None):
-    p = argparse.ArgumentParser(prog="python -m study.cycle_convention", description=__doc__.split("\n")[0])
+    p = argparse.ArgumentParser(prog="python -m study.paper.cycle_convention", description=__doc__.split("\n")[0])
     p.add_argument("--calibration", default="results/paper/calibration.json")
     p.add_argument("--seeds", type=int, nargs="+", default=[0, 1, 2])
     a = p.parse_args(argv)

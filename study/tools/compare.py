@@ -1,5 +1,5 @@
 """The DEM-FEM comparison: a DEM case against its homogeneous continuum twin
-(``study.link.fem_config``) and against Eq. 3.
+(``study.tools.link.fem_config``) and against Eq. 3.
 
 For one case (all seeds of one calibration): the DEM's seed-averaged region histories against
 the FEM's, a normalised RMS misfit over all regions and the arrival-time difference per

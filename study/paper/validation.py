@@ -19,7 +19,7 @@ import math
 import numpy as np
 
 from .calibration import MODE_ESTIMATORS, admissibility, build_case, safe_speed, speed_function
-from .paper import RHO_EQ3, paper_table
+from .facts import RHO_EQ3, paper_table
 
 
 def available_estimators(names=MODE_ESTIMATORS) -> list:

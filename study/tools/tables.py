@@ -113,11 +113,11 @@ ROLES = ("calibration", "validation")
 
 def mode_rows(cal: dict, speeds: dict, n_boot=2000, seed=0) -> list:
     """Rows of the mode-based speeds: ``speeds`` = {route: {fig: mode_speeds Dataset}}; every
-    mean with the joint bootstrap interval of its route (study.validation.bootstrap)."""
+    mean with the joint bootstrap interval of its route (study.paper.validation.bootstrap)."""
     from continuum.elastic import eq3_speed
 
-    from .paper import NU_EQ3, RHO_EQ3, paper_table
-    from .validation import bootstrap, interval
+    from study.paper.facts import NU_EQ3, RHO_EQ3, paper_table
+    from study.paper.validation import bootstrap, interval
     table = paper_table()
     rows = []
     for route, figs in speeds.items():
@@ -153,8 +153,8 @@ def dynamics_rows(ds, cal: dict, scale_draws, roles: dict, n_boot=2000, seed=0) 
     """Rows of the signal estimators of the DEM runs (``paper.nc``, one route): per role, the
     mean over that role's dynamics seeds with a bootstrap interval over those seeds times the
     route's density draws (``scale_draws`` = c(rho_b) / c(rho_hat), identity draw first)."""
-    from .calibration import MODE_ESTIMATORS
-    from .validation import interval
+    from study.paper.calibration import MODE_ESTIMATORS
+    from study.paper.validation import interval
     rng = np.random.default_rng(seed)
     rows = []
     seeds = [int(s) for s in ds["seed"].values]
@@ -203,7 +203,7 @@ TABLE_LEGEND = {
     "paper_m_s": "speed the paper reports (m/s)",
     "mean_m_s": "mean speed over the role's seeds at the route's alpha and rho (m/s)",
     "ci_low_m_s": "2.5 % percentile of the bootstrap: seeds resampled jointly with the calibration "
-                  "(study.validation.bootstrap), so the interval holds the fitted parameters' uncertainty",
+                  "(study.paper.validation.bootstrap), so the interval holds the fitted parameters' uncertainty",
     "ci_high_m_s": "97.5 % percentile of the same bootstrap", "std_m_s": "standard deviation over the seeds",
     "n_seeds": "seeds with a speed", "rel_error": "mean / paper - 1",
     "alpha": "bond half-width alpha of the route; _ci_low/_ci_high: its bootstrap interval where fitted",
@@ -266,7 +266,7 @@ def headline(ds=None) -> str:
     ``estimator:`` (workflow/schemas/sweep.schema.yaml, the one home of that default)."""
     if ds is not None and ds.attrs.get("headline_estimator"):
         return str(ds.attrs["headline_estimator"])
-    from .sweeps import _sweep_schema
+    from study.pipeline.sweeps import _sweep_schema
     return str(_sweep_schema()["properties"]["estimator"]["default"])
 
 

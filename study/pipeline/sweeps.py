@@ -33,7 +33,7 @@ import yaml
 
 from common.config import set_dotted
 
-SCHEMA = Path(__file__).resolve().parent.parent / "workflow" / "schemas" / "sweep.schema.yaml"
+SCHEMA = Path(__file__).resolve().parents[2] / "workflow" / "schemas" / "sweep.schema.yaml"
 # Paths that would change what a point *is* rather than a parameter of it.
 FORBIDDEN = {"name", "include", "drive", "bonds.pairs", "assembly.source", "assembly.csv.path",
              "output.progress", "output.snapshots"}

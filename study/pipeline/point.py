@@ -1,7 +1,7 @@
 """One sweep point (parameters + seed): validity, DEM run, wave-speed estimators, quasi-static
 moduli with the affine bound, the FEM twin and the DEM-FEM comparison, as one small Dataset.
 
-A point whose network is not rigid (``study.validity``) gets NaN for every speed, modulus and
+A point whose network is not rigid (``study.tools.validity``) gets NaN for every speed, modulus and
 misfit, ``valid = 0`` and the reason in ``invalid_reason`` and the ``warning`` attribute; the
 DEM and FEM are then not run. The FEM twin uses a coarse mesh (``fem.mesh_size``, 1 mm by
 default, about 14 elements per 14 mm pulse wavelength at the slowest sweep speeds): it is
@@ -18,9 +18,9 @@ import time
 
 import numpy as np
 
-from .estimators import ESTIMATORS
+from study.tools.estimators import ESTIMATORS
 
-# mode-based first: "line_modes" (the headline dominant line, study.modal.line_speed) and
+# mode-based first: "line_modes" (the headline dominant line, study.tools.modal.line_speed) and
 # "modal" (the band mean); then the record-based ESTIMATORS ("line" = the same line off the record)
 DEM_ESTIMATORS = ("line_modes", "modal") + ESTIMATORS
 
@@ -45,11 +45,11 @@ def run_point(raw: dict, min_rigid_fraction=0.9, fem=None, headline="modal", log
     from dem.config import resolve
     from dem.simulate import build, run
 
-    from . import modal, validity
-    from .compare import compare
-    from .link import fem_config
-    from .measure import measure
-    from .paper import NU_EQ3, RHO_EQ3
+    from study.tools import modal, validity
+    from study.tools.compare import compare
+    from study.tools.link import fem_config
+    from study.tools.measure import measure
+    from study.paper.facts import NU_EQ3, RHO_EQ3
     log = log or (lambda m: print(m, file=sys.stderr, flush=True))
     fem = {"enabled": True, "mesh_size": 1e-3, **(fem or {})}
     t0 = time.perf_counter()
@@ -161,7 +161,7 @@ def run_point(raw: dict, min_rigid_fraction=0.9, fem=None, headline="modal", log
                                      "why an estimator of a valid point gave no speed (empty: every one did)"),
          "bond_modulus": _scalar(E_bond, "Pa", "bond material Young's modulus used"),
          # named apart from the dimensions a sweep over bonds.alpha or material.density makes
-         # (alpha, density), so that both stay in sweep.nc (study.collect.dim_names)
+         # (alpha, density), so that both stay in sweep.nc (study.pipeline.collect.dim_names)
          "disc_density": _scalar(float(cfg["material"]["density"]), "kg m-3",
                                  "disc density used at the point (material.density)"),
          "bond_alpha": _scalar(float(cfg["bonds"]["alpha"]), "1",

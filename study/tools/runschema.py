@@ -31,7 +31,7 @@ def check_run(ds) -> None:
     for name, dims in RUN_VARIABLES.items():
         if name not in ds:
             raise ValueError(f"run dataset: variable {name!r} missing; the shared run schema needs "
-                             f"{sorted(RUN_VARIABLES)} (study.runschema)")
+                             f"{sorted(RUN_VARIABLES)} (study.tools.runschema)")
         if tuple(ds[name].dims) != dims:
             raise ValueError(f"run dataset: {name!r} has dims {ds[name].dims}, need {dims}")
         for key in ("units", "long_name"):

@@ -2,7 +2,7 @@
 
 A value that a fitted parameter was set to reproduce, or that holds in any linear model, is
 listed but not counted. The counted checks use the headline route and estimator; speeds are
-means over the validation seeds with the joint bootstrap interval (study.validation), the
+means over the validation seeds with the joint bootstrap interval (study.paper.validation), the
 damped-case states and times are means over the dynamics runs' seeds with a seed bootstrap.
 """
 from __future__ import annotations
@@ -12,7 +12,7 @@ import math
 import numpy as np
 
 from .cycle_convention import MOVING, PAPER_FIRST_EXTREMUM, TOLERANCE, first_extremum
-from .paper import paper_table
+from .facts import paper_table
 from .validation import bootstrap, interval
 
 SPEED_TOLERANCE = 0.10          # predicted speeds: within 10 % of the paper (issue 3's target)

@@ -3,7 +3,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .paper import NU_EQ3, RHO_EQ3, paper_table
+from study.paper.facts import NU_EQ3, RHO_EQ3, paper_table
 
 
 def collect(files: dict, cals, figs, seeds) -> "xr.Dataset":

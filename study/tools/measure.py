@@ -1,6 +1,6 @@
 """measure(): every wave-speed estimate of one run, DEM or FEM.
 
-Both engines write the same run-output schema (``study.runschema``): region histories
+Both engines write the same run-output schema (``study.tools.runschema``): region histories
 ``vy`` (time x region, region numbered 1.. from the driven bottom), ``region_height`` and the
 energies ``energy_work_boundary`` and ``energy_total``. Heights are measured from the
 driven line; the free-surface band is the last region.
@@ -32,13 +32,13 @@ def speed_dataset(run) -> "xr.Dataset":
     """Wave speeds (every estimator) and topology of one run, as a small Dataset.
 
     Estimators: ESTIMATORS (record-based; ``line`` = dominant_line on the free-surface record),
-    then, if the run carries them, ``line_modes`` (the headline: study.modal.line_speed) and
+    then, if the run carries them, ``line_modes`` (the headline: study.tools.modal.line_speed) and
     ``modal`` (the band mean); ``line_runner_up_ratio`` flags split fundamentals."""
     import xarray as xr
 
     from dem import topology
     est = measure(run)
-    # mode-based speeds of the same column (study.cases.run_case): "line_modes" is the headline
+    # mode-based speeds of the same column (study.paper.cases.run_case): "line_modes" is the headline
     # dominant line from the modes; "line" (in ESTIMATORS) is the same line read off the record
     if "line_speed" in run:
         est["line_modes"] = estimators.Estimate(

@@ -4,7 +4,7 @@ acceptance checks of the paper study.
 ``config/paper_results.csv`` holds what the paper reports (speeds, bond counts, notes);
 ``config/paper/figNN.yaml`` the run settings. E, the cut-off and the intact fraction appear in
 both; ``tests/test_study_paper.py`` checks that they agree. The study's checks against these
-facts are in ``study.predictions``.
+facts are in ``study.paper.predictions``.
 """
 from __future__ import annotations
 
@@ -12,11 +12,11 @@ import csv
 import math
 from pathlib import Path
 
-PAPER_CSV = Path(__file__).resolve().parent.parent / "config" / "paper_results.csv"
+PAPER_CSV = Path(__file__).resolve().parents[2] / "config" / "paper_results.csv"
 PAPER_CONFIGS = PAPER_CSV.parent / "paper"
 RHO_EQ3 = 2400.0           # kg/m^3, the paper's Eq. 3 density
 NU_EQ3 = 0.18
-CALIBRATIONS = ("admissible", "one_parameter", "two_parameter")   # study.calibration; the first is the headline
+CALIBRATIONS = ("admissible", "one_parameter", "two_parameter")   # study.paper.calibration; the first is the headline
 
 
 def paper_table(path=PAPER_CSV) -> dict:

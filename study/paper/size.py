@@ -5,13 +5,13 @@ density, 270 discs per 32 mm at the paper's width) are made at lengths L and wid
 contacts off (the paper reports none). Per column:
 
 * ``line_modes`` - the headline: 4 L f of the strongest spectral line of the free-surface velocity
-  (``study.modal.line_speed``). The drive is the paper's square pulse with its duration
+  (``study.tools.modal.line_speed``). The drive is the paper's square pulse with its duration
   scaled with L (the paper runs' pulse at 32 mm), so that the pulse covers the same share of the
   fundamental period at every L: a pulse short against the period loads every odd
   harmonic about equally and the "strongest line" would then be an accident.
-* ``modal`` - the effective-mass-weighted band mean (``study.modal.column_speed``), beside.
+* ``modal`` - the effective-mass-weighted band mean (``study.tools.modal.column_speed``), beside.
 * ``tof_threshold`` / ``tof_xcorr`` - time of flight of a short half-sine pulse in a
-  simulated run (``study.estimators.flight``), from probe bands below the height at which
+  simulated run (``study.tools.estimators.flight``), from probe bands below the height at which
   the reflection from the free top overlaps the rising pulse. Only for L >= ``tof_min_length``,
   where the pulse is short against the transit time.
 
@@ -30,7 +30,7 @@ import numpy as np
 
 from common.config import merge
 
-from .tables import mean_interval
+from study.tools.tables import mean_interval
 
 PAPER_LENGTH = 32e-3           # m, Trent's sample
 PAPER_DISCS = 270              # discs per paper length at the paper's width
@@ -177,7 +177,7 @@ def column_config(raw, length, width_factor, seed, alpha, rho, *, pulse=None, ra
 def column_modes(model, state, length=None):
     """{line, modal, runner_up_ratio, ...} of a built column (speeds m/s, c = 4 L f with L the
     sample span unless ``length`` is given)."""
-    from . import modal
+    from study.tools import modal
     line = modal.line_speed(model, state, length)
     band = modal.column_speed(model, state, length)
     return {"line_modes": line["speed"], "modal": band["speed"],
@@ -205,7 +205,7 @@ def column_tof(cfg, speed_guess, pulse=1e-5, n_bands=8, assembly=None):
     Returns {"tof_threshold", "tof_xcorr", "tof_run_time"} (NaN where the estimate failed)."""
     from dem.simulate import build, run
 
-    from .estimators import base, flight
+    from study.tools.estimators import base, flight
     model, state = build(cfg, assembly)
     y0 = model.pos0[:, 1]
     span = float((y0 + model.radius).max() - (y0 - model.radius).min())
@@ -467,7 +467,7 @@ def study_dataset(columns, cells, spec, alpha, rho, provenance_cfg):
                        {"units": "m", "long_name": "periodic cell width"}),
         "cell_sample": ("cell_sample", np.arange(nc), {"units": "1", "long_name": "cell sample index"}),
     })
-    ds.attrs.update(provenance.attrs(provenance_cfg, method="size convergence (study.size)",
+    ds.attrs.update(provenance.attrs(provenance_cfg, method="size convergence (study.paper.size)",
                                      alpha=float(alpha), density=float(rho),
                                      target=float(spec["target"])))
     return ds
@@ -529,7 +529,7 @@ def extrapolations(ds, level=0.95):
 
 def study_figures(spec, paper_configs=None):
     """{figure: raw config} of the study's figures."""
-    from .paper import PAPER_CONFIGS, figure_config
+    from .facts import PAPER_CONFIGS, figure_config
     folder = PAPER_CONFIGS if paper_configs is None else paper_configs
     return {int(f): figure_config(f, folder) for f in spec["figures"]}
 
@@ -646,7 +646,7 @@ def column_mechanics(model, state, band=4e-3):
     """Diagnostics of the size effect for one built column (speeds 4 L f, L = sample span):
 
     * ``clamp``: the mode of largest effective vertical mass, driven layer held in x, y and
-      rotation (as in every run and in ``study.modal``);
+      rotation (as in every run and in ``study.tools.modal``);
     * ``roller``: the same with the driven layer held vertically only (free to slide and
       rotate): no lateral clamp, so no boundary layer of suppressed non-affine relaxation;
     * ``affine``: the Rayleigh quotient of the affine fixed-free shape
@@ -745,7 +745,7 @@ MECHANISM_META = {
     "base_energy_ratio": ("1", "share of the mode's strain energy within 4 mm of the driven line "
                                "over the continuum's share"),
     "dispersion_ratio": ("1", "Bloch P phase speed at k = 2 pi / 4 L over the k -> 0 speed (32 mm cell)"),
-    "line_modes": ("m s-1", "line speed from the modes (study.modal.line_speed)"),
+    "line_modes": ("m s-1", "line speed from the modes (study.tools.modal.line_speed)"),
 }
 
 
@@ -762,7 +762,7 @@ def mechanism_dataset(mech, lengths, seeds, spec):
         "length": ("length", list(lengths), {"units": "m", "long_name": "column length L"}),
         "seed": ("seed", list(seeds), {"units": "1", "long_name": "assembly seed"})})
     ds.attrs.update(provenance.attrs({"size_convergence": spec},
-                                     method="size-effect mechanisms (study.size.mechanism_study)"))
+                                     method="size-effect mechanisms (study.paper.size.mechanism_study)"))
     return ds
 
 

@@ -20,7 +20,7 @@ import numpy as np
 from scipy.optimize import brentq
 
 from .cases import case_config
-from .paper import CALIBRATIONS, RHO_EQ3, paper_table
+from .facts import CALIBRATIONS, RHO_EQ3, paper_table
 
 ROUTES = CALIBRATIONS
 HEADLINE_ROUTE = ROUTES[0]
@@ -65,13 +65,13 @@ def route_parameters(path, route: str, field: str) -> tuple:
 
 def speed_function(estimator: str):
     """The mode-based speed estimator ``f(model, state) -> dict(speed, ...)`` named ``estimator``."""
-    from . import modal
+    from study.tools import modal
     if estimator == "modal":
         return modal.column_speed
     if estimator == "line_modes":
         fn = getattr(modal, "line_speed", None)
         if fn is None:
-            raise ValueError("estimator = 'line_modes': study.modal.line_speed is not available in this "
+            raise ValueError("estimator = 'line_modes': study.tools.modal.line_speed is not available in this "
                              "version of the code; allowed here: 'modal'")
         return fn
     raise ValueError(f"estimator = {estimator!r}: a mode-based estimator is needed, one of {MODE_ESTIMATORS}")
@@ -206,7 +206,7 @@ def calibrate(figs: dict, seeds, estimator="modal", assemblies=None, routes=ROUT
                              "fig8_mean_m_s": c8, "iterations": it, "admissible": True,
                              "overlap_fraction": overlap(bound)}
 
-        # the cycle-convention readings (study.cycle_convention): a "complete cycle" of 2L/c
+        # the cycle-convention readings (study.paper.cycle_convention): a "complete cycle" of 2L/c
         # means our 4 L f is the paper's speed; one of 4L/c means it is twice the paper's
         rho_b, c_b, _, ok_b = fit_density(figs[8], bound, seeds, estimator, assemblies, 2 * target8,
                                           rho / 4, log=log)

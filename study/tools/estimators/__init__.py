@@ -8,7 +8,7 @@ in horizontal bands at mean heights ``heights[k]`` (m) above the driven layer.
 Estimators (all return :class:`Estimate`, value and uncertainty in m/s):
 
 * :func:`dominant_line` -- c = 4 L f, f the strongest spectral line of a long free-surface
-  record (name ``line``; the record-based twin of the headline ``study.modal.line_speed``).
+  record (name ``line``; the record-based twin of the headline ``study.tools.modal.line_speed``).
 * :func:`resonance`     -- c = 4 L f, f the fundamental of the free-surface velocity.
 * :func:`cycle_count`   -- c = 2 L n / (t_last - t_first), Trent's method.
 * :func:`tof_threshold` -- time of flight, threshold picks vs height, c = 1/slope.

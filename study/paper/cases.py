@@ -5,7 +5,7 @@ modal band mean ``modal_speed``), and the lengths the estimators use.
 Speeds use the paper's length convention: L = sample length (bottom of the lowest disc to
 the top of the highest, 32 mm), as in "the wave must travel 64 mm for a complete cycle".
 The fixed end is really the driven layer's centre line about one radius higher, so the
-acoustic length (``study.runschema.acoustic_length``) is ~3 % shorter; it is recorded beside it.
+acoustic length (``study.tools.runschema.acoustic_length``) is ~3 % shorter; it is recorded beside it.
 """
 from __future__ import annotations
 
@@ -32,7 +32,7 @@ def run_case(cfg: dict):
     discs), run; one Dataset."""
     from dem.simulate import build, run
 
-    from . import modal
+    from study.tools import modal
     model, state = build(cfg)
     m = modal.column_speed(model, state)
     try:

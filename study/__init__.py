@@ -14,7 +14,8 @@ speed table and the sweep table, so it imports ``paper`` and ``pipeline`` inside
   ``validity``     rigidity of a bond network: may a speed be reported at all?
   ``link``         the homogenised continuum twin of a DEM test (FEM config)
   ``compare``      DEM against FEM against Eq. 3
-  ``tables``       tables in CSV and Markdown, numbers formatted for people
+  ``tables``       tables in CSV and Markdown, numbers formatted for people, mean intervals
+  ``stats``        seed statistics: sequential seeds, their coverage, the 1/L extrapolation
   ``figures``      the sweep figures (and the dispersion and effective-medium figures)
 ``paper/``      the paper study: Trent's (1989) facts and the questions asked of his samples
   ``facts``        Trent's table of facts, figure configs, the Eq. 3 constants
@@ -26,11 +27,13 @@ speed table and the sweep table, so it imports ``paper`` and ``pipeline`` inside
   ``sensitivity``  the unstated choices of the paper
   ``dispersion``   Bloch dispersion of the paper's microstructures
   ``emt``          effective-medium context: moduli and P speed against coordination
-  ``size``         size convergence: when does the column behave as a continuum?
+  ``size/``        size convergence: when does the column behave as a continuum? (columns,
+                   cells, dataset, markdown, mechanisms, figures)
 ``pipeline/``   the orchestration the workflow (Snakefile, workflow/) calls
   ``sweeps``       sweeps declared in config files: validation and their points
   ``point``        one sweep point: DEM, estimators, moduli, FEM twin, validity
   ``collect``      collected datasets (paper.nc, sweep.nc)
+  ``size``         the size study's jobs: seeds until the target, parts collected
   ``codehash``     content hashes of the code, the workflow's rerun trigger
 
 ``cli`` (``python -m study measure|stop``) is the package's command line.

@@ -1,4 +1,4 @@
-"""Size convergence (study.paper.size): statistics, the lattice oracle, the machinery on a tiny case
+"""Size convergence (study.paper.size, study.pipeline.size, study.tools.stats): statistics, the lattice oracle, the machinery on a tiny case
 and the output schema."""
 import csv
 import math
@@ -9,10 +9,12 @@ from scipy import stats
 
 from common.io import read_netcdf, write_netcdf
 from dem import bloch
-from study.tools import modal
-from study.paper import size
 from study.paper.facts import figure_config
-from study.tools.tables import write_rows
+from study.paper.size import cells, columns, dataset, figures, markdown
+from study.pipeline import size
+from study.tools import modal
+from study.tools import stats as seed_stats
+from study.tools.tables import mean_interval, write_rows
 
 from helpers import lattice_column
 
@@ -21,7 +23,7 @@ from helpers import lattice_column
 def test_mean_interval_is_the_student_t_interval_and_covers_95_percent():
     rng = np.random.default_rng(1)
     x = rng.normal(10.0, 2.0, 7)
-    m, lo, hi, n = size.mean_interval(x)
+    m, lo, hi, n = mean_interval(x)
     h = stats.t.ppf(0.975, 6) * x.std(ddof=1) / math.sqrt(7)
     assert n == 7 and m == pytest.approx(x.mean()) and hi - m == pytest.approx(h)
     assert m - lo == pytest.approx(h)
@@ -29,43 +31,43 @@ def test_mean_interval_is_the_student_t_interval_and_covers_95_percent():
     hits = 0
     trials = 4000
     for _ in range(trials):
-        _, lo, hi, _ = size.mean_interval(rng.normal(3.0, 1.0, 5))
+        _, lo, hi, _ = mean_interval(rng.normal(3.0, 1.0, 5))
         hits += lo <= 3.0 <= hi
     assert abs(hits / trials - 0.95) < 3 * math.sqrt(0.95 * 0.05 / trials)
     # NaNs are dropped; one value has no interval
-    assert size.mean_interval([np.nan, 2.0])[3] == 1 and math.isnan(size.mean_interval([2.0])[1])
-    assert size.relative_half_width([1.0]) == math.inf
+    assert mean_interval([np.nan, 2.0])[3] == 1 and math.isnan(mean_interval([2.0])[1])
+    assert seed_stats.relative_half_width([1.0]) == math.inf
     with pytest.raises(ValueError, match="level"):
-        size.mean_interval(x, level=1.5)
+        mean_interval(x, level=1.5)
 
 
 def test_sequential_seeds_stops_when_the_interval_is_reached_and_reports_the_cap():
     rng = np.random.default_rng(0)
     vals = 100 + rng.normal(0, 5, 200)
-    seeds, got, reached = size.sequential_seeds(lambda s: {"a": vals[s]}, ["a"], target=0.03,
+    seeds, got, reached = seed_stats.sequential_seeds(lambda s: {"a": vals[s]}, ["a"], target=0.03,
                                                 min_seeds=3, max_seeds=50)
     n = len(seeds)
     assert reached and seeds == list(range(n))
-    assert size.relative_half_width(vals[:n]) <= 0.03 < size.relative_half_width(vals[:n - 1])
-    seeds, _, reached = size.sequential_seeds(lambda s: {"a": vals[s]}, ["a"], target=0.001,
+    assert seed_stats.relative_half_width(vals[:n]) <= 0.03 < seed_stats.relative_half_width(vals[:n - 1])
+    seeds, _, reached = seed_stats.sequential_seeds(lambda s: {"a": vals[s]}, ["a"], target=0.001,
                                               min_seeds=3, max_seeds=6)
     assert not reached and len(seeds) == 6
     with pytest.raises(ValueError, match="min_seeds"):
-        size.sequential_seeds(lambda s: {}, ["a"], min_seeds=5, max_seeds=2)
+        seed_stats.sequential_seeds(lambda s: {}, ["a"], min_seeds=5, max_seeds=2)
 
 
 def test_inverse_length_fit_recovers_the_intercept_and_its_interval_covers_it():
     L = np.array([0.032, 0.064, 0.128, 0.256])
     exact = 1500.0 + 8.0 / L
-    fit = size.fit_inverse_length(L, exact, np.full(4, 10.0))
+    fit = seed_stats.fit_inverse_length(L, exact, np.full(4, 10.0))
     assert fit["c_inf"] == pytest.approx(1500.0) and fit["a"] == pytest.approx(8.0)
     rng = np.random.default_rng(3)
     hits = 0
     for _ in range(400):
-        fit = size.fit_inverse_length(L, exact + rng.normal(0, 10.0, 4), np.full(4, 10.0))
+        fit = seed_stats.fit_inverse_length(L, exact + rng.normal(0, 10.0, 4), np.full(4, 10.0))
         hits += fit["c_inf_low"] <= 1500.0 <= fit["c_inf_high"]
     assert hits / 400 > 0.9                    # chi2 scaling only widens it: at least nominal-ish
-    assert math.isnan(size.fit_inverse_length(L[:2], exact[:2], [1.0, 1.0])["c_inf"])
+    assert math.isnan(seed_stats.fit_inverse_length(L[:2], exact[:2], [1.0, 1.0])["c_inf"])
 
 
 # --- oracle: the triangular lattice --------------------------------------------------------
@@ -77,7 +79,7 @@ def test_lattice_column_line_speed_converges_to_the_exact_speed_which_is_the_cel
     errs = []
     for ny in (8, 16, 32):
         model, state, c, La = lattice_column(nx=4, ny=ny)
-        r = size.column_modes(model, state, length=La)
+        r = columns.column_modes(model, state, length=La)
         errs.append(r["line_modes"] / c - 1)
     assert all(e < 0 for e in errs)                 # normal dispersion: below c
     assert abs(errs[-1]) < 2e-4
@@ -88,12 +90,12 @@ def test_lattice_column_line_speed_converges_to_the_exact_speed_which_is_the_cel
     b = model.cfg["bonds"]
     bonds_cfg = dict(b, cutoff_gap=2 * gap)
     rho = float(model.mass[0] / (math.pi * model.radius[0] ** 2))
-    assert size.periodic_speed(cell, bonds_cfg, rho) == pytest.approx(c, rel=1e-6)
+    assert cells.periodic_speed(cell, bonds_cfg, rho) == pytest.approx(c, rel=1e-6)
 
 
 # --- the machinery on a tiny case -----------------------------------------------------------
 def test_column_config_scales_the_discs_the_driven_layer_and_the_pulse():
-    cfg = size.column_config(figure_config(8), 0.064, 2, 3, 0.45, 1e4)
+    cfg = columns.column_config(figure_config(8), 0.064, 2, 3, 0.45, 1e4)
     r = cfg["assembly"]["random"]
     assert r["n"] == 270 * 2 * 2 and r["length"] == 0.064
     assert r["width"] == pytest.approx(2 * 47e-3, rel=1e-3)
@@ -104,13 +106,13 @@ def test_column_config_scales_the_discs_the_driven_layer_and_the_pulse():
     assert cfg["drive"][0]["history"]["duration"] == pytest.approx(2 * tau)
     assert cfg["material"]["density"] == 1e4 and cfg["seed"] == 3
     with pytest.raises(ValueError, match="length"):
-        size.column_config(figure_config(8), -1.0, 1, 0, 0.45, 1e4)
+        columns.column_config(figure_config(8), -1.0, 1, 0, 0.45, 1e4)
 
 
 def test_tof_bands_stop_below_the_reflection_and_refuse_short_columns():
-    b = size.tof_bands(1e-3, 0.256, 1500.0, 2e-5)
+    b = columns.tof_bands(1e-3, 0.256, 1500.0, 2e-5)
     assert b.shape == (8, 2) and b[-1, 1] <= 0.256 - 0.5 * 1500 * 2e-5
-    assert size.tof_bands(1e-3, 0.02, 1500.0, 2e-5).shape == (0, 2)
+    assert columns.tof_bands(1e-3, 0.02, 1500.0, 2e-5).shape == (0, 2)
 
 
 @pytest.fixture(scope="module")
@@ -138,9 +140,9 @@ def test_tiny_study_records_every_estimator_and_the_cells(tiny):
 
 def test_csv_has_exactly_the_schema_columns_and_the_netcdf_carries_units(tiny, tmp_path):
     spec, ds = tiny
-    rows = size.summary_rows(ds)
+    rows = dataset.summary_rows(ds)
     path = tmp_path / "size_convergence.csv"
-    write_rows(rows, path, None, size.CSV_COLUMNS)
+    write_rows(rows, path, None, dataset.CSV_COLUMNS)
     with open(path) as fh:
         got = list(csv.DictReader(fh))
     assert tuple(got[0]) == ("figure", "length_m", "width_m", "n_seeds", "estimator", "mean_m_s",
@@ -159,21 +161,21 @@ def test_csv_has_exactly_the_schema_columns_and_the_netcdf_carries_units(tiny, t
 
 def test_column_speeds_scale_as_one_over_sqrt_density():
     raw = figure_config(8)
-    a = size.column_estimates({8: raw}, 0.016, 1, 0, 0.45, 1e4, tof=False)[8]
-    b = size.column_estimates({8: raw}, 0.016, 1, 0, 0.45, 4e4, tof=False)[8]
+    a = columns.column_estimates({8: raw}, 0.016, 1, 0, 0.45, 1e4, tof=False)[8]
+    b = columns.column_estimates({8: raw}, 0.016, 1, 0, 0.45, 4e4, tof=False)[8]
     assert b["line_modes"] == pytest.approx(a["line_modes"] / 2, rel=1e-9)
     assert b["modal"] == pytest.approx(a["modal"] / 2, rel=1e-9)
 
 
 def test_figures_and_extrapolation_table_from_the_tiny_study(tiny, tmp_path):
     _, ds = tiny
-    size.plot_speed_vs_length(ds, tmp_path / "a.png")
-    size.plot_seed_spread(ds, tmp_path / "b.png")
+    figures.plot_speed_vs_length(ds, tmp_path / "a.png")
+    figures.plot_seed_spread(ds, tmp_path / "b.png")
     assert (tmp_path / "a.png").stat().st_size > 10_000 and (tmp_path / "b.png").stat().st_size > 10_000
-    rows = size.extrapolations(ds)
-    assert {r["estimator"] for r in rows} == set(size.COLUMN_ESTIMATORS)
+    rows = dataset.extrapolations(ds)
+    assert {r["estimator"] for r in rows} == set(dataset.COLUMN_ESTIMATORS)
     assert all(math.isnan(r["c_inf"]) for r in rows)          # two lengths: no 1/L fit claimed
-    assert "| 8 | 1x | line_modes |" in size.extrapolation_markdown(rows)
+    assert "| 8 | 1x | line_modes |" in markdown.extrapolation_markdown(rows)
 
 
 def test_jobs_per_length_give_the_one_process_study_and_cap_the_time_of_flight(tiny):
@@ -191,7 +193,7 @@ def test_jobs_per_length_give_the_one_process_study_and_cap_the_time_of_flight(t
     np.testing.assert_array_equal(back["speed"].values, ds["speed"].values)
     np.testing.assert_array_equal(back["cell_speed"].values, ds["cell_speed"].values)
     assert back.attrs["alpha_density_source"] == "config"
-    assert "| 8 | 1x | 32 | 2 |" in size.interval_markdown(back)
+    assert "| 8 | 1x | 32 | 2 |" in markdown.interval_markdown(back)
     capped = size.column_point(raws, {**spec, "tof_max_seeds": 1}, 0.032, 1, 0.45, 1e4, log=lambda m: None)
     tof = capped[0]["values"]["tof_threshold"]
     assert np.isfinite(tof[0]) and np.isnan(tof[1])
@@ -220,7 +222,7 @@ def test_alpha_and_rho_come_from_the_calibration_route_unless_both_are_fixed(tmp
 def test_a_seed_without_an_assembly_is_skipped_counted_and_not_a_sample():
     vals = {0: 100.0, 1: None, 2: 101.0, 3: 99.0, 4: 100.5}
     skipped = []
-    seeds, got, reached = size.sequential_seeds(lambda s: None if vals[s] is None else {"a": vals[s]}, ["a"],
+    seeds, got, reached = seed_stats.sequential_seeds(lambda s: None if vals[s] is None else {"a": vals[s]}, ["a"],
                                                 target=0.5, min_seeds=3, max_seeds=3, skipped=skipped,
                                                 log=lambda m: None)
     assert seeds == [0, 2, 3] and got["a"] == [100.0, 101.0, 99.0] and skipped == [1] and reached
@@ -235,29 +237,29 @@ def test_the_vectorised_stopping_rule_is_sequential_seeds_itself():
     rng = np.random.default_rng(3)
     for cv, target in ((0.05, 0.03), (0.15, 0.03), (0.02, 0.01)):
         x = 1.0 + cv * rng.standard_normal((40, 60))
-        used, covered = size._stop_and_cover(x, target, 5)
+        used, covered = seed_stats._stop_and_cover(x, target, 5)
         for row, n, cov in zip(x, used, covered):
-            seeds, vals, _ = size.sequential_seeds(lambda s: {"a": row[s]}, ["a"], target=target,
+            seeds, vals, _ = seed_stats.sequential_seeds(lambda s: {"a": row[s]}, ["a"], target=target,
                                                    min_seeds=5, max_seeds=60, log=None)
             assert len(seeds) == n
-            m, lo, hi, _ = size.mean_interval(vals["a"])
+            m, lo, hi, _ = mean_interval(vals["a"])
             assert (lo <= 1.0 <= hi) == cov
 
 
 def test_the_interval_covers_at_its_level_without_stopping_and_below_it_with():
     # a fixed number of seeds (the target is never met): the t-interval's own 95 %
-    fixed = size.stopping_coverage(0.1, target=1e-9, max_seeds=8, reps=40000)
+    fixed = seed_stats.stopping_coverage(0.1, target=1e-9, max_seeds=8, reps=40000)
     assert fixed["capped"] == 1.0
     assert abs(fixed["coverage"] - 0.95) < 4 * fixed["coverage_se"]
     # stopping on the data: optimistic, most where it stops after a dozen seeds (the 2x
     # columns, 13-16 seeds), hardly where it needs a hundred (the 1x columns)
-    mid = size.stopping_coverage(0.05, reps=40000)
-    wide = size.stopping_coverage(0.15, reps=40000)
+    mid = seed_stats.stopping_coverage(0.05, reps=40000)
+    wide = seed_stats.stopping_coverage(0.15, reps=40000)
     assert 10 <= mid["median_seeds"] <= 15 and 80 <= wide["median_seeds"] <= 120
     assert mid["coverage"] < 0.95 - 6 * mid["coverage_se"]
     assert mid["coverage"] < wide["coverage"] - 4 * wide["coverage_se"]
     # fewer seeds before the rule may stop make it worse
-    early = size.stopping_coverage(0.05, min_seeds=2, reps=40000)
+    early = seed_stats.stopping_coverage(0.05, min_seeds=2, reps=40000)
     assert early["coverage"] < mid["coverage"] - 6 * mid["coverage_se"]
     with pytest.raises(ValueError, match="cv"):
-        size.stopping_coverage(0.0)
+        seed_stats.stopping_coverage(0.0)

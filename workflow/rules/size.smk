@@ -7,7 +7,8 @@
 from study.pipeline.codehash import layer_hash
 
 SIZE = config.get("size_convergence", {})
-_SIZE_CODE = {"size": layer_hash(BASEDIR, ["study/paper/size.py", "study/tools/modal.py", "study/paper/cases.py",
+_SIZE_CODE = {"size": layer_hash(BASEDIR, ["study/paper/size/*.py", "study/pipeline/size.py", "study/tools/stats.py",
+                                           "study/tools/tables.py", "study/tools/modal.py", "study/paper/cases.py",
                                            "study/paper/dispersion.py", "study/paper/facts.py", "study/paper/calibration.py",
                                            "study/tools/estimators/*.py", "config/paper/*.yaml"], ()),
               **code("dem")}

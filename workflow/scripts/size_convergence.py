@@ -5,7 +5,8 @@ import sys
 import time
 
 from common.io import write_netcdf
-from study.paper import size
+from study.paper.size import dataset, figures, markdown
+from study.pipeline import size
 from study.tools.tables import write_rows
 
 sys.stdout = sys.stderr = open(snakemake.log[0], "w", buffering=1)
@@ -14,16 +15,16 @@ spec = dict(snakemake.params.spec)
 t0 = time.perf_counter()
 parts = [json.load(open(p)) for p in snakemake.input.parts]
 ds = size.collect_parts(parts, spec)
-fits = size.extrapolations(ds)
-ds.attrs["extrapolation_markdown"] = size.extrapolation_markdown(fits)
-size.plot_speed_vs_length(ds, out.speed)
-size.plot_seed_spread(ds, out.spread)
+fits = dataset.extrapolations(ds)
+ds.attrs["extrapolation_markdown"] = markdown.extrapolation_markdown(fits)
+figures.plot_speed_vs_length(ds, out.speed)
+figures.plot_seed_spread(ds, out.spread)
 write_netcdf(ds, out.nc, overwrite=True)
-write_rows(size.summary_rows(ds), out.csv, None, size.CSV_COLUMNS)
+write_rows(dataset.summary_rows(ds), out.csv, None, dataset.CSV_COLUMNS)
 with open(out.md + ".tmp", "w") as fh:
     fh.write(f"# Size convergence\n\nalpha = {ds.attrs['alpha']:.4f}, rho = {ds.attrs['density']:.0f} kg/m3 "
              f"({ds.attrs['alpha_density_source']}). Seed means with 95 % t-intervals: see "
-             "size_convergence.csv.\n\n" + size.interval_markdown(ds) +
+             "size_convergence.csv.\n\n" + markdown.interval_markdown(ds) +
              "\n## Extrapolation c(L) = c_inf + a / L\n\n" + ds.attrs["extrapolation_markdown"])
 os.replace(out.md + ".tmp", out.md)
 print(f"size convergence collected: {time.perf_counter() - t0:.1f} s", flush=True)

@@ -3,7 +3,7 @@ import json
 import sys
 
 from common.io import write_bytes_atomic
-from study.paper import size
+from study.pipeline import size
 
 sys.stdout = sys.stderr = open(snakemake.log[0], "w", buffering=1)
 w = snakemake.wildcards

@@ -71,15 +71,9 @@ def estimates(ds) -> dict:
     """{name: Estimate}: every record-based estimator (study.tools.measure.measure), then the
     mode-based ones when the run carries them (the workflow's runs: ``line_modes``, the
     headline, and ``modal``)."""
-    from study.tools.estimators import Estimate
-    from study.tools.measure import measure
+    from study.tools.measure import measure, mode_estimates
     est = measure(ds)
-    if "line_speed" in ds:
-        est["line_modes"] = Estimate(float(ds["line_speed"]), float(ds["line_speed_uncertainty"]),
-                                     "line_modes", {})
-    if "modal_speed" in ds:
-        est["modal"] = Estimate(float(ds["modal_speed"]), float(ds["modal_speed_uncertainty"]),
-                                "modal", {})
+    est.update(mode_estimates(ds))
     return est
 
 

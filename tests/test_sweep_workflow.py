@@ -12,7 +12,7 @@ import xarray as xr
 from study.pipeline import sweeps
 from study.pipeline.codehash import file_digest
 from study.pipeline.collect import SweepIncomplete, collect_sweep
-from study.pipeline.point import DEM_ESTIMATORS
+from study.tools.estimators import ESTIMATORS
 
 ROOT = Path(__file__).resolve().parent.parent
 SNAKEMAKE = Path(sys.executable).parent / "snakemake"
@@ -44,7 +44,7 @@ def tiny(tmp_path_factory):
 def test_sweep_dataset_has_the_grid_as_dimensions_and_full_metadata(tiny):
     ds = xr.open_dataset(tiny / "tiny_sweep" / "sweep.nc")
     assert dict(ds.sizes) == {"cutoff_gap": 2, "intact_fraction": 1, "modulus": 2, "seed": 2,
-                              "estimator": len(DEM_ESTIMATORS)}
+                              "estimator": len(ESTIMATORS)}
     assert ds["cutoff_gap"].attrs["config_path"] == "bonds.cutoff_gap"
     for v in list(ds.data_vars) + list(ds.coords):
         assert ds[v].attrs.get("units") and ds[v].attrs.get("long_name"), v

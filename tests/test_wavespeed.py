@@ -208,7 +208,7 @@ def test_all_estimates_dem_layout(c):
     # the 400 us record holds 3-5 periods: far too short for the line estimator (it needs 20,
     # tests/test_line_record.py), which refuses it
     out = ws.all_estimates(T, V, DEM_HEIGHTS, L)
-    assert tuple(out) == ws.ESTIMATORS
+    assert tuple(out) == ws.RECORD_ESTIMATORS
     assert not out["line"].ok and "record too short" in out["line"].info["error"]
     for name, est in out.items():
         assert est.method == name
@@ -232,7 +232,7 @@ def test_flat_and_short_signals_raise_clearly():
     with pytest.raises(ValueError, match="non-finite"):
         ws.cycle_count(T, np.full_like(T, np.nan), L)
     out = ws.all_estimates(T, np.zeros((T.size, 6)), HEIGHTS, L)
-    assert set(out) == set(ws.ESTIMATORS)
+    assert set(out) == set(ws.RECORD_ESTIMATORS)
     for name, est in out.items():
         assert math.isnan(est.value) and math.isnan(est.uncertainty)
         assert est.method == name and "flat" in est.info["error"]

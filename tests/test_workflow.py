@@ -52,7 +52,7 @@ def test_tiny_study_end_to_end(tmp_path):
     table = [l for l in (res / "paper" / "wave_speeds.csv").read_text().splitlines()
              if not l.startswith("#")]                     # the title and column legend
     assert table[0].startswith("figure,route,estimator,role,paper_m_s,mean_m_s,ci_low_m_s,ci_high_m_s")
-    from study.paper.calibration import MODE_ESTIMATORS
+    from study.tools.estimators import MODE_ESTIMATORS
     from study.paper.validation import available_estimators
     signal = [e for e in paper["estimator"].values if e not in MODE_ESTIMATORS]
     # mode-based: 3 figures x both roles; signal estimators: the one dynamics seed is a calibration seed

@@ -19,12 +19,13 @@ from __future__ import annotations
 import numpy as np
 from scipy.optimize import brentq
 
+from study.tools.estimators import MODE_ESTIMATORS
+
 from .cases import case_config
 from .facts import CALIBRATIONS, RHO_EQ3, paper_table
 
 ROUTES = CALIBRATIONS
 HEADLINE_ROUTE = ROUTES[0]
-MODE_ESTIMATORS = ("line_modes", "modal")    # computed from the modes, no time integration
 
 
 class SeedSplitError(ValueError):

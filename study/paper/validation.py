@@ -18,7 +18,9 @@ import math
 
 import numpy as np
 
-from .calibration import MODE_ESTIMATORS, admissibility, build_case, safe_speed, speed_function
+from study.tools.estimators import MODE_ESTIMATORS
+
+from .calibration import admissibility, build_case, safe_speed, speed_function
 from .facts import RHO_EQ3, paper_table
 
 

@@ -20,10 +20,6 @@ import numpy as np
 
 from study.tools.estimators import ESTIMATORS
 
-# mode-based first: "line_modes" (the headline dominant line, study.tools.modal.line_speed) and
-# "modal" (the band mean); then the record-based ESTIMATORS ("line" = the same line off the record)
-DEM_ESTIMATORS = ("line_modes", "modal") + ESTIMATORS
-
 
 def _scalar(v, units, long_name):
     return ((), v, {"units": units, "long_name": long_name})
@@ -60,8 +56,8 @@ def run_point(raw: dict, min_rigid_fraction=0.9, fem=None, headline="modal", log
     rec = validity.assess(state.pos, model.radius, model.width, model.bonds, model.driven >= 0,
                           model.mass, model.inertia, min_rigid_fraction)
     nan = math.nan
-    speed = {k: nan for k in DEM_ESTIMATORS}
-    unc = {k: nan for k in DEM_ESTIMATORS}
+    speed = {k: nan for k in ESTIMATORS}
+    unc = {k: nan for k in ESTIMATORS}
     errors = {}
     mod = {"C11": nan, "C22": nan, "C33": nan, "C12": nan, "anisotropy": nan, "M_affine": nan,
            "rho_eff": nan, "c_static": nan, "E_fit": nan, "nu_fit": nan}
@@ -103,7 +99,7 @@ def run_point(raw: dict, min_rigid_fraction=0.9, fem=None, headline="modal", log
         if not r["M"] > 0:
             # rigid but carries no load along the column: no continuum twin exists
             rec.update(valid=False, reason=f"quasi-static modulus C22 = {r['M']:.3g} Pa is not positive")
-            speed = {k: nan for k in DEM_ESTIMATORS}
+            speed = {k: nan for k in ESTIMATORS}
             unc = dict(speed)
             log(f"WARNING {cfg['name']}: {rec['reason']}, speeds are NaN")
         elif fem["enabled"] and dynamics:
@@ -119,9 +115,9 @@ def run_point(raw: dict, min_rigid_fraction=0.9, fem=None, headline="modal", log
     wall = time.perf_counter() - t0
     est_attrs = {"units": "1", "long_name": "wave-speed estimator"}
     out = xr.Dataset(
-        {"wave_speed": ("estimator", [speed[k] for k in DEM_ESTIMATORS],
+        {"wave_speed": ("estimator", [speed[k] for k in ESTIMATORS],
                         {"units": "m s-1", "long_name": "DEM longitudinal wave speed (paper's length convention)"}),
-         "wave_speed_uncertainty": ("estimator", [unc[k] for k in DEM_ESTIMATORS],
+         "wave_speed_uncertainty": ("estimator", [unc[k] for k in ESTIMATORS],
                                     {"units": "m s-1", "long_name": "uncertainty of the wave speed: one sigma; line_modes: identification range (docs/wavespeed.md)"}),
          "line_runner_up_ratio": _scalar(runner_up, "1",
                                          "second-strongest / dominant free-surface line amplitude (modes)"),
@@ -168,7 +164,7 @@ def run_point(raw: dict, min_rigid_fraction=0.9, fem=None, headline="modal", log
                                "bond half-width alpha used at the point (bonds.alpha)"),
          "wall_time": _scalar(wall, "s", "wall time of the point"),
          },
-        coords={"estimator": ("estimator", list(DEM_ESTIMATORS), est_attrs)})
+        coords={"estimator": ("estimator", list(ESTIMATORS), est_attrs)})
     out.attrs.update(code_version=provenance.code_version(), config_json=json.dumps(cfg, sort_keys=True),
                      estimator_errors="; ".join(f"{k}: {v}" for k, v in errors.items()),
                      warning=rec["reason"])

@@ -16,8 +16,8 @@ from .runschema import acoustic_length, check_run, drive_height, sample_length
 ESTIMATOR_OPTIONS = {"cycle_count": {"n_cycles": 3}}
 
 
-def measure(ds, names=estimators.ESTIMATORS, options=None) -> dict:
-    """All wave-speed estimates of one run: {name: Estimate}. ``options`` default to
+def measure(ds, names=estimators.RECORD_ESTIMATORS, options=None) -> dict:
+    """All record-based wave-speed estimates of one run: {name: Estimate}. ``options`` default to
     ESTIMATOR_OPTIONS (cycle count over 3 cycles, as the paper)."""
     check_run(ds)
     t = ds["time"].values
@@ -28,25 +28,34 @@ def measure(ds, names=estimators.ESTIMATORS, options=None) -> dict:
     return {k: est[k] for k in names}
 
 
+def mode_estimates(run) -> dict:
+    """{name: Estimate} of the mode-based estimators (MODE_ESTIMATORS) that a run carries: the
+    speeds a run of the workflow (study.paper.cases.run_case) computed from its column's modes,
+    ``line_modes`` (the headline dominant line; ``line`` is the same line read off the record)
+    and ``modal`` (the band mean). Empty for a run without them (a FEM run, a bare DEM run)."""
+    est = {}
+    info = lambda **keys: {k: float(run[v]) for k, v in keys.items() if v in run}
+    if "line_speed" in run:
+        est["line_modes"] = estimators.Estimate(
+            float(run["line_speed"]), float(run["line_speed_uncertainty"]), "line_modes",
+            info(runner_up_ratio="line_runner_up_ratio"))
+    if "modal_speed" in run:
+        est["modal"] = estimators.Estimate(float(run["modal_speed"]), float(run["modal_speed_uncertainty"]),
+                                          "modal", info(mass_fraction="modal_mass_fraction"))
+    return est
+
+
 def speed_dataset(run) -> "xr.Dataset":
     """Wave speeds (every estimator) and topology of one run, as a small Dataset.
 
-    Estimators: ESTIMATORS (record-based; ``line`` = dominant_line on the free-surface record),
-    then, if the run carries them, ``line_modes`` (the headline: study.tools.modal.line_speed) and
-    ``modal`` (the band mean); ``line_runner_up_ratio`` flags split fundamentals."""
+    Estimators: RECORD_ESTIMATORS (``line`` = dominant_line on the free-surface record), then
+    the mode-based ones the run carries (:func:`mode_estimates`); ``line_runner_up_ratio`` flags
+    split fundamentals."""
     import xarray as xr
 
     from dem import topology
     est = measure(run)
-    # mode-based speeds of the same column (study.paper.cases.run_case): "line_modes" is the headline
-    # dominant line from the modes; "line" (in ESTIMATORS) is the same line read off the record
-    if "line_speed" in run:
-        est["line_modes"] = estimators.Estimate(
-            float(run["line_speed"]), float(run["line_speed_uncertainty"]), "line_modes",
-            {"runner_up_ratio": float(run["line_runner_up_ratio"])})
-    if "modal_speed" in run:
-        est["modal"] = estimators.Estimate(float(run["modal_speed"]), float(run["modal_speed_uncertainty"]),
-                                          "modal", {"mass_fraction": float(run["modal_mass_fraction"])})
+    est.update(mode_estimates(run))
     names = list(est)
     n = run.sizes["particle"]
     i, j = run["bond_i"].values, run["bond_j"].values

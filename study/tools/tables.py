@@ -153,7 +153,7 @@ def dynamics_rows(ds, cal: dict, scale_draws, roles: dict, n_boot=2000, seed=0) 
     """Rows of the signal estimators of the DEM runs (``paper.nc``, one route): per role, the
     mean over that role's dynamics seeds with a bootstrap interval over those seeds times the
     route's density draws (``scale_draws`` = c(rho_b) / c(rho_hat), identity draw first)."""
-    from study.paper.calibration import MODE_ESTIMATORS
+    from study.tools.estimators import MODE_ESTIMATORS
     from study.paper.validation import interval
     rng = np.random.default_rng(seed)
     rows = []

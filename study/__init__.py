@@ -12,6 +12,7 @@ speed table and the sweep table, so it imports ``paper`` and ``pipeline`` inside
   ``modal``        the modal resonance of the linearised column
   ``measure``      measure(): every estimator on one run, DEM or FEM
   ``validity``     rigidity of a bond network: may a speed be reported at all?
+  ``moduli``       quasi-static moduli of a built column (model, state)
   ``link``         the homogenised continuum twin of a DEM test (FEM config)
   ``compare``      DEM against FEM against Eq. 3
   ``tables``       tables in CSV and Markdown, numbers formatted for people, mean intervals

@@ -24,8 +24,7 @@ def _model(pairs=None):
 
 
 def _assess(model, state, frac=0.9):
-    return validity.assess(state.pos, model.radius, model.width, model.bonds, model.driven >= 0,
-                           model.mass, model.inertia, frac)
+    return validity.assess(model, state, frac)
 
 
 def test_full_lattice_is_rigid_with_its_exact_coordination():
@@ -55,17 +54,16 @@ def test_zero_modes_count_unbonded_discs_and_free_rigid_bodies():
     model, state = _model()
     n = model.radius.size
     everyone, nobody = np.ones(n, bool), np.zeros(n, bool)
-    args = (state.pos, model.width, model.bonds)
     held = model.driven >= 0
-    assert validity.floppy_modes(*args, everyone, held, model.mass, model.inertia) == 0
+    assert validity.floppy_modes(model, state, everyone, held) == 0
     # the whole periodic strip, nothing held: rigid translations x and y (no rotation: it wraps)
-    assert validity.floppy_modes(*args, everyone, nobody, model.mass, model.inertia) == 2
+    assert validity.floppy_modes(model, state, everyone, nobody) == 2
     # a disc with every bond removed: 3 mechanisms (two translations, one rotation)
     i, j = model.bonds.i, model.bonds.j
     lone = int(np.flatnonzero(~held)[NX + 1])
     keep = (i != lone) & (j != lone)
     m2, s2 = _model(zip(i[keep], j[keep]))
-    assert validity.floppy_modes(s2.pos, m2.width, m2.bonds, everyone, held, m2.mass, m2.inertia) == 3
+    assert validity.floppy_modes(m2, s2, everyone, held) == 3
     rec = _assess(m2, s2, frac=0.99)
     assert rec["detached"] == 1 and not rec["valid"] and rec["reason"].startswith("fallen apart")
 

@@ -45,6 +45,7 @@ def run_point(raw: dict, min_rigid_fraction=0.9, fem=None, headline="modal", log
     from study.tools.compare import compare
     from study.tools.link import fem_config
     from study.tools.measure import measure
+    from study.tools.moduli import moduli_of
     from study.paper.facts import NU_EQ3, RHO_EQ3
     log = log or (lambda m: print(m, file=sys.stderr, flush=True))
     fem = {"enabled": True, "mesh_size": 1e-3, **(fem or {})}
@@ -53,8 +54,7 @@ def run_point(raw: dict, min_rigid_fraction=0.9, fem=None, headline="modal", log
     cfg["output"]["progress"] = False
     cfg["output"]["snapshots"] = []
     model, state = build(cfg)
-    rec = validity.assess(state.pos, model.radius, model.width, model.bonds, model.driven >= 0,
-                          model.mass, model.inertia, min_rigid_fraction)
+    rec = validity.assess(model, state, min_rigid_fraction)
     nan = math.nan
     speed = {k: nan for k in ESTIMATORS}
     unc = {k: nan for k in ESTIMATORS}
@@ -80,9 +80,8 @@ def run_point(raw: dict, min_rigid_fraction=0.9, fem=None, headline="modal", log
             except ValueError as exc:
                 errors["line_modes"] = str(exc)
         if moduli:
-            r = homogenise.effective_moduli(state.pos, model.radius, model.width, model.bonds, model.mass)
-            aff = homogenise.effective_moduli(state.pos, model.radius, model.width, model.bonds,
-                                              model.mass, boundary=np.ones(model.radius.size, bool))
+            r = moduli_of(model, state)
+            aff = moduli_of(model, state, affine=True)
         if dynamics:
             ds = run(model, state)
             for k, e in measure(ds).items():

@@ -34,12 +34,14 @@ def free_surface(pos, radius) -> np.ndarray:
     return np.flatnonzero(top >= top.max() - 2.0 * radius.max())
 
 
-def floppy_modes(pos, width, table, mask, held, mass, inertia) -> int:
-    """Zero modes of the stiffness restricted to the discs of ``mask`` with ``held`` held.
+def floppy_modes(model, state, mask, held) -> int:
+    """Zero modes of the stiffness of a built column (``dem.simulate.build``) at ``state``,
+    restricted to the discs of ``mask`` with ``held`` held (boolean masks over the discs).
 
     K is mass-normalised (M^-1/2 K M^-1/2, eigenvalues omega^2) so that translations (N/m)
     and rotations (N m/rad) are compared on one scale."""
-    K = _sys.linear_stiffness(pos, width, table).tocsr()
+    mass, inertia = model.mass, model.inertia
+    K = _sys.linear_stiffness(state.pos, model.width, model.bonds).tocsr()
     free = np.asarray(mask, bool) & ~np.asarray(held, bool)
     dofs = np.flatnonzero(np.repeat(free, 3))
     if dofs.size == 0:
@@ -60,13 +62,15 @@ def floppy_modes(pos, width, table, mask, held, mass, inertia) -> int:
     return int(np.count_nonzero(w < ZERO_TOL * scale))
 
 
-def assess(pos, radius, width, table, driven, mass, inertia, min_rigid_fraction=0.9) -> dict:
-    """The rigidity record of one network; ``driven``: boolean mask of the driven discs."""
+def assess(model, state, min_rigid_fraction=0.9) -> dict:
+    """The rigidity record of the bond network of a built column (``dem.simulate.build``) at
+    ``state`` (its disc positions), the driven layer being the model's driven discs."""
+    pos, radius, table = state.pos, model.radius, model.bonds
     n = radius.size
     i, j = np.asarray(table.i), np.asarray(table.j)
     active = np.asarray(table.active, bool) if hasattr(table, "active") else np.ones(i.size, bool)
     i, j = i[active], j[active]
-    driven = np.asarray(driven, bool)
+    driven = np.asarray(model.driven) >= 0
     deg = topology.degree(n, i, j)
     span = topology.spanning(n, i, j, np.flatnonzero(driven), free_surface(pos, radius))
     rec = {"n_particles": int(n), "n_bonds": int(i.size), "coordination": 2.0 * i.size / n if n else 0.0,
@@ -76,7 +80,7 @@ def assess(pos, radius, width, table, driven, mass, inertia, min_rigid_fraction=
     if not span.any():
         rec.update(valid=False, reason="no bonded path from the driven layer to the free surface")
         return rec
-    rec["floppy_modes"] = floppy_modes(pos, width, table, span, driven, mass, inertia)
+    rec["floppy_modes"] = floppy_modes(model, state, span, driven)
     bb = topology.backbone(n, i, j, span, keep=np.flatnonzero(driven & span))
     rec["backbone_discs"] = int(bb.sum())
     rec["mechanical_coordination"] = topology.coordination_of(n, i, j, bb)

@@ -2,8 +2,7 @@
 
 Neither engine imports this package. Its modules are sorted by kind into three folders; a
 module imports from its own folder or from a folder listed before it (tools <- paper <-
-pipeline), never the other way (one exception left: ``tools.tables`` builds the paper's
-speed table and the sweep table, so it imports ``paper`` and ``pipeline`` inside two functions):
+pipeline), never the other way:
 
 ``tools/``      general tools: measurement, estimators, tables, statistics (any bonded column,
                 not only Trent's)
@@ -17,12 +16,12 @@ speed table and the sweep table, so it imports ``paper`` and ``pipeline`` inside
   ``compare``      DEM against FEM against Eq. 3
   ``tables``       tables in CSV and Markdown, numbers formatted for people, mean intervals
   ``stats``        seed statistics: sequential seeds, their coverage, the 1/L extrapolation
-  ``figures``      the sweep figures (and the dispersion and effective-medium figures)
 ``paper/``      the paper study: Trent's (1989) facts and the questions asked of his samples
   ``facts``        Trent's table of facts, figure configs, the Eq. 3 constants
   ``cases``        a case config (alpha, rho, seed) and one DEM run with its modal resonance
   ``calibration``  identification of alpha and rho from the paper's speeds
   ``validation``   calibration and validation speeds from the modes, bootstrap intervals
+  ``speed_table``  the paper study's speed table (wave_speeds.csv)
   ``cycle_convention``  which cycle convention fits the paper's absolute times
   ``predictions``  the checks of the paper study, each marked by whether it could have failed
   ``sensitivity``  the unstated choices of the paper
@@ -34,6 +33,8 @@ speed table and the sweep table, so it imports ``paper`` and ``pipeline`` inside
   ``sweeps``       sweeps declared in config files: validation and their points
   ``point``        one sweep point: DEM, estimators, moduli, FEM twin, validity
   ``collect``      collected datasets (paper.nc, sweep.nc)
+  ``sweep_table``  the sweep table: speed against microstructure per point
+  ``figures``      the sweep figures, and the dispersion and effective-medium figures
   ``size``         the size study's jobs: seeds until the target, parts collected
   ``codehash``     content hashes of the code, the workflow's rerun trigger
 

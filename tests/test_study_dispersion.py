@@ -74,7 +74,7 @@ def test_a_failed_oracle_is_flagged_not_hidden(deposit_parts):
 
 
 def test_dispersion_figure_has_both_branches_and_the_fundamental(deposit_parts):
-    from study.tools.figures import dispersion as draw
+    from study.pipeline.figures import dispersion as draw
     ds = dispersion.combine(deposit_parts)
     fig = draw(ds, 11)
     ax = fig.axes[0]

@@ -123,7 +123,7 @@ def test_markdown_says_so_when_no_network_wraps(deposit):
 
 
 def test_effective_medium_figure_draws_moduli_ratio_and_speed(deposit):
-    from study.tools.figures import effective_medium
+    from study.pipeline.figures import effective_medium
     rows = emt.cases({3: deposit, 4: deposit}, 0.5, 2400.0, E, NU, R, cutoffs_r=(0.25, 0.5, 0.75),
                      intact=(1.0,), log=lambda m: None)
     fig = effective_medium(rows, emt.fits(rows, E), E)

@@ -12,7 +12,7 @@ from matplotlib.collections import PolyCollection
 from matplotlib.colors import to_rgba
 from matplotlib.text import Text
 
-from study.tools import figures
+from study.pipeline import figures
 from sweep_fixtures import microstructure, poisson_alpha, sweep_dataset
 
 
@@ -147,7 +147,7 @@ def test_a_sweep_of_one_parameter_has_no_empty_legend(caplog):
 
 
 def test_a_swept_text_value_is_named_along_x_and_in_the_table(caplog, tmp_path):
-    from study.tools import tables
+    from study.pipeline import sweep_table
     ds = sweep_dataset({"type": ("damping.type", ["none", "rayleigh"], "1"),
                         "poisson": ("bonds.poisson", [0.1, 0.3], "1")},
                        speed=lambda p, s: 1000.0 + 50.0 * (p["type"] == "rayleigh") + 200 * p["poisson"] + 5 * s)
@@ -156,5 +156,5 @@ def test_a_swept_text_value_is_named_along_x_and_in_the_table(caplog, tmp_path):
     ticks = [t.get_text() for t in figs["speed_vs_coordination"].axes[0].get_xticklabels()]
     assert ticks == ["none", "rayleigh"]
     assert "bonds.poisson 0.3" in _legend(figs["speed_vs_coordination"])
-    tables.write_sweep_table(ds, tmp_path / "t.csv", tmp_path / "t.md")
+    sweep_table.write_sweep_table(ds, tmp_path / "t.csv", tmp_path / "t.md")
     assert "| rayleigh |" in (tmp_path / "t.md").read_text()

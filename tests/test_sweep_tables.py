@@ -9,7 +9,8 @@ import pytest
 import xarray as xr
 from scipy import stats
 
-from study.pipeline import sweeps
+from study.paper import speed_table
+from study.pipeline import sweep_table, sweeps
 
 from study.tools import tables
 from study.pipeline.collect import collect_sweep, dim_names
@@ -36,14 +37,14 @@ def test_log_t_interval_stays_positive_where_student_t_goes_negative():
 def test_two_seed_cells_say_too_few_and_every_cell_has_its_count(tmp_path):
     ds = microstructure(seeds=(0, 1))
     ds["wave_speed"].values[..., 1] *= 3.0                     # a wide spread: t would go negative
-    tables.write_sweep_table(ds, tmp_path / "t.csv", tmp_path / "t.md")
+    sweep_table.write_sweep_table(ds, tmp_path / "t.csv", tmp_path / "t.md")
     md = (tmp_path / "t.md").read_text()
     assert "(n 2: too few for an interval)" in md and "[-" not in md
     rows = tables.read_rows(tmp_path / "t.csv")
     assert all(r["c_ci_low_m_s"] == "" for r in rows)
     ds3 = microstructure()
     ds3["wave_speed"].values[..., 2] *= 3.0
-    rows = tables.write_sweep_table(ds3, tmp_path / "u.csv", tmp_path / "u.md")
+    rows = sweep_table.write_sweep_table(ds3, tmp_path / "u.csv", tmp_path / "u.md")
     ok = [r for r in rows if r["c_n"]]
     assert ok and all(0 < r["c_ci_low_m_s"] < r["c_mean_m_s"] < r["c_ci_high_m_s"] for r in ok)
     assert all(r["c_n"] == 3 for r in ok)
@@ -58,7 +59,7 @@ def test_interval_cell_rounds_mean_and_bounds_alike():
 
 def test_sweep_table_describes_itself_in_csv_and_markdown(tmp_path):
     ds = poisson_alpha(attrs={"alpha_rho_warning": "bonds.alpha is swept (0.5, 0.9) ..."})
-    tables.write_sweep_table(ds, tmp_path / "t.csv", tmp_path / "t.md")
+    sweep_table.write_sweep_table(ds, tmp_path / "t.csv", tmp_path / "t.md")
     lines = (tmp_path / "t.csv").read_text().splitlines()
     assert lines[0].startswith("# Sweep poisson_alpha: wave speed per point, estimator line_modes")
     comments = [l for l in lines if l.startswith("#")]
@@ -128,8 +129,8 @@ def test_sweep_rows_default_to_the_headline_estimator_with_modal_beside():
                      "misfit": var(np.zeros(shape))},
                     coords={"cutoff_gap": ("cutoff_gap", cut, {"config_path": "bonds.cutoff_gap"}),
                             "estimator": est, "seed": [0, 1]})
-    rows = tables.sweep_rows(ds)
-    head = tables.headline(ds)
+    rows = sweep_table.sweep_rows(ds)
+    head = sweep_table.headline(ds)
     gmean = lambda x: pytest.approx(math.exp(np.mean(np.log(x))))      # the tables' geometric mean
     assert rows[0]["estimator"] == head
     j = est.index(head)
@@ -137,20 +138,20 @@ def test_sweep_rows_default_to_the_headline_estimator_with_modal_beside():
     assert head == "line_modes"                   # the sweep schema's default: the headline
     assert rows[0]["c_modal_m_s"] == gmean(speed[0, 1])
     ds.attrs["headline_estimator"] = "resonance"
-    rows = tables.sweep_rows(ds)
+    rows = sweep_table.sweep_rows(ds)
     assert rows[1]["estimator"] == "resonance" and rows[1]["c_mean_m_s"] == gmean(speed[1, 2])
     assert rows[1]["c_modal_m_s"] == gmean(speed[1, 1])
-    md = tables.sweep_markdown(rows, ["cutoff_gap"])
-    assert "c modal band mean (m/s)" in md[0] and "estimator resonance" in tables.sweep_title(ds)
-    assert set(tables.sweep_frame(ds)["estimator"]) == {"resonance"}
+    md = sweep_table.sweep_markdown(rows, ["cutoff_gap"])
+    assert "c modal band mean (m/s)" in md[0] and "estimator resonance" in sweep_table.sweep_title(ds)
+    assert set(sweep_table.sweep_frame(ds)["estimator"]) == {"resonance"}
 
 
 def test_paper_wave_speed_table_carries_its_title_and_column_legend(tmp_path):
-    row = {k: 1.0 for k in tables.TABLE_COLUMNS}
+    row = {k: 1.0 for k in speed_table.TABLE_COLUMNS}
     row.update(figure=8, route="admissible", estimator="modal", role="validation", n_seeds=5)
-    tables.write_table([row], tmp_path / "w.csv", tmp_path / "w.md")
+    speed_table.write_table([row], tmp_path / "w.csv", tmp_path / "w.md")
     lines = (tmp_path / "w.csv").read_text().splitlines()
-    assert lines[0] == "# " + tables.TABLE_TITLE and any(l.startswith("# ci_low_m_s: 2.5 % percentile") for l in lines)
+    assert lines[0] == "# " + speed_table.TABLE_TITLE and any(l.startswith("# ci_low_m_s: 2.5 % percentile") for l in lines)
     assert [r["route"] for r in tables.read_rows(tmp_path / "w.csv")] == ["admissible"]
     md = (tmp_path / "w.md").read_text()
     assert md.startswith("**Wave speeds of the paper study") and "- `density_kg_m3`: disc density" in md

@@ -98,7 +98,7 @@ rule predictions:
                    caption="../report/paper_predictions.rst"),
         md=f"{RES}/paper/predictions.md",
     params:
-        code=code("calibration", "tables"),
+        code=code("calibration", "cases", "tables"),
         figs=MODE_FIGS,
         run_figs=[f for f in ("04", "06", "08") if f in FIGS],
         seeds=SEEDS,
@@ -122,7 +122,7 @@ rule cycle_convention:
                    caption="../report/paper_cycle_convention.rst"),
         md=f"{RES}/paper/cycle_convention.md",
     params:
-        code=code("dem", "cases", "calibration"),
+        code=code("dem", "cases", "calibration", "tables"),
         seeds=SEEDS,
         folder=PAPER_CFG,
     log:
@@ -162,7 +162,7 @@ rule table:
                    caption="../report/paper_wave_speeds.rst"),
         md=f"{RES}/paper/wave_speeds.md",
     params:
-        code=code("tables", "calibration"),
+        code=code("tables", "calibration", "cases"),
         cals=CALS,
         figs=MODE_FIGS,
         cal_seeds=CAL_SEEDS,

@@ -131,7 +131,7 @@ rule sweep_table:
 
 
 rule sweep_figures:
-    """The sweep's figures (study/tools/figures.py), in one job."""
+    """The sweep's figures (study/pipeline/figures.py), in one job."""
     input:
         f"{RES}/{{sweep}}/sweep.nc",
     output:

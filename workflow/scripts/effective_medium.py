@@ -9,7 +9,7 @@ from dem import plots
 from dem.config import load_raw, resolve
 from study.paper.calibration import route_parameters
 from study.paper import dispersion, emt
-from study.tools.figures import effective_medium
+from study.pipeline.figures import effective_medium
 from study.tools.tables import write_rows
 
 sys.stdout = sys.stderr = open(snakemake.log[0], "w")

@@ -12,7 +12,7 @@ sys.stdout = sys.stderr = open(snakemake.log[0], "w")
 sweep = sweeps.load(snakemake.input.sweep)
 parts = [read_netcdf(p) for p in snakemake.input.batches]
 ds = collect_sweep(sweep, parts, config_text=Path(snakemake.input.sweep).read_text())
-ds.attrs["headline_estimator"] = sweep["estimator"]      # study.tools.tables.headline: the tables' default
+ds.attrs["headline_estimator"] = sweep["estimator"]      # study.pipeline.sweep_table.headline: the tables' default
 # the (alpha, rho) pair the points start from, and whether a swept alpha left rho behind
 cal_files = list(getattr(snakemake.input, "cal", []))
 cal = json.load(open(cal_files[0])) if cal_files else None

@@ -1,10 +1,10 @@
-"""Snakemake: the figures of one sweep (study/tools/figures.py), laid out from its dimensions."""
+"""Snakemake: the figures of one sweep (study/pipeline/figures.py), laid out from its dimensions."""
 import sys
 from pathlib import Path
 
 from common.io import read_netcdf
 from dem import plots
-from study.tools.figures import FIGURES, view
+from study.pipeline.figures import FIGURES, view
 
 sys.stdout = sys.stderr = open(snakemake.log[0], "w")
 ds = read_netcdf(snakemake.input[0])

@@ -3,7 +3,7 @@ Markdown for people; both with their title, column legend and notes)."""
 import sys
 
 from common.io import read_netcdf
-from study.tools.tables import write_sweep_table
+from study.pipeline.sweep_table import write_sweep_table
 
 sys.stdout = sys.stderr = open(snakemake.log[0], "w")
 ds = read_netcdf(snakemake.input[0])

@@ -9,7 +9,7 @@ import sys
 
 from common.io import read_netcdf
 from study.paper.calibration import HEADLINE_ROUTE
-from study.tools.tables import dynamics_rows, mode_rows, write_table
+from study.paper.speed_table import dynamics_rows, mode_rows, write_table
 from study.paper.validation import bootstrap
 
 sys.stdout = sys.stderr = open(snakemake.log[0], "w")

@@ -5,7 +5,7 @@ coordination z_mech when the bond cut-off is swept (it sets the coordination; th
 z_mech per point), else the first swept parameter; the next swept parameter is the colour (one
 colour per level, the same in every panel), the next ones the panels (small multiples); swept
 parameters with one value are named in the title. Every figure names the estimator, the
-statistic and its interval (study.tools.tables.INTERVAL: geometric mean over the valid seeds with its
+statistic and its interval (study.pipeline.sweep_table.INTERVAL: geometric mean over the valid seeds with its
 95 % log-t interval as error bars, none below study.tools.tables.MIN_SEEDS seeds: a hollow marker),
 and the runs that are not drawn (invalid networks, estimator without a speed).
 
@@ -60,7 +60,7 @@ class Dim:
 
 @dataclass
 class SweepView:
-    frame: object               # per-run pandas frame of the headline estimator (tables.sweep_frame)
+    frame: object               # per-run pandas frame of the headline estimator (sweep_table.sweep_frame)
     estimator: str
     x: Dim                      # the swept parameter along x, or the cut-off (x = z_mech)
     x_is_zmech: bool
@@ -130,7 +130,7 @@ def _invalid_text(ds, frame, x: Dim) -> str:
 
 def view(ds, estimator=None) -> SweepView:
     """The layout of a sweep's figures from its dimensions (module docstring)."""
-    from .tables import headline, sweep_frame, swept
+    from .sweep_table import headline, sweep_frame, swept
     estimator = estimator or headline(ds)
     frame = sweep_frame(ds, estimator)
     dims = [_dim(ds, n) for n in swept(ds)]
@@ -162,8 +162,8 @@ def _colours(v: SweepView) -> dict:
 
 def _series(v: SweepView, frame, quantity):
     """{colour level: [(x, mean, low, high, n)]} over the x levels: ``quantity(frame) -> array``
-    per run (NaN where none); the valid runs' seed statistics (study.tools.tables._stat)."""
-    from .tables import _stat
+    per run (NaN where none); the valid runs' seed statistics (study.pipeline.sweep_table._stat)."""
+    from .sweep_table import _stat
     out = {}
     levels = v.colour.levels if v.colour else [None]
     ok = frame[frame["valid"] == 1]
@@ -202,7 +202,7 @@ def _dodge(v: SweepView, k) -> float:
 def _draw(ax, pts, colour, marker, ls="-", dx=0.0):
     """Means joined by a line; 95 % intervals as error bars (filled marker); a mean of fewer
     than MIN_SEEDS seeds as a hollow marker without a bar."""
-    from .tables import MIN_SEEDS
+    from study.tools.tables import MIN_SEEDS
     if not pts:
         return
     x = np.array([p[0] for p in pts]) + dx
@@ -260,7 +260,9 @@ def _xlabel(v: SweepView) -> str:
 def _describe(fig, v: SweepView, title, statistic=True, extra=(), markers=MARKERS):
     """Title (with the swept dimensions and their roles), legend outside the axes, footnote
     with the estimator, the statistic and the runs not drawn."""
-    from .tables import INTERVALS, INTERVAL, MIN_SEEDS, estimator_name
+    from study.tools.tables import INTERVALS, MIN_SEEDS
+
+    from .sweep_table import INTERVAL, estimator_name
     import textwrap
     roles = [f"{v.x.named()}: x" + (" (as z_mech)" if v.x_is_zmech else "")]
     if v.colour:
@@ -333,7 +335,7 @@ def _plot_quantity(v: SweepView, title, ylabel, quantity, extra_notes=(), floor0
 # --- the figures ---------------------------------------------------------------------------------
 def speed_vs_coordination(v: SweepView):
     """The headline DEM speed against x (z_mech or the first swept parameter)."""
-    from .tables import estimator_name
+    from .sweep_table import estimator_name
     what = "mechanical coordination" if v.x_is_zmech else v.x.label
     return _plot_quantity(v, f"DEM wave speed against {what}",
                           f"c (m/s), {estimator_name(v.estimator).split()[0]}",

@@ -12,7 +12,8 @@ with KE_n = 1/2 m v_{n-1/2} . v_{n+1/2} and any non-conservative force f (driven
 reaction, damping, gravity), E_{n+1} - E_n = dt/2 v_{n+1/2} . (f_n + f_{n+1}), so we
 accumulate W += dt f_n . (v_{n-1/2} + v_{n+1/2}) / 2 and report W at step n as the
 sum through n-1 plus dt/2 f_n . v_{n-1/2}. Then KE + U - W_boundary - W_body +
-D_damping is constant to round-off (see tests/test_energy.py).
+D_damping is constant to round-off (tests/test_dynamics.py:
+test_energy_balance_undamped_long_run, and test_rayleigh_damping_rate with damping).
 
 The driving loop is ``run_steps``: it runs ``n_steps`` steps in compiled code on the
 typed model (dem.model) and records the output schedule (region averages, energies,

@@ -1,20 +1,71 @@
-"""The README's Python example runs as written (scikit-fem style: examples are tests)."""
+"""Every Python block of README.md and docs/*.md runs as written (scikit-fem style: examples are
+tests). A block is a fence opened with ```python or ```py. The blocks of one page run in order in
+one namespace, in a scratch folder that sees the repository's `config/` (and `results/`, when
+`make run` has written it), so an example may write files. A block preceded by the line
+`<!-- no-test: <reason> -->` is skipped; the reason must be given."""
+import os
 import re
 from pathlib import Path
 
 import matplotlib
+import pytest
 
 ROOT = Path(__file__).resolve().parent.parent
 
+# A fence line ```py or ```python (nothing else on it), its body, the closing fence; the optional
+# no-test comment on the line before the opening fence.
+BLOCK = re.compile(r"(?:^<!--\s*no-test:(?P<reason>[^\n]*?)-->\s*\n)?^```(?:py|python)[ \t]*\n(?P<code>.*?)^```",
+                   re.S | re.M)
 
-def test_readme_python_blocks_run(monkeypatch):
+
+def blocks(text):
+    """[(line, code, skip_reason or None)] of the Python blocks of a Markdown page."""
+    out = []
+    for m in BLOCK.finditer(text):
+        reason = m.group("reason")
+        line = text.count("\n", 0, m.start("code")) + 1
+        out.append((line, m.group("code"), None if reason is None else reason.strip()))
+    return out
+
+
+def test_block_finder_takes_py_and_python_and_the_skip_marker():
+    text = ("a\n```python\nx = 1\n```\n```py\ny = 2\n```\n```pycon\n>>> z\n```\n"
+            "<!-- no-test: needs results/ -->\n```py\nraise SystemExit\n```\n```bash\nls\n```\n")
+    found = blocks(text)
+    assert [c for _, c, _ in found] == ["x = 1\n", "y = 2\n", "raise SystemExit\n"]
+    assert [r for _, _, r in found] == [None, None, "needs results/"]
+    assert found[0][0] == 3
+
+
+# README.md always (it must show an example); a docs page when it has a Python block
+PAGES = [ROOT / "README.md"] + [p for p in sorted((ROOT / "docs").glob("*.md")) if blocks(p.read_text())]
+
+
+@pytest.mark.parametrize("page", PAGES, ids=lambda p: p.relative_to(ROOT).as_posix())
+def test_python_blocks_run(page, tmp_path, monkeypatch):
     matplotlib.use("Agg")
-    monkeypatch.chdir(ROOT)
-    blocks = re.findall(r"```python\n(.*?)```", (ROOT / "README.md").read_text(), re.S)
-    assert blocks
-    for code in blocks:
-        ns = {}
-        exec(compile(code, "README.md", "exec"), ns)
-    assert ns["moduli"]["M"] > 0
-    assert float(ns["fem"]["vy"].max()) > 0 or float(ns["fem"]["vy"].min()) < 0
-    assert set(ns["speeds"]) >= {"resonance", "cycle_count"}
+    found = blocks(page.read_text())
+    if page.name == "README.md":
+        assert found, "README.md has no Python example"
+    for name in ("config", "results"):
+        if (ROOT / name).exists():
+            os.symlink(ROOT / name, tmp_path / name)
+    monkeypatch.chdir(tmp_path)
+    monkeypatch.syspath_prepend(str(ROOT))
+    ns = {"__name__": "__docs__"}
+    ran = 0
+    for line, code, reason in found:
+        if reason is not None:
+            assert reason, f"{page.name}:{line}: a no-test marker needs its reason"
+            continue
+        # pad with blank lines so that a traceback's line numbers are the page's
+        exec(compile("\n" * (line - 1) + code, str(page), "exec"), ns)
+        ran += 1
+    assert ran, f"{page.name}: every Python block is marked no-test"
+    # what the README's example promises, where it is shown
+    if "moduli" in ns:
+        assert ns["moduli"]["M"] > 0
+    if "fem" in ns and hasattr(ns["fem"], "vy"):
+        assert float(abs(ns["fem"]["vy"]).max()) > 0
+    if "speeds" in ns:
+        assert set(ns["speeds"]) >= {"resonance", "cycle_count"}

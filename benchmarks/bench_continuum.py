@@ -2,6 +2,8 @@
 
     .venv/bin/python -m benchmarks.bench_continuum   (or: python benchmarks/bench_continuum.py)
 
+Rewrites its block of BENCHMARKS.md (``--no-markdown`` not to).
+
 Times ``continuum.run.run`` in memory (no file output) after one warm-up run,
 and reports the setup (mesh, assembly, dt_crit) and time-loop parts separately.
 """
@@ -52,7 +54,9 @@ def bench(repeats: int = 3) -> dict:
     return best
 
 
-def main() -> None:
+def main(markdown: bool = True) -> None:
+    from benchmarks import markdown_block
+    p = markdown_block.pace() if markdown else None
     r = bench()
     print("continuum default run (W=35 mm, L=32 mm, h=0.5 mm, t_end=200 us), best of 3 after warm-up")
     print(f"  wall time         {r['total']:.3f} s  (setup {r['setup']:.3f} s, time loop {r['loop']:.3f} s, "
@@ -61,7 +65,17 @@ def main() -> None:
     print(f"  DOFs              {r['n_dof']}")
     print(f"  steps             {r['n_steps']}  (dt = {r['dt']:.4g} s)")
     print(f"  DOF*steps/s       {r['dof_steps_per_s']:.3g}  (time loop)")
+    if markdown:
+        markdown_block.replace("continuum", [
+            markdown_block.pace_line(p, "python -m benchmarks.bench_continuum"), "",
+            "| quantity | value |", "|---|---|",
+            f"| DOFs | {r['n_dof']} |",
+            f"| steps | {r['n_steps']} of {r['dt']:.4g} s |",
+            f"| wall time, best of 3 after warm-up | {r['total']:.2f} s (setup {r['setup']:.2f} s, time loop "
+            f"{r['loop']:.2f} s, dataset {r['dataset']:.2f} s) |",
+            f"| with the netCDF written | {r['with_netcdf']:.2f} s |",
+            f"| DOF·steps / s (time loop) | {r['dof_steps_per_s']:.3g} |"])
 
 
 if __name__ == "__main__":
-    main()
+    main(markdown="--no-markdown" not in sys.argv[1:])

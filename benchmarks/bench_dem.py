@@ -1,7 +1,7 @@
 """DEM engine speed: 270 discs, ~400 bonds (Trent's Fig. 2), 200 us of simulated time.
 
 Target (issue 2): under 1 s wall time after compilation on the project machine (2 cores).
-Run: .venv/bin/python -m benchmarks.bench_dem
+Run: .venv/bin/python -m benchmarks.bench_dem   (rewrites its block of BENCHMARKS.md; --no-markdown not to)
 """
 from __future__ import annotations
 
@@ -35,7 +35,9 @@ def measure(cfg, repeats=3):
     return best, model, state
 
 
-def main():
+def main(markdown=True):
+    from benchmarks import markdown_block
+    p = markdown_block.pace() if markdown else None
     rows = []
     for label, rho in (("rho = 2400 kg/m^3 (smallest dt)", 2400.0),):
         cfg = case(rho)
@@ -49,8 +51,18 @@ def main():
     rss = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
     print(f"peak RSS {rss:.0f} MiB; {platform.processor() or platform.machine()}, "
           f"Python {platform.python_version()}")
+    if markdown:
+        lines = [markdown_block.pace_line(p, "python -m benchmarks.bench_dem"), "",
+                 "| case | discs | bonds | steps | dt (s) | wall s | µs/step | particle-steps/s | target < 1 s |",
+                 "|---|---|---|---|---|---|---|---|---|"]
+        for label, n, nb, steps, dt, wall in rows:
+            lines.append(f"| {label} | {n} | {nb} | {steps} | {dt:.3g} | {wall:.3f} | {1e6 * wall / steps:.1f} "
+                         f"| {n * steps / wall:.3g} | {'met' if wall < TARGET_S else 'missed'} |")
+        lines += ["", f"Peak RSS of the process, imports included: {rss:.0f} MiB."]
+        markdown_block.replace("paper-size", lines)
     return rows
 
 
 if __name__ == "__main__":
-    main()
+    import sys
+    main(markdown="--no-markdown" not in sys.argv[1:])

@@ -1,0 +1,665 @@
+"""The result numbers of README.md and docs/*.md, generated from what `make run` wrote to results/.
+
+A page quotes a result only between markers; everything between them is rewritten from the
+results files:
+
+    <!-- results:calibration_routes -->            a block: a table or a list, on lines of its own
+    | route | ... |
+    <!-- /results -->
+
+    α = <!-- results:alpha.admissible -->0.414<!-- /results -->     a value: inline, in a sentence
+
+`BLOCKS` and `VALUES` below list the names (`python -m tools.docs_numbers --list`). Every
+number is read from a results file by its column or key name; a file, column or key that is
+missing is an error naming it (and the columns on offer), never a blank.
+
+    python -m tools.docs_numbers                 # rewrite the marked blocks of README.md, docs/*.md
+                                                 # and write docs/results.md, from results/
+    python -m tools.docs_numbers --check         # regenerate in memory; exit 1 with a diff if a
+                                                 # committed page differs (CI, after make run)
+    python -m tools.docs_numbers --results DIR   # another results folder
+    python -m tools.docs_numbers --list          # the marker names
+"""
+from __future__ import annotations
+
+import argparse
+import csv
+import difflib
+import json
+import math
+import re
+import sys
+from functools import cached_property
+from pathlib import Path
+
+import numpy as np
+
+ROOT = Path(__file__).resolve().parent.parent
+RESULTS_PAGE = "docs/results.md"
+MARKER = re.compile(r"<!-- results:(?P<name>[A-Za-z0-9_./-]+) -->(?P<body>.*?)<!-- /results -->", re.S)
+ROUTES = ("admissible", "one_parameter", "two_parameter")
+
+
+class ResultsError(Exception):
+    """A results file, column, key or marker that the pages need is missing or malformed."""
+
+
+# --- reading results by name -----------------------------------------------------------------
+class Table:
+    """The rows of a results CSV; columns are read by name, and a missing one is an error."""
+
+    def __init__(self, path: Path, rows: list[dict], columns: list[str]):
+        self.path, self.rows, self.columns = path, rows, columns
+
+    def need(self, *names):
+        missing = [n for n in names if n not in self.columns]
+        if missing:
+            raise ResultsError(f"{self.path}: no column {', '.join(map(repr, missing))} "
+                               f"(columns: {', '.join(self.columns)})")
+
+    def where(self, **match) -> list[dict]:
+        """Rows whose columns equal ``match`` (compared as text, numbers as numbers)."""
+        self.need(*match)
+        out = []
+        for r in self.rows:
+            if all(_same(r[k], v) for k, v in match.items()):
+                out.append(r)
+        return out
+
+    def one(self, **match) -> dict:
+        rows = self.where(**match)
+        if len(rows) != 1:
+            raise ResultsError(f"{self.path}: {len(rows)} rows with {match}, expected one")
+        return rows[0]
+
+    def get(self, row: dict, name: str) -> float:
+        self.need(name)
+        return num(row[name])
+
+    def text(self, row: dict, name: str) -> str:
+        self.need(name)
+        return row[name]
+
+
+def _same(cell: str, value) -> bool:
+    if isinstance(value, str):
+        return cell == value
+    try:
+        return math.isclose(float(cell), float(value), rel_tol=1e-9, abs_tol=1e-12)
+    except ValueError:
+        return False
+
+
+def num(cell) -> float:
+    if isinstance(cell, (int, float, np.floating, np.integer)):
+        return float(cell)
+    cell = str(cell).strip()
+    if cell in ("", "nan", "NaN"):
+        return math.nan
+    if cell in ("True", "False"):
+        return float(cell == "True")
+    return float(cell)
+
+
+class Results:
+    """Lazy access to the files of a results folder (the `results` of config/config.yaml)."""
+
+    def __init__(self, root: Path):
+        self.root = Path(root)
+        self._cache = {}
+
+    def path(self, rel: str) -> Path:
+        p = self.root / rel
+        if not p.exists():
+            raise ResultsError(f"{p}: missing (written by `make run`; run it first, or pass --results)")
+        return p
+
+    def table(self, rel: str) -> Table:
+        if rel not in self._cache:
+            with open(self.path(rel), newline="") as fh:
+                reader = csv.DictReader(fh)
+                rows = list(reader)
+                self._cache[rel] = Table(self.root / rel, rows, list(reader.fieldnames or []))
+        return self._cache[rel]
+
+    def json(self, rel: str) -> dict:
+        if rel not in self._cache:
+            with open(self.path(rel)) as fh:
+                self._cache[rel] = json.load(fh)
+        return self._cache[rel]
+
+    def key(self, rel: str, *keys):
+        """``json(rel)[k1][k2]...``; a missing key is an error naming the path of keys."""
+        v = self.json(rel)
+        for i, k in enumerate(keys):
+            if not isinstance(v, dict) or k not in v:
+                have = ", ".join(map(str, v)) if isinstance(v, dict) else type(v).__name__
+                raise ResultsError(f"{self.root / rel}: no key {'/'.join(map(str, keys[:i + 1]))} (has: {have})")
+            v = v[k]
+        return v
+
+    def dataset(self, rel: str):
+        if rel not in self._cache:
+            import xarray as xr
+            with xr.open_dataset(self.path(rel)) as ds:
+                self._cache[rel] = ds.load()
+        return self._cache[rel]
+
+    def var(self, rel: str, name: str):
+        ds = self.dataset(rel)
+        if name not in ds.variables:
+            raise ResultsError(f"{self.root / rel}: no variable {name!r} (has: {', '.join(map(str, ds.variables))})")
+        return ds[name]
+
+    @cached_property
+    def calibration(self) -> dict:
+        return self.json("paper/calibration.json")
+
+    def route(self, name: str) -> dict:
+        return self.key("paper/calibration.json", name)
+
+
+# --- formatting ------------------------------------------------------------------------------
+def sig(v: float, digits: int = 3) -> str:
+    """``digits`` significant digits, integers above 10**digits shown whole (1467, 0.884, 2.47)."""
+    if v is None or not math.isfinite(v):
+        return "n/a"
+    if v == 0:
+        return "0"
+    a = abs(v)
+    if a >= 10 ** (digits - 1):
+        return f"{v:.0f}"
+    d = max(0, digits - 1 - int(math.floor(math.log10(a))))
+    return f"{v:.{d}f}"
+
+
+def grouped(v: float, step: float = 10) -> str:
+    """A large value rounded to ``step`` with a space between thousands: 18 600."""
+    if not math.isfinite(v):
+        return "n/a"
+    return f"{round(v / step) * step:,.0f}".replace(",", " ")
+
+
+def fixed(v: float, places: int) -> str:
+    return "n/a" if not math.isfinite(v) else f"{v:.{places}f}"
+
+
+def pct(v: float, places: int = 1) -> str:
+    """A relative error as a signed percentage with a true minus: +0.5 %, −2.6 %."""
+    if not math.isfinite(v):
+        return "n/a"
+    return f"{100 * v:+.{places}f} %".replace("-", "−")
+
+
+def interval(m, lo, hi, fmt=sig) -> str:
+    if not (math.isfinite(lo) and math.isfinite(hi)):
+        return fmt(m)
+    return f"{fmt(m)} [{fmt(lo)}, {fmt(hi)}]"
+
+
+def span(values, fmt=sig) -> str:
+    """min–max of the finite ``values`` (one value if they agree to the format)."""
+    v = np.asarray(values, float)
+    v = v[np.isfinite(v)]
+    if v.size == 0:
+        return "n/a"
+    a, b = fmt(float(v.min())), fmt(float(v.max()))
+    return a if a == b else f"{a}–{b}"
+
+
+def md_table(header, rows) -> str:
+    out = ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
+    out += ["| " + " | ".join(str(c) for c in r) + " |" for r in rows]
+    return "\n".join(out)
+
+
+# --- the study's numbers ---------------------------------------------------------------------
+WAVE = "paper/wave_speeds.csv"
+PRED = "paper/predictions.csv"
+CYCLE = "paper/cycle_convention.csv"
+EMT = "paper/effective_medium.csv"
+EMT_FIT = "paper/effective_medium_fit.csv"
+DISP = "paper/dispersion.nc"
+SIZE = "paper/size_convergence.csv"
+ALPHA_SCAN = "paper/alpha_scan.csv"
+
+
+def headline_estimator(R: Results) -> str:
+    return str(R.key("paper/calibration.json", "estimator"))
+
+
+def speed_row(R: Results, figure: int, route: str, estimator: str, role: str = "validation") -> dict:
+    t = R.table(WAVE)
+    return t.one(figure=figure, route=route, estimator=estimator, role=role)
+
+
+def speed_cell(R, figure, route, estimator, role="validation", ci=True, rel=True) -> str:
+    t = R.table(WAVE)
+    r = speed_row(R, figure, route, estimator, role)
+    m = t.get(r, "mean_m_s")
+    text = interval(m, t.get(r, "ci_low_m_s"), t.get(r, "ci_high_m_s")) if ci else sig(m)
+    if rel:
+        text += f" ({pct(t.get(r, 'rel_error'))})"
+    return text
+
+
+def ratio_row(R: Results) -> dict:
+    """The crack-sensitivity check of predictions.csv (c12/c11 on the validation seeds)."""
+    t = R.table(PRED)
+    t.need("check")
+    rows = [r for r in t.rows if "c12/c11" in r["check"]]
+    if len(rows) != 1:
+        raise ResultsError(f"{t.path}: {len(rows)} rows whose check names c12/c11, expected one")
+    return rows[0]
+
+
+def speed_figures(R: Results) -> list[int]:
+    t = R.table(WAVE)
+    t.need("figure", "paper_m_s")
+    return sorted({int(num(r["figure"])) for r in t.rows if math.isfinite(num(r["paper_m_s"]))})
+
+
+def b_headline_speeds(R: Results) -> str:
+    """Paper against the headline route and estimator, validation seeds, with 95 % intervals."""
+    est = headline_estimator(R)
+    t = R.table(WAVE)
+    rows = []
+    for f in speed_figures(R):
+        r = speed_row(R, f, ROUTES[0], est)
+        rows.append([f"Fig. {f}", sig(t.get(r, "paper_m_s")), speed_cell(R, f, ROUTES[0], est)])
+    rr = ratio_row(R)
+    p = R.table(PRED)
+    rows.append(["c₁₂/c₁₁ (crack sensitivity)", sig(p.get(rr, "target"), 4),
+                 f"{interval(p.get(rr, 'value'), p.get(rr, 'ci_low'), p.get(rr, 'ci_high'))} "
+                 f"({'met' if p.get(rr, 'passed') else 'missed'})"])
+    return md_table(["figure", "paper (m/s)", f"`{ROUTES[0]}` route, `{est}`, validation seeds (m/s)"], rows)
+
+
+def b_speeds_routes(R: Results) -> str:
+    """Every route and the modal band mean: validation-seed means and errors against the paper."""
+    est = headline_estimator(R)
+    t = R.table(WAVE)
+    routes = [r for r in ROUTES if t.where(route=r)]
+    header = ["figure", "paper (m/s)", f"{ROUTES[0]} (headline)", f"modal band mean, {ROUTES[0]}"] + list(routes[1:])
+    rows = []
+    for f in speed_figures(R):
+        paper = t.get(speed_row(R, f, ROUTES[0], est), "paper_m_s")
+        row = [f"Fig. {f}", sig(paper), speed_cell(R, f, ROUTES[0], est),
+               speed_cell(R, f, ROUTES[0], "modal", ci=False)]
+        row += [pct(t.get(speed_row(R, f, r, est), "rel_error")) for r in routes[1:]]
+        rows.append(row)
+    return md_table(header, rows)
+
+
+def b_calibration_routes(R: Results) -> str:
+    """α and ρ of every route in calibration.json, with what was fitted and the cement overlap."""
+    rows = []
+    wave = R.table(WAVE)
+    est = headline_estimator(R)
+    for name in ROUTES:
+        route = R.route(name)
+        fitted = list(route.get("fitted", []))
+        ref = speed_row(R, 8, name, est, "calibration")
+        a = interval(wave.get(ref, "alpha"), wave.get(ref, "alpha_ci_low"), wave.get(ref, "alpha_ci_high"))
+        rho = interval(wave.get(ref, "density_kg_m3"), wave.get(ref, "density_ci_low"),
+                       wave.get(ref, "density_ci_high"), fmt=grouped)
+        ov = R.key("paper/calibration.json", name, "overlap_fraction")
+        ov_text = ", ".join(f"{100 * num(v):.0f} %" for v in (ov.values() if isinstance(ov, dict) else [ov]))
+        rows.append([f"`{name}`", a + ("" if "alpha" in fitted else " (rule)" if name == ROUTES[0] else ""),
+                     rho, ", ".join(fitted) or "none", ov_text,
+                     "yes" if R.key("paper/calibration.json", name, "admissible") else "**no**"])
+    return md_table(["route", "α", "ρ (kg/m³)", "fitted", "cement overlap (R/4, R/2)", "admissible"], rows)
+
+
+def b_admissibility(R: Results) -> str:
+    """α_max per calibration assembly: min, mean, max per network."""
+    spread = R.key("paper/calibration.json", "admissibility", "spread")
+    rows = [[net, fixed(num(s["min"]), 3), fixed(num(s["mean"]), 3), fixed(num(s["max"]), 3)]
+            for net, s in spread.items()]
+    return md_table(["network", "α_max min", "mean", "max"], rows)
+
+
+def b_predictions(R: Results) -> str:
+    """Every check of predictions.csv: value with interval, target, met."""
+    t = R.table(PRED)
+    t.need("check", "value", "ci_low", "ci_high", "unit", "target", "passed", "could_fail")
+    rows = []
+    for r in t.rows:
+        unit = r["unit"].strip()
+        v = interval(num(r["value"]), num(r["ci_low"]), num(r["ci_high"])) + (f" {unit}" if unit else "")
+        target = r["target"]
+        try:
+            target = sig(num(target), 4)
+        except ValueError:
+            pass
+        rows.append([r["check"], v, target, r["could_fail"], "yes" if num(r["passed"]) else "no"])
+    return md_table(["check", "ours", "target", "could fail", "met"], rows)
+
+
+def v_predictions_count(R: Results) -> str:
+    """'N free parameters against M independent data; K checks that could fail: P pass, F fail'."""
+    t = R.table(PRED)
+    t.need("independent", "passed", "could_fail")
+    counted = [r for r in t.rows if num(r["independent"])]
+    passed = sum(bool(num(r["passed"])) for r in counted)
+    fitted = len(R.route(ROUTES[0]).get("fitted", [])) + 1      # + the pulse length, fitted to Fig. 7c
+    return (f"{fitted} free parameters fitted against {fitted + len(counted)} independent data; "
+            f"of the {len(counted)} checks that could have failed, {passed} pass and {len(counted) - passed} fail")
+
+
+def cycle_summary(R: Results) -> list[dict]:
+    t = R.table(CYCLE)
+    t.need("reading", "density_kg_m3", "pulse_s", "fig5c_faster_share", "fig8_first_extremum_s")
+    out = []
+    for name in dict.fromkeys(r["reading"] for r in t.rows):
+        sub = t.where(reading=name)
+        col = lambda k: np.array([num(r[k]) for r in sub])
+        sd = lambda x: float(x.std(ddof=1)) if x.size > 1 else math.nan
+        pulse, ext = 1e6 * col("pulse_s"), 1e6 * col("fig8_first_extremum_s")
+        out.append({"reading": name, "n": len(sub), "density": float(col("density_kg_m3")[0]),
+                    "pulse": float(pulse.mean()), "pulse_sd": sd(pulse),
+                    "share": float(col("fig5c_faster_share").mean()),
+                    "extremum": float(ext.mean()), "extremum_sd": sd(ext),
+                    "vs_paper": float(ext.mean()) / 26.0 - 1})
+    return out
+
+
+def b_cycle_convention(R: Results) -> str:
+    """Both cycle readings, each with its own ρ and pulse fitted to Fig. 7c (mean ± sd over seeds)."""
+    rows = [[s["reading"], grouped(s["density"]), f"{s['pulse']:.1f} ± {s['pulse_sd']:.1f} µs",
+             f"{s['share']:.2f}", f"{s['extremum']:.1f} ± {s['extremum_sd']:.1f} µs", pct(s["vs_paper"], 0)]
+            for s in cycle_summary(R)]
+    return md_table(["reading", "ρ (kg/m³)", "pulse from Fig. 7c", "Fig. 5c faster share",
+                     "Fig. 8 first extremum", "vs 26 µs"], rows)
+
+
+def _cycle(R, reading, key):
+    for s in cycle_summary(R):
+        if s["reading"] == reading:
+            return s[key]
+    raise ResultsError(f"{R.root / CYCLE}: no reading {reading!r}")
+
+
+def b_effective_medium(R: Results) -> str:
+    """Coordination and relaxed/affine moduli per cut-off at the largest intact fraction."""
+    t = R.table(EMT)
+    t.need("cutoff_R", "intact_fraction", "z", "z_mech", "ratio_C22", "ratio_C22_ci_low", "ratio_C22_ci_high",
+           "n_wrapping", "n_seeds", "c_P", "c_P_affine")
+    top = max(num(r["intact_fraction"]) for r in t.rows)
+    rows = []
+    for r in sorted(t.where(intact_fraction=top), key=lambda r: num(r["cutoff_R"])):
+        g = lambda k: num(r[k])
+        ratio = g("ratio_C22")
+        rows.append([f"{sig(g('cutoff_R'))} R", f"{g('n_wrapping'):.0f}/{g('n_seeds'):.0f}", fixed(g("z"), 2),
+                     fixed(g("z_mech"), 2),
+                     interval(ratio, g("ratio_C22_ci_low"), g("ratio_C22_ci_high"), fmt=lambda v: fixed(v, 2)),
+                     fixed(math.sqrt(ratio), 2) if math.isfinite(ratio) and ratio >= 0 else "n/a",
+                     sig(g("c_P"))])
+    return (f"Intact fraction {sig(top)}; mean over seeds with 95 % intervals "
+            f"(`results/{EMT}`).\n\n"
+            + md_table(["cut-off", "wrapping cells", "z", "z_mech", "C₂₂ relaxed / affine",
+                        "speed ratio √", "c_P relaxed (m/s)"], rows))
+
+
+def emt_fit(R: Results, modulus="C22/E", coordination="z_mech") -> dict:
+    t = R.table(EMT_FIT)
+    t.need("intact_fraction", "modulus", "coordination", "z_c", "z_c_ci_low", "z_c_ci_high", "r2")
+    rows = [r for r in t.where(modulus=modulus, coordination=coordination)]
+    if not rows:
+        raise ResultsError(f"{t.path}: no fit of {modulus} against {coordination}")
+    return max(rows, key=lambda r: num(r["intact_fraction"]))
+
+
+def b_effective_medium_fit(R: Results) -> str:
+    """The threshold law M/E = s (z − z_c): z_c with its interval and R² per modulus and coordination."""
+    t = R.table(EMT_FIT)
+    t.need("intact_fraction", "modulus", "coordination", "z_c", "z_c_ci_low", "z_c_ci_high", "slope", "r2")
+    rows = []
+    for r in t.rows:
+        g = lambda k: num(r[k])
+        rows.append([r["modulus"], f"`{r['coordination']}`", sig(g("intact_fraction")),
+                     interval(g("z_c"), g("z_c_ci_low"), g("z_c_ci_high"), fmt=lambda v: fixed(v, 2)),
+                     sig(g("slope")), fixed(g("r2"), 2)])
+    return md_table(["modulus", "coordination", "intact", "z_c [95 %]", "slope s", "R²"], rows)
+
+
+def _zc(R, modulus):
+    r = emt_fit(R, modulus)
+    return interval(num(r["z_c"]), num(r["z_c_ci_low"]), num(r["z_c_ci_high"]), fmt=lambda v: fixed(v, 2))
+
+
+def _emt_ratio(R, cutoff):
+    t = R.table(EMT)
+    top = max(num(r["intact_fraction"]) for r in t.rows)
+    return fixed(t.get(t.one(cutoff_R=cutoff, intact_fraction=top), "ratio_C22"), 2)
+
+
+def _fundamental_ratio(R, figure, direction="y", branch="P"):
+    """Phase speed at the column's fundamental k over the k -> 0 speed, per seed."""
+    ds = R.dataset(DISP)
+    for name in ("phase_velocity", "speed_k0", "fundamental_k"):
+        R.var(DISP, name)
+    pv = ds.phase_velocity.sel(figure=figure, direction=direction, branch=branch)
+    k0 = float(np.asarray(ds.fundamental_k).ravel()[0])
+    at = pv.interp(k=k0)
+    return np.asarray(at / ds.speed_k0.sel(figure=figure, direction=direction, branch=branch), float)
+
+
+def b_dispersion(R: Results) -> str:
+    """Per figure: the k → 0 oracle, the P phase speed at the column's fundamental over its
+    k → 0 value (range over seeds), and the seed scatter (std/mean) of the k → 0 P speed."""
+    ds = R.dataset(DISP)
+    for name in ("oracle_rel_error", "speed_k0"):
+        R.var(DISP, name)
+    rows = []
+    for f in np.asarray(ds.figure.values).tolist():
+        err = float(np.nanmax(np.abs(ds.oracle_rel_error.sel(figure=f).values)))
+        k0 = ds.speed_k0.sel(figure=f, branch="P")
+        scat = [float(k0.sel(direction=d).std("seed", ddof=1) / k0.sel(direction=d).mean("seed"))
+                for d in ("y", "x")]
+        rows.append([f"Fig. {f}", f"{err:.0e}", span(_fundamental_ratio(R, f), fmt=lambda v: fixed(v, 2)),
+                     f"{100 * scat[0]:.0f} %", f"{100 * scat[1]:.0f} %", f"{ds.sizes.get('seed', 0)}"])
+    return md_table(["figure", "oracle: max abs(k→0 / Christoffel − 1)", "P phase speed at 4L / k→0 (along y)",
+                     "k→0 P scatter along y (std/mean)", "across (x)", "seeds"], rows)
+
+
+def b_size_convergence(R: Results) -> str:
+    """The small size study of make run: the headline estimator's mean per figure, width and length."""
+    t = R.table(SIZE)
+    t.need("figure", "length_m", "width_m", "estimator", "mean_m_s", "ci_low_m_s", "ci_high_m_s", "n_seeds")
+    est = headline_estimator(R)
+    rows = [r for r in t.rows if r["estimator"] == est]
+    if not rows:
+        raise ResultsError(f"{t.path}: no row of the headline estimator {est!r}")
+    lengths = sorted({num(r["length_m"]) for r in rows})
+    keys = sorted({(int(num(r["figure"])), num(r["width_m"])) for r in rows})
+    out = []
+    for f, w in keys:
+        cells = []
+        for L in lengths:
+            sub = [r for r in rows if int(num(r["figure"])) == f and num(r["width_m"]) == w
+                   and num(r["length_m"]) == L]
+            cells.append(f"{interval(num(sub[0]['mean_m_s']), num(sub[0]['ci_low_m_s']), num(sub[0]['ci_high_m_s']))}"
+                         f" ({num(sub[0]['n_seeds']):.0f})" if sub else "")
+        out.append([f"Fig. {f}", f"{1e3 * w:.0f} mm"] + cells)
+    return (f"`{est}`, seed mean [95 % interval] in m/s (seeds), `results/{SIZE}`:\n\n"
+            + md_table(["", "width"] + [f"L = {1e3 * L:.0f} mm" for L in lengths], out))
+
+
+def b_alpha_scan(R: Results) -> str:
+    """c12/c11 against α (the calibration's α scan, modal band mean)."""
+    t = R.table(ALPHA_SCAN)
+    t.need("alpha", "ratio_12_11")
+    rows = [[fixed(num(r["alpha"]), 3), fixed(num(r["ratio_12_11"]), 3)] for r in t.rows]
+    return md_table(["α", "c₁₂/c₁₁"], rows)
+
+
+def v_alpha(route):
+    return lambda R: fixed(num(R.key("paper/calibration.json", route, "alpha")), 3)
+
+
+def v_rho(route):
+    return lambda R: grouped(num(R.key("paper/calibration.json", route, "density")))
+
+
+def v_speed(figure, route=ROUTES[0]):
+    return lambda R: speed_cell(R, figure, route, headline_estimator(R))
+
+
+def v_ratio(R):
+    rr, p = ratio_row(R), R.table(PRED)
+    return interval(p.get(rr, "value"), p.get(rr, "ci_low"), p.get(rr, "ci_high"))
+
+
+BLOCKS = {
+    "headline_speeds": b_headline_speeds,
+    "speeds_routes": b_speeds_routes,
+    "calibration_routes": b_calibration_routes,
+    "admissibility": b_admissibility,
+    "predictions": b_predictions,
+    "cycle_convention": b_cycle_convention,
+    "effective_medium": b_effective_medium,
+    "effective_medium_fit": b_effective_medium_fit,
+    "dispersion": b_dispersion,
+    "size_convergence": b_size_convergence,
+    "alpha_scan": b_alpha_scan,
+}
+
+VALUES = {
+    "estimator": headline_estimator,
+    "predictions.count": v_predictions_count,
+    "ratio.c12_c11": v_ratio,
+    "cycle.2Lc.density": lambda R: grouped(_cycle(R, "2L/c", "density")),
+    "cycle.4Lc.density": lambda R: grouped(_cycle(R, "4L/c", "density")),
+    "cycle.2Lc.pulse": lambda R: f"{_cycle(R, '2L/c', 'pulse'):.1f} µs",
+    "cycle.4Lc.pulse": lambda R: f"{_cycle(R, '4L/c', 'pulse'):.1f} µs",
+    "cycle.2Lc.extremum": lambda R: f"{_cycle(R, '2L/c', 'extremum'):.1f} µs",
+    "cycle.4Lc.extremum": lambda R: f"{_cycle(R, '4L/c', 'extremum'):.1f} µs",
+    "cycle.2Lc.vs_paper": lambda R: pct(_cycle(R, "2L/c", "vs_paper"), 0),
+    "cycle.4Lc.vs_paper": lambda R: pct(_cycle(R, "4L/c", "vs_paper"), 0),
+    "emt.zc.C22": lambda R: _zc(R, "C22/E"),
+    "emt.zc.G": lambda R: _zc(R, "G/E"),
+    "emt.ratio.R4": lambda R: _emt_ratio(R, 0.25),
+    "emt.ratio.R2": lambda R: _emt_ratio(R, 0.5),
+}
+for _r in ROUTES:
+    VALUES[f"alpha.{_r}"] = v_alpha(_r)
+    VALUES[f"rho.{_r}"] = v_rho(_r)
+for _f in (8, 10, 11, 12):
+    VALUES[f"speed.fig{_f}"] = v_speed(_f)
+
+
+def describe() -> str:
+    lines = ["blocks (on lines of their own):"]
+    lines += [f"  {k:24s} {(f.__doc__ or '').strip().splitlines()[0]}" for k, f in BLOCKS.items()]
+    lines += ["values (inline):"] + [f"  {k}" for k in VALUES]
+    return "\n".join(lines)
+
+
+# --- the generated page and the marked blocks -----------------------------------------------
+def results_page(R: Results) -> str:
+    """docs/results.md: the study's headline tables, every number from results/."""
+    est = headline_estimator(R)
+
+    def section(title, name, note=""):
+        return [f"## {title}", ""] + ([note, ""] if note else []) + [BLOCKS[name](R), ""]
+
+    out = ["# Results of the default study", "",
+           "<!-- Generated by `python -m tools.docs_numbers` from results/ (written by `make run`); "
+           "do not edit: `python -m tools.docs_numbers --check` fails when this page differs. -->", "",
+           f"Calibration seeds 0–9, validation seeds 10–19 (`config/config.yaml`), headline estimator "
+           f"`{est}`, headline route `{ROUTES[0]}`. Means with bootstrap 95 % intervals. What each "
+           "number means: [calibration.md](calibration.md).", ""]
+    out += section("Wave speeds against the paper", "headline_speeds", f"`results/{WAVE}`.")
+    out += section("Every route", "speeds_routes", "Validation-seed means; the side routes as errors against the paper.")
+    out += section("Calibration routes", "calibration_routes", "`results/paper/calibration.json`.")
+    out += section("Cement admissibility on the calibration seeds", "admissibility")
+    out += section("Checks that could have failed", "predictions",
+                   f"{v_predictions_count(R)} (`results/{PRED}`).")
+    out += section("Cycle convention", "cycle_convention", f"`results/{CYCLE}`.")
+    for title, name, rel in (("Moduli against coordination", "effective_medium", EMT),
+                             ("Rigidity threshold", "effective_medium_fit", EMT_FIT),
+                             ("Dispersion of periodic cells", "dispersion", DISP),
+                             ("Size convergence (the small study of make run)", "size_convergence", SIZE)):
+        try:
+            out += section(title, name)
+        except ResultsError as e:
+            if (R.root / rel).exists():
+                raise
+            out += [f"## {title}", "", f"Not in this results folder ({e}).", ""]
+    return "\n".join(out).rstrip() + "\n"
+
+
+def fill(text: str, R: Results, where: str = "page") -> str:
+    """``text`` with every marked block regenerated; an unknown name is an error."""
+    def sub(m):
+        name, body = m.group("name"), m.group("body")
+        if name in BLOCKS:
+            return f"<!-- results:{name} -->\n{BLOCKS[name](R).strip()}\n<!-- /results -->"
+        if name in VALUES:
+            if "\n" in body:
+                raise ResultsError(f"{where}: the value marker {name!r} spans lines; values are inline")
+            return f"<!-- results:{name} -->{VALUES[name](R)}<!-- /results -->"
+        raise ResultsError(f"{where}: unknown results marker {name!r} (known: {', '.join([*BLOCKS, *VALUES])})")
+    opened = text.count("<!-- results:")
+    if opened != len(MARKER.findall(text)) or text.count("<!-- /results -->") != opened:
+        raise ResultsError(f"{where}: a results marker is not closed by <!-- /results --> (or is nested)")
+    return MARKER.sub(sub, text)
+
+
+def pages(root: Path = ROOT) -> list[Path]:
+    return [p for p in [root / "README.md", *sorted((root / "docs").glob("*.md"))]
+            if p.exists() and p.relative_to(root).as_posix() != RESULTS_PAGE]
+
+
+def generate(R: Results, root: Path = ROOT) -> dict[Path, tuple[str, str]]:
+    """{page: (committed text, generated text)} for every page with markers, and docs/results.md."""
+    out = {}
+    for p in pages(root):
+        old = p.read_text()
+        if "<!-- results:" in old:
+            out[p] = (old, fill(old, R, p.relative_to(root).as_posix()))
+    rp = root / RESULTS_PAGE
+    out[rp] = (rp.read_text() if rp.exists() else "", results_page(R))
+    return out
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(prog="python -m tools.docs_numbers", description=__doc__,
+                                 formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--results", type=Path, default=ROOT / "results", help="results folder (default %(default)s)")
+    ap.add_argument("--root", type=Path, default=ROOT, help=argparse.SUPPRESS)
+    ap.add_argument("--check", action="store_true", help="write nothing; exit 1 with a diff when a page differs")
+    ap.add_argument("--list", action="store_true", help="print the marker names")
+    args = ap.parse_args(argv)
+    if args.list:
+        print(describe())
+        return 0
+    try:
+        gen = generate(Results(args.results), args.root)
+    except ResultsError as e:
+        print(f"error: {e}", file=sys.stderr)
+        return 2
+    stale = 0
+    for path, (old, new) in gen.items():
+        if old == new:
+            continue
+        rel = path.relative_to(args.root).as_posix()
+        if args.check:
+            stale += 1
+            sys.stdout.writelines(difflib.unified_diff(old.splitlines(True), new.splitlines(True),
+                                                       f"{rel} (committed)", f"{rel} (from {args.results})"))
+        else:
+            path.write_text(new)
+            print(f"updated {rel}")
+    if args.check:
+        if stale:
+            print(f"error: {stale} page(s) differ from what results/ gives; run `python -m tools.docs_numbers` "
+                  "after `make run` and commit them", file=sys.stderr)
+            return 1
+        print(f"docs_numbers: {len(gen)} page(s) agree with {args.results}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

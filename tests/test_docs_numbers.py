@@ -58,11 +58,13 @@ def make_results(root: Path, alpha=0.4144, rho=18600.0, drop_column=None):
         {"check": "crack sensitivity c12/c11, validation seeds", "could_fail": "yes", "independent": True,
          "why": "", "value": 0.884, "ci_low": 0.862, "ci_high": 0.895, "unit": "", "target": 0.7986,
          "passed": False}])
-    _csv(root / "paper" / "cycle_convention.csv", [
-        {"reading": rd, "seed": s, "density_kg_m3": d, "pulse_s": p * 1e-6, "fig5c_faster_share": 0.85,
-         "fig8_first_extremum_s": t * 1e-6}
-        for rd, d, p, t in (("2L/c", 18600.0, 23.0, 34.5), ("4L/c", 4650.0, 10.5, 16.4))
-        for s in (0, 1)])
+    cycle = []
+    for reading, density, pulse, extremum in (("2L/c", 18600.0, 23.0, 34.5), ("4L/c", 4650.0, 10.5, 16.4)):
+        for seed, dp in ((0, -0.5), (1, 0.5)):
+            cycle.append({"reading": reading, "seed": seed, "density_kg_m3": density,
+                          "pulse_s": (pulse + dp) * 1e-6, "fig5c_faster_share": 0.85,
+                          "fig8_first_extremum_s": (extremum + 2 * dp) * 1e-6})
+    _csv(root / "paper" / "cycle_convention.csv", cycle)
     return root
 
 
@@ -87,8 +89,10 @@ def test_values_and_blocks_are_filled_from_the_results(tmp_path):
     assert "<!-- results:cycle.4Lc.density -->4 650<!-- /results -->" in out
     assert "stale" not in out and "| `two_parameter` | 0.965 [0.868, 1.06] |" in out
     assert out.endswith("Text after.\n") and dn.fill(out, R) == out        # idempotent
-    assert dn.VALUES["cycle.4Lc.pulse"](R) == "10.5 µs"
-    assert dn.VALUES["cycle.4Lc.extremum"](R) == "16.4 µs"
+    assert dn.VALUES["cycle.4Lc.pulse"](R) == "10.5 ± 0.7 µs"
+    assert dn.VALUES["cycle.4Lc.extremum"](R) == "16.4 ± 1.4 µs"
+    assert dn.VALUES["rho.admissible.interval"](R) == "18 600 [14 880, 22 320]"
+    assert dn.VALUES["rel.fig12.one_parameter"](R) == "+1 %"
     assert dn.VALUES["speed.fig11"](R) == "1454 [1309, 1600] (+1.0 %)"
     assert "| c₁₂/c₁₁ (crack sensitivity) | 0.7986 | 0.884 [0.862, 0.895] (missed) |" in dn.BLOCKS["headline_speeds"](R)
 

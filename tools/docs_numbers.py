@@ -494,6 +494,26 @@ def b_alpha_scan(R: Results) -> str:
     return md_table(["α", "c₁₂/c₁₁"], rows)
 
 
+SENSITIVITY = "paper/sensitivity.csv"
+
+
+def b_sensitivity(R: Results) -> str:
+    """Each unstated choice's values against the quantity it moves (seed mean ± sd, seeds)."""
+    t = R.table(SENSITIVITY)
+    t.need("choice", "value", "unit", "quantity", "mean", "std", "n", "quantity_unit")
+    rows = []
+    for r in t.rows:
+        unit, qunit = r["unit"].strip(), r["quantity_unit"].strip()
+        value = num(r["value"])
+        shown = (f"{1e6 * value:.0f} µs" if unit == "s" else f"{1e3 * value:.1f} mm" if unit == "m"
+                 else ("on" if value else "off") if unit == "1 = on" else sig(value))
+        m, sd = num(r["mean"]), num(r["std"])
+        v = f"{sig(m)} ± {sig(sd, 2)}" if math.isfinite(sd) else sig(m)
+        rows.append([f"`{r['choice']}`", shown, f"`{r['quantity']}`", v + (f" {qunit}" if qunit not in ("", "1") else ""),
+                     f"{num(r['n']):.0f}"])
+    return md_table(["choice", "value", "quantity", "seed mean ± sd", "seeds"], rows)
+
+
 def v_alpha(route):
     return lambda R: fixed(num(R.key("paper/calibration.json", route, "alpha")), 3)
 
@@ -523,6 +543,7 @@ BLOCKS = {
     "dispersion": b_dispersion,
     "size_convergence": b_size_convergence,
     "alpha_scan": b_alpha_scan,
+    "sensitivity": b_sensitivity,
 }
 
 VALUES = {
@@ -531,10 +552,10 @@ VALUES = {
     "ratio.c12_c11": v_ratio,
     "cycle.2Lc.density": lambda R: grouped(_cycle(R, "2L/c", "density")),
     "cycle.4Lc.density": lambda R: grouped(_cycle(R, "4L/c", "density")),
-    "cycle.2Lc.pulse": lambda R: f"{_cycle(R, '2L/c', 'pulse'):.1f} µs",
-    "cycle.4Lc.pulse": lambda R: f"{_cycle(R, '4L/c', 'pulse'):.1f} µs",
-    "cycle.2Lc.extremum": lambda R: f"{_cycle(R, '2L/c', 'extremum'):.1f} µs",
-    "cycle.4Lc.extremum": lambda R: f"{_cycle(R, '4L/c', 'extremum'):.1f} µs",
+    "cycle.2Lc.pulse": lambda R: f"{_cycle(R, '2L/c', 'pulse'):.1f} ± {_cycle(R, '2L/c', 'pulse_sd'):.1f} µs",
+    "cycle.4Lc.pulse": lambda R: f"{_cycle(R, '4L/c', 'pulse'):.1f} ± {_cycle(R, '4L/c', 'pulse_sd'):.1f} µs",
+    "cycle.2Lc.extremum": lambda R: f"{_cycle(R, '2L/c', 'extremum'):.1f} ± {_cycle(R, '2L/c', 'extremum_sd'):.1f} µs",
+    "cycle.4Lc.extremum": lambda R: f"{_cycle(R, '4L/c', 'extremum'):.1f} ± {_cycle(R, '4L/c', 'extremum_sd'):.1f} µs",
     "cycle.2Lc.vs_paper": lambda R: pct(_cycle(R, "2L/c", "vs_paper"), 0),
     "cycle.4Lc.vs_paper": lambda R: pct(_cycle(R, "4L/c", "vs_paper"), 0),
     "emt.zc.C22": lambda R: _zc(R, "C22/E"),
@@ -542,11 +563,36 @@ VALUES = {
     "emt.ratio.R4": lambda R: _emt_ratio(R, 0.25),
     "emt.ratio.R2": lambda R: _emt_ratio(R, 0.5),
 }
+def v_rho_interval(route):
+    """ρ with its bootstrap interval (from the calibration rows of wave_speeds.csv)."""
+    def value(R):
+        t = R.table(WAVE)
+        r = speed_row(R, 8, route, headline_estimator(R), "calibration")
+        return interval(t.get(r, "density_kg_m3"), t.get(r, "density_ci_low"), t.get(r, "density_ci_high"),
+                        fmt=grouped)
+    return value
+
+
+def v_rel(figure, route):
+    def value(R):
+        return pct(R.table(WAVE).get(speed_row(R, figure, route, headline_estimator(R)), "rel_error"), 0)
+    return value
+
+
+def v_bonds(key):
+    return lambda R: f"{int(num(R.key('paper/topology.json', key, 'n_bonds')))}"
+
+
 for _r in ROUTES:
     VALUES[f"alpha.{_r}"] = v_alpha(_r)
     VALUES[f"rho.{_r}"] = v_rho(_r)
+    VALUES[f"rho.{_r}.interval"] = v_rho_interval(_r)
+    for _f in (8, 10, 11, 12):
+        VALUES[f"rel.fig{_f}.{_r}"] = v_rel(_f, _r)
 for _f in (8, 10, 11, 12):
     VALUES[f"speed.fig{_f}"] = v_speed(_f)
+VALUES["bonds.R4"] = v_bonds("fig02")       # the default seed's network at R/4 (Trent's Fig. 2)
+VALUES["bonds.R2"] = v_bonds("fig03")       # ... and at R/2 (Fig. 3)
 
 
 def describe() -> str:

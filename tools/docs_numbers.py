@@ -494,6 +494,32 @@ def b_alpha_scan(R: Results) -> str:
     return md_table(["α", "c₁₂/c₁₁"], rows)
 
 
+COVERAGE_CV = (0.02, 0.05, 0.06, 0.08, 0.10, 0.12, 0.15, 0.19)
+
+
+def b_stopping_coverage(R: Results) -> str:
+    """What the size study's stopping rule does to its 95 % intervals (a seeded simulation,
+    `stopping_coverage`; no results file): coverage against the spread of one seed."""
+    import importlib
+    fn = None
+    for mod in ("study.size", "study.statistics", "study.tools.statistics", "study.general.statistics"):
+        try:
+            fn = getattr(importlib.import_module(mod), "stopping_coverage", None)
+        except ImportError:
+            continue
+        if fn:
+            break
+    if fn is None:
+        raise ResultsError("stopping_coverage: not found in study.size (moved? update tools/docs_numbers.py)")
+    rows = []
+    for cv in COVERAGE_CV:
+        c = fn(cv, reps=100_000)
+        rows.append([f"{100 * cv:.0f} %", f"{c['median_seeds']:.0f}", f"{c['coverage']:.3f}"])
+    return ("Target ±3 %, at least 5 seeds, cap 200; 100 000 runs each (Monte Carlo standard error "
+            "below 0.001):\n\n" + md_table(["spread of one seed (cv)", "median seeds",
+                                                "coverage of the \"95 %\" interval"], rows))
+
+
 SENSITIVITY = "paper/sensitivity.csv"
 
 
@@ -544,6 +570,7 @@ BLOCKS = {
     "size_convergence": b_size_convergence,
     "alpha_scan": b_alpha_scan,
     "sensitivity": b_sensitivity,
+    "stopping_coverage": b_stopping_coverage,
 }
 
 VALUES = {

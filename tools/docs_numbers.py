@@ -494,6 +494,58 @@ def b_alpha_scan(R: Results) -> str:
     return md_table(["α", "c₁₂/c₁₁"], rows)
 
 
+PAPER_BONDS = {0.25: (397, 2.94), 0.5: (480, 3.56)}      # Trent's Figs. 2 and 3: bonds, coordination
+
+
+def assembly_stats(R: Results) -> dict:
+    """Per cut-off (in R): bond counts, coordination, unattached discs and discs outside the largest
+    component over the assemblies of results/assemblies/ (the study's seeds), and seed 0's count."""
+    if "assembly_stats" in R._cache:
+        return R._cache["assembly_stats"]
+    from dem.assembly import find_pairs, lowest, read_csv
+    from dem.topology import report
+    folder = R.path("assemblies")
+    files = sorted(folder.glob("seed*.csv"), key=lambda f: int(f.stem[4:]))
+    if not files:
+        raise ResultsError(f"{folder}: no seed*.csv")
+    out = {"seeds": [int(f.stem[4:]) for f in files], "top_mm": []}
+    for f in files:
+        a = read_csv(f)
+        radius = float(np.max(a.radius))
+        out["top_mm"].append(1e3 * a.y_top)
+        for cut in PAPER_BONDS:
+            i, j, _ = find_pairs(a, cut * radius)
+            rep = report(a.n, i, j, driven=lowest(a, 20))
+            d = out.setdefault(cut, {"bonds": [], "z": [], "unattached": [], "outside": []})
+            d["bonds"].append(int(i.size))
+            d["z"].append(2.0 * i.size / a.n)
+            deg = np.bincount(np.concatenate([i, j]), minlength=a.n)
+            d["unattached"].append(int(np.count_nonzero(deg == 0)))
+            d["outside"].append(int(rep["not_in_largest"]))
+    R._cache["assembly_stats"] = out
+    return out
+
+
+def b_assembly_statistics(R: Results) -> str:
+    """Bond counts, coordination and loose discs of the study's assemblies against Trent's."""
+    st = assembly_stats(R)
+    seeds = st["seeds"]
+    rows = []
+    for cut, (paper_b, paper_z) in PAPER_BONDS.items():
+        d = st[cut]
+        b = np.array(d["bonds"], float)
+        s0 = d["bonds"][seeds.index(0)] if 0 in seeds else "n/a"
+        rows.append([f"gap < {'R/4' if cut == 0.25 else 'R/2'}", f"{paper_b}", f"{b.mean():.1f}",
+                     f"{b.std(ddof=1):.1f}", f"{b.min():.0f}–{b.max():.0f}", f"{s0}",
+                     f"{paper_z}", f"{np.mean(d['z']):.2f} ({span(d['z'], fmt=lambda v: fixed(v, 2))})",
+                     span(d["unattached"], fmt=lambda v: f"{v:.0f}"), span(d["outside"], fmt=lambda v: f"{v:.0f}")])
+    lo, hi = seeds[0], seeds[-1]
+    return (f"Seeds {lo}–{hi} (`results/assemblies/`); the highest disc top lies at "
+            f"{span(st['top_mm'], fmt=lambda v: fixed(v, 2))} mm.\n\n"
+            + md_table(["cut-off", "paper bonds", "mean", "std", "range", "seed 0", "paper z", "z mean (range)",
+                        "unattached discs", "discs outside the largest component"], rows))
+
+
 COVERAGE_CV = (0.02, 0.05, 0.06, 0.08, 0.10, 0.12, 0.15, 0.19)
 
 
@@ -571,6 +623,7 @@ BLOCKS = {
     "alpha_scan": b_alpha_scan,
     "sensitivity": b_sensitivity,
     "stopping_coverage": b_stopping_coverage,
+    "assembly_statistics": b_assembly_statistics,
 }
 
 VALUES = {

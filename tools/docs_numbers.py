@@ -546,6 +546,21 @@ def b_assembly_statistics(R: Results) -> str:
                         "unattached discs", "discs outside the largest component"], rows))
 
 
+COMPARISON = "continuum/comparison.csv"
+
+
+def b_comparison(R: Results) -> str:
+    """DEM against its continuum twin per paper case: speeds, misfit, anisotropy."""
+    t = R.table(COMPARISON)
+    cols = ("figure", "c_dem", "c_dem_acoustic", "c_static", "c_fem", "c_eq3_bond", "misfit", "anisotropy")
+    t.need(*cols)
+    rows = [[f"Fig. {int(num(r['figure']))}"] + [sig(num(r[c])) for c in cols[1:6]]
+            + [fixed(num(r["misfit"]), 2), fixed(num(r["anisotropy"]), 2)]
+            for r in sorted(t.rows, key=lambda r: num(r["figure"]))]
+    return md_table(["case", "c_dem (m/s)", "c_dem_acoustic", "c_static", "c_fem", "c_eq3_bond", "misfit",
+                     "anisotropy"], rows)
+
+
 COVERAGE_CV = (0.02, 0.05, 0.06, 0.08, 0.10, 0.12, 0.15, 0.19)
 
 
@@ -624,6 +639,7 @@ BLOCKS = {
     "sensitivity": b_sensitivity,
     "stopping_coverage": b_stopping_coverage,
     "assembly_statistics": b_assembly_statistics,
+    "comparison": b_comparison,
 }
 
 VALUES = {
@@ -671,6 +687,89 @@ for _r in ROUTES:
         VALUES[f"rel.fig{_f}.{_r}"] = v_rel(_f, _r)
 for _f in (8, 10, 11, 12):
     VALUES[f"speed.fig{_f}"] = v_speed(_f)
+def v_overlap(route):
+    def value(R):
+        ov = R.key("paper/calibration.json", route, "overlap_fraction")
+        vals = [num(v) for v in (ov.values() if isinstance(ov, dict) else [ov])]
+        return span([100 * v for v in vals], fmt=lambda v: f"{v:.0f}") + " %"
+    return value
+
+
+def v_alpha_max(network):
+    def value(R):
+        spread = R.key("paper/calibration.json", "admissibility", "spread")
+        key = next((k for k in spread if k.startswith(network)), None)
+        if key is None:
+            raise ResultsError(f"calibration.json: no admissibility spread of {network} (has: {', '.join(spread)})")
+        return f"{fixed(num(spread[key]['min']), 3)}–{fixed(num(spread[key]['max']), 3)}"
+    return value
+
+
+def v_modal_rel(figure):
+    return lambda R: pct(R.table(WAVE).get(speed_row(R, figure, ROUTES[0], "modal"), "rel_error"), 1)
+
+
+def v_contacts(quantity):
+    """Relative change of a signal estimator's Fig. 8 speed with contacts on against off."""
+    def value(R):
+        t = R.table(SENSITIVITY)
+        on, off = (t.get(t.one(choice="contacts_fig08", quantity=quantity, value=v), "mean") for v in (1, 0))
+        return pct(on / off - 1, 0)
+    return value
+
+
+def _emt_effect(R, key):
+    """C22 (relaxed or affine) at R/2 over R/4, intact fraction 1 (seed means)."""
+    t = R.table(EMT)
+    col = "C22" if key == "relaxed" else "C22_affine"
+    top = max(num(r["intact_fraction"]) for r in t.rows)
+    a, b = (t.get(t.one(cutoff_R=c, intact_fraction=top), col) for c in (0.25, 0.5))
+    return b / a
+
+
+def _disp_fundamental(R, figures):
+    vals = np.concatenate([_fundamental_ratio(R, f) for f in figures])
+    return span(vals, fmt=lambda v: fixed(v, 2))
+
+
+def _disp_scatter(R, figures, direction="y"):
+    ds = R.dataset(DISP)
+    out = []
+    for f in figures:
+        k0 = ds.speed_k0.sel(figure=f, branch="P", direction=direction)
+        out.append(100 * float(k0.std("seed", ddof=1) / k0.mean("seed")))
+    return span(out, fmt=lambda v: f"{v:.0f}") + " %"
+
+
+def _disp_figures(R, r_over):
+    """The dispersion figures with the R/4 (Fig. 8) or the R/2 (Figs. 11, 12) network."""
+    figs = [int(f) for f in np.asarray(R.dataset(DISP).figure.values)]
+    return [f for f in figs if (f <= 10) == (r_over == 4)]
+
+
+VALUES.update({
+    "alpha_max.R4": v_alpha_max("R/4"),
+    "alpha_max.R2": v_alpha_max("R/2"),
+    "rel.fig11.modal": v_modal_rel(11),
+    "rel.fig12.modal": v_modal_rel(12),
+    "contacts.cycle_count": v_contacts("c_cycle_count"),
+    "cycle.2Lc.share": lambda R: f"{_cycle(R, '2L/c', 'share'):.2f}",
+    "cycle.4Lc.share": lambda R: f"{_cycle(R, '4L/c', 'share'):.2f}",
+    "emt.r2.C22": lambda R: fixed(num(emt_fit(R, "C22/E")["r2"]), 2),
+    "emt.effect.relaxed": lambda R: f"× {_emt_effect(R, 'relaxed'):.2f}",
+    "emt.effect.affine": lambda R: f"× {_emt_effect(R, 'affine'):.2f}",
+    "emt.effect.speed_relaxed": lambda R: f"× {math.sqrt(_emt_effect(R, 'relaxed')):.2f}",
+    "emt.effect.speed_affine": lambda R: f"× {math.sqrt(_emt_effect(R, 'affine')):.2f}",
+    "dispersion.oracle": lambda R: f"{float(np.nanmax(np.abs(R.var(DISP, 'oracle_rel_error').values))):.0e}",
+    "dispersion.fundamental.R4": lambda R: _disp_fundamental(R, _disp_figures(R, 4)),
+    "dispersion.fundamental.R2": lambda R: _disp_fundamental(R, _disp_figures(R, 2)),
+    "dispersion.scatter.R4": lambda R: _disp_scatter(R, _disp_figures(R, 4)),
+    "dispersion.scatter.R2": lambda R: _disp_scatter(R, _disp_figures(R, 2)),
+    "assembly.bonds.R4": lambda R: span(assembly_stats(R)[0.25]["bonds"], fmt=lambda v: f"{v:.0f}"),
+    "assembly.bonds.R2": lambda R: span(assembly_stats(R)[0.5]["bonds"], fmt=lambda v: f"{v:.0f}"),
+})
+for _r in ROUTES:
+    VALUES[f"overlap.{_r}"] = v_overlap(_r)
 VALUES["bonds.R4"] = v_bonds("fig02")       # the default seed's network at R/4 (Trent's Fig. 2)
 VALUES["bonds.R2"] = v_bonds("fig03")       # ... and at R/2 (Fig. 3)
 
@@ -703,7 +802,11 @@ def results_page(R: Results) -> str:
     out += section("Checks that could have failed", "predictions",
                    f"{v_predictions_count(R)} (`results/{PRED}`).")
     out += section("Cycle convention", "cycle_convention", f"`results/{CYCLE}`.")
-    for title, name, rel in (("Moduli against coordination", "effective_medium", EMT),
+    for title, name, rel in (("The unstated choices (sensitivity sweeps)", "sensitivity", SENSITIVITY),
+                             ("The α scan", "alpha_scan", ALPHA_SCAN),
+                             ("Assemblies", "assembly_statistics", "assemblies"),
+                             ("DEM against its continuum twin", "comparison", COMPARISON),
+                             ("Moduli against coordination", "effective_medium", EMT),
                              ("Rigidity threshold", "effective_medium_fit", EMT_FIT),
                              ("Dispersion of periodic cells", "dispersion", DISP),
                              ("Size convergence (the small study of make run)", "size_convergence", SIZE)):

@@ -24,7 +24,7 @@ def _csv(path, rows):
 
 def make_results(root: Path, alpha=0.4144, rho=18600.0, drop_column=None):
     """A results folder with the calibration, the wave-speed table, the checks and the cycle study."""
-    cal = {"estimator": "line_modes",
+    cal = {"estimator": "line_modes", "targets": {"fig8_m_s": 1460.0, "ratio_12_11": 1150 / 1440},
            "admissibility": {"spread": {"R/4 (fig08)": {"min": 0.45, "max": 0.461, "mean": 0.455},
                                         "R/2 (fig11)": {"min": 0.414, "max": 0.431, "mean": 0.423}}},
            "admissible": {"alpha": alpha, "density": rho, "fitted": ["density"], "admissible": True,
@@ -54,9 +54,9 @@ def make_results(root: Path, alpha=0.4144, rho=18600.0, drop_column=None):
     _csv(root / "paper" / "wave_speeds.csv", rows)
     _csv(root / "paper" / "predictions.csv", [
         {"check": "Fig. 11 speed, validation seeds", "could_fail": "yes", "independent": True, "why": "",
-         "value": 1403.0, "ci_low": 1255.0, "ci_high": 1591.0, "unit": "m/s", "target": 1440.0, "passed": True},
+         "value": 1403.0, "ci_low": 1255.0, "ci_high": 1591.0, "unit": "m/s", "target": "1440 ± 10 %", "passed": True},
         {"check": "crack sensitivity c12/c11, validation seeds", "could_fail": "yes", "independent": True,
-         "why": "", "value": 0.884, "ci_low": 0.862, "ci_high": 0.895, "unit": "", "target": 0.7986,
+         "why": "", "value": 0.884, "ci_low": 0.862, "ci_high": 0.895, "unit": "", "target": "0.7986 ± 3 %",
          "passed": False}])
     cycle = []
     for reading, density, pulse, extremum in (("2L/c", 18600.0, 23.0, 34.5), ("4L/c", 4650.0, 10.5, 16.4)):

@@ -269,7 +269,8 @@ def b_headline_speeds(R: Results) -> str:
         rows.append([f"Fig. {f}", sig(t.get(r, "paper_m_s")), speed_cell(R, f, ROUTES[0], est)])
     rr = ratio_row(R)
     p = R.table(PRED)
-    rows.append(["c₁₂/c₁₁ (crack sensitivity)", sig(p.get(rr, "target"), 4),
+    paper = num(R.key("paper/calibration.json", "targets", "ratio_12_11"))
+    rows.append(["c₁₂/c₁₁ (crack sensitivity)", fixed(paper, 4),
                  f"{interval(p.get(rr, 'value'), p.get(rr, 'ci_low'), p.get(rr, 'ci_high'))} "
                  f"({'met' if p.get(rr, 'passed') else 'missed'})"])
     return md_table(["figure", "paper (m/s)", f"`{ROUTES[0]}` route, `{est}`, validation seeds (m/s)"], rows)
@@ -325,13 +326,9 @@ def b_predictions(R: Results) -> str:
     t.need("check", "value", "ci_low", "ci_high", "unit", "target", "passed", "could_fail")
     rows = []
     for r in t.rows:
-        unit = r["unit"].strip()
+        unit = {"us": "µs"}.get(r["unit"].strip(), r["unit"].strip())
         v = interval(num(r["value"]), num(r["ci_low"]), num(r["ci_high"])) + (f" {unit}" if unit else "")
-        target = r["target"]
-        try:
-            target = sig(num(target), 4)
-        except ValueError:
-            pass
+        target = r["target"].replace(" us", " µs")
         rows.append([r["check"], v, target, r["could_fail"], "yes" if num(r["passed"]) else "no"])
     return md_table(["check", "ours", "target", "could fail", "met"], rows)
 

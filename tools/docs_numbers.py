@@ -420,8 +420,8 @@ def b_effective_medium_fit(R: Results) -> str:
     return md_table(["modulus", "coordination", "intact", "z_c [95 %]", "slope s", "R²"], rows)
 
 
-def _zc(R, modulus):
-    r = emt_fit(R, modulus)
+def _zc(R, modulus, coordination="z_mech"):
+    r = emt_fit(R, modulus, coordination)
     return interval(num(r["z_c"]), num(r["z_c_ci_low"]), num(r["z_c_ci_high"]), fmt=lambda v: fixed(v, 2))
 
 
@@ -596,9 +596,9 @@ def b_sensitivity(R: Results) -> str:
         unit, qunit = r["unit"].strip(), r["quantity_unit"].strip()
         value = num(r["value"])
         shown = (f"{1e6 * value:.0f} µs" if unit == "s" else f"{1e3 * value:.1f} mm" if unit == "m"
-                 else ("on" if value else "off") if unit == "1 = on" else sig(value))
+                 else ("on" if value else "off") if unit == "1 = on" else f"{value:g}")
         m, sd = num(r["mean"]), num(r["std"])
-        v = f"{sig(m)} ± {sig(sd, 2)}" if math.isfinite(sd) else sig(m)
+        v = f"{sig(m)} ± {sd:.2g}" if math.isfinite(sd) else sig(m)
         rows.append([f"`{r['choice']}`", shown, f"`{r['quantity']}`", v + (f" {qunit}" if qunit not in ("", "1") else ""),
                      f"{num(r['n']):.0f}"])
     return md_table(["choice", "value", "quantity", "seed mean ± sd", "seeds"], rows)
@@ -653,6 +653,8 @@ VALUES = {
     "cycle.4Lc.vs_paper": lambda R: pct(_cycle(R, "4L/c", "vs_paper"), 0),
     "emt.zc.C22": lambda R: _zc(R, "C22/E"),
     "emt.zc.G": lambda R: _zc(R, "G/E"),
+    "emt.zc.C22.z": lambda R: _zc(R, "C22/E", "z"),
+    "emt.zc.G.z": lambda R: _zc(R, "G/E", "z"),
     "emt.ratio.R4": lambda R: _emt_ratio(R, 0.25),
     "emt.ratio.R2": lambda R: _emt_ratio(R, 0.5),
 }

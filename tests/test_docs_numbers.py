@@ -86,7 +86,7 @@ def test_values_and_blocks_are_filled_from_the_results(tmp_path):
     out = dn.fill(PAGE, R)
     assert "<!-- results:alpha.admissible -->0.414<!-- /results -->" in out
     assert "<!-- results:rho.admissible -->18 600<!-- /results -->" in out
-    assert "<!-- results:cycle.4Lc.density -->4 650<!-- /results -->" in out
+    assert "<!-- results:cycle.4Lc.density -->4650<!-- /results -->" in out
     assert "stale" not in out and "| `two_parameter` | 0.965 [0.868, 1.06] |" in out
     assert out.endswith("Text after.\n") and dn.fill(out, R) == out        # idempotent
     assert dn.VALUES["cycle.4Lc.pulse"](R) == "10.5 ± 0.7 µs"

@@ -174,10 +174,11 @@ def sig(v: float, digits: int = 3) -> str:
 
 
 def grouped(v: float, step: float = 10) -> str:
-    """A large value rounded to ``step`` with a space between thousands: 18 600."""
+    """A large value rounded to ``step``, with a space between thousands from 10 000 on: 18 600, 4650."""
     if not math.isfinite(v):
         return "n/a"
-    return f"{round(v / step) * step:,.0f}".replace(",", " ")
+    r = round(v / step) * step
+    return f"{r:,.0f}".replace(",", " ") if abs(r) >= 10_000 else f"{r:.0f}"
 
 
 def fixed(v: float, places: int) -> str:
@@ -300,10 +301,10 @@ def b_calibration_routes(R: Results) -> str:
     for name in ROUTES:
         route = R.route(name)
         fitted = list(route.get("fitted", []))
-        ref = speed_row(R, 8, name, est, "calibration")
-        a = interval(wave.get(ref, "alpha"), wave.get(ref, "alpha_ci_low"), wave.get(ref, "alpha_ci_high"))
-        rho = interval(wave.get(ref, "density_kg_m3"), wave.get(ref, "density_ci_low"),
-                       wave.get(ref, "density_ci_high"), fmt=grouped)
+        ref = speed_row(R, 8, name, est, "calibration")       # the bootstrap intervals
+        a = interval(num(route["alpha"]), wave.get(ref, "alpha_ci_low"), wave.get(ref, "alpha_ci_high"))
+        rho = interval(num(route["density"]), wave.get(ref, "density_ci_low"), wave.get(ref, "density_ci_high"),
+                       fmt=grouped)
         ov = R.key("paper/calibration.json", name, "overlap_fraction")
         ov_text = ", ".join(f"{100 * num(v):.0f} %" for v in (ov.values() if isinstance(ov, dict) else [ov]))
         rows.append([f"`{name}`", a + ("" if "alpha" in fitted else " (rule)" if name == ROUTES[0] else ""),
@@ -329,7 +330,7 @@ def b_predictions(R: Results) -> str:
         unit = {"us": "µs"}.get(r["unit"].strip(), r["unit"].strip())
         v = interval(num(r["value"]), num(r["ci_low"]), num(r["ci_high"])) + (f" {unit}" if unit else "")
         target = r["target"].replace(" us", " µs")
-        rows.append([r["check"], v, target, r["could_fail"], "yes" if num(r["passed"]) else "no"])
+        rows.append([re.sub(r"\b(\d+(?:/\d+)*) us\b", r"\1 µs", r["check"]), v, target, r["could_fail"], "yes" if num(r["passed"]) else "no"])
     return md_table(["check", "ours", "target", "could fail", "met"], rows)
 
 
@@ -598,7 +599,7 @@ def b_sensitivity(R: Results) -> str:
         shown = (f"{1e6 * value:.0f} µs" if unit == "s" else f"{1e3 * value:.1f} mm" if unit == "m"
                  else ("on" if value else "off") if unit == "1 = on" else f"{value:g}")
         m, sd = num(r["mean"]), num(r["std"])
-        v = f"{sig(m)} ± {sd:.2g}" if math.isfinite(sd) else sig(m)
+        v = f"{sig(m)} ± {float(f'{sd:.2g}'):g}" if math.isfinite(sd) else sig(m)
         rows.append([f"`{r['choice']}`", shown, f"`{r['quantity']}`", v + (f" {qunit}" if qunit not in ("", "1") else ""),
                      f"{num(r['n']):.0f}"])
     return md_table(["choice", "value", "quantity", "seed mean ± sd", "seeds"], rows)
@@ -663,8 +664,8 @@ def v_rho_interval(route):
     def value(R):
         t = R.table(WAVE)
         r = speed_row(R, 8, route, headline_estimator(R), "calibration")
-        return interval(t.get(r, "density_kg_m3"), t.get(r, "density_ci_low"), t.get(r, "density_ci_high"),
-                        fmt=grouped)
+        return interval(num(R.key("paper/calibration.json", route, "density")), t.get(r, "density_ci_low"),
+                        t.get(r, "density_ci_high"), fmt=grouped)
     return value
 
 

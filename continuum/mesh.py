@@ -15,7 +15,9 @@ from skfem import MeshTri
 
 from common.errors import ConfigError
 
-DEFAULT_H = 0.5e-3      # m
+from .config import defaults as _defaults
+
+DEFAULT_H = _defaults()["mesh"]["h"]   # m, the schema's mesh.h (continuum/schemas/run.json)
 MAX_NODES = 4_000_000   # refuse meshes that would not fit a workstation's memory
 
 

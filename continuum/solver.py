@@ -40,11 +40,16 @@ import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
 from . import forms
+from .config import defaults as _defaults, schema as _schema
 from .drive import displacement
 from common.errors import ConfigError
 
-DEFAULT_SAFETY = 0.9
-LATERAL = ("rollers", "periodic")
+# the schema's (continuum/schemas/run.json) defaults and choices
+_DEFAULTS = _defaults()
+DEFAULT_SAFETY = _DEFAULTS["time"]["safety"]
+DEFAULT_LATERAL = _DEFAULTS["boundary"]["lateral"]
+DEFAULT_DT_METHOD = _DEFAULTS["time"]["dt_method"]
+LATERAL = tuple(_schema()["properties"]["boundary"]["properties"]["lateral"]["enum"])
 
 
 class Problem(NamedTuple):
@@ -65,7 +70,7 @@ class Problem(NamedTuple):
         return np.concatenate([self.driven, self.fixed])
 
 
-def problem(mesh, lam: float, mu: float, rho: float, lateral: str = "rollers") -> Problem:
+def problem(mesh, lam: float, mu: float, rho: float, lateral: str = DEFAULT_LATERAL) -> Problem:
     """Assemble the column problem on ``mesh`` ([0, W] x [0, L]).
 
     Bottom edge (y = 0): both components driven. Lateral edges: ``rollers``
@@ -137,7 +142,7 @@ def problem(mesh, lam: float, mu: float, rho: float, lateral: str = "rollers") -
 
 # ---------------------------------------------------------------- stability limit
 
-def omega_max_squared(prob: Problem, method: str = "eigsh") -> float:
+def omega_max_squared(prob: Problem, method: str = DEFAULT_DT_METHOD) -> float:
     """Largest eigenvalue (rad^2/s^2) of M^-1 K restricted to the free DOFs.
 
     ``eigsh``: Lanczos on the symmetric D^-1/2 K D^-1/2 (dense for small
@@ -165,7 +170,7 @@ def omega_max_squared(prob: Problem, method: str = "eigsh") -> float:
         return float(np.abs(A).sum(axis=1).max())
 
 
-def critical_dt(prob: Problem, method: str = "eigsh") -> float:
+def critical_dt(prob: Problem, method: str = DEFAULT_DT_METHOD) -> float:
     """dt_crit = 2 / omega_max in s."""
     return 2.0 / np.sqrt(omega_max_squared(prob, method))
 

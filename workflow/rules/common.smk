@@ -14,10 +14,10 @@ SEEDS = [int(s) for s in config["seeds"]]
 FIGS = [f"{int(f):02d}" for f in config["figures"]]
 CALS = list(config["calibrations"])
 PAPER_CFG = os.path.normpath(config["paper_configs"])
-SNAP_SEED = int(config.get("snapshot_seed", SEEDS[0]))
+SNAP_SEED = SEEDS[0] if config["snapshot_seed"] is None else int(config["snapshot_seed"])   # null: the first seed
 if SNAP_SEED not in SEEDS:
     raise ValueError(f"config field snapshot_seed = {SNAP_SEED}: must be one of seeds {SEEDS}")
-CONTINUUM = bool(config.get("continuum", {}).get("enabled", True))
+CONTINUUM = bool(config["continuum"]["enabled"])
 DAMPED = [f for f in FIGS if f in ("04", "06")]
 UNDAMPED = [f for f in FIGS if f not in ("04", "06")]
 

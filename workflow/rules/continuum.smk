@@ -33,7 +33,7 @@ rule fem_run:
         f"{RES}/continuum/fem/fig{{fig}}.nc",
     params:
         code=code("fem", "link"),
-        mesh_h=config.get("continuum", {}).get("mesh_size", 5e-4),
+        mesh_h=config["continuum"]["mesh_size"],
     log:
         f"{RES}/logs/continuum/fem_fig{{fig}}.log",
     script:

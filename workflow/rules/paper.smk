@@ -11,7 +11,7 @@ if HEAD not in CALS:
 MODE_FIGS = [f for f in FIGS if f in ("08", "10", "11", "12")]
 if not {"08", "11", "12"} <= set(MODE_FIGS):
     raise ValueError(f"config field figures = {config['figures']}: the calibration needs figures 8, 11 and 12")
-BOOT = config.get("calibration", {})
+BOOT = config["calibration"]
 CYCLE = {"04", "06", "08"} <= set(FIGS)      # the cycle-convention study needs Figs. 4, 6 and 8
 
 
@@ -57,7 +57,7 @@ rule calibrate:
         seeds=CAL_SEEDS,
         routes=CALS,
         estimator=config["estimator"],
-        bounds=config.get("calibration", {}).get("alpha_bounds", [0.02, 1.0]),
+        bounds=config["calibration"]["alpha_bounds"],
         folder=PAPER_CFG,
     threads: 2                   # seeds in parallel (study.calibration.parallel); the result does not depend on it
     log:
@@ -104,8 +104,8 @@ rule predictions:
         seeds=SEEDS,
         cal_seeds=CAL_SEEDS,
         estimator=config["estimator"],
-        n_boot=BOOT.get("bootstrap", 2000),
-        boot_seed=BOOT.get("bootstrap_seed", 0),
+        n_boot=BOOT["bootstrap"],
+        boot_seed=BOOT["bootstrap_seed"],
     log:
         f"{RES}/logs/predictions.log",
     script:
@@ -168,8 +168,8 @@ rule table:
         cal_seeds=CAL_SEEDS,
         val_seeds=VAL_SEEDS,
         estimator=config["estimator"],
-        n_boot=BOOT.get("bootstrap", 2000),
-        boot_seed=BOOT.get("bootstrap_seed", 0),
+        n_boot=BOOT["bootstrap"],
+        boot_seed=BOOT["bootstrap_seed"],
     log:
         f"{RES}/logs/table.log",
     script:

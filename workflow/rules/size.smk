@@ -6,7 +6,7 @@
 # route size_convergence.calibration unless the block fixes both.
 from study.codehash import layer_hash
 
-SIZE = config.get("size_convergence", {})
+SIZE = config["size_convergence"]
 _SIZE_CODE = {"size": layer_hash(BASEDIR, ["study/size.py", "study/modal.py", "study/cases.py",
                                            "study/dispersion.py", "study/paper.py", "study/calibration.py",
                                            "study/estimators/*.py", "config/paper/*.yaml"], ()),
@@ -28,7 +28,7 @@ def _size_spec(path=None):
     return spec
 
 
-SIZE_SPECS = {"paper": _size_spec(), "size_full": _size_spec(SIZE.get("full", "config/size_full.yaml"))}
+SIZE_SPECS = {"paper": _size_spec(), "size_full": _size_spec(SIZE["full"])}
 
 
 def _tag(x):

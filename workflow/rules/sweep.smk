@@ -5,7 +5,7 @@ import sys
 from study import sweeps as _sweeps
 
 SWEEPS = {}
-for _f in list(config.get("paper_sweeps", [])) + list(config.get("sweeps", [])):
+for _f in list(config["paper_sweeps"]) + list(config["sweeps"]):
     try:
         _s = _sweeps.load(_f)        # relative to its config file's folder (Snakefile)
     except _sweeps.SweepError as _exc:

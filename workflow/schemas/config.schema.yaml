@@ -42,16 +42,21 @@ properties:
   calibration:
     type: object
     additionalProperties: false
+    default: {}
+    description: the fit of alpha and rho (study.calibration, docs/calibration.md)
     properties:
       alpha_bounds:
         type: array
         items: {type: number, exclusiveMinimum: 0, maximum: 1}
         minItems: 2
         maxItems: 2
+        default: [0.02, 1.0]
+        description: search interval [low, high] for the bond half-width alpha
       bootstrap: {type: integer, minimum: 100, default: 2000, description: bootstrap resamples of the seeds}
       bootstrap_seed: {type: integer, minimum: 0, default: 0, description: seed of the bootstrap RNG}
   paper_configs: {type: string, format: path, description: "folder of the paper's figNN.yaml (relative: to this config file's folder)"}
-  snapshot_seed: {type: integer, minimum: 0}
+  snapshot_seed: {type: [integer, "null"], minimum: 0, default: null,
+                  description: "the seed drawn in the figures, one of seeds (null = the first of seeds)"}
   paper_sweeps:
     type: array
     items: {type: string, format: path}
@@ -67,9 +72,11 @@ properties:
   continuum:
     type: object
     additionalProperties: false
+    default: {}
+    description: the FEM twin of the DEM runs (effective moduli, continuum column, comparison; docs/continuum.md)
     properties:
-      enabled: {type: boolean}
-      mesh_size: {type: number, exclusiveMinimum: 0}
+      enabled: {type: boolean, default: true, description: "make run builds results/continuum/ (comparison table and figures)"}
+      mesh_size: {type: number, exclusiveMinimum: 0, default: 5.0e-4, description: "element size h in m of the FEM column (P1 triangles)"}
   dispersion:
     type: object
     additionalProperties: false

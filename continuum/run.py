@@ -160,8 +160,8 @@ def to_dataset(s: Setup, tr: solver.Trajectory) -> xr.Dataset:
             "m s-1", "region-averaged horizontal velocity (lumped-mass-weighted mean of v_x)")),
         "drive_vx": (("time",), g[:, 0], _attrs("m s-1", "prescribed horizontal velocity of the bottom edge")),
         "drive_vy": (("time",), g[:, 1], _attrs("m s-1", "prescribed vertical velocity of the bottom edge")),
-        "energy_kinetic": (("time",), tr.kinetic, _attrs(
-            "J m-1", "kinetic energy 1/2 v(n-1/2).M v(n+1/2)" + per_unit)),
+        "energy_kinetic_translational": (("time",), tr.kinetic, _attrs(
+            "J m-1", "kinetic energy 1/2 v(n-1/2).M v(n+1/2) (no rotational term)" + per_unit)),
         "energy_strain": (("time",), tr.strain, _attrs("J m-1", "strain energy 1/2 u.K u" + per_unit)),
         "energy_work_boundary": (("time",), tr.work, _attrs(
             "J m-1", "work done on the column by the driven bottom edge (exact discrete sum)" + per_unit)),
@@ -173,8 +173,8 @@ def to_dataset(s: Setup, tr: solver.Trajectory) -> xr.Dataset:
             "m", "lumped-mass-weighted mean initial height of the region's nodes")),
         "region_mass": (("region",), (s.weights > 0).astype(float) @ m_nodes, _attrs(
             "kg m-1", "lumped mass of the region's nodes" + per_unit)),
-        "region_n_nodes": (("region",), np.asarray((s.weights > 0).sum(axis=1)).ravel().astype(np.int32),
-                           _attrs("1", "number of mesh nodes in the region")),
+        "region_count": (("region",), np.asarray((s.weights > 0).sum(axis=1)).ravel().astype(np.int32),
+                         _attrs("1", "mesh nodes in the region")),
     }
     coords = {
         "time": (("time",), t, _attrs("s", "time")),

@@ -154,7 +154,7 @@ def test_netcdf_round_trip_units_and_long_names(written):
     back = xr.open_dataset(out, engine="h5netcdf")
     try:
         names = list(back.data_vars) + list(back.coords)
-        for name in ("time", "region", "vy", "region_height", "energy_kinetic",
+        for name in ("time", "region", "vy", "region_height", "region_count", "energy_kinetic_translational",
                      "energy_strain", "energy_work_boundary", "snapshot_vy", "snapshot_time"):
             assert name in names
         for name in names:

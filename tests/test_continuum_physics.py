@@ -98,7 +98,8 @@ def default_square_run():
 
 def test_energy_balance_exact_to_round_off(default_square_run):
     ds = default_square_run
-    ke, se, wk = (ds[k].values for k in ("energy_kinetic", "energy_strain", "energy_work_boundary"))
+    ke, se, wk = (ds[k].values
+                  for k in ("energy_kinetic_translational", "energy_strain", "energy_work_boundary"))
     bal = np.abs(ke + se - wk).max() / np.abs(wk).max()
     # KE + U - W = 0 is an algebraic identity of the scheme (see continuum.solver);
     # only round-off remains: ~1e-13 for ~1900 steps. The un-regrouped trapezoid

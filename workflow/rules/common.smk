@@ -14,7 +14,7 @@ SEEDS = [int(s) for s in config["seeds"]]
 FIGS = [f"{int(f):02d}" for f in config["figures"]]
 CALS = list(config["calibrations"])
 PAPER_CFG = os.path.normpath(config["paper_configs"])
-SNAP_SEED = SEEDS[0] if config["snapshot_seed"] is None else int(config["snapshot_seed"])   # null: the first seed
+SNAP_SEED = SEEDS[0] if config["snapshot_seed"] is None else int(config["snapshot_seed"])   # null: seeds[0]
 if SNAP_SEED not in SEEDS:
     raise ValueError(f"config field snapshot_seed = {SNAP_SEED}: must be one of seeds {SEEDS}")
 CONTINUUM = bool(config["continuum"]["enabled"])

@@ -56,7 +56,7 @@ properties:
       bootstrap_seed: {type: integer, minimum: 0, default: 0, description: seed of the bootstrap RNG}
   paper_configs: {type: string, format: path, description: "folder of the paper's figNN.yaml (relative: to this config file's folder)"}
   snapshot_seed: {type: [integer, "null"], minimum: 0, default: null,
-                  description: "the seed drawn in the figures, one of seeds (null = the first of seeds)"}
+                  description: "the seed drawn in the figures: one of seeds; null = the first of seeds"}
   paper_sweeps:
     type: array
     items: {type: string, format: path}

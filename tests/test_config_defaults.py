@@ -119,3 +119,16 @@ def test_fem_defaults_come_from_its_schema(name, module, attr, path):
     assert getattr(importlib.import_module(module), attr) == node["default"]
     src = (ROOT / (module.replace(".", "/") + ".py")).read_text()
     assert not re.search(rf"^{attr}\s*=\s*[-+.\d]", src, re.M), f"{attr} typed in {module}"
+
+
+def test_every_object_with_defaulted_fields_has_a_default_itself():
+    """Snakemake's validate (jsonschema) fills a nested default only when its parent exists, so
+    in the study schema each object holding a defaulted field is defaulted too (``default: {}``).
+    (The sweep schema is filled by study.sweeps, which makes the missing objects itself.)"""
+    def walk(node, path):
+        for key, sub in (node.get("properties") or {}).items():
+            if sub.get("type") == "object":
+                inner = any("default" in s for s in (sub.get("properties") or {}).values())
+                assert not inner or "default" in sub, f"{'.'.join(path + [key])}: no default {{}}"
+                walk(sub, path + [key])
+    walk(yaml.safe_load(WF_SCHEMA.read_text()), [])

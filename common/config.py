@@ -18,6 +18,7 @@ One philosophy for the DEM, FEM and workflow configs:
 from __future__ import annotations
 
 import copy
+import difflib
 import json
 import math
 import re
@@ -42,7 +43,63 @@ def package_schema(package: str) -> dict:
 
 __all__ = ["ConfigError", "YamlLoader", "load_yaml", "load_file", "merge", "fill_defaults",
            "defaults", "validate", "check_finite", "field_path", "sub_schema", "parse_override",
-           "set_dotted", "apply_overrides", "markdown_table", "resolve_paths", "workflow_config"]
+           "set_dotted", "apply_overrides", "markdown_table", "resolve_paths", "workflow_config",
+           "suggest", "did_you_mean", "unknown_key", "Placeholder", "find_placeholders", "strip_placeholders",
+           "changed_from", "annotated_yaml"]
+
+
+# --------------------------------------------------------------------------- names
+def suggest(name, choices, n: int = 3) -> list:
+    """The names in ``choices`` closest to a misspelled ``name`` (``difflib``), best first.
+
+    A dotted name (``bonds.poison``) is compared by its last component with the choices of the
+    same section first, then whole (``bond.poisson``), then by its last component with every
+    choice's (``poisson`` -> ``bonds.poisson``); finally case and underscores are ignored."""
+    name = str(name)
+    choices = [str(c) for c in choices]
+    parent, _, last = name.rpartition(".")
+
+    def tails(pool):
+        groups: dict = {}
+        for c in pool:
+            groups.setdefault(c.rpartition(".")[2], []).append(c)
+        out = []
+        for t in difflib.get_close_matches(last, list(groups), n=n, cutoff=0.6):
+            out += groups[t]
+        return out
+
+    if parent:
+        out = tails([c for c in choices if c.rpartition(".")[0] == parent])
+        if out:
+            return out[:n]
+    out = difflib.get_close_matches(name, choices, n=n, cutoff=0.75 if parent else 0.6)
+    if not out:
+        out = tails(choices)
+    if not out:                     # a case slip or a missing separator: Seeds, intactfraction
+        low = {c.lower().replace("_", ""): c for c in choices}
+        key = name.lower().replace("_", "")
+        out = [low[key]] if key in low else []
+    return out[:n]
+
+
+def did_you_mean(name, choices) -> str:
+    """``"did you mean `seeds`?"`` (or two or three names), or ``""`` when none is close."""
+    close = suggest(name, choices)
+    if not close:
+        return ""
+    names = [f"`{c}`" for c in close]
+    return "did you mean " + (names[0] if len(names) == 1 else
+                              ", ".join(names[:-1]) + " or " + names[-1]) + "?"
+
+
+def unknown_key(field: str, value, key, allowed, where: str = "here") -> ConfigError:
+    """The one message of an unknown key: the key (as ``field = value``), the closest allowed
+    names, then every allowed name at that level. Used for the DEM, FEM and workflow configs,
+    ``--set`` paths and sweep paths."""
+    hint = did_you_mean(key, allowed)
+    allowed = sorted(allowed, key=str)
+    return ConfigError(field, value, f"absent: unknown field; allowed fields {where} are {allowed}"
+                       + (f"; {hint}" if hint else ""))
 
 
 # --------------------------------------------------------------------------- YAML
@@ -83,6 +140,66 @@ YamlLoader.add_implicit_resolver(
                  |[-+]?\.(?:inf|Inf|INF)
                  |\.(?:nan|NaN|NAN))$""", re.X),
     list("-+0123456789."))
+
+
+class Placeholder:
+    """A config value that its file declares a stand-in (``placeholders: [material.density]``
+    beside the value; config/paper/base.yaml: alpha and rho until the calibration sets them).
+    :func:`load_file` returns the plain value and, on request, where such values stand; a
+    command line warns while one is in use (docs/cli.md)."""
+
+    __slots__ = ("value", "source")
+
+    def __init__(self, value, source: str = ""):
+        self.value, self.source = value, source
+
+    def __eq__(self, other):
+        return isinstance(other, Placeholder) and (self.value, self.source) == (other.value, other.source)
+
+    def __repr__(self):
+        return f"Placeholder({self.value!r})"
+
+
+def _mark_placeholders(data: dict, marks, path: Path):
+    """Wrap the values that the file's ``placeholders:`` list names (dotted paths of values
+    set in that same file) in :class:`Placeholder`, in place."""
+    if not (isinstance(marks, list) and all(isinstance(m, str) for m in marks)):
+        raise ConfigError(f"config file {path}: placeholders = {marks!r}: must be a list of dotted "
+                          "paths of values set in this file, e.g. [material.density, bonds.alpha]")
+    for k, mark in enumerate(marks):
+        node, parts = data, _split(mark)
+        for part in parts[:-1]:
+            node = node.get(part) if isinstance(node, dict) else None
+        last = parts[-1]
+        if not isinstance(node, dict) or last not in node or isinstance(node[last], (dict, list)):
+            raise ConfigError(f"config file {path}: placeholders[{k}] = {mark!r}: must name a value "
+                              "set in this file (a number or a string, not a section)")
+        node[last] = Placeholder(node[last], str(path))
+
+
+def find_placeholders(node, parts=()) -> list:
+    """``[(dotted path, value, file)]`` of the :class:`Placeholder` values in ``node``."""
+    out = []
+    if isinstance(node, Placeholder):
+        out.append((field_path(parts), node.value, node.source))
+    elif isinstance(node, dict):
+        for k, v in node.items():
+            out += find_placeholders(v, parts + (k,))
+    elif isinstance(node, list):
+        for i, v in enumerate(node):
+            out += find_placeholders(v, parts + (i,))
+    return out
+
+
+def strip_placeholders(node):
+    """``node`` with every :class:`Placeholder` replaced by its plain value (a new tree)."""
+    if isinstance(node, Placeholder):
+        return node.value
+    if isinstance(node, dict):
+        return {k: strip_placeholders(v) for k, v in node.items()}
+    if isinstance(node, list):
+        return [strip_placeholders(v) for v in node]
+    return node
 
 
 def load_yaml(text: str, source: str = "<config>"):
@@ -156,13 +273,23 @@ def resolve_paths(cfg: dict, schema: dict, folder) -> dict:
     return cfg
 
 
-def load_file(path, schema: dict | None = None, _seen=()) -> dict:
+def load_file(path, schema: dict | None = None, _seen=(), placeholders: list | None = None) -> dict:
     """Read a YAML config file: a mapping, following ``include`` (string or list, relative
     to this file; the including file's values win) and, given the ``schema``, making the
     relative paths of ``format: path`` fields relative to the file's folder. Not validated.
 
     An empty file is refused (it would silently mean "all defaults"; write ``{}`` for that).
+    A file's ``placeholders:`` list (dotted paths of values it sets) marks those values as
+    stand-ins: they come back plain, and a given list ``placeholders`` receives ``(dotted
+    path, value, file)`` of each one still in force (not replaced by an including file).
     """
+    data = _load_file(path, schema, _seen)
+    if placeholders is not None:
+        placeholders.extend(find_placeholders(data))
+    return strip_placeholders(data)
+
+
+def _load_file(path, schema: dict | None = None, _seen=()) -> dict:
     path = Path(path)
     key = path.resolve()
     if key in _seen:
@@ -177,6 +304,9 @@ def load_file(path, schema: dict | None = None, _seen=()) -> dict:
                           f"not a {type(data).__name__}")
     if schema is not None:
         _resolve_paths(data, schema, schema, path.parent)
+    marks = data.pop("placeholders", None)
+    if marks is not None:
+        _mark_placeholders(data, marks, path)
     inc = data.pop("include", None)
     if inc is None:
         return data
@@ -186,7 +316,7 @@ def load_file(path, schema: dict | None = None, _seen=()) -> dict:
                           "of file names (relative to this file)")
     base: dict = {}
     for name in names:
-        base = merge(base, load_file(path.parent / name, schema, _seen + (key,)))
+        base = merge(base, _load_file(path.parent / name, schema, _seen + (key,)))
     return merge(base, data)
 
 
@@ -297,8 +427,7 @@ def _describe(err: jsonschema.ValidationError, root: dict) -> ConfigError:
     if v == "additionalProperties":
         allowed = sorted(err.schema.get("properties", {}))
         extra = sorted(set(err.instance) - set(allowed), key=str)
-        return ConfigError(field_path(parts + [extra[0]]), err.instance[extra[0]],
-                           f"absent: unknown field; allowed fields here are {allowed}")
+        return unknown_key(field_path(parts + [extra[0]]), err.instance[extra[0]], extra[0], allowed)
     if v == "required":
         missing = [k for k in val if k not in err.instance][0]
         desc = sub_schema(root, parts + [missing]).get("description", "given")
@@ -335,15 +464,20 @@ _Validator = jsonschema.validators.extend(
 
 
 def validate(cfg, sch: dict):
-    """Refuse non-finite numbers, then anything ``sch`` forbids (the deepest error, which
-    is the most specific one). Returns ``cfg``."""
+    """Refuse non-finite numbers, then anything ``sch`` forbids: an unknown key first (a typo
+    such as ``seed:`` for ``seeds:`` also makes the intended field "missing"; the typo is the
+    cause), otherwise the deepest error, which is the most specific one. Returns ``cfg``."""
     if not isinstance(cfg, dict):
         raise ConfigError("<config>", type(cfg).__name__,
                           f"a mapping of sections ({sch.get('title', 'see the schema')})")
     check_finite(cfg)
     errors = list(_Validator(sch).iter_errors(cfg))
     if errors:
-        best = max(errors, key=lambda e: (len(e.absolute_path), e.validator != "additionalProperties"))
+        unknown = [e for e in errors if e.validator == "additionalProperties"]
+        if unknown:
+            best = min(unknown, key=lambda e: len(e.absolute_path))
+        else:
+            best = max(errors, key=lambda e: len(e.absolute_path))
         raise _describe(best, sch) from None
     return cfg
 
@@ -358,6 +492,11 @@ def _split(path: str) -> list:
         m = re.fullmatch(r"\[(\d+)\]", tok)
         parts.append(int(m.group(1)) if m else (int(tok) if tok.isdigit() else tok))
     return parts
+
+
+def normalise_path(path: str) -> str:
+    """A dotted path as :func:`field_path` spells it (``drive.0.name`` -> ``drive[0].name``)."""
+    return field_path(_split(path))
 
 
 def parse_override(text: str):
@@ -394,9 +533,10 @@ def set_dotted(cfg: dict, path: str, value, sch: dict | None = None) -> dict:
                 props = s.get("properties")
                 if props is None or key not in props:
                     allowed = sorted(props or {})
+                    hint = did_you_mean(key, allowed)
                     raise ConfigError(f"override {path}: unknown field {key!r} in "
                                       f"{field_path(parts[:depth]) or 'the top level'}; allowed "
-                                      f"keys there are {allowed}")
+                                      f"keys there are {allowed}" + (f"; {hint}" if hint else ""))
                 here = props[key]
         last = depth == len(parts) - 1
         if isinstance(key, int):
@@ -508,3 +648,95 @@ def with_includes(config: dict, configfiles, schema: dict | None = None) -> dict
             base = merge(base, load_file(p, schema))
     out = merge(base, {k: v for k, v in config.items() if k != "include"})
     return out
+
+
+# --------------------------------------------------------------------------- annotated YAML
+_MISSING = object()
+
+
+def _scalar(v) -> str:
+    """One YAML 1.2 scalar as :class:`YamlLoader` reads it back (1e-05 stays a float)."""
+    if v is None:
+        return "null"
+    if isinstance(v, bool):
+        return "true" if v else "false"
+    if isinstance(v, float):
+        text = f"{v:g}"
+        if float(text) != v:
+            text = repr(v)
+        if not any(c in text for c in ".en"):
+            text += ".0"
+        return text
+    if isinstance(v, int):
+        return str(v)
+    return yaml.safe_dump(v, default_flow_style=True, width=10 ** 6).strip().removesuffix("...").strip()
+
+
+def _flow(v) -> str:
+    if isinstance(v, list):
+        return "[" + ", ".join(_flow(x) for x in v) + "]"
+    if isinstance(v, dict):
+        return "{" + ", ".join(f"{_scalar(k)}: {_flow(x)}" for k, x in v.items()) + "}"
+    return _scalar(v)
+
+
+def changed_from(cfg, base):
+    """The part of ``cfg`` that differs from ``base`` (nested mappings compared key by key;
+    a list or a scalar whole), or ``None`` when nothing differs."""
+    if isinstance(cfg, dict) and isinstance(base, dict):
+        out = {}
+        for k, v in cfg.items():
+            d = changed_from(v, base.get(k, _MISSING))
+            if d is not None:
+                out[k] = d
+        return out or None
+    return None if cfg == base else cfg
+
+
+def annotated_yaml(cfg: dict, base: dict, notes: dict | None = None, changed_only: bool = False) -> str:
+    """``cfg`` as block YAML, each value that differs from ``base`` (the defaults) marked with a
+    trailing ``# default: ...`` comment (``# no default`` where the schema has none); ``notes``
+    adds a comment to a dotted path (e.g. ``placeholder``). ``changed_only``: only the values
+    that differ. The text reads back (:func:`load_yaml`) as ``cfg`` (or its changed part)."""
+    notes = notes or {}
+    lines = []
+
+    def comment(path, val, ref):
+        bits = []
+        if ref is _MISSING:
+            bits.append("no default")
+        elif val != ref:
+            bits.append(f"default: {_flow(ref)}")
+        if path in notes:
+            bits.append(notes[path])
+        return ("  # " + "; ".join(bits)) if bits else ""
+
+    def walk(node, ref, indent, prefix, changed_only=changed_only):
+        pad = "  " * indent
+        order = [k for k in ref if k in node] if isinstance(ref, dict) else []
+        for key in order + [k for k in node if k not in order]:
+            val = node[key]
+            path = f"{prefix}.{key}" if prefix else str(key)
+            sub = ref.get(key, _MISSING) if isinstance(ref, dict) else _MISSING
+            if changed_only and sub is not _MISSING and changed_from(val, sub) is None \
+                    and not any(n == path or n.startswith(path + ".") for n in notes):
+                continue
+            if isinstance(val, dict) and val:
+                lines.append(f"{pad}{_scalar(key)}:")
+                walk(val, sub, indent + 1, path, changed_only)
+            elif isinstance(val, list) and val and all(isinstance(x, dict) and x for x in val):
+                extra = "" if isinstance(sub, list) and len(sub) == len(val) else comment(path, val, sub)
+                lines.append(f"{pad}{_scalar(key)}:" + extra)
+                for i, item in enumerate(val):
+                    ref_item = sub[i] if isinstance(sub, list) and i < len(sub) else _MISSING
+                    start = len(lines)
+                    # a list is replaced whole (common.config.merge): shown whole
+                    walk(item, ref_item if isinstance(ref_item, dict) else {}, indent + 2, f"{path}[{i}]",
+                         changed_only=False)
+                    first = lines[start]
+                    lines[start] = f"{pad}  - " + first[len(pad) + 4:]
+            else:
+                lines.append(f"{pad}{_scalar(key)}: {_flow(val)}" + comment(path, val, sub))
+
+    walk(cfg, base, 0, "")
+    return "\n".join(lines) + "\n" if lines else "{}\n"

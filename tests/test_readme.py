@@ -26,7 +26,7 @@ def blocks(text, root=ROOT):
         kind, reason = m.group("kind"), (m.group("reason") or "").strip()
         line = text.count("\n", 0, m.start("code")) + 1
         if kind == "needs":
-            reason = None if (root / reason).exists() else f"{reason} is missing (make run writes it)"
+            reason = None if (root / reason).exists() else f"{reason} is missing (the workflow writes it)"
         elif kind is None:
             reason = None
         out.append((line, m.group("code"), reason))
@@ -41,7 +41,7 @@ def test_block_finder_takes_py_and_python_and_the_skip_markers(tmp_path):
     found = blocks(text, tmp_path)
     assert [c for _, c, _ in found] == ["x = 1\n", "y = 2\n", "raise SystemExit\n", "w = 3\n", "v = 4\n"]
     assert [r for _, _, r in found] == [None, None, "needs results/", None,
-                                        "absent.nc is missing (make run writes it)"]
+                                        "absent.nc is missing (the workflow writes it)"]
     assert found[0][0] == 3
 
 

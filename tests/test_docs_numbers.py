@@ -17,6 +17,7 @@ ROOT = Path(__file__).resolve().parent.parent
 def _csv(path, rows):
     path.parent.mkdir(parents=True, exist_ok=True)
     with open(path, "w", newline="") as fh:
+        fh.write("# a title\n# a column legend, as study.tables may write one\n")
         w = csv.DictWriter(fh, list(rows[0]))
         w.writeheader()
         w.writerows(rows)

@@ -117,7 +117,8 @@ class Results:
     def table(self, rel: str) -> Table:
         if rel not in self._cache:
             with open(self.path(rel), newline="") as fh:
-                reader = csv.DictReader(fh)
+                # a table may open with '#' lines (a title, a column legend): not part of the CSV
+                reader = csv.DictReader(line for line in fh if not line.startswith("#"))
                 rows = list(reader)
                 self._cache[rel] = Table(self.root / rel, rows, list(reader.fieldnames or []))
         return self._cache[rel]

@@ -25,7 +25,7 @@ def _csv(path, rows):
 
 def make_results(root: Path, alpha=0.4144, rho=18600.0, drop_column=None):
     """A results folder with the calibration, the wave-speed table, the checks and the cycle study."""
-    cal = {"estimator": "line_modes", "targets": {"fig8_m_s": 1460.0, "ratio_12_11": 1150 / 1440},
+    cal = {"estimator": "line_modes", "calibration_seeds": list(range(10)), "targets": {"fig8_m_s": 1460.0, "ratio_12_11": 1150 / 1440},
            "admissibility": {"spread": {"R/4 (fig08)": {"min": 0.45, "max": 0.461, "mean": 0.455},
                                         "R/2 (fig11)": {"min": 0.414, "max": 0.431, "mean": 0.423}}},
            "admissible": {"alpha": alpha, "density": rho, "fitted": ["density"], "admissible": True,

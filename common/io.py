@@ -11,22 +11,37 @@ skeleton (every variable, the growing dimensions at length 0, chunked) is writte
 a temporary name beside the target, the series are appended chunk by chunk, and only
 ``finish`` (which writes the final values and attributes, checks the lengths and
 ``fsync``s) publishes it under its final name. An exception or interrupt before then
-removes the temporary file; a killed process leaves only a hidden ``.NAME.*.tmp``.
+removes the temporary file; a killed process (SIGKILL, a lost node) leaves only a hidden
+``.NAME.<pid>@<host>.*.tmp``, never a file under the final name, and the next write of the same
+target on that host removes it once its process is gone (``_clear_stale``).
+
+``read_netcdf`` is the one reader of intermediate files: a truncated or corrupt file, or one
+without a variable the caller needs, raises :class:`InputFileError` naming the file and what is
+wrong with it (the workflow's job entry, ``common.job``, adds the command that remakes it).
 """
 from __future__ import annotations
 
 import errno
 import os
+import socket
 import tempfile
 from pathlib import Path
 
 import numpy as np
 import xarray as xr
 
-from .errors import DiskFullError, OutputError, OutputExistsError
+from .errors import DiskFullError, NamedError, OutputError, OutputExistsError
 
-__all__ = ["OutputError", "OutputExistsError", "DiskFullError", "check_target",
-           "write_netcdf", "write_bytes_atomic", "read_netcdf", "StreamedNetCDF"]
+__all__ = ["OutputError", "OutputExistsError", "DiskFullError", "InputFileError", "check_target",
+           "write_netcdf", "write_bytes_atomic", "read_netcdf", "read_parts", "StreamedNetCDF"]
+
+
+class InputFileError(NamedError, OSError):
+    """An input file is unreadable (truncated, corrupt, not netCDF) or lacks a variable."""
+
+    def __init__(self, path, problem: str):
+        super().__init__(f"input {path} {problem}; it was not used and nothing was written")
+        self.path, self.problem = str(path), problem
 
 _MARGIN = 64 * 1024          # bytes kept free beyond the file (filesystem metadata)
 
@@ -64,6 +79,39 @@ def check_target(path, overwrite=False, inputs=()) -> Path:
     return path
 
 
+def _tmp_prefix(path: Path) -> str:
+    """``.NAME.<pid>@<host>.``: whose temporary file it is, so that a stale one can be told."""
+    return f".{path.name}.{os.getpid()}@{socket.gethostname()}."
+
+
+def _clear_stale(path: Path):
+    """Remove ``path``'s temporary siblings left by a killed writer: those of this host whose
+    process is gone. A live writer's (this host) and other hosts' (a shared folder) are kept."""
+    host = socket.gethostname()
+    try:
+        names = os.listdir(path.parent)
+    except OSError:
+        return
+    for name in names:
+        if not (name.startswith(f".{path.name}.") and name.endswith(".tmp")):
+            continue
+        owner = name[len(path.name) + 2:-len(".tmp")].rsplit(".", 1)[0]   # drop mkstemp's part
+        pid, _, where = owner.partition("@")
+        if where != host or not pid.isdigit() or int(pid) == os.getpid():
+            continue
+        try:
+            os.kill(int(pid), 0)
+            continue                     # alive: another writer of the same target
+        except ProcessLookupError:
+            pass
+        except PermissionError:          # alive, another user's
+            continue
+        try:
+            os.unlink(path.parent / name)
+        except OSError:
+            pass
+
+
 def free_bytes(folder) -> int | None:
     try:
         st = os.statvfs(folder)
@@ -75,11 +123,12 @@ def free_bytes(folder) -> int | None:
 def write_bytes_atomic(data: bytes, path, overwrite=False) -> Path:
     """Publish ``data`` as ``path``: space check, temporary sibling, write, fsync, rename."""
     path = check_target(path, overwrite)
+    _clear_stale(path)
     need = len(data)
     avail = free_bytes(path.parent)
     if avail is not None and need + _MARGIN > avail:
         raise DiskFullError(path, need, avail)
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
+    fd, tmp = tempfile.mkstemp(prefix=_tmp_prefix(path), suffix=".tmp", dir=path.parent)
     try:
         try:
             view = memoryview(data)
@@ -135,9 +184,39 @@ def write_netcdf(ds: xr.Dataset, path, overwrite=False) -> Path:
     return write_bytes_atomic(data, path, overwrite)
 
 
-def read_netcdf(path) -> xr.Dataset:
-    with xr.open_dataset(path, engine="h5netcdf") as ds:
-        return ds.load()
+def read_netcdf(path, needs=()) -> xr.Dataset:
+    """The netCDF file ``path``, loaded. A missing, truncated or corrupt file, or one without
+    one of the variables ``needs``, raises :class:`InputFileError` naming it (no h5py traceback)."""
+    path = Path(path)
+    if not path.is_file():
+        raise InputFileError(path, "does not exist" if not path.exists() else "is not a file")
+    size = path.stat().st_size
+    try:
+        with xr.open_dataset(path, engine="h5netcdf") as ds:
+            ds = ds.load()
+    except (OSError, ValueError, KeyError, RuntimeError) as exc:
+        why = " ".join(str(exc).split()) or type(exc).__name__
+        raise InputFileError(path, f"({size} bytes) is not a readable netCDF file: it is truncated "
+                             f"or corrupt ({why[:300]})") from None
+    missing = [v for v in needs if v not in ds.variables]
+    if missing:
+        raise InputFileError(path, f"lacks the variable{'s' if len(missing) > 1 else ''} "
+                             f"{', '.join(missing)} (it has {', '.join(sorted(map(str, ds.data_vars)))})")
+    return ds
+
+
+def read_parts(paths, needs=()) -> list:
+    """Files that are parts of one dataset (a sweep's batches): each read with
+    :func:`read_netcdf`, and each must hold every variable any of them holds (and ``needs``),
+    so that a part written by other code or damaged is named, not silently filled with NaN."""
+    parts = [read_netcdf(p, needs) for p in paths]
+    every = set().union(*(set(map(str, d.variables)) for d in parts)) if parts else set()
+    for p, d in zip(paths, parts):
+        missing = sorted(every - set(map(str, d.variables)))
+        if missing:
+            raise InputFileError(p, f"lacks the variable{'s' if len(missing) > 1 else ''} "
+                                 f"{', '.join(missing)} that the other parts have")
+    return parts
 
 
 class StreamedNetCDF:
@@ -157,6 +236,7 @@ class StreamedNetCDF:
         import h5netcdf
         self.path, self.overwrite = check_target(path, overwrite), overwrite
         _check_units(skeleton)
+        _clear_stale(self.path)
         avail = free_bytes(self.path.parent)
         if avail is not None and need + _MARGIN > avail:
             raise DiskFullError(self.path, int(need), avail)
@@ -167,7 +247,7 @@ class StreamedNetCDF:
             if any(d in chunk for d in v.dims):
                 enc[name] = {"chunksizes": tuple(chunk[d] if d in chunk else
                                                  max(1, min(v.sizes[d], row_chunk)) for d in v.dims)}
-        fd, self.tmp = tempfile.mkstemp(prefix=f".{self.path.name}.", suffix=".tmp",
+        fd, self.tmp = tempfile.mkstemp(prefix=_tmp_prefix(self.path), suffix=".tmp",
                                         dir=self.path.parent)
         os.close(fd)
         self._f = None

@@ -1,14 +1,15 @@
 """Snakemake: alpha and rho of every route from the calibration seeds."""
+from common.job import start
+
+start(snakemake)      # log, named errors (no traceback), memory limit
 import os
 
 os.environ.setdefault("OMP_NUM_THREADS", "1")         # one core per job: the scheduler counts them
 os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 import json
-import sys
 
 from study import calibration, paper
 
-sys.stdout = sys.stderr = open(snakemake.log[0], "w")
 p = snakemake.params
 seeds = [int(s) for s in p.seeds]
 figs = {f: paper.figure_config(f, p.folder) for f in (8, 11, 12)}

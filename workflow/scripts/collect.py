@@ -1,11 +1,12 @@
 """Snakemake: all per-figure speeds -> results/paper/paper.nc."""
+from common.job import start
+
+start(snakemake)      # log, named errors (no traceback), memory limit
 import itertools
-import sys
 
 from study.collect import collect
 from common.io import write_netcdf
 
-sys.stdout = sys.stderr = open(snakemake.log[0], "w")
 p = snakemake.params
 files = dict(zip(itertools.product(p.cals, p.figs), snakemake.input.speeds))
 ds = collect(files, list(p.cals), p.figs, p.seeds)

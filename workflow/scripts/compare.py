@@ -1,14 +1,15 @@
 """Snakemake: DEM vs FEM vs Eq. 3 for one case."""
+from common.job import start
+
+start(snakemake)      # log, named errors (no traceback), memory limit
 import json
 import os
-import sys
 from pathlib import Path
 
 from dem import plots
 from common.io import read_netcdf
 from study.compare import compare, plot_overlay
 
-sys.stdout = sys.stderr = open(snakemake.log[0], "w")
 fig = int(snakemake.wildcards.fig)
 runs = [read_netcdf(p) for p in snakemake.input.runs]
 row, curves = compare(fig, runs, read_netcdf(snakemake.input.speeds),

@@ -1,10 +1,11 @@
 """Snakemake: comparison.csv / .md, one row per paper case."""
+from common.job import start
+
+start(snakemake)      # log, named errors (no traceback), memory limit
 import json
-import sys
 
 from study.compare import COLUMNS
 from study.tables import write_rows
 
-sys.stdout = sys.stderr = open(snakemake.log[0], "w")
 rows = [json.load(open(p)) for p in snakemake.input.rows]
 write_rows(rows, snakemake.output.csv, snakemake.output.md, list(COLUMNS))

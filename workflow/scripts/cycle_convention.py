@@ -1,15 +1,16 @@
 """Snakemake: the cycle-convention decision (study.cycle_convention) as CSV and Markdown."""
+from common.job import start
+
+start(snakemake)      # log, named errors (no traceback), memory limit
 import os
 
 os.environ.setdefault("OMP_NUM_THREADS", "1")         # one core per job: the scheduler counts them
 os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 import json
-import sys
 
 from study import cycle_convention as cc
 from study.tables import markdown, percent, write_rows
 
-sys.stdout = sys.stderr = open(snakemake.log[0], "w")
 p = snakemake.params
 cal = json.load(open(snakemake.input.cal))
 seeds = [int(s) for s in p.seeds]

@@ -1,16 +1,17 @@
 """Snakemake: the DEM runs of one paper figure with a calibration, one file per seed."""
+from common.job import start
+
+start(snakemake)      # log, named errors (no traceback), memory limit
 import os
 
 os.environ.setdefault("OMP_NUM_THREADS", "1")         # one core per job: the scheduler counts them
 os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 import json
-import sys
 
 from dem.config import load_raw
 from common.io import write_netcdf
 from study.cases import case_config, run_case
 
-sys.stdout = sys.stderr = open(snakemake.log[0], "w")
 w = snakemake.wildcards
 cal = json.load(open(snakemake.input.cal))[w.cal]
 raw = load_raw(snakemake.input.config)

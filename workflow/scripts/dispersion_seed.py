@@ -1,6 +1,8 @@
 """Snakemake: the dispersion of every configured paper figure on one seed's periodic cell,
 with alpha and rho of the configured calibration route."""
-import sys
+from common.job import start
+
+start(snakemake)      # log, named errors (no traceback), memory limit
 
 from common.config import set_dotted
 from common.io import read_netcdf, write_netcdf
@@ -8,7 +10,6 @@ from dem.config import load_raw, resolve
 from study.calibration import route_parameters
 from study import dispersion
 
-sys.stdout = sys.stderr = open(snakemake.log[0], "w")
 p = snakemake.params
 alpha, rho = route_parameters(snakemake.input.cal, p.route, "dispersion.calibration")
 figs = {}

@@ -1,7 +1,9 @@
 """Snakemake: moduli and P speed against coordination on the periodic cells, the affine bound,
 the threshold-law fit (study/emt.py) -> effective_medium.csv/.md, fit CSV and figure."""
+from common.job import start
+
+start(snakemake)      # log, named errors (no traceback), memory limit
 import os
-import sys
 from pathlib import Path
 
 from common.io import read_netcdf
@@ -12,7 +14,6 @@ from study import dispersion, emt
 from study.figures import effective_medium
 from study.tables import write_rows
 
-sys.stdout = sys.stderr = open(snakemake.log[0], "w")
 p = snakemake.params
 alpha, rho = route_parameters(snakemake.input.cal, p.route, "effective_medium.calibration")
 cfg = resolve(load_raw(snakemake.input.config))

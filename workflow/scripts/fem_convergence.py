@@ -1,5 +1,7 @@
 """Snakemake: dispersion error of the FEM against the mesh size, with its observed order."""
-import sys
+from common.job import start
+
+start(snakemake)      # log, named errors (no traceback), memory limit
 from pathlib import Path
 
 import numpy as np
@@ -9,7 +11,6 @@ from continuum.verify import convergence_study, observed_order
 from dem import plots
 from study.tables import write_rows
 
-sys.stdout = sys.stderr = open(snakemake.log[0], "w")
 h, err = convergence_study()
 order = observed_order(h, err)
 write_rows([{"h_m": float(a), "phase_speed_error": float(b),

@@ -1,13 +1,14 @@
 """Snakemake: quasi-static effective moduli of each seed's assembly of one case."""
+from common.job import start
+
+start(snakemake)      # log, named errors (no traceback), memory limit
 import json
-import sys
 
 import xarray as xr
 
 from dem.homogenise import homogenise_config
 from common.io import read_netcdf, write_netcdf
 
-sys.stdout = sys.stderr = open(snakemake.log[0], "w")
 per_seed = [homogenise_config(json.loads(read_netcdf(p).attrs["config_json"]))
             for p in snakemake.input.runs]
 seed = xr.DataArray([int(s) for s in snakemake.params.seeds], dims="seed",

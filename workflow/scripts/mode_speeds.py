@@ -1,10 +1,12 @@
 """Snakemake: mode-based speeds of one route and figure on the calibration and validation seeds."""
+from common.job import start
+
+start(snakemake)      # log, named errors (no traceback), memory limit
 import os
 
 os.environ.setdefault("OMP_NUM_THREADS", "1")         # one core per job: the scheduler counts them
 os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 import json
-import sys
 
 from common import provenance
 from common.io import write_netcdf
@@ -12,7 +14,6 @@ from dem.config import load_raw
 from study.calibration import HEADLINE_ROUTE
 from study.validation import available_estimators, mode_speeds
 
-sys.stdout = sys.stderr = open(snakemake.log[0], "w")
 p, w = snakemake.params, snakemake.wildcards
 cal = json.load(open(snakemake.input.cal))
 seeds = [int(s) for s in p.cal_seeds] + [int(s) for s in p.val_seeds]

@@ -1,12 +1,13 @@
 """Snakemake: the doubly periodic cell of one seed (dem.bloch.deposit_cell), for the
 dispersion and effective-medium rules."""
-import sys
+from common.job import start
+
+start(snakemake)      # log, named errors (no traceback), memory limit
 
 from common.io import write_netcdf
 from dem.config import load_raw
 from study.dispersion import cell_dataset, make_cell
 
-sys.stdout = sys.stderr = open(snakemake.log[0], "w")
 raw = dict(load_raw(snakemake.input.base)["assembly"].get("random") or {})
 seed = int(snakemake.wildcards.seed)
 cell, info = make_cell(raw, seed)

@@ -1,11 +1,13 @@
 """Snakemake: predictions.csv and predictions.md, the checks that could have failed."""
+from common.job import start
+
+start(snakemake)      # log, named errors (no traceback), memory limit
 import os
 
 os.environ.setdefault("OMP_NUM_THREADS", "1")         # one core per job: the scheduler counts them
 os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 import csv
 import json
-import sys
 
 from common.io import read_netcdf
 from study import predictions as pr
@@ -13,7 +15,6 @@ from study.calibration import HEADLINE_ROUTE
 from study.cycle_convention import summary
 from study.tables import markdown, write_rows
 
-sys.stdout = sys.stderr = open(snakemake.log[0], "w")
 p = snakemake.params
 cal = json.load(open(snakemake.input.cal))
 speeds = {int(f): read_netcdf(path) for f, path in zip(p.figs, snakemake.input.modes)}

@@ -1,14 +1,15 @@
 """Snakemake: collect a size study's column and cell jobs -> size_convergence.{csv,md,nc} and two figures."""
+from common.job import start
+
+start(snakemake)      # log, named errors (no traceback), memory limit
 import json
 import os
-import sys
 import time
 
 from common.io import write_netcdf
 from study import size
 from study.tables import write_rows
 
-sys.stdout = sys.stderr = open(snakemake.log[0], "w", buffering=1)
 out = snakemake.output
 spec = dict(snakemake.params.spec)
 t0 = time.perf_counter()

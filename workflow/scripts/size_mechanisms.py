@@ -1,12 +1,13 @@
 """Snakemake: diagnostics of the size effect -> size_mechanisms.{nc,md} (study.size)."""
+from common.job import start
+
+start(snakemake)      # log, named errors (no traceback), memory limit
 import os
-import sys
 
 from common.io import write_netcdf
 from study import size
 from study.paper import figure_config
 
-sys.stdout = sys.stderr = open(snakemake.log[0], "w", buffering=1)
 spec = dict(snakemake.params.spec)
 m = spec["mechanisms"]
 raws = {int(f): figure_config(f, snakemake.params.paper_configs) for f in spec["figures"]}

@@ -1,11 +1,12 @@
 """Snakemake: one column set (fixed L, W) or cell set (fixed H, W) of a size study -> JSON records."""
+from common.job import start
+
+start(snakemake)      # log, named errors (no traceback), memory limit
 import json
-import sys
 
 from common.io import write_bytes_atomic
 from study import size
 
-sys.stdout = sys.stderr = open(snakemake.log[0], "w", buffering=1)
 w = snakemake.wildcards
 spec = dict(snakemake.params.spec)
 cal = snakemake.input.cal[0] if snakemake.input.cal else None

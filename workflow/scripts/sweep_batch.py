@@ -1,10 +1,12 @@
 """Snakemake: one batch of sweep points -> one netCDF (dim job), written atomically."""
+from common.job import start
+
+start(snakemake)      # log, named errors (no traceback), memory limit
 import os
 
 os.environ.setdefault("OMP_NUM_THREADS", "1")         # one core per job: the scheduler counts them
 os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 import json   # noqa: E402
-import sys    # noqa: E402
 from pathlib import Path   # noqa: E402
 
 import xarray as xr   # noqa: E402
@@ -13,7 +15,6 @@ from common.io import write_netcdf   # noqa: E402
 from study import sweeps          # noqa: E402
 from study.point import run_point  # noqa: E402
 
-sys.stdout = sys.stderr = open(snakemake.log[0], "w")
 sweep = sweeps.read(snakemake.input.sweep)
 cfg = snakemake.params.settings
 cal = json.load(open(snakemake.input.cal[0])) if snakemake.input.cal else None

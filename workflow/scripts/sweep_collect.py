@@ -1,14 +1,16 @@
 """Snakemake: every batch of a sweep -> results/<sweep>/sweep.nc (complete sweeps only)."""
-import sys
+from common.job import start
+
+start(snakemake)      # log, named errors (no traceback), memory limit
 from pathlib import Path
 
-from common.io import read_netcdf, write_netcdf
+from common.io import read_parts, write_netcdf
 from study import sweeps
 from study.collect import collect_sweep
 
-sys.stdout = sys.stderr = open(snakemake.log[0], "w")
 sweep = sweeps.load(snakemake.input.sweep)
-parts = [read_netcdf(p) for p in snakemake.input.batches]
+# every batch must be a whole netCDF with the variables the others have: a damaged one is named
+parts = read_parts(snakemake.input.batches, needs=("point", "wave_speed", "valid"))
 ds = collect_sweep(sweep, parts, config_text=Path(snakemake.input.sweep).read_text())
 ds.attrs["headline_estimator"] = sweep["estimator"]      # study.tables.headline: the tables' default
 write_netcdf(ds, snakemake.output[0], overwrite=True)

@@ -1,18 +1,19 @@
 """Snakemake: wave_speeds.csv and wave_speeds.md (mode-based speeds of every route and the
 signal estimators of the headline runs, per seed role, with bootstrap 95 % intervals)."""
+from common.job import start
+
+start(snakemake)      # log, named errors (no traceback), memory limit
 import os
 
 os.environ.setdefault("OMP_NUM_THREADS", "1")         # one core per job: the scheduler counts them
 os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 import json
-import sys
 
 from common.io import read_netcdf
 from study.calibration import HEADLINE_ROUTE
 from study.tables import dynamics_rows, mode_rows, write_table
 from study.validation import bootstrap
 
-sys.stdout = sys.stderr = open(snakemake.log[0], "w")
 p = snakemake.params
 cal = json.load(open(snakemake.input.cal))
 files = iter(snakemake.input.modes)

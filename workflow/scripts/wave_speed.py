@@ -1,12 +1,13 @@
 """Snakemake: every wave-speed estimator on each seed's run of one figure."""
-import sys
+from common.job import start
+
+start(snakemake)      # log, named errors (no traceback), memory limit
 
 import xarray as xr
 
 from common.io import read_netcdf, write_netcdf
 from study.measure import speed_dataset
 
-sys.stdout = sys.stderr = open(snakemake.log[0], "w")
 per_seed = [speed_dataset(read_netcdf(p)) for p in snakemake.input.runs]
 seed = xr.DataArray([int(s) for s in snakemake.params.seeds], dims="seed",
                     attrs={"units": "1", "long_name": "assembly seed"})

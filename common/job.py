@@ -10,8 +10,11 @@ Snakemake's own output (the log may sit on the full disk), exit status 1 and no 
 * a named error (``common.errors.NamedError``: bad config, full disk, refused output) as it is;
 * an unreadable or incomplete input (``common.io.InputFileError``) with the command that
   remakes it (its rule, from Snakemake's metadata in ``.snakemake/metadata``);
-* ``MemoryError`` (numpy's "Unable to allocate", numba's "Allocation failed") with the rule,
-  its wildcards, the bytes asked for, the limit in force and the rule's ``mem_mb`` resource.
+* ``MemoryError`` (numpy's "Unable to allocate", numba's "Allocation failed", a shared library
+  that cannot be mapped) with the rule, its wildcards, the bytes asked for, the limit in force
+  and the rule's ``mem_mb`` resource;
+* a write that finds the disk full outside ``common.io`` (which names the bytes needed and free
+  itself: ``DiskFullError``) with the file and the bytes free.
 
 Any other exception is a bug: its traceback goes to the log, one line to Snakemake's output.
 
@@ -22,6 +25,7 @@ where a cluster enforcing ``--mem`` would, and with the same named error.
 from __future__ import annotations
 
 import base64
+import errno
 import json
 import os
 import resource
@@ -82,7 +86,8 @@ def memory_message(exc: BaseException) -> str:
         what = f"could not allocate memory ({' '.join(str(exc).split()) or 'MemoryError'})"
     soft = resource.getrlimit(resource.RLIMIT_AS)[0]
     if soft == resource.RLIM_INFINITY:
-        limit = "no address-space limit is set, so the machine itself ran out"
+        limit = ("no address-space limit (ulimit -v) is set: the machine or the job's cgroup "
+                 "(SLURM --mem) ran out")
     else:
         limit = (f"the job's address space is limited to {soft} bytes ({_mb(soft)}"
                  + (f", its mem_mb resource, as {LIMIT_ENV}=1 asks" if _JOB.get("limit_set")
@@ -92,6 +97,31 @@ def memory_message(exc: BaseException) -> str:
     return (f"{_name()}: out of memory: {what}; {limit}; {need}. Give the job more memory "
             f"(--set-resources {rule}:mem_mb={more}, a larger ulimit -v or the cluster's --mem) "
             "or make the run smaller; nothing was written")
+
+
+def _no_memory(exc):
+    """The exception in ``exc``'s chain of causes that is a failed allocation or mmap (a
+    shared library that cannot be mapped under an address-space limit), or None."""
+    seen = set()
+    while exc is not None and id(exc) not in seen:
+        seen.add(id(exc))
+        text = str(exc).lower()
+        if (isinstance(exc, MemoryError) or "cannot allocate memory" in text
+                or "failed to map segment" in text or getattr(exc, "errno", None) == errno.ENOMEM):
+            return exc
+        exc = exc.__cause__ or exc.__context__
+    return None
+
+
+def disk_message(exc: OSError) -> str:
+    """A write that hit a full disk outside ``common.io`` (the log, a table): where and how much."""
+    from .io import free_bytes
+    where = exc.filename or "an output or the log"
+    folder = os.path.dirname(str(exc.filename)) if exc.filename else "."
+    free = free_bytes(folder or ".")
+    return (f"{_name()}: error: the disk is full writing {where} ({exc.strerror}); "
+            f"{'unknown' if free is None else free} bytes free in {os.path.abspath(folder or '.')}. "
+            "Free some space and rerun the same snakemake command: it redoes this job")
 
 
 def _hook(kind, exc, tb):
@@ -104,8 +134,10 @@ def _hook(kind, exc, tb):
                + (f" (rule {rule})" if rule else "") + " and every job that uses it")
     elif issubclass(kind, NamedError):
         msg = f"{_name()}: error: {exc}"
-    elif issubclass(kind, MemoryError):
-        msg = memory_message(exc)
+    elif _no_memory(exc) is not None:
+        msg = memory_message(_no_memory(exc))
+    elif issubclass(kind, OSError) and exc.errno in (errno.ENOSPC, errno.EDQUOT, errno.EFBIG):
+        msg = disk_message(exc)
     elif issubclass(kind, KeyboardInterrupt):
         msg = f"{_name()}: interrupted; nothing was written"
     else:

@@ -11,6 +11,8 @@ rule dem_run:
         code=code("dem", "cases"),
         seeds=SEEDS,
     threads: 1      # reaches the engine as the config field `threads` (dem_run.py)
+    resources:
+        mem_mb=1000,        # the heaviest rule: the whole `make run` peaks at 370 MB RSS (BENCHMARKS.md)
     log:
         f"{RES}/logs/runs/{{cal}}_fig{{fig}}.log",
     script:

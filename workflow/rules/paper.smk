@@ -60,6 +60,8 @@ rule calibrate:
         bounds=config.get("calibration", {}).get("alpha_bounds", [0.02, 1.0]),
         folder=PAPER_CFG,
     threads: 2                   # seeds in parallel (study.calibration.parallel); the result does not depend on it
+    resources:
+        mem_mb=1500,        # two seeds at once; the whole `make run` peaks at 370 MB RSS (BENCHMARKS.md)
     log:
         f"{RES}/logs/calibrate.log",
     script:

@@ -76,7 +76,7 @@ rule sweep_batch:
         code=CODE_HASH["point"],
     threads: 1
     resources:
-        mem_mb=1500,
+        mem_mb=1500,        # measured (benchmarks/b*.tsv): 400-570 MB RSS, 620-820 MB virtual, 4 tiny points
         runtime=lambda w: 2 + 2 * len(sweep_batches(w.sweep)[int(w.batch)]),   # minutes
     benchmark:
         f"{RES}/{{sweep}}/benchmarks/b{{batch}}.tsv"
@@ -96,7 +96,7 @@ rule sweep_collect:
     params:
         code=CODE_HASH["collect"],
     resources:
-        mem_mb=2000,
+        mem_mb=500,         # measured (benchmarks/collect.tsv): 111-114 MB RSS, 190 MB virtual
         runtime=5,
     benchmark:
         f"{RES}/{{sweep}}/benchmarks/collect.tsv"

@@ -1,10 +1,13 @@
 #!/usr/bin/env bash
 # A one-node SLURM cluster on localhost, the tiny sweep through snakemake-executor-plugin-slurm,
-# and a check that its collected dataset equals a local run of the same workflow.
+# and a check that its collected dataset equals a local run of the same workflow; then a second
+# SLURM run in which one sweep_batch job is cancelled with scancel mid-run: the workflow must
+# report it (status CANCELLED, non-zero exit) and the rerun must complete it, with the same
+# sweep.nc as the local run.
 #
 #   tools/slurm_local.sh            (as root; `make test-slurm` installs the apt packages first)
 #
-# Exit status: 0 = the SLURM run matches the local run; 1 = it ran and is wrong (or failed);
+# Exit status: 0 = both SLURM runs match the local run; 1 = one ran and is wrong (or failed);
 # 77 = it cannot run on this machine (not root, packages missing, a foreign SLURM/munge setup,
 # the daemons did not come up) -- the reason is printed. Only the daemons this script started
 # are stopped, by their PIDs, and only the slurm.conf it wrote is removed. KEEP_WORK=1 keeps the
@@ -28,6 +31,7 @@ TINY_SWEEP="$ROOT/tests/data/tiny/sweeps/tiny.yaml"   # 8 points; one SLURM job 
 TARGET_REL="tiny_sweep/sweep.nc"     # the collected dataset, relative to the results folder
 WORK=""                              # made once the machine is known to be able to run it
 STARTED=()                           # "name:pid" of every daemon started here
+SMK_PID=""                           # the backgrounded Snakemake of the scancel run, while it runs
 WROTE_CONF=0
 PASSED=0                             # the work folder is kept for inspection unless the check passed
 
@@ -36,6 +40,9 @@ cannot() { say "CANNOT RUN: $*"; exit 77; }
 
 cleanup() {
     local i name pid
+    if [[ -n $SMK_PID ]] && kill -0 "$SMK_PID" 2>/dev/null; then
+        kill -INT "$SMK_PID" 2>/dev/null; wait "$SMK_PID" 2>/dev/null
+    fi
     for ((i = ${#STARTED[@]} - 1; i >= 0; i--)); do
         name="${STARTED[i]%%:*}"; pid="${STARTED[i]##*:}"
         if kill -0 "$pid" 2>/dev/null; then
@@ -173,13 +180,55 @@ say "local run: snakemake --cores all"
 timeout -s INT 600 "$BIN/snakemake" --cores all --configfile="$local_cfg" "$WORK/local/results/$TARGET_REL" \
     >"$WORK/local.log" 2>&1 || { tail -n 40 "$WORK/local.log"; say "FAIL: the local run failed"; exit 1; }
 
-if "$BIN/python" "$ROOT/tools/same_dataset.py" --folders "$WORK/slurm" "$WORK/local" \
+if ! "$BIN/python" "$ROOT/tools/same_dataset.py" --folders "$WORK/slurm" "$WORK/local" \
         "$WORK/slurm/results/$TARGET_REL" "$WORK/local/results/$TARGET_REL"; then
-    say "PASS: SLURM and local $TARGET_REL are identical (SLURM wall time $((t1 - t0)) s)"
-    echo "slurm: 1 passed, 0 failed"
+    say "FAIL: SLURM and local $TARGET_REL differ (runs kept in $WORK)"
+    echo "slurm: 0 passed, 1 failed"
+    exit 1
+fi
+say "PASS 1/2: SLURM and local $TARGET_REL are identical (SLURM wall time $((t1 - t0)) s)"
+
+# ---- a sweep_batch job cancelled with scancel mid-run: reported, and the rerun completes it ------
+cancel_cfg="$(config_for cancel)"
+slurm_cancel() {   # slurm_cancel LOGNAME: the SLURM run of the cancel folder
+    timeout -s INT 900 "$BIN/snakemake" --workflow-profile workflow/profiles/slurm \
+        --slurm-status-command squeue --slurm-init-seconds-before-status-checks 2 --slurm-no-account \
+        --slurm-logdir "$WORK/slurm-logs-$1" --configfile="$cancel_cfg" "$WORK/cancel/results/$TARGET_REL" \
+        >"$WORK/$1.log" 2>&1
+}
+fail2() { say "FAIL: $*"; echo "slurm: 1 passed, 1 failed"; exit 1; }
+say "scancel run: a sweep_batch job is cancelled once it runs (log: $WORK/cancel.log)"
+t0=$(date +%s)
+slurm_cancel cancel &
+SMK_PID=$!
+victim=""
+for _ in $(seq 1200); do             # the comment the plugin gives a job: rule_<rule>_wildcards_...
+    victim="$(squeue -h -t RUNNING -o '%i %k' 2>/dev/null | awk '$2 ~ /^rule_sweep_batch/ {print $1; exit}')"
+    [[ -n $victim ]] && break
+    kill -0 "$SMK_PID" 2>/dev/null || break
+    sleep 0.5
+done
+[[ -n $victim ]] || { tail -n 40 "$WORK/cancel.log"; fail2 "no sweep_batch job was seen running"; }
+sleep 3                              # mid-run: the batch's points take tens of seconds
+scancel "$victim"
+say "scancel $victim ($(date +%T)); waiting for Snakemake to report it"
+wait "$SMK_PID"
+rc=$?
+SMK_PID=""
+((rc != 0)) || fail2 "the workflow exited 0 although its job $victim was cancelled"
+grep -q "SLURM-job '$victim' failed, SLURM status is: 'CANCELLED'" "$WORK/cancel.log" \
+    || { tail -n 40 "$WORK/cancel.log"; fail2 "the workflow did not report job $victim as CANCELLED"; }
+[[ ! -e $WORK/cancel/results/$TARGET_REL ]] || fail2 "$TARGET_REL exists after a cancelled batch"
+say "reported: $(grep -o "SLURM-job '$victim' failed, SLURM status is: 'CANCELLED'" "$WORK/cancel.log" | head -1) (exit $rc)"
+say "rerun of the same command (log: $WORK/cancel-rerun.log)"
+slurm_cancel cancel-rerun || { tail -n 40 "$WORK/cancel-rerun.log"; fail2 "the rerun after scancel failed"; }
+t1=$(date +%s)
+redone="$(grep -c 'has been submitted with SLURM jobid\|Submitted batch job' "$WORK/cancel-rerun.log" || true)"
+if "$BIN/python" "$ROOT/tools/same_dataset.py" --folders "$WORK/cancel" "$WORK/local" \
+        "$WORK/cancel/results/$TARGET_REL" "$WORK/local/results/$TARGET_REL"; then
+    say "PASS 2/2: after scancel and a rerun ($redone SLURM jobs redone), $TARGET_REL equals the local run ($((t1 - t0)) s)"
+    echo "slurm: 2 passed, 0 failed"
     PASSED=1
     exit 0
 fi
-say "FAIL: SLURM and local $TARGET_REL differ (runs kept in $WORK)"
-echo "slurm: 0 passed, 1 failed"
-exit 1
+fail2 "after scancel and a rerun, $TARGET_REL differs from the local run (runs kept in $WORK)"

@@ -44,6 +44,7 @@ class InputFileError(NamedError, OSError):
         self.path, self.problem = str(path), problem
 
 _MARGIN = 64 * 1024          # bytes kept free beyond the file (filesystem metadata)
+_KEPT = f" (and {_MARGIN} bytes more are kept free for the filesystem's own use)"
 
 
 def _umask() -> int:
@@ -127,7 +128,7 @@ def write_bytes_atomic(data: bytes, path, overwrite=False) -> Path:
     need = len(data)
     avail = free_bytes(path.parent)
     if avail is not None and need + _MARGIN > avail:
-        raise DiskFullError(path, need, avail)
+        raise DiskFullError(path, need, avail, _KEPT if need <= avail else "")
     fd, tmp = tempfile.mkstemp(prefix=_tmp_prefix(path), suffix=".tmp", dir=path.parent)
     try:
         try:
@@ -239,7 +240,7 @@ class StreamedNetCDF:
         _clear_stale(self.path)
         avail = free_bytes(self.path.parent)
         if avail is not None and need + _MARGIN > avail:
-            raise DiskFullError(self.path, int(need), avail)
+            raise DiskFullError(self.path, int(need), avail, _KEPT if need <= avail else "")
         self.grow, self.row_chunk = dict(grow), row_chunk
         chunk = {**(late or {}), **self.grow}
         enc = {}

@@ -24,13 +24,28 @@ from pathlib import Path
 import pytest
 import xarray as xr
 
-from test_infra_resume import ROOT, TARGET, _cmd, _planned_jobs, _study_folder, same_dataset
+from test_infra_resume import ROOT, TARGET, _cmd, _study_folder, same_dataset
 
 B0 = "results/tiny_sweep/batches/b0.nc"
 B1 = "results/tiny_sweep/batches/b1.nc"
 LOG_B1 = "results/logs/tiny_sweep/b1.log"
 LOG_COLLECT = "results/logs/tiny_sweep/collect.log"
 LOCKED = "Directory cannot be locked"
+PAPER = "results/paper/paper.nc"
+SPEEDS = "results/speeds/admissible/fig08.nc"
+
+
+def _planned_jobs(folder: Path, target=TARGET) -> tuple[dict, set]:
+    """({rule: count}, {output file}) of what a dry run would (re)do for ``target``."""
+    rc, text = _run(folder, "--cores", "1", "-n", target, timeout=300)
+    assert rc == 0, text[-3000:]
+    if "Nothing to be done" in text:
+        return {}, set()
+    stats = text.split("Job stats:")[1].split("\n\n")[0]
+    counts = {m[1]: int(m[2]) for m in re.finditer(r"^(\w+)\s+(\d+)$", stats, re.M) if m[1] != "total"}
+    outputs = {folder / f.strip() for m in re.finditer(r"^\s+output: (.*)$", text, re.M)
+               for f in m[1].split(",")}
+    return counts, outputs
 
 
 def _run(folder, *args, env=None, timeout=900):
@@ -150,6 +165,35 @@ def test_a_truncated_or_incomplete_batch_is_refused_by_name_with_the_remake_comm
     (run / B1).unlink()                                      # what the message says to do
     planned, outputs = _planned_jobs(run)
     assert planned == {"sweep_batch": 1, "sweep_collect": 1}, planned
+
+
+@pytest.fixture(scope="module")
+def paper_run(tmp_path_factory):
+    """The tiny paper study up to its collected paper.nc."""
+    run = _study_folder(tmp_path_factory.mktemp("faults") / "paper")
+    rc, out = _run(run, "--cores", "2", PAPER)
+    assert rc == 0, out[-3000:]
+    return run
+
+
+@pytest.mark.long
+def test_a_speeds_file_cut_in_half_is_refused_by_the_paper_collection(paper_run, tmp_path):
+    run = tmp_path / "paper"
+    shutil.copytree(paper_run, run, symlinks=True)
+    (run / PAPER).unlink()
+    whole = (run / SPEEDS).read_bytes()
+    (run / SPEEDS).write_bytes(whole[: len(whole) // 2])
+    rc, out = _run(run, "--cores", "1", PAPER, timeout=300)
+    assert rc != 0, out[-3000:]
+    msg = (f"rule collect: error: input {SPEEDS} ({len(whole) // 2} bytes) is not a readable netCDF "
+           "file: it is truncated or corrupt")
+    assert msg in out and f"Remake it: rm {SPEEDS} and rerun" in out and "(rule wave_speed)" in out, out[-3000:]
+    log = (run / "results/logs/collect.log").read_text()
+    assert msg in log and "Traceback" not in log, log
+    assert not (run / PAPER).exists()
+    (run / SPEEDS).unlink()
+    planned, _ = _planned_jobs(run, PAPER)
+    assert planned == {"wave_speed": 1, "collect": 1}, planned
 
 
 # --- a full disk --------------------------------------------------------------------------------

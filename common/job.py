@@ -117,10 +117,12 @@ def disk_message(exc: OSError) -> str:
     """A write that hit a full disk outside ``common.io`` (the log, a table): where and how much."""
     from .io import free_bytes
     where = exc.filename or "an output or the log"
-    folder = os.path.dirname(str(exc.filename)) if exc.filename else "."
-    free = free_bytes(folder or ".")
+    folder = os.path.abspath(os.path.dirname(str(exc.filename)) if exc.filename else ".")
+    while not os.path.isdir(folder) and os.path.dirname(folder) != folder:
+        folder = os.path.dirname(folder)          # the nearest folder that exists: its filesystem
+    free = free_bytes(folder)
     return (f"{_name()}: error: the disk is full writing {where} ({exc.strerror}); "
-            f"{'unknown' if free is None else free} bytes free in {os.path.abspath(folder or '.')}. "
+            f"{'unknown' if free is None else free} bytes free in {folder}. "
             "Free some space and rerun the same snakemake command: it redoes this job")
 
 

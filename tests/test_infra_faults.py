@@ -343,3 +343,11 @@ def test_a_named_error_in_a_job_is_one_paragraph_and_a_bug_keeps_its_traceback(t
     assert "Traceback" not in err + log
     rc, err, log = _job_in_subprocess(tmp_path, "1 / 0\n")
     assert rc == 1 and "internal error" in err and "Traceback" in log and "ZeroDivisionError" in log
+
+
+def test_a_full_disk_outside_common_io_names_the_file_and_the_bytes_free(tmp_path):
+    rc, err, log = _job_in_subprocess(tmp_path, "import errno\nraise OSError(errno.ENOSPC, "
+                                      "'No space left on device', 'results/t/table.csv')\n")
+    assert rc == 1 and "Traceback" not in err + log
+    assert re.search(r"rule sweep_batch \(sweep=s, batch=1\): error: the disk is full writing "
+                     r"results/t/table.csv \(No space left on device\); \d+ bytes free in /", err), err

@@ -1,7 +1,8 @@
 """Faults in the workflow, each injected for real on the tiny sweep (issue 29, part 3):
 
-* a job killed with SIGKILL mid-write (held in its fsync by strace's fault injection), with a
-  second invocation refused by the live lock and a third by the stale one until --unlock;
+* a job killed with SIGKILL mid-write (held in its fsync by strace's fault injection; without
+  strace, mid-run), with a second invocation refused by the live lock and a third by the stale
+  one until --unlock;
 * a truncated and an incomplete intermediate (a batch cut in half, a batch without a variable);
 * a full disk (a small tmpfs as the results folder);
 * a job over its memory (its address space limited to its mem_mb resource).
@@ -86,37 +87,41 @@ def _tmp_files(folder: Path):
 
 # --- SIGKILL mid-write, and the lock ------------------------------------------------------------
 @pytest.mark.long
-@pytest.mark.skipif(shutil.which("strace") is None, reason="needs strace (fault injection: the "
-                    "write is held in its fsync so that SIGKILL lands mid-write)")
 def test_sigkill_mid_write_redoes_that_job_only_and_the_lock_refuses_a_second_run(reference, tmp_path):
     run = _without_b1(reference, tmp_path / "killed")
     b0_mtime = (run / B0).stat().st_mtime_ns
-    # every fsync of the run (only common.io's, before it publishes a file) sleeps 120 s
-    strace = ["strace", "-f", "-qq", "--seccomp-bpf", "-e", "trace=fsync", "-e",
-              "inject=fsync:delay_enter=120s", "-o", "/dev/null"]
     batches = run / "results" / "tiny_sweep" / "batches"
+    # With strace, every fsync of the run (only common.io's, before it publishes a file) sleeps
+    # 120 s: the kill lands while b1 is being written. Without it, while b1's points run.
+    strace = shutil.which("strace")
+    wrap = [strace, "-f", "-qq", "--seccomp-bpf", "-e", "trace=fsync", "-e",
+            "inject=fsync:delay_enter=120s", "-o", "/dev/null"] if strace else []
+    under_way = ((lambda: list(batches.glob(".b1.nc.*.tmp"))) if strace else
+                 (lambda: (run / LOG_B1).exists() and "m/s, valid" in (run / LOG_B1).read_text()))
     with open(run / "killed.log", "w") as log:
-        p = subprocess.Popen(strace + _cmd("--cores", "1", TARGET), cwd=run, stdout=log,
+        p = subprocess.Popen(wrap + _cmd("--cores", "1", TARGET), cwd=run, stdout=log,
                              stderr=subprocess.STDOUT, start_new_session=True)
         try:
             deadline = time.monotonic() + 600
-            while not list(batches.glob(".b1.nc.*.tmp")):
+            while not under_way():
                 assert p.poll() is None, (run / "killed.log").read_text()[-3000:]
-                assert time.monotonic() < deadline, "b1 was not written within 600 s"
+                assert time.monotonic() < deadline, "b1 was not under way within 600 s"
                 time.sleep(0.05)
             partial = list(batches.glob(".b1.nc.*.tmp"))
-            assert partial[0].name.startswith(f".b1.nc.") and f"@{socket.gethostname()}." in partial[0].name
+            if strace:
+                assert f"@{socket.gethostname()}." in partial[0].name
 
             # a second invocation on the same results folder, while the first runs: refused
             rc, out = _run(run, "--cores", "1", TARGET, timeout=300)
             assert rc != 0 and LOCKED in out, out[-3000:]
             assert p.poll() is None, "the first run ended while the second was refused"
         finally:
-            os.killpg(p.pid, signal.SIGKILL)   # snakemake, its job and strace: nothing can catch it
+            os.killpg(p.pid, signal.SIGKILL)   # snakemake, its job (and strace): nothing can catch it
             p.wait(timeout=60)
 
     assert not (run / B1).exists() and not (run / TARGET).exists(), "a killed write was published"
-    assert [f.name for f in _tmp_files(run / "results")] == [partial[0].name]   # hidden, not a result
+    # the only trace of the killed write is its hidden temporary file, which is not a result
+    assert [f.name for f in _tmp_files(run / "results")] == [f.name for f in partial]
 
     # the killed run's lock is stale: refused until --unlock, which is all it takes
     rc, out = _run(run, "--cores", "1", TARGET, timeout=300)

@@ -5,7 +5,7 @@ BIN     := $(VENV)/bin
 STAMP   := $(VENV)/.installed
 CORES   ?= $(shell nproc 2>/dev/null || echo 2)
 
-.PHONY: run test test-long test-slurm venv bench clean-results sweep report size stop
+.PHONY: run test test-long test-slurm venv bench clean-results sweep report size stop docs
 
 $(STAMP): pyproject.toml
 	test -x $(BIN)/python || $(PY) -m venv $(VENV)
@@ -55,3 +55,8 @@ test-slurm: $(STAMP)
 # The full size-convergence study (config/size_full.yaml): results/size_full/ (~ see BENCHMARKS.md).
 size: $(STAMP)
 	$(BIN)/snakemake --cores $(CORES) size_convergence_full size_mechanisms --configfile config/config.yaml
+
+# The result numbers of README.md and docs/ (and docs/results.md), regenerated from results/
+# (after make run); CI fails when a committed page differs (tools/docs_check.sh).
+docs: $(STAMP)
+	$(BIN)/python -m tools.docs_numbers

@@ -6,7 +6,7 @@
 # route size_convergence.calibration unless the block fixes both.
 from study.pipeline.codehash import layer_hash
 
-SIZE = config.get("size_convergence", {})
+SIZE = config["size_convergence"]
 _SIZE_CODE = {"size": layer_hash(BASEDIR, ["study/paper/size/*.py", "study/pipeline/size.py", "study/tools/stats.py",
                                            "study/tools/tables.py", "study/tools/modal.py", "study/paper/cases.py",
                                            "study/paper/dispersion.py", "study/paper/facts.py", "study/paper/calibration.py",
@@ -29,7 +29,7 @@ def _size_spec(path=None):
     return spec
 
 
-SIZE_SPECS = {"paper": _size_spec(), "size_full": _size_spec(SIZE.get("full", "config/size_full.yaml"))}
+SIZE_SPECS = {"paper": _size_spec(), "size_full": _size_spec(SIZE["full"])}
 
 
 def _tag(x):

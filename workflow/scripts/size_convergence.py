@@ -1,7 +1,9 @@
 """Snakemake: collect a size study's column and cell jobs -> size_convergence.{csv,md,nc} and two figures."""
+from common.job import start
+
+start(snakemake)      # log, named errors (no traceback), memory limit
 import json
 import os
-import sys
 import time
 
 from common.io import write_netcdf
@@ -9,7 +11,6 @@ from study.paper.size import dataset, figures, markdown
 from study.pipeline import size
 from study.tools.tables import write_rows
 
-sys.stdout = sys.stderr = open(snakemake.log[0], "w", buffering=1)
 out = snakemake.output
 spec = dict(snakemake.params.spec)
 t0 = time.perf_counter()

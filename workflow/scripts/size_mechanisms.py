@@ -1,13 +1,14 @@
 """Snakemake: diagnostics of the size effect -> size_mechanisms.{nc,md} (study.paper.size.mechanisms)."""
+from common.job import start
+
+start(snakemake)      # log, named errors (no traceback), memory limit
 import os
-import sys
 
 from common.io import write_netcdf
-from study.paper.size import mechanisms
 from study.paper.facts import figure_config
+from study.paper.size import mechanisms
 from study.pipeline.size import alpha_rho
 
-sys.stdout = sys.stderr = open(snakemake.log[0], "w", buffering=1)
 spec = dict(snakemake.params.spec)
 m = spec["mechanisms"]
 raws = {int(f): figure_config(f, snakemake.params.paper_configs) for f in spec["figures"]}

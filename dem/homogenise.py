@@ -183,3 +183,125 @@ def homogenise_config(cfg: dict) -> xr.Dataset:
     model, state = build(cfg)
     res = effective_moduli(state.pos, model.radius, model.width, model.bonds, model.mass)
     return to_dataset(res, model.cfg)
+
+
+# --- relaxed moduli of a doubly periodic cell with a choice of sparse solver (issue 26) -------
+PERIODIC_SOLVERS = ("superlu", "cholmod", "amg")
+
+
+def _periodic_system(cell, bonds):
+    """(K_ff CSC, free mask, Ke, d, B, D, dofs) of a doubly periodic cell: K(0) with disc 0's
+    translation pinned against the rigid translation (the backbone must wrap the cell)."""
+    from .bloch import _element_matrices
+    Ke, d, B, D = _element_matrices(cell, bonds)
+    n = cell.n
+    dofs = np.column_stack([3 * bonds.i[:, None] + np.arange(3), 3 * bonds.j[:, None] + np.arange(3)])
+    rows = np.repeat(dofs, 6, axis=1).ravel()
+    cols = np.tile(dofs, (1, 6)).ravel()
+    K = sp.coo_matrix((Ke.ravel(), (rows, cols)), shape=(3 * n, 3 * n)).tocsr()
+    free = np.ones(3 * n, bool)
+    free[:2] = False
+    idx = np.flatnonzero(free)
+    return K[idx][:, idx].tocsc(), free, Ke, d, B, D, dofs
+
+
+def periodic_solver(Kff, solver="superlu", rtol=1e-10):
+    """A function rhs (m, k) -> K_ff^-1 rhs for the SPD periodic stiffness.
+
+    ``superlu``: scipy's SuperLU with the symmetric minimum-degree ordering (MMD on A^T + A);
+    ``cholmod``: scikit-sparse's supernodal Cholesky (if installed); ``amg``: conjugate
+    gradients preconditioned by pyamg's smoothed aggregation (3 dofs per disc, rigid-body near
+    null space), symmetrically Jacobi-scaled, to relative residual ``rtol``."""
+    if solver not in PERIODIC_SOLVERS:
+        raise ValueError(f"relaxed moduli solver = {solver!r}: must be one of {PERIODIC_SOLVERS}")
+    if solver == "superlu":
+        lu = spla.splu(Kff, permc_spec="MMD_AT_PLUS_A", diag_pivot_thresh=0.0,
+                       options={"SymmetricMode": True})
+        return lambda rhs: lu.solve(rhs)
+    if solver == "cholmod":
+        try:
+            from sksparse.cholmod import cholesky
+        except ImportError as exc:   # pragma: no cover - depends on the environment
+            raise ValueError("relaxed moduli solver = 'cholmod' needs scikit-sparse "
+                             "(SuiteSparse CHOLMOD); allowed here: 'superlu'") from exc
+        factor = cholesky(Kff)
+        return lambda rhs: factor(rhs)
+    try:
+        import pyamg
+    except ImportError as exc:       # pragma: no cover
+        raise ValueError("relaxed moduli solver = 'amg' needs pyamg; allowed here: 'superlu'") from exc
+    s = 1.0 / np.sqrt(Kff.diagonal())
+    S = sp.diags(s) @ Kff @ sp.diags(s)
+    S = S.tocsr()
+    ml = pyamg.smoothed_aggregation_solver(S, symmetry="hermitian", max_coarse=500)
+    M = ml.aspreconditioner(cycle="V")
+
+    def solve(rhs):
+        rhs = np.asarray(rhs, float)
+        cols = rhs.reshape(rhs.shape[0], -1)
+        out = np.empty_like(cols)
+        for c in range(cols.shape[1]):
+            b = s * cols[:, c]
+            x, info = spla.cg(S, b, rtol=rtol, M=M, maxiter=2000)
+            if info != 0:
+                raise RuntimeError(f"amg: conjugate gradients did not reach rtol = {rtol} ({info})")
+            out[:, c] = s * x
+        return out.reshape(rhs.shape)
+    return solve
+
+
+def relaxed_periodic_moduli(cell, bonds, solver="superlu", eps=1e-6, rtol=1e-10, timing=None,
+                            fluctuations=None):
+    """Relaxed (non-affine) Voigt stiffness C (3 x 3, Pa) of a doubly periodic cell
+    (``dem.bloch.Cell``, ``CellBonds`` of its wrapping backbone), as
+    ``dem.bloch.periodic_moduli`` but with a choice of sparse solver (:func:`periodic_solver`)
+    and the three strain states solved with one factorisation. ``timing``: a dict that receives
+    the wall times (s) of the assembly, the factorisation and the solves; ``fluctuations``: a
+    dict that receives the relaxed fluctuations (3N, 3) (dofs x, y, theta per disc; columns
+    exx, eyy, 2exy at strain ``eps``) and the strain ``eps``."""
+    import time
+    t0 = time.perf_counter()
+    Kff, free, Ke, d, B, D, dofs = _periodic_system(cell, bonds)
+    t1 = time.perf_counter()
+    solve = periodic_solver(Kff, solver, rtol)
+    t2 = time.perf_counter()
+    n = cell.n
+    cases = [[[eps, 0], [0, 0]], [[0, 0], [0, eps]], [[0, eps / 2], [eps / 2, 0]]]
+    F = np.zeros((3 * n, 3))
+    ue_affs = []
+    for col, strain in enumerate(cases):
+        ue_aff = np.zeros((d.shape[0], 6))
+        ue_aff[:, 3:5] = d @ np.asarray(strain, float).T
+        f = np.zeros(3 * n)
+        np.add.at(f, dofs.ravel(), np.einsum("bij,bj->bi", Ke, ue_aff).ravel())
+        F[:, col] = f
+        ue_affs.append(ue_aff)
+    U = np.zeros((3 * n, 3))
+    U[free] = solve(-F[free])
+    t3 = time.perf_counter()
+    L = np.hypot(d[:, 0], d[:, 1])
+    nvec = d / L[:, None]
+    tvec = np.column_stack([-nvec[:, 1], nvec[:, 0]])
+    C = np.zeros((3, 3))
+    for col in range(3):
+        ue = U[:, col][dofs] + ue_affs[col]
+        g = np.einsum("bkl,bli,bi->bk", D, B, ue)
+        f_j = -g[:, 0:1] * nvec + ((g[:, 2] + g[:, 3]) / L)[:, None] * tvec
+        stress = np.einsum("ka,kb->ab", -f_j, d) / cell.area
+        C[:, col] = [stress[0, 0] / eps, stress[1, 1] / eps, 0.5 * (stress[0, 1] + stress[1, 0]) / eps]
+    if fluctuations is not None:
+        fluctuations.update(u=U, eps=eps)
+    if timing is not None:
+        timing.update(assemble_s=t1 - t0, factor_s=t2 - t1, solve_s=t3 - t2,
+                      total_s=time.perf_counter() - t0, dofs=int(Kff.shape[0]))
+    return C
+
+
+def tile_cell(cell, nx=2, ny=2):
+    """The doubly periodic cell repeated nx x ny times (a larger cell of the same medium: its
+    relaxed moduli are the cell's exactly)."""
+    from .bloch import Cell
+    Lx, Ly = cell.size
+    pos = np.vstack([cell.pos + [a * Lx, b * Ly] for b in range(ny) for a in range(nx)])
+    rad = np.tile(cell.radius, nx * ny)
+    return Cell(pos, rad, (nx * Lx, ny * Ly))

@@ -216,8 +216,9 @@ def seam_strain_excess(cell, u_eyy, eps, n_bins=16):
     H = cell.size[1]
     uy = u_eyy.reshape(cell.n, 3)[:, 1] + eps * y if u_eyy.size == 3 * cell.n else u_eyy + eps * y
     b = np.minimum((y / H * n_bins).astype(int), n_bins - 1)
-    ybar = np.array([y[b == k].mean() for k in range(n_bins)])
-    ubar = np.array([uy[b == k].mean() for k in range(n_bins)])
+    used = [k for k in range(n_bins) if np.any(b == k)]          # (a thin cell has empty bins)
+    ybar = np.array([y[b == k].mean() for k in used])
+    ubar = np.array([uy[b == k].mean() for k in used])
     steps = np.diff(ubar) / np.diff(ybar)                           # local strains in the bulk
     seam_gap = ybar[0] + H - ybar[-1]
     seam_step = (ubar[0] + eps * H - ubar[-1]) / seam_gap           # across the seam (periodic)
@@ -310,6 +311,11 @@ SPEED_COLUMNS = ("figure", "cell_size_m", "n_discs_mean", "n_seeds", "first_seed
                  "l_rve_m", "status")
 
 
+def _nanmean(x):
+    x = np.asarray(x, float)
+    return float(x[np.isfinite(x)].mean()) if np.isfinite(x).any() else math.nan
+
+
 def speed_rows(parts: list, tolerance=0.02, level=0.95) -> list:
     """Rows of material_speed.csv from the per-size parts ({size, seeds, records})."""
     parts = sorted(parts, key=lambda p: p["size"])
@@ -329,7 +335,7 @@ def speed_rows(parts: list, tolerance=0.02, level=0.95) -> list:
                   else f"not converged at the largest size ({1e3 * largest:g} mm)")
         for k, p in enumerate(parts):
             m = {q: interval(per[q][k], level) for q in ("c_P", "c_S", "seam_excess")}
-            mean = lambda q: float(np.nanmean(per[q][k])) if len(per[q][k]) else math.nan
+            mean = lambda q: _nanmean(per[q][k])
             rows.append({"figure": fig, "cell_size_m": p["size"], "n_discs_mean": mean("n_discs"),
                          "n_seeds": len(per["c_P"][k]), "first_seed": int(min(p["seeds"])),
                          "c_P_m_s": m["c_P"][0], "c_P_low_m_s": m["c_P"][1], "c_P_high_m_s": m["c_P"][2],

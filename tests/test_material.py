@@ -1,0 +1,141 @@
+"""The material speed (study.material, dem.homogenise.relaxed_periodic_moduli): the exact
+lattice moduli with every solver, tiling invariance, floppy cells, the seam measure against a
+seam of known softness, the ladder rule and the config checks."""
+import math
+
+import numpy as np
+import pytest
+
+from dem import bloch, homogenise, system
+from study import material as mt
+
+R, GAP = 1e-3, 1e-4
+E, NU = 1.0e10, 0.18
+BONDS = {"cutoff_gap": 2 * GAP, "alpha": 0.4, "intact_fraction": 1.0, "modulus": E, "poisson": NU}
+
+
+def _solvers():
+    out = ["superlu"]
+    for name, mod in (("amg", "pyamg"), ("cholmod", "sksparse.cholmod")):
+        try:
+            __import__(mod)
+            out.append(name)
+        except ImportError:
+            pass
+    return out
+
+
+def _lattice(nx=4, ny=6, jitter=0.0, seed=0):
+    cell = bloch.lattice_cell(nx, ny, R, GAP)
+    if jitter:
+        pos = cell.pos + jitter * np.random.default_rng(seed).uniform(-1, 1, cell.pos.shape)
+        cell = bloch.Cell(np.mod(pos, cell.size), cell.radius, cell.size)
+    return cell
+
+
+@pytest.mark.parametrize("solver", _solvers())
+def test_relaxed_moduli_of_the_lattice_are_exact_with_every_solver(solver):
+    cell = _lattice()
+    b = bloch.cell_bonds(cell, 2 * GAP, 0.4, 1.0, E, NU)
+    C = homogenise.relaxed_periodic_moduli(cell, b, solver=solver)
+    kn, ks = b.table.kn[0], b.table.ks[0]
+    lam, mu = math.sqrt(3) / 4 * (kn - ks), math.sqrt(3) / 4 * (kn + ks)
+    assert C[1, 1] == pytest.approx(lam + 2 * mu, rel=1e-8)
+    assert C[0, 0] == pytest.approx(lam + 2 * mu, rel=1e-8)
+    assert C[2, 2] == pytest.approx(mu, rel=1e-8)
+    assert C[0, 1] == pytest.approx(lam, rel=1e-8)
+
+
+@pytest.mark.parametrize("solver", _solvers())
+def test_disordered_cell_agrees_with_bloch_and_its_2x2_tiling(solver):
+    """A jittered lattice relaxes non-affinely; the solver must give bloch.periodic_moduli, and
+    the 2 x 2 tiling of the cell (the same periodic medium) the same C."""
+    cell = _lattice(4, 6, jitter=3e-5, seed=2)
+    b = bloch.cell_bonds(cell, 2 * GAP + 6e-5, 0.4, 1.0, E, NU)
+    ref = bloch.periodic_moduli(cell, b)
+    C = homogenise.relaxed_periodic_moduli(cell, b, solver=solver)
+    assert np.allclose(C, ref, rtol=1e-7, atol=1e-7 * np.abs(ref).max())
+    big = homogenise.tile_cell(cell, 2, 2)
+    bb = bloch.cell_bonds(big, 2 * GAP + 6e-5, 0.4, 1.0, E, NU)
+    C2 = homogenise.relaxed_periodic_moduli(big, bb, solver=solver)
+    assert np.allclose(C2, C, rtol=1e-7, atol=1e-7 * np.abs(C).max())
+    aff = bloch.periodic_moduli(cell, b, relax=False)
+    assert C[1, 1] < aff[1, 1] and C[2, 2] < aff[2, 2]          # relaxation only softens
+
+
+def test_unknown_solver_is_a_named_error():
+    cell = _lattice()
+    b = bloch.cell_bonds(cell, 2 * GAP, 0.4, 1.0, E, NU)
+    with pytest.raises(ValueError, match="solver = 'lu'"):
+        homogenise.relaxed_periodic_moduli(cell, b, solver="lu")
+
+
+def test_lattice_cell_material_speed_and_scaling():
+    cell = _lattice()
+    res = mt.cell_material(cell, BONDS, 2400.0, seam=True)
+    rho = 2400.0 * math.pi * R ** 2 / (math.sqrt(3) / 2 * (2 * R + GAP) ** 2)
+    assert res["wraps"] == 1
+    assert res["rho_wave"] == pytest.approx(rho, rel=1e-12)
+    assert res["c_P"] == pytest.approx(math.sqrt(res["C22"] / rho), rel=1e-12)
+    assert res["c_S"] == pytest.approx(math.sqrt(res["C33"] / rho), rel=1e-12)
+    assert abs(res["seam_excess"]) < 1e-9                       # no seam in a lattice
+    r4 = mt.cell_material(cell, {**BONDS, "modulus": 4 * E}, 2400.0)
+    r9 = mt.cell_material(cell, BONDS, 9 * 2400.0)
+    assert r4["c_P"] == pytest.approx(2 * res["c_P"], rel=1e-9)   # c ~ sqrt(E), exactly
+    assert r9["c_P"] == pytest.approx(res["c_P"] / 3, rel=1e-9)
+
+
+def test_floppy_cell_has_speed_zero_not_nan():
+    cell = _lattice()
+    res = mt.cell_material(cell, {**BONDS, "cutoff_gap": 0.5 * GAP}, 2400.0, seam=True)   # no bonds
+    assert res["wraps"] == 0
+    assert res["c_P"] == 0.0 and res["c_S"] == 0.0 and res["C22"] == 0.0
+    rows = mt.speed_rows([{"size": 0.01, "seeds": [1000, 1001],
+                           "records": [{"seed": s, "figures": {"8": dict(res)}} for s in (1000, 1001)]}])
+    assert rows[0]["c_P_m_s"] == 0.0 and rows[0]["wrapping_probability"] == 0.0
+
+
+def test_seam_measure_finds_a_seam_of_known_softness():
+    """A lattice cell whose bonds across the seam have half the modulus: the rows translate
+    rigidly, so the cell is a chain of ny row gaps, one of half stiffness. Exactly:
+    C22 = C22_lattice ny / (ny + 1) and the seam's compliance share 1 / (ny + 1)."""
+    ny = 16
+    cell = _lattice(4, ny)
+    full = bloch.cell_bonds(cell, 2 * GAP, 0.4, 1.0, E, NU)
+    half = bloch.cell_bonds(cell, 2 * GAP, 0.4, 1.0, E / 2, NU)
+    seam = (full.shift[:, 1] != 0)[:, None]
+    tb = system.BondTable(full.table.i, full.table.j, np.where(seam, half.table.bp, full.table.bp),
+                          full.table.active)
+    soft = bloch.CellBonds(full.i, full.j, full.shift, tb)
+    fl = {}
+    C = homogenise.relaxed_periodic_moduli(cell, soft, fluctuations=fl)
+    C0 = homogenise.relaxed_periodic_moduli(cell, full)
+    assert C[1, 1] == pytest.approx(C0[1, 1] * ny / (ny + 1), rel=1e-8)
+    assert mt.seam_strain_excess(cell, fl["u"][:, 1], fl["eps"]) == pytest.approx(1 / (ny + 1), rel=1e-6)
+
+
+def test_ladder_rule():
+    rng = np.random.default_rng(0)
+    sizes = [0.047, 0.094, 0.188, 0.376]
+    means = [1300, 1200, 1190, 1188]
+    vals = [m + m * 0.002 * rng.standard_normal(8) for m in means]
+    lad = mt.ladder_summary(sizes, vals, 0.02)
+    assert lad["converged"].tolist() == [False, True, True, False]
+    assert lad["l_rve"] == 0.094
+    assert lad["change"][1] == pytest.approx(1200 / 1300 - 1, abs=3e-3)
+    wide = [m + m * 0.2 * rng.standard_normal(4) for m in means]
+    assert math.isnan(mt.ladder_summary(sizes, wide, 0.02)["l_rve"])
+
+
+def test_config_checks_name_the_field():
+    ok = {"sizes": [0.047, 0.094], "seeds": 4, "first_seed": 1000, "tolerance": 0.02}
+    assert mt.check_spec(ok)["seed_counts"] == [4, 4]
+    assert mt.size_seeds(mt.check_spec(ok), 1) == [2000, 2001, 2002, 2003]
+    with pytest.raises(mt.MaterialConfigError, match="first_seed = 5"):
+        mt.check_spec({**ok, "first_seed": 5})
+    with pytest.raises(mt.MaterialConfigError, match="sizes"):
+        mt.check_spec({**ok, "sizes": [0.094, 0.047]})
+    with pytest.raises(mt.MaterialConfigError, match="seeds"):
+        mt.check_spec({**ok, "seeds": [4]})
+    with pytest.raises(mt.MaterialConfigError, match="alpha"):
+        mt.alpha_rho({"alpha": 0.4})

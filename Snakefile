@@ -51,6 +51,7 @@ include: "workflow/rules/paper.smk"
 include: "workflow/rules/dispersion.smk"
 include: "workflow/rules/effective_medium.smk"
 include: "workflow/rules/size.smk"
+include: "workflow/rules/material.smk"
 
 
 rule all:
@@ -60,6 +61,7 @@ rule all:
         sweep_outputs(),
         dispersion_outputs(),
         effective_medium_outputs(),
+        material_outputs(),
         list(_SMALL.values()) if SIZE else [],
         f"{RES}/report.md",
         f"{RES}/config_used.yaml",

@@ -29,3 +29,5 @@ continuum:
 size_convergence:                # study.size, docs/size_convergence.md; defaults (the schema): the small
   figures: [8, 11]               # version of make run (L = 32, 64, 128 mm at 1x width, 3-4 seeds, 32 mm cells).
   full: config/size_full.yaml    # the full study (make size)
+material:                        # study.material, docs/material_speed.md; defaults (the schema): the small
+  full: config/material_full.yaml  # ladder of make run (47 and 94 mm cells, 3 seeds; 128 mm x 2W columns).

@@ -34,11 +34,8 @@ def compliance_speed(K, dof_mass, r, free, length, solver="superlu"):
     free = np.asarray(free, bool)
     K = sp.csc_matrix(K)[free][:, free].tocsc()
     f = (np.asarray(dof_mass, float) * np.asarray(r, float))[free]            # M r
-    if solver == "superlu":
-        u = spla.splu(K, permc_spec="MMD_AT_PLUS_A").solve(f)
-    else:
-        from dem.homogenise import periodic_solver
-        u = periodic_solver(K, solver)(f)
+    from dem.homogenise import periodic_solver      # (SPD: symmetric ordering, no pivoting)
+    u = periodic_solver(K, solver)(f)
     comp = float(f @ u)
     m = float(f @ np.asarray(r, float)[free])
     return float(length) * math.sqrt(m / (3.0 * comp)), comp, m
@@ -139,3 +136,59 @@ CHECK_COLUMNS = ("figure", "length_m", "width_factor", "width_m", "n_discs_mean"
                  "c_static_m_s", "c_static_low_m_s", "c_static_high_m_s",
                  "cell_size_m", "c_cell_m_s", "c_cell_low_m_s", "c_cell_high_m_s",
                  "static_over_cell", "static_over_cell_low", "static_over_cell_high", "meets")
+
+
+def _ratio_interval(a, a_lo, a_hi, b, b_lo, b_hi):
+    """a / b with an interval from the two relative half-widths added in quadrature."""
+    if not (np.isfinite(a) and np.isfinite(b) and b != 0 and a != 0):
+        return math.nan, math.nan, math.nan
+    ha, hb = 0.5 * (a_hi - a_lo) / a, 0.5 * (b_hi - b_lo) / b
+    r = a / b
+    h = math.hypot(ha, hb) if np.isfinite(ha) and np.isfinite(hb) else math.nan
+    return r, r * (1 - h), r * (1 + h)
+
+
+def check_rows(parts: list, cell_rows: list, level=0.95) -> list:
+    """Rows of column_check.csv: per (figure, length, width) the static speed's seed mean and
+    95 % interval, against the cell speed at l_RVE (or, not converged, at the largest size)."""
+    from dem.assembly import default_width
+
+    from .tables import mean_interval
+    rows = []
+    for p in sorted(parts, key=lambda p: (p["width_factor"], p["length"])):
+        figs = sorted({int(f) for r in p["records"] for f in r["figures"]})
+        for fig in figs:
+            v = [r["figures"][str(fig)]["speed"] for r in p["records"] if str(fig) in r["figures"]]
+            m, lo, hi, n = mean_interval(np.asarray(v, float), level)
+            cr = [r for r in cell_rows if r["figure"] == fig]
+            if cr:
+                lrve = cr[0]["l_rve_m"]
+                at = [r for r in cr if r["cell_size_m"] == lrve] if np.isfinite(lrve) else []
+                c = at[0] if at else max(cr, key=lambda r: r["cell_size_m"])
+                ratio = _ratio_interval(m, lo, hi, c["c_P_m_s"], c["c_P_low_m_s"], c["c_P_high_m_s"])
+                cell = (c["cell_size_m"], c["c_P_m_s"], c["c_P_low_m_s"], c["c_P_high_m_s"])
+            else:
+                ratio, cell = (math.nan,) * 3, (math.nan,) * 4
+            rows.append({"figure": fig, "length_m": p["length"], "width_factor": p["width_factor"],
+                         "width_m": default_width() * p["width_factor"],
+                         "n_discs_mean": float(np.mean([r["n_discs"] for r in p["records"]])),
+                         "n_seeds": int(n), "c_static_m_s": m, "c_static_low_m_s": lo, "c_static_high_m_s": hi,
+                         "cell_size_m": cell[0], "c_cell_m_s": cell[1], "c_cell_low_m_s": cell[2],
+                         "c_cell_high_m_s": cell[3], "static_over_cell": ratio[0],
+                         "static_over_cell_low": ratio[1], "static_over_cell_high": ratio[2],
+                         "meets": int(ratio[1] <= 1 <= ratio[2]) if np.isfinite(ratio[1]) else 0})
+    return rows
+
+
+CHECK_LEGEND = {
+    "figure": ("1", "Trent (1989) figure whose bonds the columns carry"),
+    "length_m": ("m", "nominal column length (each column's own acoustic length enters its speed)"),
+    "width_factor, width_m": ("1, m", "column width as a multiple of the paper's 47 mm, and in m (periodic sides)"),
+    "n_discs_mean": ("1", "discs per column, seed mean"),
+    "n_seeds": ("1", "columns (seeds) of this (length, width)"),
+    "c_static_m_s, c_static_low/high_m_s": ("m s-1", "static check L sqrt(m / (3 r^T M K^-1 M r)), seed mean and 95 % t-interval"),
+    "cell_size_m": ("m", "cell size whose material speed it is compared with: l_RVE, or the ladder's largest if not converged"),
+    "c_cell_m_s, c_cell_low/high_m_s": ("m s-1", "material P speed of those cells, mean and 95 % interval"),
+    "static_over_cell, _low, _high": ("1", "ratio of the two, with an interval from both half-widths in quadrature"),
+    "meets": ("1", "1 if that interval holds 1"),
+}

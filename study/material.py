@@ -210,8 +210,10 @@ def seam_strain_excess(cell, u_eyy, eps, n_bins=16):
     (smaller) than across any other line. With ``n_bins`` horizontal bins, the mean total
     vertical displacement (affine eps y + fluctuation) of the discs per bin gives the strain
     between neighbouring bins; the excess of the step across the seam (between the top and
-    the bottom bin) over the median step, divided by eps H, is the seam's share of the cell's
-    compliance: C22 is low by about that fraction. Positive: a soft seam."""
+    the bottom bin) over the bulk's mean strain (first to last bin) times the step's height,
+    divided by eps H, is the seam's excess share of the cell's compliance: C22 is low by about
+    that fraction. Positive: a soft seam. Where the seam region is statistically like any
+    other, its expectation is 0 (a mean, not a median: local strains are skewed)."""
     y = cell.pos[:, 1]
     H = cell.size[1]
     uy = u_eyy.reshape(cell.n, 3)[:, 1] + eps * y if u_eyy.size == 3 * cell.n else u_eyy + eps * y
@@ -219,10 +221,10 @@ def seam_strain_excess(cell, u_eyy, eps, n_bins=16):
     used = [k for k in range(n_bins) if np.any(b == k)]          # (a thin cell has empty bins)
     ybar = np.array([y[b == k].mean() for k in used])
     ubar = np.array([uy[b == k].mean() for k in used])
-    steps = np.diff(ubar) / np.diff(ybar)                           # local strains in the bulk
+    bulk = (ubar[-1] - ubar[0]) / (ybar[-1] - ybar[0])             # mean strain of the bulk
     seam_gap = ybar[0] + H - ybar[-1]
-    seam_step = (ubar[0] + eps * H - ubar[-1]) / seam_gap           # across the seam (periodic)
-    return float((seam_step - np.median(steps)) * seam_gap / (eps * H))
+    seam_strain = (ubar[0] + eps * H - ubar[-1]) / seam_gap         # across the seam (periodic)
+    return float((seam_strain - bulk) * seam_gap / (eps * H))
 
 
 # --- the ladder ---------------------------------------------------------------------------
@@ -405,3 +407,39 @@ def write_csv(rows, columns, path):
         w.writeheader()
         for r in rows:
             w.writerow({k: r[k] for k in columns})
+
+
+def speed_dataset(parts: list, spec: dict):
+    """Per-seed cell values of the ladder as a Dataset (figure x cell_size x sample; SI units)."""
+    import xarray as xr
+
+    from common import provenance
+    parts = sorted(parts, key=lambda p: p["size"])
+    figs = sorted({int(f) for p in parts for r in p["records"] for f in r["figures"]})
+    ns = max(len(p["records"]) for p in parts)
+    names = QUANTITIES + ("seam_excess", "wraps", "n_discs", "n_backbone")
+    arr = {q: np.full((len(figs), len(parts), ns), np.nan) for q in names}
+    seed = np.full((len(parts), ns), -1, np.int64)
+    for k, p in enumerate(parts):
+        for s, r in enumerate(p["records"]):
+            seed[k, s] = r["seed"]
+            for a, f in enumerate(figs):
+                v = r["figures"].get(str(f))
+                if v is not None:
+                    for q in names:
+                        arr[q][a, k, s] = v[q]
+    units = {**UNITS, "seam_excess": "1", "wraps": "1", "n_discs": "1", "n_backbone": "1"}
+    long = {**LONG_NAMES, "seam_excess": "seam's share of the cell's eyy compliance (study.material.seam_strain_excess)",
+            "wraps": "1 if the bonded backbone wraps the cell in x and y (else floppy: moduli 0)",
+            "n_discs": "discs in the cell", "n_backbone": "discs in the wrapping bonded cluster"}
+    dims = ("figure", "cell_size", "sample")
+    ds = xr.Dataset({q: (dims, arr[q], {"units": units[q], "long_name": long[q]}) for q in names})
+    ds["seed"] = (("cell_size", "sample"), seed, {"units": "1", "long_name": "cell seed (-1: none)"})
+    ds = ds.assign_coords(
+        figure=("figure", figs, {"units": "1", "long_name": "Trent (1989) figure"}),
+        cell_size=("cell_size", [p["size"] for p in parts], {"units": "m", "long_name": "side of the square periodic cell"}),
+        sample=("sample", np.arange(ns), {"units": "1", "long_name": "cell sample index"}))
+    ds.attrs.update(provenance.attrs({"material": spec}, method="relaxed moduli of doubly periodic square cells"))
+    p0 = parts[0]
+    ds.attrs.update(alpha=p0["alpha"], density=p0["density"], alpha_density_source=p0["alpha_density_source"])
+    return ds

@@ -191,6 +191,49 @@ properties:
         properties:
           lengths: {type: array, items: {type: number, exclusiveMinimum: 0.004}, minItems: 1, default: [0.032, 0.064]}
           seeds: {type: integer, minimum: 2, default: 4}
+  material:
+    type: object
+    additionalProperties: false
+    default: {}
+    description: the material speed of the paper's microstructures (study.material, study.column_check, docs/material_speed.md); the defaults are the small ladder of make run
+    properties:
+      figures: {type: array, items: {enum: [8, 10, 11, 12]}, minItems: 1, uniqueItems: true, default: [8, 10, 11, 12]}
+      sizes: {type: array, items: {type: number, exclusiveMinimum: 0.008}, minItems: 1, uniqueItems: true,
+              default: [0.047, 0.094], description: sides (m) of the square periodic cells of the ladder, increasing}
+      seeds:
+        type: [integer, array]
+        minimum: 2
+        items: {type: integer, minimum: 2}
+        default: 3
+        description: cells per size (a fixed count, no stopping rule); one number or one per size
+      first_seed: {type: integer, minimum: 20, default: 1000,
+                   description: seeds of size k are first_seed + 1000 k + 0, 1, ...; disjoint from the paper's 0-19}
+      tolerance: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1, default: 0.02,
+                  description: a size is converged when the mean changes by less than this per doubling and its 95 % interval is within +- this}
+      solver: {enum: [superlu, cholmod, amg], default: superlu,
+               description: sparse solver of the relaxed moduli (dem.homogenise.periodic_solver)}
+      calibration:
+        type: [string, "null"]
+        default: null
+        description: route of results/paper/calibration.json giving alpha and rho (null = the first of calibrations); unused when alpha and density are both set
+      alpha: {type: number, exclusiveMinimum: 0, maximum: 1,
+              description: fixed bond half-width instead of the calibration route (set density too)}
+      density: {type: number, exclusiveMinimum: 0,
+                description: fixed disc density in kg/m^3 instead of the calibration route (set alpha too)}
+      column:
+        type: object
+        additionalProperties: false
+        default: {}
+        description: static column check (clamped base, free top, body-force compliance)
+        properties:
+          lengths: {type: array, items: {type: number, exclusiveMinimum: 0.004}, minItems: 1, uniqueItems: true,
+                    default: [0.128], description: column lengths in m}
+          width_factors: {type: array, items: {type: number, exclusiveMinimum: 0}, minItems: 1, uniqueItems: true,
+                          default: [2], description: widths as multiples of the paper's (47 mm)}
+          seeds: {type: integer, minimum: 2, default: 2, description: columns per (length, width)}
+          first_seed: {type: integer, minimum: 20, default: 1000, description: seeds first_seed, first_seed + 1, ...}
+      full: {type: string, default: config/material_full.yaml,
+             description: config file whose material block (over these values) is the full ladder (make material)}
   include:
     type: [string, array]
     items: {type: string}

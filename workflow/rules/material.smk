@@ -1,0 +1,128 @@
+# The material speed of the paper's microstructures (study.material, study.column_check,
+# docs/material_speed.md): square doubly periodic cells on a size ladder (relaxed moduli,
+# sqrt(C22 / rho_wave)) and the static column check (clamped base, free top, body-force
+# compliance). `make run` builds the small ladder of the schema's defaults (results/paper/);
+# `snakemake material_full` the full one (config/material_full.yaml -> results/material_full/).
+# Each cell size and each (length, width) column set is its own job.
+MATERIAL = config.get("material", {})
+_MAT_CODE = {"material": layer_hash(BASEDIR, ["study/material.py", "study/column_check.py", "study/size.py",
+                                              "study/dispersion.py", "study/paper.py", "study/calibration.py",
+                                              "config/paper/*.yaml"], ()),
+             **code("dem")}
+
+
+def _material_spec(path=None):
+    """The material block (checked): this config's, or the one in the file ``path`` over it."""
+    from study.material import check_spec
+    spec = {k: v for k, v in MATERIAL.items() if k != "full"}
+    if path is not None:
+        import yaml
+
+        from common.config import merge
+        with open(path if os.path.isabs(path) else os.path.join(BASEDIR, path)) as fh:
+            spec = merge(spec, yaml.safe_load(fh)["material"])
+    spec["calibration"] = spec.get("calibration") or CALS[0]
+    return check_spec(spec, "material" if path is None else f"material ({path})")
+
+
+MATERIAL_SPECS = {"paper": _material_spec(),
+                  "material_full": _material_spec(MATERIAL.get("full", "config/material_full.yaml"))}
+
+
+def _mat_cal(spec):
+    fixed = spec.get("alpha") is not None and spec.get("density") is not None
+    return [] if fixed else [f"{RES}/paper/calibration.json"]
+
+
+def _mm(x):
+    return f"{1e3 * x:g}"
+
+
+def material_cell_parts(study):
+    return [f"{RES}/{study}/material/cells_S{_mm(S)}mm.json" for S in MATERIAL_SPECS[study]["sizes"]]
+
+
+def material_column_parts(study):
+    c = MATERIAL_SPECS[study]["column"]
+    return [f"{RES}/{study}/material/column_L{_mm(L)}mm_W{w:g}.json"
+            for w in c["width_factors"] for L in c["lengths"]]
+
+
+def material_outputs(study="paper"):
+    return [f"{RES}/{study}/{name}.{ext}" for name in ("material_speed", "column_check")
+            for ext in ("csv", "md")] + [f"{RES}/{study}/material_speed.nc"]
+
+
+rule material_cells:
+    """Relaxed moduli of the square periodic cells of one ladder size, every figure and seed."""
+    input:
+        cal=lambda w: _mat_cal(MATERIAL_SPECS[w.study]),
+    output:
+        f"{RES}/{{study}}/material/cells_S{{mm}}mm.json",
+    wildcard_constraints:
+        study="paper|material_full",
+        mm=r"[0-9.]+",
+    params:
+        spec=lambda w: MATERIAL_SPECS[w.study],
+        code=_MAT_CODE,
+        paper_configs=PAPER_CFG,
+    threads: 1
+    resources:
+        mem_mb=3000,
+        runtime=240,
+    log:
+        f"{RES}/logs/{{study}}/material_cells_S{{mm}}mm.log",
+    script:
+        "../scripts/material_cells.py"
+
+
+rule material_column:
+    """Static column check of one (length, width) column set, every figure and seed."""
+    input:
+        cal=lambda w: _mat_cal(MATERIAL_SPECS[w.study]),
+    output:
+        f"{RES}/{{study}}/material/column_L{{mm}}mm_W{{wf}}.json",
+    wildcard_constraints:
+        study="paper|material_full",
+        mm=r"[0-9.]+",
+        wf=r"[0-9.]+",
+    params:
+        spec=lambda w: MATERIAL_SPECS[w.study],
+        code=_MAT_CODE,
+        paper_configs=PAPER_CFG,
+    threads: 1
+    resources:
+        mem_mb=3000,
+        runtime=240,
+    log:
+        f"{RES}/logs/{{study}}/material_column_L{{mm}}mm_W{{wf}}.log",
+    script:
+        "../scripts/material_column.py"
+
+
+rule material_speed:
+    """The ladder collected: material_speed.{csv,md,nc} and column_check.{csv,md}."""
+    input:
+        cells=lambda w: material_cell_parts(w.study),
+        columns=lambda w: material_column_parts(w.study),
+    output:
+        csv=f"{RES}/{{study}}/material_speed.csv",
+        md=f"{RES}/{{study}}/material_speed.md",
+        nc=f"{RES}/{{study}}/material_speed.nc",
+        check_csv=f"{RES}/{{study}}/column_check.csv",
+        check_md=f"{RES}/{{study}}/column_check.md",
+    wildcard_constraints:
+        study="paper|material_full",
+    params:
+        spec=lambda w: MATERIAL_SPECS[w.study],
+        code=_MAT_CODE,
+    log:
+        f"{RES}/logs/{{study}}/material_speed.log",
+    script:
+        "../scripts/material_speed.py"
+
+
+rule material_full:
+    """The full ladder and column check (config/material_full.yaml) into results/material_full/."""
+    input:
+        material_outputs("material_full"),

@@ -1,0 +1,22 @@
+"""Snakemake: the periodic cells of one ladder size (study.material) -> JSON records."""
+import json
+import sys
+import time
+
+from common.io import write_bytes_atomic
+from study import material as mt
+
+sys.stdout = sys.stderr = open(snakemake.log[0], "w", buffering=1)
+spec = dict(snakemake.params.spec)
+cal = snakemake.input.cal[0] if snakemake.input.cal else None
+alpha, rho, source = mt.alpha_rho(spec, cal)
+k = next(i for i, S in enumerate(spec["sizes"]) if f"{1e3 * S:g}" == snakemake.wildcards.mm)
+size = spec["sizes"][k]
+seeds = mt.size_seeds(spec, k)
+bonds = mt.figure_bonds(spec["figures"], alpha, snakemake.params.paper_configs)
+t0 = time.perf_counter()
+records = mt.cell_records(bonds, rho, size, seeds, solver=spec["solver"])
+part = {"size": size, "seeds": seeds, "alpha": alpha, "density": rho, "alpha_density_source": source,
+        "records": records, "wall_s": time.perf_counter() - t0}
+write_bytes_atomic(json.dumps(part).encode(), snakemake.output[0], overwrite=True)
+print(f"cells {1e3 * size:g} mm: {len(seeds)} seeds in {part['wall_s']:.1f} s", flush=True)

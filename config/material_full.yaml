@@ -12,3 +12,4 @@ material:
     width_factors: [2, 4]
     seeds: 3
     first_seed: 1000
+  seam_check: {size: 0.094, seeds: 6}

@@ -443,3 +443,61 @@ def speed_dataset(parts: list, spec: dict):
     p0 = parts[0]
     ds.attrs.update(alpha=p0["alpha"], density=p0["density"], alpha_density_source=p0["alpha_density_source"])
     return ds
+
+
+# --- the seam check: a cell twice as tall, cut from the same deposit --------------------------
+def seam_pair_records(bonds_by_fig: dict, rho: float, size: float, seeds, *, solver="superlu",
+                      radius=1e-3, log=print) -> list:
+    """Per seed, one deposit of width ``size`` and two cells cut from it, of height ``size`` and
+    2 ``size`` (both from ``margin`` radii above the floor, so the short one is the lower half of
+    the tall one's region): the tall cell has half the seams per height. Per figure the two
+    c_P, their ratio short / tall and both seam excesses; a seam that biased the moduli would
+    make the ratio differ from 1 by about the short cell's seam share."""
+    out = []
+    for seed in seeds:
+        asm = deposit(size, 2 * size, seed, radius=radius)
+        cells = {h: best_cut(asm, h * size, seed, cutoff_gap=0.25 * radius)[0] for h in (1, 2)}
+        res = {}
+        for fig, b in bonds_by_fig.items():
+            if cells[1] is None or cells[2] is None:
+                res[str(fig)] = None
+                continue
+            m1 = cell_material(cells[1], b, rho, solver=solver, seam=True)
+            m2 = cell_material(cells[2], b, rho, solver=solver, seam=True)
+            ratio = m1["c_P"] / m2["c_P"] if m2["c_P"] > 0 else math.nan
+            res[str(fig)] = {"c_P_short": m1["c_P"], "c_P_tall": m2["c_P"], "ratio": ratio,
+                             "seam_excess_short": m1["seam_excess"], "seam_excess_tall": m2["seam_excess"]}
+            log(f"seam pair {1e3 * size:g} mm seed {seed} fig {fig}: c_P {m1['c_P']:.0f} (S x S) / "
+                f"{m2['c_P']:.0f} (S x 2S) = {ratio:.4f}")
+        out.append({"seed": int(seed), "figures": res})
+    return out
+
+
+SEAM_COLUMNS = ("figure", "cell_size_m", "n_seeds", "c_P_short_m_s", "c_P_tall_m_s", "ratio",
+                "ratio_low", "ratio_high", "seam_excess_short", "seam_excess_tall", "agrees")
+SEAM_LEGEND = {
+    "figure": ("1", "Trent (1989) figure"),
+    "cell_size_m": ("m", "width S of both cells; the short cell is S x S, the tall one S x 2S"),
+    "n_seeds": ("1", "deposits (seeds) with both cells"),
+    "c_P_short_m_s, c_P_tall_m_s": ("m s-1", "seed means of sqrt(C22 / rho_wave) of the two cells"),
+    "ratio, ratio_low, ratio_high": ("1", "seed mean of the paired ratio short / tall and its 95 % t-interval"),
+    "seam_excess_short, _tall": ("1", "seed means of the seam's compliance share in each cell"),
+    "agrees": ("1", "1 if the ratio's interval holds 1"),
+}
+
+
+def seam_rows(part: dict, level=0.95) -> list:
+    """Rows of the seam check from one :func:`seam_pair_records` part ({size, records})."""
+    rows = []
+    figs = sorted({int(f) for r in part["records"] for f in r["figures"]})
+    for fig in figs:
+        recs = [r["figures"][str(fig)] for r in part["records"] if r["figures"].get(str(fig))]
+        m, lo, hi, n = interval([r["ratio"] for r in recs], level)
+        rows.append({"figure": fig, "cell_size_m": part["size"], "n_seeds": int(n),
+                     "c_P_short_m_s": _nanmean([r["c_P_short"] for r in recs]),
+                     "c_P_tall_m_s": _nanmean([r["c_P_tall"] for r in recs]),
+                     "ratio": m, "ratio_low": lo, "ratio_high": hi,
+                     "seam_excess_short": _nanmean([r["seam_excess_short"] for r in recs]),
+                     "seam_excess_tall": _nanmean([r["seam_excess_tall"] for r in recs]),
+                     "agrees": int(lo <= 1 <= hi) if np.isfinite(lo) else 0})
+    return rows

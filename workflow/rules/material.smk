@@ -100,11 +100,34 @@ rule material_column:
         "../scripts/material_column.py"
 
 
+rule material_seam:
+    """The seam check: S x S and S x 2S cells cut from the same deposits."""
+    input:
+        cal=lambda w: _mat_cal(MATERIAL_SPECS[w.study]),
+    output:
+        f"{RES}/{{study}}/material/seam_check.json",
+    wildcard_constraints:
+        study="paper|material_full",
+    params:
+        spec=lambda w: MATERIAL_SPECS[w.study],
+        code=_MAT_CODE,
+        paper_configs=PAPER_CFG,
+    threads: 1
+    resources:
+        mem_mb=3000,
+        runtime=240,
+    log:
+        f"{RES}/logs/{{study}}/material_seam.log",
+    script:
+        "../scripts/material_seam.py"
+
+
 rule material_speed:
     """The ladder collected: material_speed.{csv,md,nc} and column_check.{csv,md}."""
     input:
         cells=lambda w: material_cell_parts(w.study),
         columns=lambda w: material_column_parts(w.study),
+        seam=f"{RES}/{{study}}/material/seam_check.json",
     output:
         csv=f"{RES}/{{study}}/material_speed.csv",
         md=f"{RES}/{{study}}/material_speed.md",

@@ -232,6 +232,14 @@ properties:
                           default: [2], description: widths as multiples of the paper's (47 mm)}
           seeds: {type: integer, minimum: 2, default: 2, description: columns per (length, width)}
           first_seed: {type: integer, minimum: 20, default: 1000, description: seeds first_seed, first_seed + 1, ...}
+      seam_check:
+        type: object
+        additionalProperties: false
+        default: {}
+        description: a cell twice as tall cut from the same deposit (study.material.seam_pair_records)
+        properties:
+          size: {type: number, exclusiveMinimum: 0.008, default: 0.047, description: cell width S in m (cells S x S and S x 2S)}
+          seeds: {type: integer, minimum: 2, default: 3, description: deposits; seeds first_seed + 900 + 0, 1, ...}
       full: {type: string, default: config/material_full.yaml,
              description: config file whose material block (over these values) is the full ladder (make material)}
   include:

@@ -12,7 +12,8 @@ out = snakemake.output
 spec = dict(snakemake.params.spec)
 cells = [json.load(open(p)) for p in snakemake.input.cells]
 cols = [json.load(open(p)) for p in snakemake.input.columns]
-ar = {(p["alpha"], p["density"], p["alpha_density_source"]) for p in cells + cols}
+seam = json.load(open(snakemake.input.seam))
+ar = {(p["alpha"], p["density"], p["alpha_density_source"]) for p in cells + cols + [seam]}
 if len(ar) != 1:
     raise ValueError(f"material: the parts were made with different (alpha, density, source) {sorted(ar)}; "
                      "delete the stale material/*.json and rerun")
@@ -37,6 +38,13 @@ show = ("figure", "cell_size_m", "n_discs_mean", "n_seeds", "c_P_m_s", "c_P_low_
 with open(out.md + ".tmp", "w") as fh:
     fh.write(mt.markdown_table(rows, show, mt.SPEED_LEGEND, "Material speed of the paper's microstructures",
                                note, fmt))
+    srows = mt.seam_rows(seam)
+    sfmt = {"cell_size_m": "g", "c_P_short_m_s": ".0f", "c_P_tall_m_s": ".0f", "ratio": ".4f",
+            "ratio_low": ".4f", "ratio_high": ".4f", "seam_excess_short": "+.3f", "seam_excess_tall": "+.3f"}
+    fh.write("\n" + mt.markdown_table(srows, mt.SEAM_COLUMNS, mt.SEAM_LEGEND,
+                                      "Seam check: a cell twice as tall, cut from the same deposit",
+                                      f"{len(seam['seeds'])} deposits of width {1e3 * seam['size']:g} mm (seeds "
+                                      f"{seam['seeds'][0]}..{seam['seeds'][-1]}).", sfmt).replace("# Seam", "## Seam", 1))
 os.replace(out.md + ".tmp", out.md)
 crows = cc.check_rows(cols, rows)
 mt.write_csv(crows, cc.CHECK_COLUMNS, out.check_csv)

@@ -4,12 +4,12 @@
 material:
   figures: [8, 10, 11, 12]
   sizes: [0.047, 0.094, 0.188, 0.376]
-  seeds: [24, 12, 8, 4]
+  seeds: [24, 12, 8, 6]
   first_seed: 1000
   tolerance: 0.02
   column:
     lengths: [0.128, 0.256, 0.512]
     width_factors: [2, 4]
-    seeds: 3
+    seeds: 10
     first_seed: 1000
   seam_check: {size: 0.094, seeds: 6}

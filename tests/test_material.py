@@ -139,3 +139,50 @@ def test_config_checks_name_the_field():
         mt.check_spec({**ok, "seeds": [4]})
     with pytest.raises(mt.MaterialConfigError, match="alpha"):
         mt.alpha_rho({"alpha": 0.4})
+
+
+def test_square_cell_is_deterministic_and_closes_the_seam_without_overlaps():
+    """Same seed, same cell; every pair (across the seam too) keeps the generator's g_min; the
+    record names the cut; the backbone's material speed is finite and positive."""
+    from dem.assembly import G_MIN_R
+    c1, r1 = mt.square_cell(0.024, 1000)
+    c2, r2 = mt.square_cell(0.024, 1000)
+    assert np.array_equal(c1.pos, c2.pos) and r1["seam_crossings"] == r2["seam_crossings"]
+    _, _, _, gap = bloch.cell_pairs(c1, 0.3 * R)
+    assert gap.min() >= G_MIN_R * R * (1 - 1e-6)
+    assert c1.size == (0.024, 0.024)
+    b = {"cutoff_gap": 0.5 * R, "alpha": 0.414, "intact_fraction": 0.95, "modulus": E, "poisson": NU}
+    m1, m2 = mt.cell_material(c1, b, 18600.0), mt.cell_material(c2, b, 18600.0)
+    assert m1["c_P"] == m2["c_P"] and m1["c_P"] > 0
+
+
+def _part(size, cps):
+    return {"size": size, "seeds": list(range(1000, 1000 + len(cps))),
+            "records": [{"seed": 1000 + s, "figures": {"8": {
+                "c_P": c, "c_S": c / 2, "c_P_x": c / 1.4, "C11": 1.0, "C22": 2.0, "C33": 0.5, "C12": 0.3,
+                "rho_wave": 1e4, "seam_excess": 0.0, "wraps": 1, "n_discs": 400}}} for s, c in enumerate(cps)]}
+
+
+def test_speed_rows_mark_convergence_and_the_check_compares_at_l_rve():
+    from study import column_check as cc
+    parts = [_part(0.047, [1300, 1310, 1290]), _part(0.094, [1200, 1201, 1199]),
+             _part(0.188, [1195, 1196, 1194])]
+    rows = mt.speed_rows(parts, 0.02)
+    assert [r["converged"] for r in rows] == [0, 1, 0]
+    assert all(r["l_rve_m"] == 0.094 and r["status"] == "converged at 94 mm" for r in rows)
+    assert set(mt.SPEED_COLUMNS) <= set(rows[0])
+    col = {"length": 0.128, "width_factor": 2, "records": [
+        {"n_discs": 2160, "figures": {"8": {"speed": v}}} for v in (1190, 1210, 1200)]}
+    check = cc.check_rows([col], rows)
+    assert check[0]["cell_size_m"] == 0.094 and check[0]["meets"] == 1
+    assert check[0]["static_over_cell"] == pytest.approx(1.0, abs=1e-9)
+    md = mt.markdown_table(rows, mt.SPEED_COLUMNS, mt.SPEED_LEGEND, "T")
+    assert md.startswith("# T") and "Columns:" in md
+
+
+def test_seam_rows():
+    part = {"size": 0.047, "records": [{"seed": s, "figures": {"11": {
+        "c_P_short": 1000 + s, "c_P_tall": 1000.0, "ratio": 1 + s / 1000, "seam_excess_short": 0.01,
+        "seam_excess_tall": 0.005}}} for s in (-1, 0, 1)]}
+    row = mt.seam_rows(part)[0]
+    assert row["ratio"] == pytest.approx(1.0) and row["agrees"] == 1 and row["n_seeds"] == 3

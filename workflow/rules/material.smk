@@ -14,7 +14,7 @@ _MAT_CODE = {"material": layer_hash(BASEDIR, ["study/material.py", "study/column
 def _material_spec(path=None):
     """The material block (checked): this config's, or the one in the file ``path`` over it."""
     from study.material import check_spec
-    spec = {k: v for k, v in MATERIAL.items() if k != "full"}
+    spec = {k: v for k, v in MATERIAL.items() if k not in ("full", "enabled")}
     if path is not None:
         import yaml
 
@@ -27,6 +27,16 @@ def _material_spec(path=None):
 
 MATERIAL_SPECS = {"paper": _material_spec(),
                   "material_full": _material_spec(MATERIAL.get("full", "config/material_full.yaml"))}
+
+
+_CELL_KEYS = ("figures", "sizes", "seeds", "seed_counts", "first_seed", "solver", "calibration", "alpha",
+              "density")
+
+
+def _mat_params(study, keys):
+    """The part of a study's material block a rule depends on (a changed key reruns only it)."""
+    spec = MATERIAL_SPECS[study]
+    return {k: spec[k] for k in keys if k in spec}
 
 
 def _mat_cal(spec):
@@ -49,6 +59,9 @@ def material_column_parts(study):
 
 
 def material_outputs(study="paper"):
+    """The tables of a material study (none for the default target when material.enabled is false)."""
+    if study == "paper" and not MATERIAL.get("enabled", True):
+        return []
     return [f"{RES}/{study}/{name}.{ext}" for name in ("material_speed", "column_check")
             for ext in ("csv", "md")] + [f"{RES}/{study}/material_speed.nc"]
 
@@ -63,7 +76,7 @@ rule material_cells:
         study="paper|material_full",
         mm=r"[0-9.]+",
     params:
-        spec=lambda w: MATERIAL_SPECS[w.study],
+        spec=lambda w: _mat_params(w.study, _CELL_KEYS),
         code=_MAT_CODE,
         paper_configs=PAPER_CFG,
     threads: 1
@@ -87,7 +100,7 @@ rule material_column:
         mm=r"[0-9.]+",
         wf=r"[0-9.]+",
     params:
-        spec=lambda w: MATERIAL_SPECS[w.study],
+        spec=lambda w: _mat_params(w.study, ("figures", "column", "solver", "calibration", "alpha", "density")),
         code=_MAT_CODE,
         paper_configs=PAPER_CFG,
     threads: 1
@@ -109,7 +122,7 @@ rule material_seam:
     wildcard_constraints:
         study="paper|material_full",
     params:
-        spec=lambda w: MATERIAL_SPECS[w.study],
+        spec=lambda w: _mat_params(w.study, ("figures", "seam_check", "first_seed", "solver", "calibration", "alpha", "density")),
         code=_MAT_CODE,
         paper_configs=PAPER_CFG,
     threads: 1

@@ -197,6 +197,7 @@ properties:
     default: {}
     description: the material speed of the paper's microstructures (study.material, study.column_check, docs/material_speed.md); the defaults are the small ladder of make run
     properties:
+      enabled: {type: boolean, default: true, description: build the material speed and the column check in the default target}
       figures: {type: array, items: {enum: [8, 10, 11, 12]}, minItems: 1, uniqueItems: true, default: [8, 10, 11, 12]}
       sizes: {type: array, items: {type: number, exclusiveMinimum: 0.008}, minItems: 1, uniqueItems: true,
               default: [0.047, 0.094], description: sides (m) of the square periodic cells of the ladder, increasing}
@@ -230,7 +231,7 @@ properties:
                     default: [0.128], description: column lengths in m}
           width_factors: {type: array, items: {type: number, exclusiveMinimum: 0}, minItems: 1, uniqueItems: true,
                           default: [2], description: widths as multiples of the paper's (47 mm)}
-          seeds: {type: integer, minimum: 2, default: 2, description: columns per (length, width)}
+          seeds: {type: integer, minimum: 2, default: 4, description: columns per (length, width)}
           first_seed: {type: integer, minimum: 20, default: 1000, description: seeds first_seed, first_seed + 1, ...}
       seam_check:
         type: object

@@ -1,11 +1,13 @@
 """Benchmark of the relaxed-moduli solvers (issue 26): SuperLU, CHOLMOD, CG + AMG on periodic
 cells of the paper's packing, tiled to 1e4-1e5 discs. Run by hand, one core:
 
-    OMP_NUM_THREADS=1 OPENBLAS_NUM_THREADS=1 python workflow/scripts/material_benchmark.py [size_m] [tiles...]
+    OMP_NUM_THREADS=1 OPENBLAS_NUM_THREADS=1 SOLVERS=superlu,cholmod,amg \
+        python workflow/scripts/material_benchmark.py [size_m] [tiles...]
 
 Prints one Markdown row per (discs, solver): wall times of assembly, factorisation/setup,
 the three solves, total, and the largest relative difference of C from SuperLU's.
 """
+import os
 import sys
 import time
 
@@ -29,7 +31,7 @@ for t in tiles:
     bb = bloch.cell_bonds(big, bonds["cutoff_gap"], bonds["alpha"], bonds["intact_fraction"],
                           bonds["modulus"], bonds["poisson"])
     ref = None
-    for solver in ("superlu", "cholmod", "amg"):
+    for solver in os.environ.get("SOLVERS", "superlu,cholmod,amg").split(","):
         tm = {}
         try:
             C = homogenise.relaxed_periodic_moduli(big, bb, solver=solver, timing=tm)

@@ -11,3 +11,4 @@ paper_configs: paper           # relative to this file's folder
 snapshot_seed: 0
 continuum: {enabled: false}
 paper_sweeps: []              # the paper sweeps (config/config.yaml) are too long for a test
+material: {enabled: false}      # the material ladder (47-94 mm cells) is minutes, not a tiny test

@@ -123,7 +123,9 @@ def periodic_cut(asm, y0, height, rng, *, band=2.0, g_min=None, g_max=None, max_
 def best_cut(asm, height, seed, *, cutoff_gap, margin=4.0, band=2.0, n_windows=17, y_start=None):
     """:func:`periodic_cut` of ``n_windows`` windows (y0 = y_start + w R/8, y_start default
     ``margin`` radii above the floor); the one whose seam is crossed by the number of bonds at
-    ``cutoff_gap`` closest to the median line's is kept. (cell, record) or (None, record)."""
+    ``cutoff_gap`` closest to the median line's is kept. A window whose seam jams within
+    ``band`` radii is retried with band + 1 and band + 2 radii (a wide seam jams somewhere more
+    often: at 376 mm most cuts need 3 radii). (cell, record) or (None, record)."""
     from dem import bloch
     r0 = float(np.max(asm.radius))
     y_start = margin * r0 if y_start is None else float(y_start)
@@ -132,17 +134,20 @@ def best_cut(asm, height, seed, *, cutoff_gap, margin=4.0, band=2.0, n_windows=1
         y0 = y_start + 0.125 * w * r0
         if y0 + height > asm.y_top - margin * r0:
             break
-        cell, relaxed = periodic_cut(asm, y0, height, np.random.default_rng([seed, w]), band=band)
+        for b in (band, band + 1.0, band + 2.0):     # a seam that jams gets a wider band
+            cell, relaxed = periodic_cut(asm, y0, height, np.random.default_rng([seed, w]), band=b)
+            if cell is not None:
+                break
         if cell is None:
             continue
         cross = bloch.line_crossings(cell, cutoff_gap)
         score = abs(int(cross[0]) - float(np.median(cross)))
         if best is None or score < best[0]:
-            best = (score, cell, {"window_bottom_m": y0, "seam_pairs_relaxed": int(relaxed),
+            best = (score, cell, {"window_bottom_m": y0, "seam_pairs_relaxed": int(relaxed), "band_radii": b,
                                   "seam_crossings": int(cross[0]),
                                   "median_crossings": float(np.median(cross))})
     if best is None:
-        return None, {"window_bottom_m": math.nan, "seam_pairs_relaxed": 0, "seam_crossings": 0,
+        return None, {"window_bottom_m": math.nan, "seam_pairs_relaxed": 0, "band_radii": math.nan, "seam_crossings": 0,
                       "median_crossings": math.nan}
     return best[1], best[2]
 
@@ -305,7 +310,7 @@ def alpha_rho(spec: dict, calibration=None, field="material"):
 
 
 # --- tables --------------------------------------------------------------------------------
-SPEED_COLUMNS = ("figure", "cell_size_m", "n_discs_mean", "n_seeds", "first_seed",
+SPEED_COLUMNS = ("figure", "cell_size_m", "n_discs_mean", "n_seeds", "seeds_without_cell", "first_seed",
                  "c_P_m_s", "c_P_low_m_s", "c_P_high_m_s", "c_S_m_s", "c_S_low_m_s", "c_S_high_m_s",
                  "c_P_x_m_s", "C11_Pa", "C22_Pa", "C33_Pa", "C12_Pa", "rho_wave_kg_m3",
                  "wrapping_probability", "c_P_change_per_doubling", "c_P_half_width_rel",
@@ -339,7 +344,8 @@ def speed_rows(parts: list, tolerance=0.02, level=0.95) -> list:
             m = {q: interval(per[q][k], level) for q in ("c_P", "c_S", "seam_excess")}
             mean = lambda q: _nanmean(per[q][k])
             rows.append({"figure": fig, "cell_size_m": p["size"], "n_discs_mean": mean("n_discs"),
-                         "n_seeds": len(per["c_P"][k]), "first_seed": int(min(p["seeds"])),
+                         "n_seeds": len(per["c_P"][k]), "seeds_without_cell": len(p["seeds"]) - len(per["c_P"][k]),
+                         "first_seed": int(min(p["seeds"])),
                          "c_P_m_s": m["c_P"][0], "c_P_low_m_s": m["c_P"][1], "c_P_high_m_s": m["c_P"][2],
                          "c_S_m_s": m["c_S"][0], "c_S_low_m_s": m["c_S"][1], "c_S_high_m_s": m["c_S"][2],
                          "c_P_x_m_s": mean("c_P_x"), "C11_Pa": mean("C11"), "C22_Pa": mean("C22"),
@@ -358,6 +364,7 @@ SPEED_LEGEND = {
     "cell_size_m": ("m", "side S of the square doubly periodic cell"),
     "n_discs_mean": ("1", "discs per cell, seed mean"),
     "n_seeds": ("1", "cells (seeds) at this size that could be cut"),
+    "seeds_without_cell": ("1", "seeds whose deposit gave no cell (every window's seam jammed): not in the mean"),
     "first_seed": ("1", "first seed of this size (seeds are disjoint from the paper's 0-19)"),
     "c_P_m_s": ("m s-1", "material P speed sqrt(C22 / rho_wave), seed mean (floppy cells count as 0)"),
     "c_P_low_m_s / c_P_high_m_s": ("m s-1", "its 95 % Student-t interval"),

@@ -24,8 +24,8 @@ t0 = time.perf_counter()
 cell, rec = mt.square_cell(size, 1000)
 print(f"cell {1e3 * size:g} mm: {cell.n} discs, cut in {time.perf_counter() - t0:.1f} s", flush=True)
 sub, sb, _ = cell_case(cell, bonds)
-print("| discs | dofs | solver | assemble (s) | factor/setup (s) | 3 solves (s) | total (s) | max rel. diff. of C |")
-print("|---|---|---|---|---|---|---|---|")
+print("| discs | dofs | solver | assemble (s) | factor/setup (s) | 3 solves (s) | total wall (s) | total CPU (s) | max rel. diff. of C |")
+print("|---|---|---|---|---|---|---|---|---|")
 for t in tiles:
     big = homogenise.tile_cell(sub, t, t)
     bb = bloch.cell_bonds(big, bonds["cutoff_gap"], bonds["alpha"], bonds["intact_fraction"],
@@ -33,12 +33,14 @@ for t in tiles:
     ref = None
     for solver in os.environ.get("SOLVERS", "superlu,cholmod,amg").split(","):
         tm = {}
+        cpu = time.process_time()
         try:
             C = homogenise.relaxed_periodic_moduli(big, bb, solver=solver, timing=tm)
+            cpu = time.process_time() - cpu
         except (ValueError, RuntimeError, MemoryError) as exc:
             print(f"| {big.n} | | {solver} | failed: {exc} |", flush=True)
             continue
         ref = C if ref is None else ref
         diff = float(np.abs(C - ref).max() / np.abs(ref).max())
         print(f"| {big.n} | {tm['dofs']} | {solver} | {tm['assemble_s']:.2f} | {tm['factor_s']:.2f} | "
-              f"{tm['solve_s']:.2f} | {tm['total_s']:.2f} | {diff:.1e} |", flush=True)
+              f"{tm['solve_s']:.2f} | {tm['total_s']:.2f} | {cpu:.2f} | {diff:.1e} |", flush=True)

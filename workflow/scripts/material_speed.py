@@ -31,7 +31,7 @@ fmt = {"cell_size_m": "g", "c_P_m_s": ".0f", "c_P_low_m_s": ".0f", "c_P_high_m_s
        "C11_Pa": ".3e", "C22_Pa": ".3e", "C33_Pa": ".3e", "C12_Pa": ".3e", "rho_wave_kg_m3": ".0f",
        "wrapping_probability": ".2f", "c_P_change_per_doubling": "+.3f", "c_P_half_width_rel": ".3f",
        "seam_excess_mean": "+.3f", "seam_excess_low": "+.3f", "seam_excess_high": "+.3f"}
-show = ("figure", "cell_size_m", "n_discs_mean", "n_seeds", "c_P_m_s", "c_P_low_m_s", "c_P_high_m_s",
+show = ("figure", "cell_size_m", "n_discs_mean", "n_seeds", "seeds_without_cell", "c_P_m_s", "c_P_low_m_s", "c_P_high_m_s",
         "c_S_m_s", "c_S_low_m_s", "c_S_high_m_s", "c_P_x_m_s", "C11_Pa", "C22_Pa", "C33_Pa",
         "wrapping_probability", "c_P_change_per_doubling", "c_P_half_width_rel", "seam_excess_mean",
         "seam_excess_low", "seam_excess_high", "status")

@@ -135,7 +135,9 @@ def column_records(bonds_by_fig: dict, rho: float, length, width_factor, seeds, 
 CHECK_COLUMNS = ("figure", "length_m", "width_factor", "width_m", "n_discs_mean", "n_seeds",
                  "c_static_m_s", "c_static_low_m_s", "c_static_high_m_s",
                  "cell_size_m", "c_cell_m_s", "c_cell_low_m_s", "c_cell_high_m_s",
-                 "static_over_cell", "static_over_cell_low", "static_over_cell_high", "meets")
+                 "static_over_cell", "static_over_cell_low", "static_over_cell_high", "meets",
+                 "c_cell_same_width_m_s", "static_over_same_width", "static_over_same_width_low",
+                 "static_over_same_width_high")
 
 
 def _ratio_interval(a, a_lo, a_hi, b, b_lo, b_hi):
@@ -169,6 +171,14 @@ def check_rows(parts: list, cell_rows: list, level=0.95) -> list:
                 cell = (c["cell_size_m"], c["c_P_m_s"], c["c_P_low_m_s"], c["c_P_high_m_s"])
             else:
                 ratio, cell = (math.nan,) * 3, (math.nan,) * 4
+            width = default_width() * p["width_factor"]
+            same = [r for r in cr if abs(r["cell_size_m"] - width) < 1e-3 * width]
+            if same:
+                s = same[0]
+                sratio = _ratio_interval(m, lo, hi, s["c_P_m_s"], s["c_P_low_m_s"], s["c_P_high_m_s"])
+                same_c = s["c_P_m_s"]
+            else:
+                sratio, same_c = (math.nan,) * 3, math.nan
             rows.append({"figure": fig, "length_m": p["length"], "width_factor": p["width_factor"],
                          "width_m": default_width() * p["width_factor"],
                          "n_discs_mean": float(np.mean([r["n_discs"] for r in p["records"]])),
@@ -176,7 +186,9 @@ def check_rows(parts: list, cell_rows: list, level=0.95) -> list:
                          "cell_size_m": cell[0], "c_cell_m_s": cell[1], "c_cell_low_m_s": cell[2],
                          "c_cell_high_m_s": cell[3], "static_over_cell": ratio[0],
                          "static_over_cell_low": ratio[1], "static_over_cell_high": ratio[2],
-                         "meets": int(ratio[1] <= 1 <= ratio[2]) if np.isfinite(ratio[1]) else 0})
+                         "meets": int(ratio[1] <= 1 <= ratio[2]) if np.isfinite(ratio[1]) else 0,
+                         "c_cell_same_width_m_s": same_c, "static_over_same_width": sratio[0],
+                         "static_over_same_width_low": sratio[1], "static_over_same_width_high": sratio[2]})
     return rows
 
 
@@ -191,4 +203,6 @@ CHECK_LEGEND = {
     "c_cell_m_s, c_cell_low/high_m_s": ("m s-1", "material P speed of those cells, mean and 95 % interval"),
     "static_over_cell, _low, _high": ("1", "ratio of the two, with an interval from both half-widths in quadrature"),
     "meets": ("1", "1 if that interval holds 1"),
+    "c_cell_same_width_m_s": ("m s-1", "material P speed of the square cells whose side is the column's width (NaN: not on the ladder)"),
+    "static_over_same_width, _low, _high": ("1", "the static speed over it, with its interval"),
 }

@@ -5,10 +5,12 @@
 # `snakemake material_full` the full one (config/material_full.yaml -> results/material_full/).
 # Each cell size and each (length, width) column set is its own job.
 MATERIAL = config.get("material", {})
-_MAT_CODE = {"material": layer_hash(BASEDIR, ["study/material.py", "study/column_check.py", "study/size.py",
-                                              "study/dispersion.py", "study/paper.py", "study/calibration.py",
-                                              "config/paper/*.yaml"], ()),
-             **code("dem")}
+_MAT_FILES = ["study/size.py", "study/dispersion.py", "study/paper.py", "study/calibration.py",
+              "study/tables.py", "config/paper/*.yaml"]
+# per rule: the cells do not rerun when only the column check's code changes, and vice versa
+_MAT_CODE = {"material": layer_hash(BASEDIR, ["study/material.py"] + _MAT_FILES, ()), **code("dem")}
+_COL_CODE = {"column": layer_hash(BASEDIR, ["study/column_check.py"] + _MAT_FILES, ()),
+             "material": _MAT_CODE["material"], **code("dem")}
 
 
 def _material_spec(path=None):
@@ -101,7 +103,7 @@ rule material_column:
         wf=r"[0-9.]+",
     params:
         spec=lambda w: _mat_params(w.study, ("figures", "column", "solver", "calibration", "alpha", "density")),
-        code=_MAT_CODE,
+        code=_COL_CODE,
         paper_configs=PAPER_CFG,
     threads: 1
     resources:
@@ -151,7 +153,7 @@ rule material_speed:
         study="paper|material_full",
     params:
         spec=lambda w: MATERIAL_SPECS[w.study],
-        code=_MAT_CODE,
+        code=_COL_CODE,
     log:
         f"{RES}/logs/{{study}}/material_speed.log",
     script:

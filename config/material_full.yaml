@@ -4,7 +4,7 @@
 material:
   figures: [8, 10, 11, 12]
   sizes: [0.047, 0.094, 0.188, 0.376]
-  seeds: [24, 12, 8, 6]
+  seeds: [24, 12, 20, 10]
   first_seed: 1000
   tolerance: 0.02
   column:

@@ -176,6 +176,7 @@ def test_speed_rows_mark_convergence_and_the_check_compares_at_l_rve():
     check = cc.check_rows([col], rows)
     assert check[0]["cell_size_m"] == 0.094 and check[0]["meets"] == 1
     assert check[0]["static_over_cell"] == pytest.approx(1.0, abs=1e-9)
+    assert check[0]["c_cell_same_width_m_s"] == pytest.approx(1200.0)     # the 94 mm cell: 2 x 47 mm
     md = mt.markdown_table(rows, mt.SPEED_COLUMNS, mt.SPEED_LEGEND, "T")
     assert md.startswith("# T") and "Columns:" in md
 

@@ -31,14 +31,19 @@ MATERIAL_SPECS = {"paper": _material_spec(),
                   "material_full": _material_spec(MATERIAL.get("full", "config/material_full.yaml"))}
 
 
-_CELL_KEYS = ("figures", "sizes", "seeds", "seed_counts", "first_seed", "solver", "calibration", "alpha",
-              "density")
-
-
 def _mat_params(study, keys):
     """The part of a study's material block a rule depends on (a changed key reruns only it)."""
     spec = MATERIAL_SPECS[study]
     return {k: spec[k] for k in keys if k in spec}
+
+
+def _cell_params(study, mm):
+    """One ladder size's settings: its side, its seeds and what the cells depend on."""
+    from study.material import size_seeds
+    spec = MATERIAL_SPECS[study]
+    k = next(i for i, S in enumerate(spec["sizes"]) if _mm(S) == mm)
+    return {**_mat_params(study, ("figures", "solver", "calibration", "alpha", "density")),
+            "size": spec["sizes"][k], "seeds": size_seeds(spec, k)}
 
 
 def _mat_cal(spec):
@@ -78,7 +83,7 @@ rule material_cells:
         study="paper|material_full",
         mm=r"[0-9.]+",
     params:
-        spec=lambda w: _mat_params(w.study, _CELL_KEYS),
+        spec=lambda w: _cell_params(w.study, w.mm),
         code=_MAT_CODE,
         paper_configs=PAPER_CFG,
     threads: 1

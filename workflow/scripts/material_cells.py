@@ -10,9 +10,7 @@ sys.stdout = sys.stderr = open(snakemake.log[0], "w", buffering=1)
 spec = dict(snakemake.params.spec)
 cal = snakemake.input.cal[0] if snakemake.input.cal else None
 alpha, rho, source = mt.alpha_rho(spec, cal)
-k = next(i for i, S in enumerate(spec["sizes"]) if f"{1e3 * S:g}" == snakemake.wildcards.mm)
-size = spec["sizes"][k]
-seeds = mt.size_seeds(spec, k)
+size, seeds = spec["size"], spec["seeds"]       # this size only: another size's change does not rerun it
 bonds = mt.figure_bonds(spec["figures"], alpha, snakemake.params.paper_configs)
 t0 = time.perf_counter()
 records = mt.cell_records(bonds, rho, size, seeds, solver=spec["solver"])

@@ -137,7 +137,7 @@ CHECK_COLUMNS = ("figure", "length_m", "width_factor", "width_m", "n_discs_mean"
                  "cell_size_m", "c_cell_m_s", "c_cell_low_m_s", "c_cell_high_m_s",
                  "static_over_cell", "static_over_cell_low", "static_over_cell_high", "meets",
                  "c_cell_same_width_m_s", "static_over_same_width", "static_over_same_width_low",
-                 "static_over_same_width_high")
+                 "static_over_same_width_high", "excess_length_m")
 
 
 def _ratio_interval(a, a_lo, a_hi, b, b_lo, b_hi):
@@ -188,7 +188,9 @@ def check_rows(parts: list, cell_rows: list, level=0.95) -> list:
                          "static_over_cell_low": ratio[1], "static_over_cell_high": ratio[2],
                          "meets": int(ratio[1] <= 1 <= ratio[2]) if np.isfinite(ratio[1]) else 0,
                          "c_cell_same_width_m_s": same_c, "static_over_same_width": sratio[0],
-                         "static_over_same_width_low": sratio[1], "static_over_same_width_high": sratio[2]})
+                         "static_over_same_width_low": sratio[1], "static_over_same_width_high": sratio[2],
+                         "excess_length_m": (sratio[0] - 1) * float(np.mean(
+                             [r["figures"][str(fig)]["length"] for r in p["records"] if str(fig) in r["figures"]]))})
     return rows
 
 
@@ -205,4 +207,5 @@ CHECK_LEGEND = {
     "meets": ("1", "1 if that interval holds 1"),
     "c_cell_same_width_m_s": ("m s-1", "material P speed of the square cells whose side is the column's width (NaN: not on the ladder)"),
     "static_over_same_width, _low, _high": ("1", "the static speed over it, with its interval"),
+    "excess_length_m": ("m", "(static_over_same_width - 1) x the mean acoustic length: the column reads as if it were this much longer than its elastic length (a boundary layer at the base gives a constant)"),
 }

@@ -172,11 +172,12 @@ def test_speed_rows_mark_convergence_and_the_check_compares_at_l_rve():
     assert all(r["l_rve_m"] == 0.094 and r["status"] == "converged at 94 mm" for r in rows)
     assert set(mt.SPEED_COLUMNS) <= set(rows[0])
     col = {"length": 0.128, "width_factor": 2, "records": [
-        {"n_discs": 2160, "figures": {"8": {"speed": v}}} for v in (1190, 1210, 1200)]}
+        {"n_discs": 2160, "figures": {"8": {"speed": v, "length": 0.125}}} for v in (1190, 1210, 1200)]}
     check = cc.check_rows([col], rows)
     assert check[0]["cell_size_m"] == 0.094 and check[0]["meets"] == 1
     assert check[0]["static_over_cell"] == pytest.approx(1.0, abs=1e-9)
     assert check[0]["c_cell_same_width_m_s"] == pytest.approx(1200.0)     # the 94 mm cell: 2 x 47 mm
+    assert check[0]["excess_length_m"] == pytest.approx(0.0, abs=1e-9)
     md = mt.markdown_table(rows, mt.SPEED_COLUMNS, mt.SPEED_LEGEND, "T")
     assert md.startswith("# T") and "Columns:" in md
 

@@ -55,7 +55,7 @@ cnote = (f"Columns clamped at the driven layer (the lowest 20 x W/47 mm discs), 
 cfmt = {"length_m": "g", "width_factor": "g", "width_m": "g", "cell_size_m": "g", "n_discs_mean": ".0f",
         **{k: ".0f" for k in cc.CHECK_COLUMNS if k.endswith("_m_s")},
         "static_over_cell": ".3f", "static_over_cell_low": ".3f", "static_over_cell_high": ".3f",
-        "static_over_same_width": ".3f", "static_over_same_width_low": ".3f", "static_over_same_width_high": ".3f"}
+        "excess_length_m": ".4f", "static_over_same_width": ".3f", "static_over_same_width_low": ".3f", "static_over_same_width_high": ".3f"}
 with open(out.check_md + ".tmp", "w") as fh:
     fh.write(mt.markdown_table(crows, cc.CHECK_COLUMNS, cc.CHECK_LEGEND, "Static column check of the material speed",
                                cnote, cfmt))

@@ -108,3 +108,18 @@ def test_bonded_to_base_follows_paths():
     base = np.array([True, False, False, False, False])
     mask = cc.bonded_to_base(5, [0, 1, 3], [1, 2, 4], base)
     assert mask.tolist() == [True, True, True, False, False]
+
+
+def test_column_records_of_a_paper_size_column_are_reproducible():
+    """A 32 mm x 1 W deposit under the paper's bonds: same seed, same speed; Fig. 8 (20 GPa) is
+    Fig. 10 (10 GPa, same R/4 network) x sqrt(2) exactly; at equal E the R/2 network (Fig. 11,
+    more bonds) is stiffer; the length is the column's own acoustic length."""
+    from study import material as mt
+    bonds = mt.figure_bonds([8, 10, 11], 0.414)
+    a = cc.column_records(bonds, 18600.0, 0.032, 1, [1000], log=lambda *_: None)
+    b = cc.column_records(bonds, 18600.0, 0.032, 1, [1000], log=lambda *_: None)
+    assert a[0]["figures"]["8"]["speed"] == b[0]["figures"]["8"]["speed"]
+    f = a[0]["figures"]
+    assert f["8"]["speed"] == pytest.approx(math.sqrt(2) * f["10"]["speed"], rel=1e-9)
+    assert f["11"]["speed"] > f["10"]["speed"] > 0
+    assert 0.025 < a[0]["figures"]["8"]["length"] < 0.034

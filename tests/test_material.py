@@ -188,3 +188,13 @@ def test_seam_rows():
         "seam_excess_tall": 0.005}}} for s in (-1, 0, 1)]}
     row = mt.seam_rows(part)[0]
     assert row["ratio"] == pytest.approx(1.0) and row["agrees"] == 1 and row["n_seeds"] == 3
+
+
+def test_seam_pair_and_cell_records_on_small_cells():
+    bonds = mt.figure_bonds([11], 0.414)
+    rec = mt.seam_pair_records(bonds, 18600.0, 0.024, [1900], log=lambda *_: None)
+    r = rec[0]["figures"]["11"]
+    assert r["c_P_short"] > 0 and r["c_P_tall"] > 0 and r["ratio"] == r["c_P_short"] / r["c_P_tall"]
+    cells = mt.cell_records(bonds, 18600.0, 0.024, [1000, 1001], log=lambda *_: None)
+    rows = mt.speed_rows([{"size": 0.024, "seeds": [1000, 1001], "records": cells}])
+    assert rows[0]["n_seeds"] + rows[0]["seeds_without_cell"] == 2

@@ -242,7 +242,7 @@ properties:
           size: {type: number, exclusiveMinimum: 0.008, default: 0.047, description: cell width S in m (cells S x S and S x 2S)}
           seeds: {type: integer, minimum: 2, default: 3, description: deposits; seeds first_seed + 900 + 0, 1, ...}
       full: {type: string, default: config/material_full.yaml,
-             description: config file whose material block (over these values) is the full ladder (make material)}
+             description: config file whose material block (over these values) is the full ladder (snakemake material_full)}
   include:
     type: [string, array]
     items: {type: string}

@@ -11,9 +11,6 @@
     python -m benchmarks.dem --bond-loop 1e4,1e5,2e5 --threads 2   # the bond loop alone, so
     python -m benchmarks.dem --bond-loop 1e5 --threads 2 --after 1000   # ... after 1000 pulse
                                                          # steps (loaded bonds), not at rest
-    python -m benchmarks.dem --kernels 1e5 --threads 2 --after 1000   # each of the step's kernels
-    python -m benchmarks.dem --numbering 1e5 --threads 2   # a random packing numbered as deposited
-                                                         # against row by row, paired
 
 Each case runs in its own process (clean peak memory): build (assembly, bond table,
 critical step), one short run that compiles the kernels or loads them from the cache
@@ -143,7 +140,7 @@ def run_case(packing, n, steps, contacts, threads):
     t_build = time.perf_counter() - t0
     nd = mdl.radius.size
     rec = M.recorder([], [], np.zeros((0, nd), bool), nd, integrate.N_ENERGY)
-    parallel = simulate._threads(mdl)
+    parallel = simulate._threads(mdl, state)
     compiled_before = bool(integrate.run_steps.signatures)
     t0 = time.perf_counter()
     simulate._steps(mdl, state, 2, rec, parallel)
@@ -259,8 +256,6 @@ def array_bytes(model, state):
     add("bond table", b.bp)
     for a in (b.i, b.j, b.active):
         add("bond i, j, active", a)
-    for a in model.part or ():
-        add("parallel bond chunks", a)
     for f in state.bonds._fields:
         add("bond table" if f == "bp" else "parallel bond chunks" if f.startswith("part")
             else "peak ratio" if f == "peak" else "bond i, j, active", getattr(state.bonds, f))
@@ -319,16 +314,13 @@ def _paired_rounds(run, rounds, threads, share, reset=lambda par: None):
     return t[0], t[2], t[1], t[3], per
 
 
-def scaling_case(n, steps, rounds, threads, packing="hex", after=None):
+def scaling_case(n, steps, rounds, threads, packing="hex"):
     """1 thread against ``threads`` on one n-disc model (contacts on; ``packing`` as in
     ``_assembly``), interleaved in one process, round by round, each engine timing paired with
     a pure-compute ceiling.
 
-    ``after`` None: the state runs on from rest through every timing (at 10^5 hex discs the
-    lattice is fully loaded after about 600 steps). ``after`` = k: before every timing the
-    state k serial steps of the pulse from rest is restored (``_restorer``) and one untimed
-    step of the timed variant run, so each round times the same steps, steps k + 1 on, e.g.
-    with the wave front halfway up the column.
+    The state runs on from rest through every timing (at 10^5 hex discs the lattice is fully
+    loaded after about 600 steps).
 
     A shared virtual machine's second core comes and goes: a speed-up taken from two runs
     minutes apart mixes that in. Here each round times ``steps`` steps on 1 thread (serial
@@ -345,30 +337,19 @@ def scaling_case(n, steps, rounds, threads, packing="hex", after=None):
     import numba
     import numpy as np
     from dem import integrate, model as M, simulate
-    mdl, state, moving, _ = _pulsed_model(n, threads, after or 0, packing)
+    mdl, state, moving, _ = _pulsed_model(n, threads, 0, packing)
     nd = mdl.radius.size
     rec = M.recorder([], [], np.zeros((0, nd), bool), nd, integrate.N_ENERGY)
-    restore = _restorer(state) if after is not None else None
-
-    def reset(par):
-        # the saved state, then one untimed step of the variant to be timed: copying the state
-        # back leaves the caches holding the copy, which would slow the timing's start
-        if restore is not None:
-            restore()
-            numba.set_num_threads(threads if par else 1)
-            simulate._steps(mdl, state, 1, rec, par)
     for par in (False, True):                   # load the kernels of both variants
         numba.set_num_threads(threads if par else 1)
         simulate._steps(mdl, state, 2, rec, par)
-        reset(par)
     one, many, c_one, c_many, per = _paired_rounds(
-        lambda par: simulate._steps(mdl, state, steps, rec, par), rounds, threads, 0.25, reset)
+        lambda par: simulate._steps(mdl, state, steps, rec, par), rounds, threads, 0.25)
     one, many = one / steps, many / steps
     speedup, ceil = one / many, c_one / c_many
     eff = speedup / ceil
     return {"packing": packing, "n_discs": int(nd), "n_bonds": int(mdl.bonds.n), "threads": threads,
-            "steps": steps, "rounds": rounds, "after_steps": after,
-            "state": "evolving" if after is None else "restored",
+            "steps": steps, "rounds": rounds,
             "moving_disc_fraction": moving,
             "ceiling_iterations": per, "s_per_step_1": one.tolist(),
             "s_per_step_n": many.tolist(), "speedup_per_round": speedup.tolist(),
@@ -417,16 +398,13 @@ def stream_memory_case(samples, streamed):
 
 
 def _bond_loop(mdl, state, parallel):
-    """One call of the step's bond loop as ``dem.integrate`` makes it on a step that records
-    nothing (the serial kernel on one chunk, or the parallel one on the threads' chunks)."""
+    """One call of the step's bond loop as ``dem.integrate.run_steps`` makes it on a step that
+    records nothing (the serial kernel on one chunk, or the parallel one on the threads' chunks),
+    through the loop's wrapper ``kernels.bond_pass``."""
     from dem import kernels as K
-    P, B, W, mat = state.particles, state.bonds, state.work, mdl.material
-    track = B.i.size > 0 and not mat.grow and mat.track
-    fn, part = ((K.bond_loads_par, (B.part_ptr, B.part_run, B.part_role)) if parallel else
-                (K.bond_loads, (B.part_ptr[:0], B.part_run[:0], B.part_role[:0])))
-    fn(P.pos, P.theta, P.vel, P.omega, P.radius, B.i, B.j, B.bp, B.active, mdl.width,
-       mdl.damping.beta_k, W.f_el, W.m_el, W.f_db, W.m_db, W.q, False, track, mat.E, mat.nu,
-       mat.T, B.peak, False, W.e_bond, W.e_block, True, W.force, W.moment, W.fdamp, W.mdamp, *part)
+    B, mat = state.bonds, mdl.material
+    mode = K.LOADS_SCATTER | (K.LOADS_TRACK if B.i.size > 0 and not mat.grow and mat.track else 0)
+    K.bond_pass(state.particles, B, mat, mdl.damping.beta_k, mdl.width, state.work, mode, parallel)
 
 
 def _pulsed_model(n, threads, after, packing="hex"):
@@ -447,28 +425,6 @@ def _pulsed_model(n, threads, after, packing="hex"):
     numba.set_num_threads(threads)
     simulate.parallel_arrays(mdl, state)
     return mdl, state, moving, asm
-
-
-def _restorer(state):
-    """A function that puts ``state`` back, bit for bit, as it is now: its arrays are copied
-    back in place (a contact list grown meanwhile is swapped for a copy of the saved one)."""
-    import numpy as np
-    copied = lambda st: type(st)(*(a.copy() if isinstance(a, np.ndarray) else a for a in st))
-    parts = ("particles", "bonds", "contacts", "acc", "work")
-    saved = {k: copied(getattr(state, k)) for k in parts}
-    step0 = state.step
-
-    def restore():
-        for k in parts:
-            now, then = getattr(state, k), saved[k]
-            if all(np.shape(a) == np.shape(b) for a, b in zip(now, then)):
-                for a, b in zip(now, then):
-                    if isinstance(a, np.ndarray):
-                        np.copyto(a, b)
-            else:
-                setattr(state, k, copied(then))
-        state.step = step0
-    return restore
 
 
 def bond_loop_case(n, rounds, threads, after=0, packing="hex"):
@@ -503,117 +459,6 @@ def bond_loop_case(n, rounds, threads, after=0, packing="hex"):
             "load_average": os.getloadavg()}
 
 
-def _step_kernels(mdl, state):
-    """The step's kernels as ``dem.integrate.run_steps`` calls them on a step that records
-    nothing, each a function of ``parallel``: the bond loop; the contact step (rebuild check,
-    then the law's pass unless it may be skipped); the same with the pass forced; the
-    leapfrog update (at dt = 1e-30 s, so repeating it leaves the state as it was); and 20
-    whole steps (these do advance the state; the last of a call records the energies, as in
-    every call of ``run_steps``, so a shorter call would weigh that step more)."""
-    import numpy as np
-    from dem import contacts as C, integrate as I, model as M, simulate
-    P, W, cl, law, drv, damp = (state.particles, state.work, state.contacts, mdl.law, mdl.drive,
-                                mdl.damping)
-    nd = mdl.radius.size
-    rec = M.recorder([], [], np.zeros((0, nd), bool), nd, I.N_ENERGY)
-
-    def contact(par, force=False):
-        if force:
-            cl.flags[2] = 0                     # "something touched": the pass must run
-        C.update(P.pos, P.vel, P.omega, P.radius, mdl.width, mdl.dt, law.kn, law.ks, law.mu,
-                 law.skin, cl, W.force, W.moment, state.acc.contact, False, par)
-
-    def move(par):
-        (I.move_par if par else I.move)(
-            1e-30, mdl.width, P.pos, P.vel, P.theta, P.omega, P.mass, P.inertia, P.driven,
-            drv.gravity, drv.mask, W.set_vals, damp.alpha_m, damp.local_c, damp.beta_k > 0.0,
-            W.force, W.moment, W.fdamp, W.mdamp, W.block, W.out_v, W.out_w, False)
-
-    return {"bond loop": lambda par: _bond_loop(mdl, state, par),
-            "contact step": contact,
-            "contact law, pass forced": lambda par: contact(par, True),
-            "leapfrog update": move,
-            "20 whole steps": lambda par: simulate._steps(mdl, state, 20, rec, par)}
-
-
-def kernels_case(n, rounds, threads, after=0, target_s=3e-3, packing="hex"):
-    """Each of the step's kernels (``_step_kernels``) on an n-disc model (``packing``), 1 thread (serial
-    twin) against ``threads`` (parallel), round by round, each timing paired with the
-    pure-compute ceiling as in ``scaling_case``. A timing repeats its kernel to about
-    ``target_s`` on one thread. The state is the one ``after`` steps of the suite's pulse from
-    rest (serial). Figures per kernel: medians of the per-round ratios, and the best-of-rounds
-    ratio (fastest 1-thread timing over fastest ``threads`` one), which is what the kernel
-    gives in the machine's quietest seconds; the ceiling's likewise."""
-    import numpy as np
-    mdl, state, moving, _ = _pulsed_model(n, threads, after, packing)
-    nd = mdl.radius.size
-    rows = []
-    for name, fn in _step_kernels(mdl, state).items():
-        for par in (False, True):               # load both variants
-            timed(threads if par else 1, lambda: fn(par))
-        reps = max(1, math.ceil(target_s / max(min(timed(1, lambda: fn(False))
-                                                    for _ in range(3)), 1e-9)))
-
-        def run(par, fn=fn, reps=reps):
-            for _ in range(reps):
-                fn(par)
-        one, many, c_one, c_many, _ = _paired_rounds(run, rounds, threads, 0.5)
-        speedup, ceil = one / many, c_one / c_many
-        skipped = int(state.contacts.flags[3])
-        fn(False)                               # does a call skip the contact law's pass?
-        rows.append({"kernel": name, "calls_per_timing": reps,
-                     "contact_passes_skipped_per_call": int(state.contacts.flags[3]) - skipped,
-                     "ms_per_call_1_median": float(np.median(one) / reps * 1e3),
-                     "ms_per_call_n_median": float(np.median(many) / reps * 1e3),
-                     "speedup_median": float(np.median(speedup)),
-                     "speedup_best_of_rounds": float(one.min() / many.min()),
-                     "ceiling_median": float(np.median(ceil)),
-                     "ceiling_best_of_rounds": float(c_one.min() / c_many.min()),
-                     "efficiency_vs_ceiling_median": float(np.median(speedup / ceil))})
-    return {"packing": packing, "n_discs": int(nd), "n_bonds": int(mdl.bonds.n), "threads": threads,
-            "rounds": rounds, "after_steps": after, "moving_disc_fraction": moving,
-            "kernels": rows, "load_average": os.getloadavg()}
-
-
-def numbering_case(n, rounds, threads, after=200):
-    """Whole steps of the random generator's n-disc packing numbered as deposited and row by
-    row (random_assembly's ``order``), interleaved round by round on 1 and on ``threads``
-    threads: per round the time ratio deposition / bands of the same steps in the same
-    seconds. Both start from ``after`` serial steps of the suite's pulse."""
-    import numpy as np
-    from dem import integrate, model as M, simulate
-    models = {}
-    for order, packing in (("deposition", "random"), ("bands", "random-bands")):
-        mdl, state, _, asm = _pulsed_model(n, threads, after, packing)
-        nd = mdl.radius.size
-        rec = M.recorder([], [], np.zeros((0, nd), bool), nd, integrate.N_ENERGY)
-        models[order] = (mdl, state, rec, asm.pos)
-    key = lambda p: p[np.lexsort((p[:, 1], p[:, 0]))]
-    same = bool(np.array_equal(key(models["deposition"][3]), key(models["bands"][3])))
-    counts = sorted({1, threads})
-    steps = max(5, int(2e6 // n))
-    t = {(o, k): [] for o in models for k in counts}
-    for k in counts:                            # load both variants
-        for o, (mdl, state, rec, _) in models.items():
-            timed(k, lambda: simulate._steps(mdl, state, 2, rec, k > 1))
-    for _ in range(rounds):
-        for k in counts:
-            for o, (mdl, state, rec, _) in models.items():
-                t[o, k].append(timed(k, lambda: simulate._steps(mdl, state, steps, rec, k > 1)))
-    rows = []
-    for k in counts:
-        a, b = np.array(t["deposition", k]), np.array(t["bands", k])
-        ratio = a / b
-        rows.append({"threads": k,
-                     "particle_steps_per_s_deposition_median": float(n * steps / np.median(a)),
-                     "particle_steps_per_s_bands_median": float(n * steps / np.median(b)),
-                     "time_ratio_deposition_over_bands_median": float(np.median(ratio)),
-                     "time_ratio_quartiles": [float(x) for x in np.percentile(ratio, [25, 75])]})
-    return {"n_discs": int(n), "n_bonds": int(models["bands"][0].bonds.n), "rounds": rounds,
-            "steps_per_timing": steps, "after_steps": after, "same_discs": same, "rows": rows,
-            "load_average": os.getloadavg()}
-
-
 def main(argv=None):
     p = argparse.ArgumentParser(prog="python -m benchmarks.dem", description=__doc__,
                                 formatter_class=argparse.RawDescriptionHelpFormatter)
@@ -621,8 +466,8 @@ def main(argv=None):
     p.add_argument("--random-sizes", default="272,1e4,1e5",
                    help="sizes for the random generator's packings (default %(default)s; '' for none)")
     p.add_argument("--packing", choices=("hex", "random", "both"), default="both",
-                   help="the suite's packings (default %(default)s); --scaling, --bond-loop, "
-                        "--kernels: the hex lattice unless 'random' (numbered by --random-order)")
+                   help="the suite's packings (default %(default)s); --scaling, --bond-loop: "
+                        "the hex lattice unless 'random' (numbered by --random-order)")
     p.add_argument("--random-order", choices=("deposition", "bands", "both"), default="deposition",
                    help="numbering of the random packings (random_assembly's order; default "
                         "%(default)s, the generator's)")
@@ -651,21 +496,11 @@ def main(argv=None):
                    help="only the bond loop's thread scaling, on hex lattices (or random packings) "
                         "of these comma-separated disc counts (with --threads >= 2), paired with "
                         "the ceiling as --scaling")
-    p.add_argument("--kernels", metavar="N",
-                   help="only the thread scaling of each of the step's kernels (bond loop, contact "
-                        "step, leapfrog update, whole step) on an N-disc hex lattice (or random "
-                        "packing; with --threads >= 2), paired with the ceiling as --scaling")
-    p.add_argument("--numbering", metavar="N",
-                   help="only whole steps of an N-disc random packing numbered as deposited against "
-                        "row by row (random_assembly's order), interleaved round by round on 1 and "
-                        "--threads threads")
     p.add_argument("--after", type=int, default=None, metavar="STEPS",
-                   help="--bond-loop, --kernels: time on the state after STEPS steps of the pulse "
-                        "(default 0: at rest, where the peak tracking skips every bond); --scaling: "
-                        "start every timing from that state, restored (default: the state runs on "
-                        "from rest through all rounds)")
+                   help="--bond-loop: time on the state after STEPS steps of the pulse "
+                        "(default 0: at rest, where the peak tracking skips every bond)")
     p.add_argument("--rounds", type=int, default=10,
-                   help="rounds of --scaling, --bond-loop, --kernels or --numbering (default 10)")
+                   help="rounds of --scaling or --bond-loop (default 10)")
     p.add_argument("--case", help=argparse.SUPPRESS)
     args = p.parse_args(argv)
     env = dict(os.environ, NUMBA_NUM_THREADS=str(max(args.threads, 1)))
@@ -678,18 +513,9 @@ def main(argv=None):
         print(json.dumps(stream_memory_case(int(float(samples)), int(streamed))))
         return 0
     if args.case and args.case.startswith("scaling:"):
-        _, n, steps, rounds, threads, packing, after = args.case.split(":")
+        _, n, steps, rounds, threads, packing = args.case.split(":")
         print(json.dumps(scaling_case(int(float(n)), int(steps), int(rounds), int(threads),
-                                      packing, None if after == "none" else int(after))))
-        return 0
-    if args.case and args.case.startswith("kernels:"):
-        _, n, rounds, threads, after, packing = args.case.split(":")
-        print(json.dumps(kernels_case(int(float(n)), int(rounds), int(threads), int(after),
-                                      packing=packing)))
-        return 0
-    if args.case and args.case.startswith("numbering:"):
-        _, n, rounds, threads = args.case.split(":")
-        print(json.dumps(numbering_case(int(float(n)), int(rounds), int(threads))))
+                                      packing)))
         return 0
     if args.case and args.case.startswith("bondloop:"):
         _, n, rounds, threads, after, packing = args.case.split(":")
@@ -697,26 +523,21 @@ def main(argv=None):
                                         packing)))
         return 0
     check_json(p, args.json)
-    for flag, value in (("--scaling", args.scaling), ("--bond-loop", args.bond_loop),
-                        ("--kernels", args.kernels)):
+    for flag, value in (("--scaling", args.scaling), ("--bond-loop", args.bond_loop)):
         if value and args.threads < 2:
             p.error(f"{flag} needs --threads >= 2 (got --threads {args.threads})")
     if args.rounds < 1:
         p.error(f"--rounds {args.rounds}: at least 1")
     if args.after is not None and args.after < 0:
         p.error(f"--after {args.after}: at least 0 steps")
-    if args.after is not None and not (args.bond_loop or args.kernels or args.scaling):
-        p.error(f"--after {args.after}: only with --bond-loop, --kernels or --scaling")
+    if args.after is not None and not args.bond_loop:
+        p.error(f"--after {args.after}: only with --bond-loop")
     if args.scaling:
         _check_disc_count(p, "--scaling", args.scaling, 2)
-    if args.kernels:
-        _check_disc_count(p, "--kernels", args.kernels, 2)
-    if ((args.scaling or args.bond_loop or args.kernels) and args.packing == "random"
+    if ((args.scaling or args.bond_loop) and args.packing == "random"
             and args.random_order == "both"):
-        p.error("--random-order both: only for the suite; --scaling, --bond-loop and --kernels "
-                "take one numbering (deposition or bands)")
-    if args.numbering:
-        _check_disc_count(p, "--numbering", args.numbering, 50)
+        p.error("--random-order both: only for the suite; --scaling and --bond-loop take one "
+                "numbering (deposition or bands)")
     if args.bond_loop:
         try:
             loop_sizes = [int(float(x)) for x in args.bond_loop.split(",")]
@@ -726,8 +547,7 @@ def main(argv=None):
             p.error(f"--bond-loop {args.bond_loop!r}: comma-separated disc counts, each at least 2")
     if not args.case and args.json is None:
         args.json = new_json_path(ROOT / "results" / "bench", "dem")
-    if (args.full_run or args.stream_memory or args.scaling or args.bond_loop or args.kernels
-            or args.numbering):
+    if args.full_run or args.stream_memory or args.scaling or args.bond_loop:
         return _special(args, env)
     if args.case == "paper":
         print(json.dumps(paper_case()))
@@ -806,7 +626,7 @@ def _check_disc_count(parser, flag, value, least):
 
 
 def _model_packing(args):
-    """The packing of --scaling, --bond-loop, --kernels: the hex lattice, unless --packing random
+    """The packing of --scaling, --bond-loop: the hex lattice, unless --packing random
     (numbered by --random-order: deposition or bands)."""
     if args.packing != "random":
         return "hex"
@@ -822,9 +642,8 @@ def _child(case, env):
 
 
 def _special(args, env):
-    """--full-run / --stream-memory / --scaling / --bond-loop / --kernels / --numbering: each case in
-    its own process;
-    JSON to --json."""
+    """--full-run / --stream-memory / --scaling / --bond-loop: each case in its own process; JSON
+    to --json."""
     report = {"date": _dt.datetime.now(_dt.timezone.utc).isoformat(timespec="seconds"), "cpu": _cpu(),
               "uptime_before": subprocess.run(["uptime"], capture_output=True, text=True).stdout.strip()}
     if args.full_run:
@@ -842,13 +661,10 @@ def _special(args, env):
     if args.scaling:
         steps = max(10, int(1e7 // float(args.scaling)))        # about 1e7 particle-steps a round
         r = _child(f"scaling:{int(float(args.scaling))}:{steps}:{args.rounds}:{args.threads}:"
-                   f"{_model_packing(args)}:{'none' if args.after is None else args.after}", env)
+                   f"{_model_packing(args)}", env)
         report["scaling"] = r
-        state = ("the state running on from rest" if r["after_steps"] is None else
-                 f"each from the state after {r['after_steps']} steps "
-                 f"({100 * r['moving_disc_fraction']:.0f} % of discs moving), restored")
         print(f"thread scaling, {r['n_discs']} {r['packing']} discs, contacts on, {r['rounds']} rounds of "
-              f"{r['steps']} steps, {state}: 1 thread {r['particle_steps_per_s_1_median']:.3g}, "
+              f"{r['steps']} steps, the state running on from rest: 1 thread {r['particle_steps_per_s_1_median']:.3g}, "
               f"{r['threads']} threads {r['particle_steps_per_s_n_median']:.3g} particle-steps/s "
               f"(medians); speed-up median {r['speedup_median']:.2f} (rounds "
               f"{' '.join(f'{x:.2f}' for x in r['speedup_per_round'])}); the machine's "
@@ -876,35 +692,6 @@ def _special(args, env):
                   f"(quartiles {r['speedup_quartiles'][0]:.2f}-{r['speedup_quartiles'][1]:.2f}), "
                   f"ceiling {r['ceiling_median']:.2f}; load {r['load_average'][0]:.2f}", flush=True)
         report["bond_loop"] = rows
-    if args.kernels:
-        r = _child(f"kernels:{int(float(args.kernels))}:{args.rounds}:{args.threads}:{args.after or 0}:"
-                   f"{_model_packing(args)}", env)
-        report["kernels"] = r
-        print(f"the step's kernels, {r['n_discs']} {r['packing']} discs, {r['n_bonds']} bonds, after "
-              f"{r['after_steps']} steps ({100 * r['moving_disc_fraction']:.0f} % of discs moving), "
-              f"{r['rounds']} rounds, 1 against {r['threads']} threads; speed-ups as medians of the "
-              f"paired rounds and as best of rounds (fastest over fastest):", flush=True)
-        print(f"  {'kernel':26s} {'ms/call 1t':>10s} {r['threads']}t{'':>7s} {'median':>6s} "
-              f"{'best':>6s} {'ceiling':>7s} {'best':>6s}")
-        for k in r["kernels"]:
-            print(f"  {k['kernel']:26s} {k['ms_per_call_1_median']:10.3f} "
-                  f"{k['ms_per_call_n_median']:9.3f} {k['speedup_median']:6.2f} "
-                  f"{k['speedup_best_of_rounds']:6.2f} {k['ceiling_median']:7.2f} "
-                  f"{k['ceiling_best_of_rounds']:6.2f}", flush=True)
-        print(f"  load {r['load_average'][0]:.2f}", flush=True)
-    if args.numbering:
-        r = _child(f"numbering:{int(float(args.numbering))}:{args.rounds}:{args.threads}", env)
-        report["numbering"] = r
-        print(f"numbering, random packing of {r['n_discs']} discs, {r['n_bonds']} bonds (same discs: "
-              f"{r['same_discs']}), {r['rounds']} rounds of {r['steps_per_timing']} steps:", flush=True)
-        for row in r["rows"]:
-            print(f"  {row['threads']} thread(s): deposition "
-                  f"{row['particle_steps_per_s_deposition_median']:.3g}, bands "
-                  f"{row['particle_steps_per_s_bands_median']:.3g} particle-steps/s; time "
-                  f"deposition / bands median {row['time_ratio_deposition_over_bands_median']:.2f} "
-                  f"(quartiles {row['time_ratio_quartiles'][0]:.2f}-"
-                  f"{row['time_ratio_quartiles'][1]:.2f})", flush=True)
-        print(f"  load {r['load_average'][0]:.2f}", flush=True)
     if args.stream_memory:
         rows = []
         for samples in (1e4, 1e5, 1e6):

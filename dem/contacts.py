@@ -402,14 +402,18 @@ _loads_serial, _loads_parallel = parallel_pair(_loads)
 
 
 @njit(cache=True)
-def update(pos, vel, omega, radius, width, dt, kn, ks, mu, skin, cl, force, moment, acc, energy,
-           parallel):
-    """One step of contacts: rebuild the list if needed, apply the law, add the loads.
+def update(P, law, cl, W, A, width, dt, energy, parallel):
+    """One step of contacts on a run's structs: rebuild the list if needed, apply the law, add
+    the loads to W.force, W.moment.
 
-    acc[C_SLIP] accumulates the sliding work; if ``energy``, acc[C_ENERGY] is set to the
-    stored contact energy. Returns -1 if the candidate list overflowed. ``parallel`` needs a
-    list with the per-candidate arrays (make_list(..., per_pair=True)).
+    P: Particles; law: ContactLaw; cl: the ContactList; W: Workspace; A: Accumulators
+    (A.contact[C_SLIP] accumulates the sliding work; if ``energy``, A.contact[C_ENERGY] is
+    set to the stored contact energy). Returns -1 if the candidate list overflowed.
+    ``parallel`` needs a list with the per-candidate arrays (make_list(..., per_pair=True)).
     """
+    pos, vel, omega, radius = P.pos, P.vel, P.omega, P.radius
+    kn, ks, mu, skin = law.kn, law.ks, law.mu, law.skin
+    force, moment, acc = W.force, W.moment, A.contact
     d1, d2 = (top_two_par(pos, cl.x_ref, width, cl.top2) if parallel
               else top_two(pos, cl.x_ref, width))
     if cl.flags[0] or _beyond_skin(d1, d2, skin):

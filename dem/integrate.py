@@ -16,7 +16,10 @@ D_damping is constant to round-off (see tests/test_energy.py).
 
 The driving loop is ``run_steps``: it runs ``n_steps`` steps in compiled code on the
 typed model (dem.model) and records the output schedule (region averages, energies,
-snapshots) into preallocated buffers, so a run of any output interval is one call.
+snapshots) into preallocated buffers, so a run of any output interval is one call. It calls
+each kernel through its wrapper on the structs (``kernels.bond_pass``,
+``kernels.strain_energy_pass``, ``contacts.update``, ``fracture_pass``, ``move_pass``),
+which picks the serial or the parallel twin and hands the compiled loop its arrays.
 Reductions over particles are taken block by block (dem.model.BLOCK) and over bonds
 and contacts through fixed-order gathers, so the serial and the parallel variants of
 each kernel give the same numbers for any thread count.
@@ -158,6 +161,30 @@ move, move_par = parallel_pair(_move)
 
 
 @njit(cache=True)
+def move_pass(dt, width, P, drv, damp, W, record, parallel):
+    """The leapfrog update of a run on its structs (dem.model): Particles P, Drive drv, Damping
+    damp, Workspace W (summed loads in, partial sums out); ``parallel``: the parallel twin."""
+    stiff = damp.beta_k > 0.0
+    if parallel:
+        move_par(dt, width, P.pos, P.vel, P.theta, P.omega, P.mass, P.inertia, P.driven,
+                 drv.gravity, drv.mask, W.set_vals, damp.alpha_m, damp.local_c, stiff, W.force,
+                 W.moment, W.fdamp, W.mdamp, W.block, W.out_v, W.out_w, record)
+    else:
+        move(dt, width, P.pos, P.vel, P.theta, P.omega, P.mass, P.inertia, P.driven,
+             drv.gravity, drv.mask, W.set_vals, damp.alpha_m, damp.local_c, stiff, W.force,
+             W.moment, W.fdamp, W.mdamp, W.block, W.out_v, W.out_w, record)
+
+
+@njit(cache=True)
+def fracture_pass(t, width, P, B, mat, W, A):
+    """The fracture pass of a run (crack growth) on its structs: Eq. 2 on every intact bond of B
+    from W.q, cracks grown, events into A (kernels.fracture); returns the events dropped."""
+    return _k.fracture(t, P.pos, P.radius, B.i, B.j, B.bp, B.active, W.q, width, mat.E, mat.nu,
+                       mat.T, mat.grow, mat.dbeta, mat.gl_x, mat.gl_w, B.peak, A.events,
+                       A.n_events, A.fracture)
+
+
+@njit(cache=True)
 def _snapshot_positions(step, width, pos, rec):
     """Positions x (wrapped into [0, width)), y into every snapshot due at ``step`` (before
     the move: positions live at integer steps)."""
@@ -221,30 +248,22 @@ def run_steps(n_steps, step0, dt, width, parallel, P, B, mat, law, cl, drv, damp
         track = nb > 0 and not mat.grow and mat.track
         # q feeds the fracture pass and, in parallel, the energies (serial: summed in the bond loop)
         keep_q = mat.grow or (record and parallel)
-        if parallel:
-            # one chunk of discs per thread; each disc's loads summed in bond order (kernels)
-            _k.bond_loads_par(P.pos, P.theta, P.vel, P.omega, P.radius, B.i, B.j, B.bp, B.active,
-                              width, damp.beta_k, W.f_el, W.m_el, W.f_db, W.m_db, W.q, keep_q,
-                              track, mat.E, mat.nu, mat.T, B.peak, False, W.e_bond, W.e_block,
-                              True, W.force, W.moment, W.fdamp, W.mdamp, B.part_ptr, B.part_run,
-                              B.part_role)
-        else:
-            # serial: one chunk of every bond (the energies summed on the way, block by block)
-            _k.bond_loads(P.pos, P.theta, P.vel, P.omega, P.radius, B.i, B.j, B.bp, B.active, width,
-                          damp.beta_k, W.f_el, W.m_el, W.f_db, W.m_db, W.q, keep_q,
-                          track, mat.E, mat.nu, mat.T, B.peak, record, W.e_bond, W.e_block, True,
-                          W.force, W.moment, W.fdamp, W.mdamp, B.part_ptr[:0], B.part_run[:0],
-                          B.part_role[:0])
+        mode = _k.LOADS_SCATTER
+        if keep_q:
+            mode |= _k.LOADS_KEEP_Q
+        if track:
+            mode |= _k.LOADS_TRACK
+        if record and not parallel:
+            mode |= _k.LOADS_ENERGY   # serial: the energies summed on the way, block by block
+        # parallel: one chunk of discs per thread; each disc's loads summed in bond order (kernels)
+        _k.bond_pass(P, B, mat, damp.beta_k, width, W, mode, parallel)
         if record and parallel:
-            _k.strain_energies_par(B.bp, B.active, W.q, W.e_bond, W.e_block)
+            _k.strain_energy_pass(B, W, True)
         if law.on:
-            if _contacts.update(P.pos, P.vel, P.omega, P.radius, width, dt, law.kn, law.ks, law.mu,
-                                law.skin, cl, W.force, W.moment, A.contact, record, parallel) < 0:
+            if _contacts.update(P, law, cl, W, A, width, dt, record, parallel) < 0:
                 return CONTACT_OVERFLOW, dropped, step
         if nb > 0 and mat.grow:           # the fracture pass runs only when cracks may grow
-            dropped += _k.fracture(t, P.pos, P.radius, B.i, B.j, B.bp, B.active, W.q, width, mat.E,
-                                   mat.nu, mat.T, True, mat.dbeta, mat.gl_x, mat.gl_w,
-                                   B.peak, A.events, A.n_events, A.fracture)
+            dropped += fracture_pass(t, width, P, B, mat, W, A)
         if record:
             e[:] = 0.0
             e[U_TENSION] = W.e_bond[_k.E_TENSION]
@@ -257,17 +276,9 @@ def run_steps(n_steps, step0, dt, width, parallel, P, B, mat, law, cl, drv, damp
         for k in range(drv.n.size):
             nk = drv.n[k]
             _drive.evaluate_into(drv.t[k, :nk], drv.v[k, :nk], th, W.set_vals[k])
-        stiff = damp.beta_k > 0.0
         if record:
             _snapshot_positions(step, width, P.pos, rec)
-        if parallel:
-            move_par(dt, width, P.pos, P.vel, P.theta, P.omega, P.mass, P.inertia, P.driven,
-                     drv.gravity, drv.mask, W.set_vals, damp.alpha_m, damp.local_c, stiff, W.force,
-                     W.moment, W.fdamp, W.mdamp, W.block, W.out_v, W.out_w, record)
-        else:
-            move(dt, width, P.pos, P.vel, P.theta, P.omega, P.mass, P.inertia, P.driven,
-                 drv.gravity, drv.mask, W.set_vals, damp.alpha_m, damp.local_c, stiff, W.force,
-                 W.moment, W.fdamp, W.mdamp, W.block, W.out_v, W.out_w, record)
+        move_pass(dt, width, P, drv, damp, W, record, parallel)
         # fixed-order sums of the blocks' partial sums
         p_bound_old = p_bound = p_body_old = p_body = p_damp_old = p_damp = 0.0
         ke_t = ke_r = 0.0

@@ -46,6 +46,12 @@ Q_DL, Q_ROLL, Q_PSI_I, Q_PSI_J = range(4)
 E_TENSION, E_ROLLING, E_SHEARING = range(3)
 # fracture event modes
 MODE_TENSION, MODE_SHEAR, MODE_MIXED = 0, 1, 2
+# what the bond loop does besides evaluating the law (its ``mode``: the OR of these flags; one
+# named value reads at a call site, where four positional booleans did not)
+LOADS_SCATTER = 1   # add the loads to the discs' sums (else: per-bond rows f_el, m_el, f_d, m_d)
+LOADS_KEEP_Q = 2    # write the generalised displacements to q
+LOADS_TRACK = 4     # update the peak Griffith measure (fracture off)
+LOADS_ENERGY = 8    # sum the strain energies on the way (one chunk only)
 
 
 # the one minimum-image rule lives in dem.geometry; re-exported for the kernels' callers
@@ -112,28 +118,34 @@ def add_pair_loads(force, moment, i, j, fx, fy, mi, mj):
 
 
 def _bond_loads(pos, theta, vel, omega, radius, bi, bj, bp, active, width, beta_k, f_el, m_el, f_d,
-                m_d, q, keep_q, track, E, nu, T, peak, sum_energy, energy, e_block, scatter, force,
-                moment, fdamp, mdamp, part_ptr, part_run, part_role):
-    """Loads of every bond: added to the discs (``scatter``), or into row b of per-bond arrays.
+                m_d, q, mode, E, nu, T, peak, energy, e_block, force, moment, fdamp, mdamp,
+                part_ptr, part_run, part_role):
+    """Loads of every bond: added to the discs (LOADS_SCATTER), or into row b of per-bond arrays.
 
+    Called through ``bond_pass`` (a run's structs) or ``bond_forces`` (per-bond loads), never
+    by hand. ``mode``: the OR of the LOADS_* flags (one value, not four positional booleans).
     Elastic: the bond law on the generalised displacements; if beta_k > 0 also the damping:
-    the same law on their rates, times beta_k. The displacements go to ``q`` only if
-    ``keep_q`` (crack growth, or energies summed by ``strain_energies``). If ``track``
+    the same law on their rates, times beta_k. The displacements go to ``q`` only with
+    LOADS_KEEP_Q (crack growth, or energies summed by ``strain_energies``). With LOADS_TRACK
     (fracture off), the bond's peak Griffith measure (``griffith_measure``) is updated here
-    too, while its row is in cache (``radius``: the discs' radii, read only then). If
-    ``sum_energy`` (one chunk only: the sums run in bond order), ``energy`` gets the strain
-    energies as ``strain_energies`` sums them: block by block of BLOCK bonds into
-    ``e_block``, then the blocks in order.
+    too, while its row is in cache (``radius``: the discs' radii, read only then; E, nu, T
+    are read only then). With LOADS_ENERGY (one chunk only: the sums run in bond order),
+    ``energy`` gets the strain energies as ``strain_energies`` sums them: block by block of
+    BLOCK bonds into ``e_block``, then the blocks in order.
 
-    With ``scatter`` the loads go straight into force, moment (and fdamp, mdamp), set to
+    With LOADS_SCATTER the loads go straight into force, moment (and fdamp, mdamp), set to
     zero first; each disc receives its bonds' loads in increasing bond index, so the sums
     are ``gather``'s to the bit (an inactive bond adds its zeros as in the gather), without
     per-bond arrays (f_el, m_el, f_d, m_d may then have 0 rows). Chunks: part_ptr (C + 1,),
     part_run (R, 2), part_role (R,), runs of consecutive bonds with one role
     (dem.system.partition); with C = 0 rows (part_ptr of size < 2) the loop is one chunk, one
-    run of every bond. Without ``scatter`` (one chunk) each bond writes only
+    run of every bond. Without LOADS_SCATTER (one chunk) each bond writes only
     its rows of f_el, m_el (and f_d, m_d).
     """
+    keep_q = (mode & LOADS_KEEP_Q) != 0
+    track = (mode & LOADS_TRACK) != 0
+    sum_energy = (mode & LOADS_ENERGY) != 0
+    scatter = (mode & LOADS_SCATTER) != 0
     kappa = griffith_kappa(nu)
     if sum_energy:
         e_block[:] = 0.0
@@ -243,6 +255,25 @@ bond_loads, bond_loads_par = parallel_pair(_bond_loads)
 
 
 @njit(cache=True)
+def bond_pass(P, B, mat, beta_k, width, W, mode, parallel):
+    """The bond loop of a run on its structs (dem.model): Particles P, Bonds B, BondMaterial
+    mat, the stiffness-damping coefficient beta_k (s), Workspace W; ``mode`` the LOADS_* flags.
+
+    ``parallel``: the parallel twin on B's chunks (one per thread), else the serial loop on one
+    chunk of every bond (B's chunk arrays cut to 0 rows)."""
+    if parallel:
+        bond_loads_par(P.pos, P.theta, P.vel, P.omega, P.radius, B.i, B.j, B.bp, B.active, width,
+                       beta_k, W.f_el, W.m_el, W.f_db, W.m_db, W.q, mode, mat.E, mat.nu, mat.T,
+                       B.peak, W.e_bond, W.e_block, W.force, W.moment, W.fdamp, W.mdamp,
+                       B.part_ptr, B.part_run, B.part_role)
+    else:
+        bond_loads(P.pos, P.theta, P.vel, P.omega, P.radius, B.i, B.j, B.bp, B.active, width,
+                   beta_k, W.f_el, W.m_el, W.f_db, W.m_db, W.q, mode, mat.E, mat.nu, mat.T,
+                   B.peak, W.e_bond, W.e_block, W.force, W.moment, W.fdamp, W.mdamp,
+                   B.part_ptr[:0], B.part_run[:0], B.part_role[:0])
+
+
+@njit(cache=True)
 def block_totals(e_block, energy):
     """energy[k] = the sum of e_block[:, k] in block order (the one order of every thread count)."""
     energy[:] = 0.0
@@ -254,7 +285,7 @@ def block_totals(e_block, energy):
 def _strain_energies(bp, active, q, energy, e_block):
     """energy[E_TENSION, E_ROLLING, E_SHEARING] = sums over intact bonds: in bond order within
     each block of BLOCK bonds (into e_block (Bb, 3)), then the blocks in order, so the numbers
-    do not depend on the thread count (and equal the bond loop's ``sum_energy``)."""
+    do not depend on the thread count (and equal the bond loop's with LOADS_ENERGY)."""
     nbk = e_block.shape[0]
     for blk in prange(nbk):
         et = er = es = 0.0
@@ -279,6 +310,16 @@ strain_energies, strain_energies_par = parallel_pair(_strain_energies)
 
 
 @njit(cache=True)
+def strain_energy_pass(B, W, parallel):
+    """W.e_bond = the strain energies of Bonds B from W.q (``strain_energies``, or its parallel
+    twin): the same bits either way."""
+    if parallel:
+        strain_energies_par(B.bp, B.active, W.q, W.e_bond, W.e_block)
+    else:
+        strain_energies(B.bp, B.active, W.q, W.e_bond, W.e_block)
+
+
+@njit(cache=True)
 def bond_forces(pos, theta, vel, omega, bi, bj, bp, active, width, beta_k,
                 f_el, m_el, f_d, m_d, q, energy):
     """Forces on disc j (the one on i is minus that) and moments on i and j per bond.
@@ -290,13 +331,13 @@ def bond_forces(pos, theta, vel, omega, bi, bj, bp, active, width, beta_k,
     if beta_k <= 0.0:
         f_d[:] = 0.0
         m_d[:] = 0.0
-    none, none2 = np.zeros(0), np.zeros((0, 2))    # not read: no tracking, no scatter
-    no_part = np.zeros(0, np.int64)                 # one chunk
+    # per-bond rows, q kept, no tracking: the radii, E, nu, T, the peak and the discs' sums
+    # are not read (0-row arrays and placeholder scalars); one chunk
+    none, none2 = np.zeros(0), np.zeros((0, 2))
     e_block = np.zeros((n_blocks(bi.size), 3))
     bond_loads(pos, theta, vel, omega, none, bi, bj, bp, active, width, beta_k, f_el, m_el, f_d,
-               m_d, q, True, False, 1.0, 0.0, 1.0, none, False, energy, e_block, False, none2,
-               none, none2, none, no_part, np.zeros((0, 2), np.int32),
-               np.zeros(0, np.int8))
+               m_d, q, LOADS_KEEP_Q, 1.0, 0.0, 1.0, none, energy, e_block, none2, none, none2,
+               none, np.zeros(0, np.int64), np.zeros((0, 2), np.int32), np.zeros(0, np.int8))
     strain_energies(bp, active, q, energy, e_block)
 
 

@@ -142,9 +142,9 @@ def static(model, state, with_attrs=True, initial=True):
     attrs = provenance.attrs(cfg, dt=model.dt, dt_critical=model.dt_critical,
                              n_steps=int(state.step), n_particles=int(model.radius.size),
                              n_bonds=int(tb.n), width=model.width,
-                             alpha_m=model.alpha_m, beta_k=model.beta_k,
+                             alpha_m=model.damping.alpha_m, beta_k=model.damping.beta_k,
                              dt_critical_method=model.dt_method,
-                             threads=model.threads_used, parallel_kernels=int(model.parallel_used),
+                             threads=state.threads_used, parallel_kernels=int(state.parallel_used),
                              drive_sets=", ".join(model.set_names))
     return data, coords, attrs
 

@@ -1,7 +1,8 @@
 """One DEM run: config -> model -> time loop -> xarray Dataset.
 
-Data flow: ``build(cfg)`` makes the static ``Model`` (masses, bonds, drive, damping,
-dt) and the initial ``State``; ``run(model, state)`` advances it through the output
+Data flow: ``build(cfg)`` makes the static, frozen ``Model`` (masses, bonds, drive, damping,
+dt; the time step is decided in one place, ``dem.timestep.time_step``) and the initial
+``State``; ``run(model, state)`` advances it through the output
 schedule in compiled chunks and returns the results as a Dataset whose every
 variable has ``units`` and ``long_name``. SI units, per unit depth.
 """
@@ -30,6 +31,7 @@ from . import memory as _memory
 from . import model as _m
 from . import regions
 from . import system as _sys
+from . import timestep as _timestep
 from . import output as _out
 from .config import budget, check_threads, resolve, set_name
 from .drive import select
@@ -41,37 +43,31 @@ class SimulationError(RuntimeError):
     """A run became unstable or otherwise could not finish."""
 
 
-@dataclass
+@dataclass(frozen=True)
 class Model:
-    """The static side of one run. Kernels see only the typed structs (dem.model), never ``cfg``.
+    """The static side of one run, made once by ``build`` and never changed (frozen). Kernels
+    see only its typed structs (dem.model), never ``cfg``.
 
     cfg: the resolved config, for provenance and the output schedule only. Arrays per disc
-    (N,): radius (m), mass (kg/m), inertia (kg m), driven (set index, -1 free); width (m,
-    0 = not periodic); gravity (2,) m/s^2; bonds: the bond table at the reference state;
-    alpha_m (1/s), beta_k (s), local_c (1): damping; kn_c, ks_c (N/m per m), mu_c:
-    contacts; dt, dt_critical (s); bands (R, 2) m and members (R, N) bool: probe regions;
-    pos0 (N, 2) m: initial centres. threads: numba threads (None = NUMBA_NUM_THREADS);
-    parallel_min: smallest N that uses the parallel kernels (results do not depend on it).
+    (N,): radius (m), mass (kg/m), inertia (kg m), driven (set index, -1 free); set_names:
+    the driven sets' names; width (m, 0 = not periodic); bonds: the bond table at the
+    reference state; dt, dt_critical (s) and dt_method (dem.timestep); bands (R, 2) m and
+    members (R, N) bool: probe regions; pos0 (N, 2) m: initial centres. The structs: material
+    (bond law and fracture), law (contacts: on, kn, ks, mu, skin), drive (histories, masks,
+    gravity), damping (alpha_m, beta_k, local_c). What a run chooses (threads, the parallel
+    chunks) lives on the State.
     """
     cfg: dict
     radius: np.ndarray
     mass: np.ndarray
     inertia: np.ndarray
-    width: float
-    gravity: np.ndarray
-    bonds: _sys.BondTable
-    part: tuple | None         # parallel bond chunks (ptr, bond, role); None until a run needs them
     driven: np.ndarray
     set_names: list
-    alpha_m: float
-    beta_k: float
-    local_c: float
-    contact_on: bool
-    kn_c: float
-    ks_c: float
-    mu_c: float
+    width: float
+    bonds: _sys.BondTable
     dt: float
     dt_critical: float
+    dt_method: str
     bands: np.ndarray
     members: np.ndarray
     pos0: np.ndarray
@@ -79,22 +75,30 @@ class Model:
     law: _m.ContactLaw
     drive: _m.Drive
     damping: _m.Damping
-    threads: int | None = None
-    parallel_min: int = 4096
-    dt_method: str = "exact"     # how dt_critical was found: "exact" eigenvalue or "gershgorin" bound
-    threads_used: int = 0        # numba threads of the last run (provenance)
-    parallel_used: bool = False  # whether that run used the parallel kernels
+
+
+# smallest N that uses the parallel kernels on more than one thread (results do not depend on it)
+PARALLEL_MIN = 4096
 
 
 @dataclass
 class State:
-    """The evolving side: typed structs whose arrays the kernels update in place; ``step`` = steps done."""
+    """The evolving side: typed structs whose arrays the kernels update in place; ``step`` = steps done.
+
+    The run's choices live here too: parallel_min, the smallest N that runs the parallel
+    kernels (PARALLEL_MIN; results do not depend on it), and, set by each run (``_threads``),
+    threads_used (numba threads) and parallel_used (whether the parallel kernels ran), for
+    the run's provenance. The parallel bond chunks are ``bonds.part_*`` (``parallel_arrays``).
+    """
     particles: _m.Particles
     bonds: _m.Bonds
     contacts: _contacts.ContactList
     acc: _m.Accumulators
     work: _m.Workspace
     step: int = 0
+    parallel_min: int = PARALLEL_MIN
+    threads_used: int = 0
+    parallel_used: bool = False
 
     pos = property(lambda self: self.particles.pos)
     vel = property(lambda self: self.particles.vel)
@@ -156,21 +160,10 @@ def damping_coefficients(d: dict):
     return xi * w, xi / w, 0.0
 
 
-def build(cfg: dict | None = None, assembly=None):
-    """Resolve the config and make (Model, State)."""
-    cfg = resolve(cfg)
-    check_threads(cfg["threads"])          # before the (long) assembly and build
-    if _expected_discs(cfg, assembly) >= _memory.LARGE_RUN_DISCS:
-        _memory.large_arrays_to_os()       # freed build temporaries leave the process (dem.memory)
-    asm = assembly if assembly is not None else make_assembly(cfg)
-    pos = np.array(asm.pos, dtype=float)
-    radius = np.array(asm.radius, dtype=float)
+def _bond_table(cfg: dict, asm, pos, radius, width) -> _sys.BondTable:
+    """The run's bond table: the config's pairs, or every pair closer than bonds.cutoff_gap;
+    warns when the assembly ends up with no bonds."""
     n = radius.size
-    width = float(asm.width)
-    rho = cfg["material"]["density"]
-    mass = rho * np.pi * radius ** 2
-    inertia = 0.5 * mass * radius ** 2
-
     b = cfg["bonds"]
     if b["pairs"] is not None:
         pairs = np.asarray(b["pairs"], dtype=np.int64).reshape(-1, 2)
@@ -197,9 +190,12 @@ def build(cfg: dict | None = None, assembly=None):
         else:
             warn(f"bonds: the assembly of {n} discs has no bonds ({why}) and contacts.enabled "
                  "is false: the discs do not interact")
-    part = None                 # built when a parallel run first needs it (parallel_arrays)
+    return table
 
-    # driven sets
+
+def _drive_sets(cfg: dict, pos):
+    """(driven (N,) int32 set index or -1, set names, the Drive struct) of the config's drive."""
+    n = pos.shape[0]
     driven = -np.ones(n, dtype=np.int32)          # int32: 4 B a disc less at 10^6
     names, hists, masks = [], [], []
     for k, d in enumerate(cfg["drive"]):
@@ -225,38 +221,13 @@ def build(cfg: dict | None = None, assembly=None):
     for k, h in enumerate(hists):
         hist_t[k, :h.t.size] = h.t
         hist_v[k, :h.t.size] = h.values
+    drive = _m.Drive(hist_t, hist_v, hist_n, np.asarray(masks, dtype=np.bool_).reshape(-1, 3),
+                     np.asarray(cfg["gravity"], float))
+    return driven, names, drive
 
-    alpha_m, beta_k, local_c = damping_coefficients(cfg["damping"])
-    c = cfg["contacts"]
-    kn_c = c["normal_stiffness"] if c["normal_stiffness"] is not None else b["modulus"]
-    ks_c = c["shear_stiffness"] if c["shear_stiffness"] is not None else 0.5 * kn_c
 
-    # critical step from the actual bond (and possible contact) stiffnesses
-    lam, dt_method = _sys.critical_eigenvalue(pos, width, table, mass, inertia)
-    if c["enabled"]:
-        lam += _sys.contact_eigen_bound(mass, kn_c, ks_c)
-    with np.errstate(over="ignore", invalid="ignore"):     # the damping check below names it
-        dt_crit = _sys.critical_dt(lam, beta_k)
-    if lam > 0 and beta_k > 0 and not (np.isfinite(dt_crit) and dt_crit > 0):
-        raise ConfigError("damping.frequency", cfg["damping"]["frequency"],
-                          f"high enough for a usable time step: the stiffness-proportional Rayleigh "
-                          f"term beta_k = {beta_k:.3g} s leaves no positive critical step (undamped: "
-                          f"{2.0 / math.sqrt(lam):.3g} s); raise damping.frequency or lower damping.ratio")
-    user_dt = cfg["time"]["dt"]
-    if user_dt is not None:
-        if user_dt > dt_crit:
-            raise ConfigError(f"config field time.dt = {user_dt:.4g} s exceeds the critical time step "
-                              f"{dt_crit:.4g} s of this assembly (choose dt <= {dt_crit:.4g} s)")
-        dt = float(user_dt)
-    elif np.isfinite(dt_crit):
-        dt = cfg["time"]["safety"] * dt_crit
-    else:
-        raise ConfigError("config field time.dt = null: nothing is stiff (no bonds, no contacts), "
-                          "so no critical step exists; give time.dt explicitly")
-    if alpha_m * dt >= 2.0:
-        raise ConfigError(f"config field damping: mass-proportional coefficient {alpha_m:.3g} 1/s "
-                          f"makes alpha_m*dt = {alpha_m * dt:.3g} >= 2 (unstable)")
-
+def _regions(cfg: dict, pos, radius):
+    """(bands (R, 2) m, members (R, N) bool): the probe regions of the output."""
     r = cfg["output"]["regions"]
     y0 = pos[:, 1]
     if r["bands"] is not None:
@@ -264,23 +235,47 @@ def build(cfg: dict | None = None, assembly=None):
     else:
         bands = _bands.default_bands(float((y0 - radius).min()), float((y0 + radius).max()),
                                       r["n"], r["thickness"])
-    members = regions.membership(y0, bands)
+    return bands, regions.membership(y0, bands)
 
+
+def build(cfg: dict | None = None, assembly=None):
+    """Resolve the config and make (Model, State): the assembly, the bond table, the drive, the
+    structs of the law, contacts and damping, the time step (``dem.timestep.time_step``) and
+    the probe regions."""
+    cfg = resolve(cfg)
+    check_threads(cfg["threads"])          # before the (long) assembly and build
+    if _expected_discs(cfg, assembly) >= _memory.LARGE_RUN_DISCS:
+        _memory.large_arrays_to_os()       # freed build temporaries leave the process (dem.memory)
+    asm = assembly if assembly is not None else make_assembly(cfg)
+    pos = np.array(asm.pos, dtype=float)
+    radius = np.array(asm.radius, dtype=float)
+    n = radius.size
+    width = float(asm.width)
+    rho = cfg["material"]["density"]
+    mass = rho * np.pi * radius ** 2
+    inertia = 0.5 * mass * radius ** 2
+
+    table = _bond_table(cfg, asm, pos, radius, width)
+    driven, names, drive = _drive_sets(cfg, pos)
+    b = cfg["bonds"]
+    c = cfg["contacts"]
+    kn_c = c["normal_stiffness"] if c["normal_stiffness"] is not None else b["modulus"]
+    ks_c = c["shear_stiffness"] if c["shear_stiffness"] is not None else 0.5 * kn_c
     law = _m.ContactLaw(bool(c["enabled"]), float(kn_c), float(ks_c), float(c["friction"]),
                         _contacts.SKIN_FRACTION * float(radius.max()) if n else 0.0)
+    damping = _m.Damping(*(float(x) for x in damping_coefficients(cfg["damping"])))
+    step = _timestep.time_step(pos, width, table, mass, inertia, damping, law, cfg)
+    bands, members = _regions(cfg, pos, radius)
+
     T = float(b["surface_energy"])
     # with beta = 0 everywhere or T infinite, Eq. 2's ratio is exactly 0 for every bond
     track = bool(table.n) and math.isfinite(T) and bool(np.any(table.bp[:, _k.BETA] > 0.0))
     material = _m.BondMaterial(float(b["modulus"]), float(b["poisson"]), T,
                                b["fracture"] == "grow", float(b["growth_increment"]), track,
                                _bonds._GL_X, _bonds._GL_W)
-    drive = _m.Drive(hist_t, hist_v, hist_n, np.asarray(masks, dtype=np.bool_).reshape(-1, 3),
-                     np.asarray(cfg["gravity"], float))
-    damping = _m.Damping(float(alpha_m), float(beta_k), float(local_c))
-    model = Model(cfg, radius, mass, inertia, width, drive.gravity, table, part, driven, names,
-                  alpha_m, beta_k, local_c, law.on, law.kn, law.ks, law.mu, dt, dt_crit, bands,
-                  members, pos.copy(), material, law, drive, damping, threads=cfg.get("threads"),
-                  dt_method=dt_method)
+    model = Model(cfg, radius, mass, inertia, driven, names, width, table, step.dt,
+                  step.dt_critical, step.method, bands, members, pos.copy(), material, law, drive,
+                  damping)
     return model, new_state(model, asm)
 
 
@@ -307,14 +302,14 @@ def new_state(model: Model, asm) -> State:
     n_peak = tb.n if (model.material.grow or model.material.track) else 0
     bonds = _m.Bonds(tb.i, tb.j, bp, tb.active.copy(), np.zeros(n_peak), *no_part)
     # the candidate list starts small and grows on demand up to contacts.capacity x N
-    cap = min(INITIAL_CANDIDATES_PER_DISC * n + 16, contact_capacity(model)) if model.contact_on else 1
+    cap = min(INITIAL_CANDIDATES_PER_DISC * n + 16, contact_capacity(model)) if model.law.on else 1
     # events happen only under crack growth: room for a growth step per bond and increment
     n_ev = max(1024, 64 * tb.n) if model.material.grow else 1
     acc = _m.Accumulators(np.zeros(4), np.zeros(2), np.zeros(1), np.zeros((n_ev, 7)),
                           np.zeros(1, np.int64))
     # q (32 B a bond) only where it is read: the fracture pass; parallel runs add it
     # (parallel_arrays)
-    work = _m.workspace(n, tb.n, model.drive.n.size, model.beta_k > 0, _int.N_ENERGY,
+    work = _m.workspace(n, tb.n, model.drive.n.size, model.damping.beta_k > 0, _int.N_ENERGY,
                         keep_q=model.material.grow, per_bond=False)
     # serial lists hold no per-candidate loads; a parallel run adds them (parallel_arrays)
     return State(particles, bonds, _contacts.make_list(n, cap, per_pair=False), acc, work)
@@ -352,32 +347,31 @@ def schedule(t_end, dt, interval, snapshots):
     return out, snaps, ends
 
 
-def _threads(model: Model):
-    """Set numba's thread count from the model (None: leave NUMBA_NUM_THREADS); True if parallel.
+def _threads(model: Model, state: State):
+    """Set numba's thread count from the config (threads null: leave NUMBA_NUM_THREADS); True
+    if the parallel kernels run.
 
-    Records the count used and whether the parallel kernels run (model.threads_used,
-    model.parallel_used) for the run's provenance."""
+    Records the count used and whether the parallel kernels run (state.threads_used,
+    state.parallel_used) for the run's provenance."""
     import numba
-    k = check_threads(model.threads)
+    k = check_threads(model.cfg.get("threads"))
     if k is not None:
         numba.set_num_threads(k)
-    model.threads_used = int(numba.get_num_threads())
-    model.parallel_used = model.threads_used > 1 and model.radius.size >= model.parallel_min
-    return model.parallel_used
+    state.threads_used = int(numba.get_num_threads())
+    state.parallel_used = state.threads_used > 1 and model.radius.size >= state.parallel_min
+    return state.parallel_used
 
 
 def parallel_arrays(model: Model, state: State):
     """Give ``state`` what only the parallel kernels read, once: the bond loop's chunks, one
-    per thread (kept on the model for its other states), q (the parallel energy sum reads
-    it; the serial bond loop sums the energies itself) and the contact list's per-candidate
-    loads."""
+    per thread (dem.system.partition of the bonded positions), q (the parallel energy sum
+    reads it; the serial bond loop sums the energies itself) and the contact list's
+    per-candidate loads."""
     import numba
     chunks = int(numba.get_num_threads())
-    if model.part is None or model.part[0].size != chunks + 1:
-        model.part = _sys.partition(model.pos0[:, 1], model.bonds.i, model.bonds.j, chunks)
     if state.bonds.part_ptr.size != chunks + 1:
-        state.bonds = state.bonds._replace(part_ptr=model.part[0], part_run=model.part[1],
-                                           part_role=model.part[2])
+        ptr, run, role = _sys.partition(model.pos0[:, 1], model.bonds.i, model.bonds.j, chunks)
+        state.bonds = state.bonds._replace(part_ptr=ptr, part_run=run, part_role=role)
     nb = state.bonds.i.size
     if state.work.q.shape[0] != nb:
         state.work = state.work._replace(q=np.zeros((nb, 4)))
@@ -425,7 +419,7 @@ def advance(model: Model, state: State, n_steps: int):
     """Advance ``state`` in place by n_steps; returns (v, omega, energies) at the last step."""
     n = model.radius.size
     rec = _m.recorder([], [], np.zeros((0, n), bool), n, _int.N_ENERGY)
-    _steps(model, state, n_steps, rec, _threads(model))
+    _steps(model, state, n_steps, rec, _threads(model, state))
     w = state.work
     return w.out_v.copy(), w.out_w.copy(), w.out_e.copy()
 
@@ -540,7 +534,7 @@ def run(model: Model, state: State) -> xr.Dataset:
                                            cfg["output"]["interval"], cfg["output"]["snapshots"])
     n = model.radius.size
     rec = _m.recorder(out_steps, snap_steps, model.members, n, _int.N_ENERGY)
-    parallel = _threads(model)
+    parallel = _threads(model, state)
     last = int(ends[-1])
     progress = start_progress(model, last + 1)
     advance_to(model, state, last, rec, parallel, progress)

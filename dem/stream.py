@@ -87,7 +87,7 @@ def _streamed(model, state, path, overwrite, need, buffer) -> dict:
     n = model.radius.size
     n_reg = model.members.shape[0]
     h_seg = max(1, buffer // (8 * (2 * n_reg + _int.N_ENERGY)))
-    parallel = _sim._threads(model)
+    parallel = _sim._threads(model, state)
 
     data, coords, _ = _out.static(model, state, with_attrs=False)
     s_data, s_coords = _out.series(dt, *_out.empty_series(model))

@@ -20,11 +20,8 @@ def test_the_timed_bond_loop_gives_the_steps_loads_on_one_and_two_threads():
     # the reference: per-bond loads gathered through the adjacency in bond order
     nb = B.i.size
     f_b, m_b = np.zeros((nb, 2)), np.zeros((nb, 2))
-    K.bond_loads(P.pos, P.theta, P.vel, P.omega, P.radius, B.i, B.j, B.bp, B.active, model.width,
-                 model.damping.beta_k, f_b, m_b, W.f_db[:0], W.m_db[:0], W.q, False, False,
-                 model.material.E, model.material.nu, model.material.T, B.peak, False, W.e_bond,
-                 W.e_block, False, W.force, W.moment, W.fdamp, W.mdamp, B.part_ptr[:0],
-                 B.part_run[:0], B.part_role[:0])
+    assert model.damping.beta_k == 0.0                   # no damping rows to give
+    K.bond_pass(P, B, model.material, 0.0, model.width, W._replace(f_el=f_b, m_el=m_b), 0, False)
     force, moment = np.zeros_like(serial[0]), np.zeros_like(serial[1])
     K.gather(*system.adjacency(P.pos.shape[0], B.i, B.j), f_b, m_b, force, moment)
     assert np.array_equal(force, serial[0]) and np.array_equal(moment, serial[1])
@@ -43,17 +40,12 @@ def test_the_timed_bond_loop_gives_the_steps_loads_on_one_and_two_threads():
     (["--bond-loop", "1", "--threads", "2"], "each at least 2"),
     (["--scaling", "1e5"], "--scaling needs --threads >= 2"),
     (["--bond-loop", "1e4", "--threads", "2", "--after", "-1"], "--after -1: at least 0 steps"),
-    (["--numbering", "1e5", "--threads", "2", "--after", "100"],
-     "--after 100: only with --bond-loop, --kernels or --scaling"),
-    (["--kernels", "1e5"], "--kernels needs --threads >= 2 (got --threads 1)"),
-    (["--kernels", "many", "--threads", "2"], "--kernels 'many': a disc count, at least 2"),
-    (["--kernels", "1", "--threads", "2"], "--kernels '1': a disc count, at least 2"),
+    (["--scaling", "1e5", "--threads", "2", "--after", "100"],
+     "--after 100: only with --bond-loop"),
     (["--scaling", "1e5", "--threads", "2", "--rounds", "0"], "--rounds 0: at least 1"),
-    (["--numbering", "ten"], "--numbering 'ten': a disc count, at least 50"),
     (["--scaling", "many", "--threads", "2"], "--scaling 'many': a disc count, at least 2"),
-    (["--kernels", "1e4", "--threads", "2", "--packing", "random", "--random-order", "both"],
+    (["--scaling", "1e4", "--threads", "2", "--packing", "random", "--random-order", "both"],
      "--random-order both: only for the suite"),
-    (["--numbering", "20"], "--numbering '20': a disc count, at least 50"),
 ])
 def test_bad_arguments_are_named(argv, message, capsys):
     with pytest.raises(SystemExit) as e:
@@ -94,62 +86,6 @@ def test_suite_case_counts_skipped_contact_passes_in_the_bytes_it_moves():
     assert extra == bench.BYTES_PER_DISC_CONTACT_CHECK
 
 
-def test_the_timed_kernels_are_the_steps_and_leave_the_state_as_the_step_would():
-    """--kernels: the contact step skips the law's pass on the untouched lattice and the forced
-    variant runs it; the leapfrog update at dt = 1e-30 s leaves the positions; serial and
-    parallel variants give the same loads; the whole steps advance the step count by 20."""
-    import numba
-    from dem import simulate
-    asm = bench._assembly("hex", 400)
-    model, state = simulate.build(bench._cfg(asm, 2), asm)
-    simulate.advance(model, state, 40)
-    simulate.parallel_arrays(model, state)
-    k = bench._step_kernels(model, state)
-    k["contact step"](False)        # the list's first pass after parallel_arrays' regrowth runs
-    assert list(k) == ["bond loop", "contact step", "contact law, pass forced",
-                       "leapfrog update", "20 whole steps"]
-    threads = numba.get_num_threads()
-    try:
-        numba.set_num_threads(min(2, numba.config.NUMBA_NUM_THREADS))
-        loads = []
-        for par in (False, True):
-            k["bond loop"](par)
-            skipped = int(state.contacts.flags[3])
-            k["contact step"](par)
-            assert state.contacts.flags[3] == skipped + 1          # nothing can touch: skipped
-            k["contact law, pass forced"](par)
-            assert state.contacts.flags[3] == skipped + 1          # forced: the pass ran
-            loads.append((state.work.force.copy(), state.work.moment.copy()))
-        assert np.array_equal(loads[0][0], loads[1][0]) and np.array_equal(loads[0][1], loads[1][1])
-        assert np.abs(loads[0][0]).max() > 0
-        pos, step = state.particles.pos.copy(), state.step
-        k["leapfrog update"](True)
-        # the positions move by dt v ~ 1e-30 m (x re-wrapped: a disc at x = width goes to 0)
-        w = model.width
-        d = state.particles.pos - pos
-        d[:, 0] = (d[:, 0] + w / 2) % w - w / 2
-        vmax = np.abs(state.particles.vel).max()
-        assert 0 < vmax < 10 and np.abs(d).max() <= 1.01e-30 * vmax
-        k["20 whole steps"](True)
-        assert state.step == step + 20
-    finally:
-        numba.set_num_threads(threads)
-
-
-def test_kernels_case_reports_every_kernel():
-    r = bench.kernels_case(400, 2, 1, after=20, target_s=1e-4)
-    assert r["after_steps"] == 20 and r["moving_disc_fraction"] > 0.2
-    rows = {x["kernel"]: x for x in r["kernels"]}
-    assert set(rows) == {"bond loop", "contact step", "contact law, pass forced",
-                         "leapfrog update", "20 whole steps"}
-    for x in rows.values():
-        assert x["ms_per_call_1_median"] > 0 and x["ms_per_call_n_median"] > 0
-        assert x["calls_per_timing"] >= 1 and x["speedup_best_of_rounds"] > 0
-    skipped = {k: x["contact_passes_skipped_per_call"] for k, x in rows.items()}
-    assert skipped == {"bond loop": 0, "contact step": 1, "contact law, pass forced": 0,
-                       "leapfrog update": 0, "20 whole steps": 20}
-
-
 def test_scaling_case_reports_its_paired_timings_consistently():
     r = bench.scaling_case(400, 5, 3, 2)
     for key in ("s_per_step_1", "s_per_step_n", "ceiling_s_1", "ceiling_s_n"):
@@ -165,26 +101,9 @@ def test_scaling_case_reports_its_paired_timings_consistently():
     assert r["ceiling_ns_per_iteration_1_median"] == pytest.approx(pace, rel=1e-12)
 
 
-def test_numbering_case_times_the_same_packing_in_both_numberings():
-    import numba
-    import numpy as np
-    dep, bands = bench._assembly("random", 300), bench._assembly("random-bands", 300)
-    key = lambda p: p[np.lexsort((p[:, 1], p[:, 0]))]
-    assert np.array_equal(key(dep.pos), key(bands.pos)) and not np.array_equal(dep.pos, bands.pos)
-    threads = min(2, numba.config.NUMBA_NUM_THREADS)
-    r = bench.numbering_case(300, 2, threads, after=20)
-    assert r["same_discs"] and r["n_discs"] == 300 and r["n_bonds"] > 300
-    assert [row["threads"] for row in r["rows"]] == sorted({1, threads})
-    for row in r["rows"]:
-        assert row["particle_steps_per_s_deposition_median"] > 0
-        assert row["particle_steps_per_s_bands_median"] > 0
-        lo, hi = row["time_ratio_quartiles"]
-        assert 0 < lo <= row["time_ratio_deposition_over_bands_median"] <= hi
-
-
 def test_the_scaling_modes_time_a_random_packing_when_asked():
     """--packing random: the same 300-disc packing (so the same bonds) in either numbering."""
-    k = bench.kernels_case(300, 1, 1, after=10, target_s=1e-4, packing="random-bands")
+    k = bench.bond_loop_case(300, 1, 1, after=10, packing="random-bands")
     s = bench.scaling_case(300, 5, 2, 1, packing="random")
     b = bench.bond_loop_case(300, 1, 1, packing="random")
     hex_bonds = bench.bond_loop_case(300, 1, 1)["n_bonds"]
@@ -201,31 +120,3 @@ def test_the_load_flag_discounts_the_benchmarks_own_threads():
     busy = quiet + [{"load_average": (2.7, 2.0, 1.5), "threads": 1}]
     assert abs(other_load(busy) - 1.7) < 1e-12
     assert other_load([]) == 0.0
-
-
-def test_a_restored_state_gives_the_same_steps_again_bit_for_bit():
-    # --scaling --after times every round from one saved state: restoring must give it back
-    mdl, state, _, _ = bench._pulsed_model(400, 1, 30)
-    from dem import integrate, model as M, simulate
-    rec = M.recorder([], [], np.zeros((0, 400), bool), 400, integrate.N_ENERGY)
-    restore = bench._restorer(state)
-    before = state.pos.copy(), state.vel.copy(), state.bonds.peak.copy()
-    simulate._steps(mdl, state, 7, rec, False)
-    first = state.pos.copy(), state.vel.copy(), state.bonds.peak.copy(), state.step
-    assert not np.array_equal(first[1], before[1])
-    restore()
-    assert state.step == first[3] - 7
-    for a, b in zip((state.pos, state.vel, state.bonds.peak), before):
-        assert np.array_equal(a, b)
-    simulate._steps(mdl, state, 7, rec, False)
-    for a, b in zip((state.pos, state.vel, state.bonds.peak, state.step), first):
-        assert np.array_equal(a, b)
-
-
-def test_scaling_from_a_restored_state_reports_it():
-    r = bench.scaling_case(400, 5, 2, 2, after=30)
-    assert r["state"] == "restored" and r["after_steps"] == 30
-    assert 0.0 < r["moving_disc_fraction"] <= 1.0
-    assert len(r["speedup_per_round"]) == 2
-    e = bench.scaling_case(400, 5, 2, 2)
-    assert e["state"] == "evolving" and e["after_steps"] is None

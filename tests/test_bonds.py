@@ -164,13 +164,13 @@ def test_a_bonded_packing_at_rest_stays_at_rest_to_the_bit(threads):
     cfg = free_config([], threads=threads, t_end=1e-4)
     cfg["bonds"] = {"cutoff_gap": 4e-4}
     model, state = simulate.build(cfg, assembly.Assembly(pos, radius, a.width))
-    model.parallel_min = 0               # the parallel kernels whenever threads > 1
+    state.parallel_min = 0               # the parallel kernels whenever threads > 1
     assert model.bonds.n > 2 * pos.shape[0]               # bonds across the periodic side too
     pos0 = state.pos.copy()
     v, w, _ = simulate.advance(model, state, 200)
     assert np.all(v == 0.0) and np.all(w == 0.0)
     assert np.array_equal(state.pos, pos0) and np.all(state.theta == 0.0)
-    assert model.parallel_used == (threads > 1 and numba.config.NUMBA_NUM_THREADS > 1)
+    assert state.parallel_used == (threads > 1 and numba.config.NUMBA_NUM_THREADS > 1)
 
 
 @pytest.mark.roundoff

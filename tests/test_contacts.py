@@ -61,7 +61,7 @@ def test_sliding_disc_stops_where_coulomb_predicts():
     x = tr.pos[:, 1, 0]
     assert x[-1] == pytest.approx(v0 ** 2 / (2 * MU * G), rel=5e-3)
     # once stuck, only the shear spring's elastic ringing is left: amplitude mu m g / sqrt(k_s m)
-    ring = MU * M * G / math.sqrt(model.ks_c * M)
+    ring = MU * M * G / math.sqrt(model.law.ks * M)
     assert np.abs(tr.vel[-20:, 1, 0]).max() < 1.1 * ring
     # it stops when Coulomb's law says, not before
     moving = np.flatnonzero(np.abs(tr.vel[:, 1, 0]) > 0.01 * v0)

@@ -9,7 +9,7 @@ import yaml
 
 from common import io as dio
 
-# > 4096 discs (dem.simulate.Model.parallel_min), so two threads run the parallel kernels
+# > 4096 discs (dem.simulate.PARALLEL_MIN), so two threads run the parallel kernels
 NX, NY = 70, 60
 CASE = {"assembly": {"source": "hex", "hex": {"nx": NX, "ny": NY, "radius": 1.0e-3, "gap": 1.0e-4}},
         "bonds": {"cutoff_gap": 2.5e-4},

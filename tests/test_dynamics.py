@@ -1,5 +1,6 @@
 """Time integration against analytic solutions: two-disc modes, chain wave speed,
 Rayleigh damping, energy balance, critical time step."""
+import dataclasses
 import math
 
 import numpy as np
@@ -161,7 +162,7 @@ def test_dt_critical_is_the_real_stability_limit():
     model, state = simulate.build(cfg, _pair([[-v0, 1e-2 * v0], [v0, 0]], [1e-3, 0]))
     simulate.advance(model, state, 3000)
     assert np.abs(state.vel).max() < 50 * v0
-    model.dt = 1.02 * dtc        # bypass the config guard to show why it exists
+    model = dataclasses.replace(model, dt=1.02 * dtc)   # bypass the config guard to show why it exists
     with pytest.raises(simulate.SimulationError, match="blew up"):
         for _ in range(200):
             simulate.advance(model, state, 100)
@@ -172,7 +173,7 @@ def test_stiffness_damping_reduces_critical_step():
     damping = {"type": "rayleigh", "ratio": 0.5, "frequency": 1e5, "mode": "stiffness"}
     damped, _ = simulate.build(free_config([(0, 1)], damping=damping), _pair())
     w = 2 / base.dt_critical
-    xi = 0.5 * damped.beta_k * w
+    xi = 0.5 * damped.damping.beta_k * w
     assert damped.dt_critical == pytest.approx(2 / w * (math.sqrt(1 + xi * xi) - xi), rel=1e-9)
     assert damped.dt_critical < base.dt_critical
 

@@ -1,4 +1,6 @@
 """Building at scale: the compiled bond table and the cheap critical-step bound."""
+import dataclasses
+
 import numpy as np
 import pytest
 
@@ -70,7 +72,7 @@ def test_peak_ratio_skipped_only_where_it_stays_zero():
     assert not model.material.track and state.bonds.peak.size == 0
     skipped = simulate.run(model, state)
     model, state = simulate.build(cfg, a)
-    model.material = model.material._replace(track=True)
+    model = dataclasses.replace(model, material=model.material._replace(track=True))
     state = simulate.new_state(model, a)
     assert state.bonds.peak.size == model.bonds.n
     tracked = simulate.run(model, state)

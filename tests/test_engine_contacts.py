@@ -1,4 +1,6 @@
 """The Verlet-skin contact list: same contacts as a search every step, growth, overflow."""
+import dataclasses
+
 import numpy as np
 import pytest
 
@@ -22,7 +24,7 @@ def _run(skin=None, capacity=8):
     cfg, a = _gas(capacity)
     model, state = simulate.build(cfg, a)
     if skin is not None:
-        model.law = model.law._replace(skin=skin)
+        model = dataclasses.replace(model, law=model.law._replace(skin=skin))
     ds = simulate.run(model, state)
     return ds, state
 

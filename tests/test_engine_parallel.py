@@ -26,7 +26,7 @@ def _run(threads, nx=80, ny=60):
            "gravity": [0.0, -9.81], "time": {"t_end": 6e-6},
            "output": {"interval": 1e-6, "snapshots": [3e-6], "progress": False}}
     model, state = simulate.build(cfg, assembly.hex_lattice(nx, ny, 1e-3, 1e-4))
-    model.parallel_min = 0           # use the parallel kernels whenever threads > 1
+    state.parallel_min = 0           # use the parallel kernels whenever threads > 1
     ds = simulate.run(model, state)
     return ds, numba.get_num_threads()
 
@@ -88,23 +88,34 @@ def test_chunked_scatter_equals_serial_loop_bit_for_bit(chunks):
     assert counts.min() == 1 and (chunks == 1 or counts.max() == 2)
     assert all(np.all(np.diff(b) > 0) for b in bonds)      # increasing within each chunk
 
-    def loop(kernel, p):
+    def loop(parallel):
         stale = lambda *shape: np.full(shape, np.nan)   # last step's loads: never read
         out = dict(force=stale(n, 2), moment=stale(n), fdamp=stale(n, 2),
                    mdamp=stale(n), q=np.zeros((tb.n, 4)), peak=np.zeros(tb.n))
-        z2 = np.zeros((0, 2))
-        kernel(pos, theta, vel, omega, radius, tb.i, tb.j, tb.bp, active, 0.0, 1e-6, z2, z2, z2,
-               z2, out["q"], True, True, 1e9, 0.2, 0.05, out["peak"], False, np.zeros(3),
-               np.zeros((1, 3)), True, out["force"], out["moment"], out["fdamp"], out["mdamp"], *p)
+        P, B, mat, W = _structs(pos, vel, theta, omega, radius, tb, active, out["peak"], part)
+        W = W._replace(**{k: out[k] for k in ("force", "moment", "fdamp", "mdamp", "q")})
+        K.bond_pass(P, B, mat, 1e-6, 0.0, W, K.LOADS_SCATTER | K.LOADS_KEEP_Q | K.LOADS_TRACK,
+                    parallel)
         return out
 
-    none = (np.zeros(0, np.int64), np.zeros((0, 2), np.int32), np.zeros(0, np.int8))
-    ref = loop(K.bond_loads, none)
-    got = loop(K.bond_loads_par, part)
+    ref = loop(False)              # the serial loop: one chunk of every bond
+    got = loop(True)
     assert np.abs(ref["force"]).max() > 0 and ref["peak"].max() > 0
     assert np.all(ref["force"][[5, 77]] == 0.0) and np.all(np.isfinite(ref["mdamp"]))
     for name in ref:
         assert np.array_equal(ref[name], got[name]), name
+
+
+def _structs(pos, vel, theta, omega, radius, tb, active, peak, part, E=1e9, nu=0.2, T=0.05):
+    """(Particles, Bonds, BondMaterial, Workspace) of a run on these arrays (dem.model), for
+    the bond loop's wrapper ``kernels.bond_pass``: fracture off, the per-disc sums only."""
+    from dem import bonds, model as M
+    n = pos.shape[0]
+    P = M.Particles(pos, vel, theta, omega, np.ones(n), np.ones(n), radius, -np.ones(n, np.int32))
+    B = M.Bonds(tb.i, tb.j, tb.bp, active, peak, *part)
+    mat = M.BondMaterial(E, nu, T, False, 0.1, True, bonds._GL_X, bonds._GL_W)
+    W = M.workspace(n, tb.n, 0, True, 11, keep_q=True, per_bond=False)
+    return P, B, mat, W
 
 
 def _pairs(pos, radius, gap=2.5e-4):
@@ -127,7 +138,7 @@ def test_crack_growth_on_two_threads_gives_the_serial_events():
                                       "duration": 2e-6}}],
                "time": {"t_end": 6e-6}, "output": {"interval": 1e-6, "progress": False}}
         model, state = simulate.build(cfg, assembly.hex_lattice(nx, ny, 1e-3, 1e-4))
-        model.parallel_min = 0
+        state.parallel_min = 0
         return simulate.run(model, state)
     one, two = run(1), run(2)
     assert one.sizes["event"] > 100                 # cracks grow and bonds break
@@ -176,22 +187,24 @@ def test_strain_energy_sums_are_blocked_alike_serial_parallel_and_in_the_loop():
     active = tb.active.copy()
     active[::7] = 0
     nbk = -(-tb.n // BLOCK)
-    z2, z1 = np.zeros((0, 2)), np.zeros(0)
     none = (np.zeros(0, np.int64), np.zeros((0, 2), np.int32), np.zeros(0, np.int8))
 
     def in_loop(bi, bj, bp, act, blocks):
-        q, e = np.zeros((bi.size, 4)), np.zeros(3)
-        K.bond_loads(pos, theta, np.zeros((n, 2)), np.zeros(n), asm.radius, bi, bj, bp, act, 0.0,
-                     0.0, z2, z2, z2, z2, q, True, False, 1e9, 0.2, 0.05, z1, True, e,
-                     np.full((blocks, 3), 7.0), True, np.zeros((n, 2)), np.zeros(n), z2, z1,
-                     *none)
-        return q, e
+        tbl = system.BondTable(bi, bj, bp, act)
+        P, B, mat, W = _structs(pos, np.zeros((n, 2)), theta, np.zeros(n), asm.radius, tbl, act,
+                                np.zeros(0), none)
+        W = W._replace(e_block=np.full((blocks, 3), 7.0))     # stale partial sums: overwritten
+        K.bond_pass(P, B, mat, 0.0, 0.0, W, K.LOADS_SCATTER | K.LOADS_KEEP_Q | K.LOADS_ENERGY,
+                    False)
+        return W.q, W.e_bond
 
     q, e_loop = in_loop(tb.i, tb.j, tb.bp, active, nbk)
     e_ser, e_par = np.zeros(3), np.zeros(3)
-    K.strain_energies(tb.bp, active, q, e_ser, np.zeros((nbk, 3)))
+    _, B, _, W = _structs(pos, np.zeros((n, 2)), theta, np.zeros(n), asm.radius, tb, active,
+                          np.zeros(0), none)
+    K.strain_energy_pass(B, W._replace(q=q, e_bond=e_ser, e_block=np.zeros((nbk, 3))), False)
     numba.set_num_threads(min(2, numba.config.NUMBA_NUM_THREADS))
-    K.strain_energies_par(tb.bp, active, q, e_par, np.zeros((nbk, 3)))
+    K.strain_energy_pass(B, W._replace(q=q, e_bond=e_par, e_block=np.zeros((nbk, 3))), True)
     assert np.array_equal(e_loop, e_ser) and np.array_equal(e_loop, e_par)
     # the exact sum: math.fsum of the per-bond energies
     terms = np.array([[0.5 * tb.bp[b, K.KN] * q[b, 0] ** 2, 0.5 * tb.bp[b, K.KR] * q[b, 1] ** 2,
@@ -242,9 +255,9 @@ def test_a_bondless_packing_runs_on_two_threads_as_on_one():
         with pytest.warns(Warning, match="has no bonds"):
             model, state = simulate.build(cfg, asm)
         assert model.bonds.n == 0
-        model.parallel_min = 0                          # the parallel path at 120 discs
+        state.parallel_min = 0                          # the parallel path at 120 discs
         simulate.advance(model, state, 300)
-        assert model.parallel_used == (threads > 1)
+        assert state.parallel_used == (threads > 1)
         assert state.contacts.flags[3] < 300           # discs touched: the law's pass ran
         return state.particles.pos.copy(), state.particles.vel.copy()
     one, two = run(1), run(2)

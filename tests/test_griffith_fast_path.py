@@ -130,10 +130,8 @@ def test_the_bond_loop_tracks_each_bonds_ratio_and_skips_only_bonds_at_rest():
     B.peak[:] = old
     nb = B.i.size
     f_b, m_b, q = np.zeros((nb, 2)), np.zeros((nb, 2)), np.zeros((nb, 4))
-    K.bond_loads(P.pos, P.theta, P.vel, P.omega, P.radius, B.i, B.j, B.bp, B.active, model.width,
-                 0.0, f_b, m_b, W.f_db[:0], W.m_db[:0], q, True, True, mat.E, mat.nu, mat.T,
-                 B.peak, False, W.e_bond, W.e_block, False, W.force, W.moment, W.fdamp, W.mdamp,
-                 B.part_ptr[:0], B.part_run[:0], B.part_role[:0])
+    per_bond = W._replace(f_el=f_b, m_el=m_b, q=q)     # per-bond rows, no damping (beta_k 0)
+    K.bond_pass(P, B, mat, 0.0, model.width, per_bond, K.LOADS_KEEP_Q | K.LOADS_TRACK, False)
     r = P.radius
     kappa = K.griffith_kappa(mat.nu)
     want = np.array([max(old[b], K.griffith_measure(B.bp, b, r[B.i[b]], r[B.j[b]], *q[b], kappa))

@@ -2,7 +2,7 @@
 speeds below the floor are changed."""
 import numpy as np
 
-from dem import assembly, integrate, simulate
+from dem import assembly, integrate, model as M, simulate
 
 TINY = np.finfo(float).tiny      # the smallest normal double
 
@@ -45,10 +45,13 @@ def _move(v0, w0, force, moment, driven=-1, set_vals=(0.0, 0.0, 0.0)):
     theta = np.zeros(1)
     mask = np.ones((1, 3), bool)
     block = np.zeros((1, 8))
-    integrate.move(1.0, 0.0, pos, vel, theta, omega, np.ones(1), np.ones(1),
-                   np.array([driven], np.int32), np.zeros(2), mask, np.array([set_vals], float),
-                   0.0, 0.0, False, np.array([force], float), np.array([moment], float),
-                   np.zeros((1, 2)), np.zeros(1), block, np.zeros((1, 2)), np.zeros(1), False)
+    P = M.Particles(pos, vel, theta, omega, np.ones(1), np.ones(1), np.ones(1),
+                    np.array([driven], np.int32))
+    drv = M.Drive(np.zeros((1, 1)), np.zeros((1, 1, 3)), np.zeros(1, np.int64), mask, np.zeros(2))
+    W = M.workspace(1, 0, 1, False, integrate.N_ENERGY, keep_q=False, per_bond=False)
+    W = W._replace(force=np.array([force], float), moment=np.array([moment], float),
+                   set_vals=np.array([set_vals], float), block=block)
+    integrate.move_pass(1.0, 0.0, P, drv, M.Damping(0.0, 0.0, 0.0), W, False, False)
     return vel[0], omega[0], pos[0], theta[0]
 
 

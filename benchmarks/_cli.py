@@ -1,6 +1,6 @@
-"""What the thread benchmarks (benchmarks.ab, benchmarks.patterns, benchmarks.dem --scaling /
---bond-loop) share: their thread and output checks, one timing on a thread count, their
-summary of per-round ratios, and their JSON output."""
+"""What the thread benchmarks (benchmarks.ab, benchmarks.dem --scaling / --bond-loop) share:
+their thread and output checks, one timing on a thread count, their summary of per-round
+ratios, and their JSON output."""
 from __future__ import annotations
 
 import json

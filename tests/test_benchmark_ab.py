@@ -1,5 +1,5 @@
-"""benchmarks.ab: the exported copies it times, their isolation, its combination and its CLI errors;
-benchmarks.patterns' CLI errors (the timings themselves are benchmarks, not tests)."""
+"""benchmarks.ab: the exported copies it times, their isolation, its combination and its CLI errors
+(the timings themselves are benchmarks, not tests)."""
 import importlib
 import math
 import sys
@@ -85,17 +85,6 @@ def test_an_existing_json_is_not_overwritten(tmp_path, capsys):
     with pytest.raises(SystemExit):
         ab.main(["HEAD", "--json", str(out)])
     assert "exists" in capsys.readouterr().err and out.read_text() == "{}"
-
-
-@pytest.mark.parametrize("argv, message", [
-    (["--threads", "1"], "--threads 1: at least 2"),
-    (["--rounds", "1"], "--rounds 1: at least 2"),
-])
-def test_the_pattern_benchmark_names_bad_arguments(argv, message, capsys):
-    from benchmarks import patterns
-    with pytest.raises(SystemExit) as e:
-        patterns.main(argv)
-    assert e.value.code == 2 and message in capsys.readouterr().err
 
 
 def test_the_thermal_state_loads_every_bond_and_is_the_same_for_both_engines():

@@ -3,7 +3,7 @@
 Two runs that should agree "to round-off" (another disc numbering, another build of the
 engine, the stored reference results of tests/reference/) are judged against the round-off
 floor of the case: the same case with every initial position moved by one ulp, up or down at
-random (``benchmarks.verify_engine.perturb_ulp``, after the bonds are made), for each seed of
+random (``tools.verify_engine.perturb_ulp``, after the bonds are made), for each seed of
 SEEDS. The floor is how much the run amplifies a round-off error of its inputs; a breaking,
 colliding packing amplifies it ~10x per 15 us, an elastic column hardly at all, and the
 amplification is the same on every x86-64 host while the round-off of one build need not be.
@@ -19,7 +19,7 @@ different realisation and no comparison to round-off means anything.
 What does not depend on round-off is compared exactly: which bonds crack and break, and at
 which step (``events``).
 
-This module is the one home of that machinery; ``benchmarks.verify_engine`` keeps the
+This module is the one home of that machinery; ``tools.verify_engine`` keeps the
 perturbation itself and the factor.
 """
 from __future__ import annotations
@@ -29,7 +29,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from benchmarks.verify_engine import FLOOR_FACTOR, perturb_ulp
+from tools.verify_engine import FLOOR_FACTOR, perturb_ulp
 
 SEEDS = (0, 1)          # the floor is the larger effect of two independent 1-ulp perturbations
 FACTOR = FLOOR_FACTOR   # a difference passes at up to FACTOR x the floor

@@ -1,9 +1,9 @@
-"""benchmarks.verify_engine compare: the relative difference it reports and its 1e-12 verdict."""
+"""tools.verify_engine compare: the relative difference it reports and its 1e-12 verdict."""
 import numpy as np
 import pytest
 import xarray as xr
 
-from benchmarks import verify_engine as V
+from tools import verify_engine as V
 
 
 def _write(folder, values, dt=1e-7, name="case", floor=False):

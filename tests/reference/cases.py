@@ -46,7 +46,7 @@ MODULI = ("C", "lambda", "mu", "M", "M_iso", "E", "nu", "rho_eff", "area", "anis
           "c_static")
 LANCZOS_TOL = 1e-8      # dem.system.max_eigenvalue: eigsh(..., tol=1e-8) above 200 dofs
 FLOOR_METHOD = ("round-off floor: the largest |reference - the same case with every initial "
-                "position moved by one ulp (benchmarks.verify_engine.perturb_ulp, after the bonds "
+                "position moved by one ulp (tools.verify_engine.perturb_ulp, after the bonds "
                 f"are made)| over seeds {list(roundoff.SEEDS)}; for a history at each output time "
                 "the running maximum over time of the maximum over regions. A current number "
                 f"passes within {roundoff.FACTOR:g} x the larger of this floor and the one measured "

@@ -1,9 +1,9 @@
 """Bit-identity check of the DEM engine across refactors (not a test: it needs a recorded baseline).
 
-    python -m benchmarks.verify_engine record DIR     # run the cases, write DIR/<case>.nc
-    python -m benchmarks.verify_engine compare A B    # max relative difference per variable
-    python -m benchmarks.verify_engine record F --perturb-ulp   # A's engine, positions +-1 ulp
-    python -m benchmarks.verify_engine compare A B --floor F    # B judged against that floor
+    python -m tools.verify_engine record DIR     # run the cases, write DIR/<case>.nc
+    python -m tools.verify_engine compare A B    # max relative difference per variable
+    python -m tools.verify_engine record F --perturb-ulp   # A's engine, positions +-1 ulp
+    python -m tools.verify_engine compare A B --floor F    # B judged against that floor
 
 Cases: the paper study's Fig. 8 and Fig. 11 runs (seed 0, one thread) plus variants that
 exercise Rayleigh and local damping, crack growth, snapshots, a coarse output interval and
@@ -181,7 +181,7 @@ def compare(a: Path, b: Path, floor: Path | None = None) -> float:
 
 
 def main(argv=None):
-    p = argparse.ArgumentParser(prog="python -m benchmarks.verify_engine", description=__doc__,
+    p = argparse.ArgumentParser(prog="python -m tools.verify_engine", description=__doc__,
                                 formatter_class=argparse.RawDescriptionHelpFormatter)
     sub = p.add_subparsers(dest="cmd", required=True)
     r = sub.add_parser("record")

@@ -5,7 +5,7 @@ BIN     := $(VENV)/bin
 STAMP   := $(VENV)/.installed
 CORES   ?= $(shell nproc 2>/dev/null || echo 2)
 
-.PHONY: run test test-long test-slurm venv bench clean-results sweep report size stop docs
+.PHONY: run test test-long test-slurm venv bench clean-results sweep report size stop docs material-full
 
 $(STAMP): pyproject.toml
 	test -x $(BIN)/python || $(PY) -m venv $(VENV)
@@ -55,6 +55,13 @@ test-slurm: $(STAMP)
 # The full size-convergence study (config/size_full.yaml): results/size_full/ (~ see BENCHMARKS.md).
 size: $(STAMP)
 	$(BIN)/snakemake --cores $(CORES) size_convergence_full size_mechanisms --configfile config/config.yaml
+
+# The full material-speed ladder (config/material_full.yaml; ~20 min on 2 cores), recorded with its
+# provenance in docs/data/material_full/ (tools/record_material.py), which docs/material_speed.md quotes.
+material-full: $(STAMP)
+	$(BIN)/snakemake --cores $(CORES) material_full --configfile config/config.yaml
+	$(BIN)/python -m tools.record_material --results results/material_full \
+		--command "snakemake material_full --cores $(CORES) --configfile config/config.yaml"
 
 # The result numbers of README.md and docs/ (and docs/results.md), regenerated from results/
 # (after make run); CI fails when a committed page differs (tools/docs_check.sh).

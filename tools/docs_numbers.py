@@ -36,6 +36,7 @@ import numpy as np
 
 ROOT = Path(__file__).resolve().parent.parent
 RESULTS_PAGE = "docs/results.md"
+RECORDED = "docs/data"
 MARKER = re.compile(r"<!-- results:(?P<name>[A-Za-z0-9_./-]+) -->(?P<body>.*?)<!-- /results -->", re.S)
 ROUTES = ("admissible", "one_parameter", "two_parameter")
 
@@ -104,15 +105,23 @@ def num(cell) -> float:
 class Results:
     """Lazy access to the files of a results folder (the `results` of config/config.yaml)."""
 
-    def __init__(self, root: Path):
+    def __init__(self, root: Path, repo: Path | None = None,
+                 hint: str = "written by `make run`; run it first, or pass --results"):
         self.root = Path(root)
+        self.repo = Path(repo) if repo is not None else ROOT      # the repository: docs/data/, config/
+        self.hint = hint
         self._cache = {}
 
     def path(self, rel: str) -> Path:
         p = self.root / rel
         if not p.exists():
-            raise ResultsError(f"{p}: missing (written by `make run`; run it first, or pass --results)")
+            raise ResultsError(f"{p}: missing ({self.hint})")
         return p
+
+    @cached_property
+    def recorded(self) -> "Results":
+        """The long runs recorded in the repository (docs/data/), which CI cannot regenerate."""
+        return Results(self.repo / RECORDED, self.repo, hint="recorded by `make material-full`")
 
     def table(self, rel: str) -> Table:
         if rel not in self._cache:
@@ -775,6 +784,335 @@ VALUES["bonds.R4"] = v_bonds("fig02")       # the default seed's network at R/4 
 VALUES["bonds.R2"] = v_bonds("fig03")       # ... and at R/2 (Fig. 3)
 
 
+# --- the material speed (docs/material_speed.md) ---------------------------------------------
+# the small ladder of `make run` (results/paper/) and the full one recorded in docs/data/material_full/
+MAT_SMALL = "paper/material_speed.csv"
+COL_SMALL = "paper/column_check.csv"
+MAT_FULL = "material_full/material_speed.csv"
+COL_FULL = "material_full/column_check.csv"
+SEAM_FULL = "material_full/seam_check.csv"
+PROV_FULL = "material_full/provenance.json"
+PAPER_RESULTS = "config/paper_results.csv"
+MAT_COLUMNS = ("figure", "cell_size_m", "n_discs_mean", "n_seeds", "c_P_m_s", "c_P_low_m_s", "c_P_high_m_s",
+               "c_S_m_s", "c_S_low_m_s", "c_S_high_m_s", "c_P_x_m_s", "C11_Pa", "C22_Pa",
+               "wrapping_probability", "c_P_change_per_doubling", "c_P_half_width_rel", "seam_excess_mean",
+               "seam_excess_low", "seam_excess_high", "l_rve_m")
+
+
+def mm(x: float) -> str:
+    return "n/a" if not math.isfinite(x) else f"{1e3 * x:g}"
+
+
+def _ladder(R: Results, full: bool) -> Table:
+    t = R.recorded.table(MAT_FULL) if full else R.table(MAT_SMALL)
+    t.need(*MAT_COLUMNS)
+    return t
+
+
+def _columns(R: Results, full: bool) -> Table:
+    t = R.recorded.table(COL_FULL) if full else R.table(COL_SMALL)
+    t.need("figure", "length_m", "width_factor", "n_seeds", "c_static_m_s", "c_static_low_m_s",
+           "c_static_high_m_s", "cell_size_m", "static_over_cell", "static_over_cell_low",
+           "static_over_cell_high", "meets", "c_cell_same_width_m_s", "static_over_same_width",
+           "static_over_same_width_low", "static_over_same_width_high", "excess_length_m")
+    return t
+
+
+def _figures(t: Table) -> list[int]:
+    return sorted({int(num(r["figure"])) for r in t.rows})
+
+
+def _shown_figures(t: Table) -> list[int]:
+    """Fig. 10 is Fig. 8 × 1/√2 exactly (same packing, half the modulus): not repeated in the long tables."""
+    figs = _figures(t)
+    return [f for f in figs if not (f == 10 and 8 in figs)]
+
+
+def _sizes(t: Table, figure: int) -> list[dict]:
+    return sorted(t.where(figure=figure), key=lambda r: num(r["cell_size_m"]))
+
+
+def material_value(t: Table, figure: int) -> tuple[dict, bool]:
+    """The row the material speed stands on: the one at ℓ_RVE, else the largest size (not converged)."""
+    rows = _sizes(t, figure)
+    if not rows:
+        raise ResultsError(f"{t.path}: no rows of figure {figure}")
+    l_rve = num(rows[0]["l_rve_m"])
+    if math.isfinite(l_rve):
+        at = [r for r in rows if _same(r["cell_size_m"], l_rve)]
+        if len(at) != 1:
+            raise ResultsError(f"{t.path}: figure {figure}: l_rve_m {l_rve} is not one of the sizes")
+        return at[0], True
+    return rows[-1], False
+
+
+def _cp(t: Table, r: dict) -> str:
+    return interval(t.get(r, "c_P_m_s"), t.get(r, "c_P_low_m_s"), t.get(r, "c_P_high_m_s"))
+
+
+def _material_cell(t: Table, figure: int) -> str:
+    r, conv = material_value(t, figure)
+    return _cp(t, r) if conv else f"≤ {_cp(t, r)}"
+
+
+def _l_rve_cell(t: Table, figure: int) -> str:
+    r, conv = material_value(t, figure)
+    return f"{mm(t.get(r, 'l_rve_m'))} mm" if conv else f"not converged at {mm(t.get(r, 'cell_size_m'))} mm"
+
+
+def _rel_ci(t: Table, r: dict, m: str, lo: str, hi: str) -> str:
+    a, b, c = (t.get(r, k) for k in (m, lo, hi))
+    if not math.isfinite(a):
+        return "n/a"
+    if not (math.isfinite(b) and math.isfinite(c)):
+        return pct(a)
+    return f"{pct(a)} [{pct(b).replace(' %', '')}, {pct(c).replace(' %', '')}]"
+
+
+def _ladder_note(R: Results, full: bool) -> str:
+    t = _ladder(R, full)
+    f0 = _figures(t)[0]
+    rows = _sizes(t, f0)
+    sizes = ", ".join(mm(t.get(r, "cell_size_m")) for r in rows)
+    seeds = ", ".join(f"{t.get(r, 'n_seeds'):.0f}" for r in rows)
+    if full:
+        prov = R.recorded.json(PROV_FULL)
+        a, rho = (R.recorded.key(PROV_FULL, k) for k in ("alpha", "density_kg_m3"))
+        return (f"Full ladder recorded in `docs/data/material_full/` (`make material-full`; made "
+                f"{str(R.recorded.key(PROV_FULL, 'made_utc'))[:10]}, code {prov.get('code_version', 'unknown')}): "
+                f"cells of {sizes} mm, {seeds} seeds; α = {fixed(num(a), 3)}, ρ = {grouped(num(rho))} kg/m³ "
+                f"({prov.get('alpha_density_source', 'unknown')}).")
+    return f"Small ladder of `make run` (`results/{MAT_SMALL}`): cells of {sizes} mm, {seeds} seeds."
+
+
+def _b_ladder(full: bool):
+    def block(R: Results) -> str:
+        t = _ladder(R, full)
+        rows = []
+        for f in _shown_figures(t):
+            for r in _sizes(t, f):
+                cs = interval(t.get(r, "c_S_m_s"), t.get(r, "c_S_low_m_s"), t.get(r, "c_S_high_m_s"))
+                ch = t.get(r, "c_P_change_per_doubling")
+                rows.append([f, mm(t.get(r, "cell_size_m")), f"{t.get(r, 'n_discs_mean'):.0f}",
+                             f"{t.get(r, 'n_seeds'):.0f}", _cp(t, r), pct(ch) if math.isfinite(ch) else "–",
+                             f"±{100 * t.get(r, 'c_P_half_width_rel'):.1f} %", cs, sig(t.get(r, "c_P_x_m_s")),
+                             fixed(t.get(r, "C22_Pa") / t.get(r, "C11_Pa"), 2),
+                             _rel_ci(t, r, "seam_excess_mean", "seam_excess_low", "seam_excess_high")])
+        return (_ladder_note(R, full) + "\n\n" + md_table(
+            ["Fig.", "S (mm)", "discs", "seeds", "c_P (m/s) [95 %]", "change per doubling", "half-width",
+             "c_S (m/s) [95 %]", "c_P,x (m/s)", "C₂₂/C₁₁", "seam excess [95 %]"], rows))
+    block.__doc__ = (f"The {'full (recorded)' if full else 'make-run'} ladder: c_P, c_S, c_P,x, "
+                     "anisotropy, seam excess per size and figure.")
+    return block
+
+
+def _paper_speed(R: Results, figure: int) -> float:
+    t = Results(R.repo, R.repo, hint="the paper's reported values").table(PAPER_RESULTS)
+    return t.get(t.one(figure=figure), "wave_speed_m_s")
+
+
+def _b_material_speed(full: bool):
+    def block(R: Results) -> str:
+        t = _ladder(R, full)
+        rows = []
+        for f in _figures(t):
+            r, conv = material_value(t, f)
+            cs = interval(t.get(r, "c_S_m_s"), t.get(r, "c_S_low_m_s"), t.get(r, "c_S_high_m_s"))
+            paper = _paper_speed(R, f)
+            ratio = paper / t.get(r, "c_P_m_s")
+            rows.append([f"Fig. {f}", _material_cell(t, f), _l_rve_cell(t, f), cs, sig(paper),
+                         f"{'' if conv else '≥ '}{ratio:.2f}"])
+        return (_ladder_note(R, full) + " The material speed stands on ℓ_RVE where the ladder converges, "
+                "else on its largest size (an upper bound, ≤). Trent's 32 mm specimen: his reported speed "
+                f"(`{PAPER_RESULTS}`) over the material speed.\n\n"
+                + md_table(["figure", "material c_P (m/s) [95 %]", "ℓ_RVE", "c_S (m/s) [95 %]",
+                            "Trent, 32 mm (m/s)", "32 mm / material"], rows))
+    block.__doc__ = (f"Per figure, from the {'full (recorded)' if full else 'make-run'} ladder: the material "
+                     "P speed at ℓ_RVE (or ≤ at the largest size), ℓ_RVE, c_S, Trent's 32 mm against it.")
+    return block
+
+
+def _b_columns(full: bool):
+    def block(R: Results) -> str:
+        t = _columns(R, full)
+        rows = []
+        for f in _shown_figures(t):
+            sub = sorted(t.where(figure=f), key=lambda r: (num(r["width_factor"]), num(r["length_m"])))
+            for r in sub:
+                rows.append([f, f"{t.get(r, 'width_factor'):g} ×", mm(t.get(r, "length_m")),
+                             f"{t.get(r, 'n_seeds'):.0f}",
+                             interval(t.get(r, "c_static_m_s"), t.get(r, "c_static_low_m_s"), t.get(r, "c_static_high_m_s")),
+                             sig(t.get(r, "c_cell_same_width_m_s")),
+                             interval(t.get(r, "static_over_same_width"), t.get(r, "static_over_same_width_low"),
+                                      t.get(r, "static_over_same_width_high"), fmt=lambda v: fixed(v, 3)),
+                             f"{1e3 * t.get(r, 'excess_length_m'):.1f}".replace("-", "−"),
+                             f"{mm(t.get(r, 'cell_size_m'))} mm: " + interval(
+                                 t.get(r, "static_over_cell"), t.get(r, "static_over_cell_low"),
+                                 t.get(r, "static_over_cell_high"), fmt=lambda v: fixed(v, 3)),
+                             "yes" if t.get(r, "meets") else "no"])
+        src = "`docs/data/material_full/column_check.csv`" if full else f"`results/{COL_SMALL}`"
+        return (f"{src}; the cell of the column's own width, and the cell the material speed stands on.\n\n"
+                + md_table(["Fig.", "W", "L (mm)", "columns", "c_static (m/s) [95 %]", "same-width cell (m/s)",
+                            "static / same-width", "excess length (mm)", "static / material cell", "meets"], rows))
+    block.__doc__ = f"The static column check ({'full, recorded' if full else 'make run'}): c_static against the cells."
+    return block
+
+
+def b_seam_full(R: Results) -> str:
+    """The seam check of the full run: c_P(S × S) / c_P(S × 2S) from the same deposits."""
+    t = R.recorded.table(SEAM_FULL)
+    t.need("figure", "cell_size_m", "n_seeds", "ratio", "ratio_low", "ratio_high", "seam_excess_short",
+           "seam_excess_tall", "agrees")
+    rows = []
+    for f in _shown_figures(t):
+        r = t.one(figure=f)
+        rows.append([f, mm(t.get(r, "cell_size_m")), f"{t.get(r, 'n_seeds'):.0f}",
+                     interval(t.get(r, "ratio"), t.get(r, "ratio_low"), t.get(r, "ratio_high"),
+                              fmt=lambda v: fixed(v, 3)),
+                     pct(t.get(r, "seam_excess_short")), pct(t.get(r, "seam_excess_tall")),
+                     "yes" if t.get(r, "agrees") else "no"])
+    return ("`docs/data/material_full/seam_check.csv`.\n\n"
+            + md_table(["Fig.", "S (mm)", "deposits", "c_P(S × S) / c_P(S × 2S) [95 %]", "seam excess, S × S",
+                        "S × 2S", "1 inside"], rows))
+
+
+def b_material_ladders(R: Results) -> str:
+    """The two ladders: sizes, discs per cell, seeds per size and where they are."""
+    out = []
+    for full, name, where in ((False, "`make run` (schema defaults)", "results/paper/material_speed.{csv,md,nc}"),
+                              (True, "`make material-full` (config/material_full.yaml)",
+                               "docs/data/material_full/ (recorded; results/material_full/)")):
+        t = _ladder(R, full)
+        rows = _sizes(t, _figures(t)[0])
+        out.append([name, ", ".join(mm(t.get(r, "cell_size_m")) for r in rows),
+                    ", ".join(grouped(t.get(r, "n_discs_mean"), 50 if t.get(r, "n_discs_mean") > 1000 else 10)
+                              for r in rows),
+                    ", ".join(f"{t.get(r, 'n_seeds'):.0f}" for r in rows), where])
+    return md_table(["ladder", "sizes (mm)", "discs per cell (≈)", "seeds per size", "where"], out)
+
+
+def _all_rows(t: Table, figures=None) -> list[dict]:
+    return [r for r in t.rows if figures is None or int(num(r["figure"])) in figures]
+
+
+def v_anisotropy(R: Results) -> str:
+    t = _ladder(R, True)
+    return span([t.get(r, "C22_Pa") / t.get(r, "C11_Pa") for r in t.rows], fmt=lambda v: fixed(v, 1))
+
+
+def v_anisotropy_growth(figure):
+    def value(R):
+        t = _ladder(R, True)
+        rows = _sizes(t, figure)
+        a = [t.get(r, "C22_Pa") / t.get(r, "C11_Pa") for r in (rows[0], rows[-1])]
+        return f"{fixed(a[0], 2)} → {fixed(a[1], 2)} from {mm(t.get(rows[0], 'cell_size_m'))} to {mm(t.get(rows[-1], 'cell_size_m'))} mm"
+    return value
+
+
+def v_changes(figure):
+    def value(R):
+        t = _ladder(R, True)
+        return ", ".join(pct(t.get(r, "c_P_change_per_doubling")) for r in _sizes(t, figure)
+                         if math.isfinite(t.get(r, "c_P_change_per_doubling")))
+    return value
+
+
+def v_wrapping(R: Results) -> str:
+    t = _ladder(R, True)
+    return fixed(min(t.get(r, "wrapping_probability") for r in t.rows), 2)
+
+
+def v_small_half_width(R: Results) -> str:
+    t = _ladder(R, False)
+    top = max(num(r["cell_size_m"]) for r in t.rows)
+    return span([100 * t.get(r, "c_P_half_width_rel") for r in t.where(cell_size_m=top)],
+                fmt=lambda v: f"{v:.0f}") + f" % at {mm(top)} mm"
+
+
+def v_material(figure):
+    return lambda R: _material_cell(_ladder(R, True), figure) + " m/s"
+
+
+def v_l_rve(figure):
+    return lambda R: _l_rve_cell(_ladder(R, True), figure)
+
+
+def v_specimen_ratio(figure):
+    def value(R):
+        t = _ladder(R, True)
+        r, conv = material_value(t, figure)
+        return f"{'' if conv else '≥ '}{_paper_speed(R, figure) / t.get(r, 'c_P_m_s'):.2f}"
+    return value
+
+
+def v_column_same_width(which):
+    """static / same-width cell at the longest columns (span of means), or the excess length below it."""
+    def value(R):
+        t = _columns(R, True)
+        top = max(num(r["length_m"]) for r in t.rows)
+        if which == "longest":
+            return span([t.get(r, "static_over_same_width") for r in t.where(length_m=top)],
+                        fmt=lambda v: fixed(v, 2)) + f" at L = {mm(top)} mm"
+        rows = [r for r in t.rows if num(r["length_m"]) < top]
+        return span([1e3 * t.get(r, "excess_length_m") for r in rows], fmt=lambda v: f"{v:.0f}") + \
+            f" mm at L < {mm(top)} mm"
+    return value
+
+
+def v_columns_meet(R: Results) -> str:
+    """How many of the longest columns meet the material cell, per figure."""
+    t = _columns(R, True)
+    top = max(num(r["length_m"]) for r in t.rows)
+    parts = []
+    for f in _shown_figures(t):
+        rows = t.where(length_m=top, figure=f)
+        parts.append(f"Fig. {f} {sum(bool(t.get(r, 'meets')) for r in rows)} of {len(rows)}")
+    return ", ".join(parts) + f" (L = {mm(top)} mm)"
+
+
+def v_seam_ratio(R: Results) -> str:
+    t = R.recorded.table(SEAM_FULL)
+    t.need("ratio", "figure")
+    return span([t.get(r, "ratio") for r in t.rows], fmt=lambda v: fixed(v, 2))
+
+
+def v_seam_excess_large(R: Results) -> str:
+    """The seam excess of the full ladder's two largest sizes (means, every figure)."""
+    t = _ladder(R, True)
+    sizes = sorted({num(r["cell_size_m"]) for r in t.rows})[-2:]
+    vals = [100 * t.get(r, "seam_excess_mean") for r in t.rows if num(r["cell_size_m"]) in sizes]
+    f = lambda v: f"{v:+.1f}".replace("-", "−")
+    return f"{f(min(vals))} to {f(max(vals))} % at {' and '.join(mm(s) for s in sizes)} mm"
+
+
+BLOCKS.update({
+    "material_headline": _b_material_speed(True),
+    "material_speed_small": _b_material_speed(False),
+    "material_ladders": b_material_ladders,
+    "material_ladder_full": _b_ladder(True),
+    "material_ladder_small": _b_ladder(False),
+    "material_columns_full": _b_columns(True),
+    "material_columns_small": _b_columns(False),
+    "material_seam_full": b_seam_full,
+})
+VALUES.update({
+    "material.anisotropy": v_anisotropy,
+    "material.wrapping": v_wrapping,
+    "material.small.half_width": v_small_half_width,
+    "material.columns.longest": v_column_same_width("longest"),
+    "material.columns.excess_length": v_column_same_width("excess"),
+    "material.columns.meet": v_columns_meet,
+    "material.seam.ratio": v_seam_ratio,
+    "material.seam.excess_large": v_seam_excess_large,
+})
+for _f in (8, 10, 11, 12):
+    VALUES[f"material.fig{_f}"] = v_material(_f)
+    VALUES[f"material.fig{_f}.l_rve"] = v_l_rve(_f)
+    VALUES[f"material.fig{_f}.specimen_ratio"] = v_specimen_ratio(_f)
+    VALUES[f"material.fig{_f}.changes"] = v_changes(_f)
+    VALUES[f"material.fig{_f}.anisotropy"] = v_anisotropy_growth(_f)
+
+
 def describe() -> str:
     lines = ["blocks (on lines of their own):"]
     lines += [f"  {k:24s} {(f.__doc__ or '').strip().splitlines()[0]}" for k, f in BLOCKS.items()]
@@ -875,7 +1213,7 @@ def main(argv=None) -> int:
         print(describe())
         return 0
     try:
-        gen = generate(Results(args.results), args.root)
+        gen = generate(Results(args.results, args.root), args.root)
     except ResultsError as e:
         print(f"error: {e}", file=sys.stderr)
         return 2

@@ -140,3 +140,122 @@ def test_every_marker_in_the_repository_pages_is_known():
     for page in dn.pages(ROOT):
         names |= set(re.findall(r"<!-- results:([A-Za-z0-9_./-]+) -->", page.read_text()))
     assert names <= set(dn.BLOCKS) | set(dn.VALUES), names - set(dn.BLOCKS) - set(dn.VALUES)
+
+
+# --- the material speed: the make-run ladder in results/paper/, the full one recorded in docs/data/ --------
+def _ladder_rows(sizes, speeds, l_rve, figures=(8, 11)):
+    rows = []
+    for f in figures:
+        for k, (S, c) in enumerate(zip(sizes, speeds[f])):
+            rows.append({"figure": f, "cell_size_m": S, "n_discs_mean": 400.0 * 4 ** k, "n_seeds": 10,
+                         "c_P_m_s": c, "c_P_low_m_s": 0.99 * c, "c_P_high_m_s": 1.01 * c, "c_S_m_s": c / 2,
+                         "c_S_low_m_s": 0.49 * c, "c_S_high_m_s": 0.51 * c, "c_P_x_m_s": 0.7 * c,
+                         "C11_Pa": 1e9, "C22_Pa": 2e9 + 1e8 * k, "wrapping_probability": 1.0,
+                         "c_P_change_per_doubling": "nan" if k == 0 else c / speeds[f][k - 1] - 1,
+                         "c_P_half_width_rel": 0.01, "seam_excess_mean": -0.001, "seam_excess_low": -0.01,
+                         "seam_excess_high": 0.008, "l_rve_m": l_rve[f] if l_rve[f] else "nan"})
+    return rows
+
+
+def _column_rows(figures=(8, 11)):
+    return [{"figure": f, "length_m": L, "width_factor": 2, "n_seeds": 4, "c_static_m_s": 1100.0,
+             "c_static_low_m_s": 1000.0, "c_static_high_m_s": 1200.0, "cell_size_m": 0.188,
+             "static_over_cell": 1.02, "static_over_cell_low": 0.98, "static_over_cell_high": 1.06,
+             "meets": 1, "c_cell_same_width_m_s": 1080.0, "static_over_same_width": 1.0 + 0.01 * L / 0.128,
+             "static_over_same_width_low": 0.9, "static_over_same_width_high": 1.1,
+             "excess_length_m": 0.012 - 0.01 * L}
+            for f in figures for L in (0.128, 0.512)]
+
+
+def make_material(results: Path, repo: Path, drop_column=None):
+    """results/paper/ (the small ladder) and repo/docs/data/material_full/ (the recorded full one)."""
+    small = _ladder_rows([0.047, 0.094], {8: [1200.0, 1150.0], 11: [1250.0, 1200.0]}, {8: None, 11: None})
+    full = _ladder_rows([0.047, 0.094, 0.188], {8: [1200.0, 1100.0, 1000.0], 11: [1250.0, 1130.0, 1120.0]},
+                        {8: None, 11: 0.094})
+    if drop_column:
+        for row in full:
+            del row[drop_column]
+    _csv(results / "paper" / "material_speed.csv", small)
+    _csv(results / "paper" / "column_check.csv", _column_rows())
+    rec = repo / "docs" / "data" / "material_full"
+    _csv(rec / "material_speed.csv", full)
+    _csv(rec / "column_check.csv", _column_rows())
+    _csv(rec / "seam_check.csv", [{"figure": f, "cell_size_m": 0.094, "n_seeds": 6, "ratio": r, "ratio_low": r - 0.05,
+                                   "ratio_high": r + 0.05, "seam_excess_short": -0.007, "seam_excess_tall": -0.01,
+                                   "agrees": 1} for f, r in ((8, 1.048), (11, 1.03))])
+    (rec / "provenance.json").write_text(json.dumps({"alpha": 0.414, "density_kg_m3": 18600.0, "made_utc": "2026-12-24T11:58:11+00:00",
+                                                     "code_version": "bondwave (abc)", "alpha_density_source": "config"}))
+    (repo / "config").mkdir(parents=True, exist_ok=True)
+    (repo / "config" / "paper_results.csv").write_text(
+        "figure,wave_speed_m_s,note\n8,1460,\n10,1050,\n11,1440,\n12,1150,\n")
+    return dn.Results(results, repo)
+
+
+def test_material_headline_stands_on_l_rve_or_is_an_upper_bound_at_the_largest_size(tmp_path):
+    R = make_material(tmp_path / "results", tmp_path / "repo")
+    head = dn.BLOCKS["material_headline"](R)
+    assert "docs/data/material_full/" in head and "cells of 47, 94, 188 mm" in head and "α = 0.414, ρ = 18 600" in head
+    # Fig. 8 never converges: the largest size, as an upper bound, and Trent's 32 mm as a lower bound of the ratio
+    assert "| Fig. 8 | ≤ 1000 [990, 1010] | not converged at 188 mm | 500 [490, 510] | 1460 | ≥ 1.46 |" in head
+    # Fig. 11 converges at 94 mm: the 94 mm row, not the largest
+    assert "| Fig. 11 | 1130 [1119, 1141] | 94 mm | 565 [554, 576] | 1440 | 1.27 |" in head
+    assert dn.VALUES["material.fig11"](R) == "1130 [1119, 1141] m/s"
+    assert dn.VALUES["material.fig8.l_rve"](R) == "not converged at 188 mm"
+    assert dn.VALUES["material.fig8.changes"](R) == "−8.3 %, −9.1 %"
+    small = dn.BLOCKS["material_speed_small"](R)
+    assert "results/paper/material_speed.csv" in small and "| Fig. 11 | ≤ 1200 [1188, 1212] | not converged at 94 mm |" in small
+    ladder = dn.BLOCKS["material_ladder_full"](R)
+    assert "| 8 | 94 | 1600 | 10 | 1100 [1089, 1111] | −8.3 % | ±1.0 % | 550 [539, 561] | 770 | 2.10 | −0.1 % [−1.0, +0.8] |" in ladder
+    assert "| 47, 94, 188 | 400, 1600, 6400 | 10, 10, 10 |" in dn.BLOCKS["material_ladders"](R)
+    assert "| 8 | 94 | 6 | 1.048 [0.998, 1.098] | −0.7 % | −1.0 % | yes |" in dn.BLOCKS["material_seam_full"](R)
+    cols = dn.BLOCKS["material_columns_full"](R)
+    assert "| 11 | 2 × | 512 | 4 | 1100 [1000, 1200] | 1080 | 1.040 [0.900, 1.100] | 6.9 | 188 mm: 1.020 [0.980, 1.060] | yes |" in cols
+    assert dn.VALUES["material.columns.longest"](R) == "1.04 at L = 512 mm"
+    assert dn.VALUES["material.seam.ratio"](R) == "1.03–1.05"
+
+
+def test_material_blocks_name_a_missing_column_or_recording(tmp_path):
+    R = make_material(tmp_path / "results", tmp_path / "repo", drop_column="l_rve_m")
+    with pytest.raises(dn.ResultsError, match=r"material_full/material_speed\.csv: no column 'l_rve_m' \(columns: figure, "):
+        dn.BLOCKS["material_headline"](R)
+    dn.BLOCKS["material_speed_small"](R)                      # the make-run table still has it
+    R = dn.Results(tmp_path / "results", tmp_path / "empty_repo")
+    with pytest.raises(dn.ResultsError, match=r"material_full/material_speed\.csv: missing \(recorded by `make material-full`\)"):
+        dn.BLOCKS["material_headline"](R)
+
+
+def test_material_page_check_fails_when_the_recorded_ladder_changes(tmp_path, capsys):
+    res, repo = tmp_path / "results", tmp_path / "repo"
+    make_results(res)
+    make_material(res, repo)
+    (repo / "docs" / "material_speed.md").write_text(
+        "Fig. 11: <!-- results:material.fig11 -->x<!-- /results -->\n\n<!-- results:material_headline -->\n<!-- /results -->\n")
+    argv = ["--results", str(res), "--root", str(repo)]
+    assert dn.main(argv) == 0 and dn.main(argv + ["--check"]) == 0
+    assert "Fig. 11: <!-- results:material.fig11 -->1130 [1119, 1141] m/s<!-- /results -->" in (repo / "docs" / "material_speed.md").read_text()
+    t = repo / "docs" / "data" / "material_full" / "material_speed.csv"
+    t.write_text(t.read_text().replace("1130.0", "1131.0"))
+    assert dn.main(argv + ["--check"]) == 1
+    assert "+Fig. 11: <!-- results:material.fig11 -->1131 [1119, 1141] m/s" in capsys.readouterr().out   # the mean only changed
+
+
+def test_record_material_copies_the_tables_with_their_provenance(tmp_path):
+    from tools import record_material
+    res = tmp_path / "material_full"
+    _csv(res / "material_speed.csv", _ladder_rows([0.047], {8: [1200.0], 11: [1250.0]}, {8: None, 11: None}))
+    _csv(res / "column_check.csv", _column_rows())
+    (res / "material").mkdir()
+    (res / "material" / "seam_check.json").write_text(json.dumps({"size": 0.094, "records": [
+        {"seed": s, "figures": {"8": {"c_P_short": 1100.0 + s, "c_P_tall": 1050.0, "ratio": (1100.0 + s) / 1050.0,
+                                      "seam_excess_short": -0.01, "seam_excess_tall": -0.02}}} for s in (0, 1, 2)]}))
+    out = tmp_path / "data"
+    prov = record_material.record(res, out, "snakemake material_full --cores 2", commit="abc")
+    assert (out / "material_speed.csv").read_text() == (res / "material_speed.csv").read_text()
+    assert prov["command"] == "snakemake material_full --cores 2" and prov["commit"] == "abc"
+    assert json.loads((out / "provenance.json").read_text())["files"] == ["column_check.csv", "material_speed.csv", "seam_check.csv"]
+    R = dn.Results(tmp_path, tmp_path)
+    seam = R.table("data/seam_check.csv")
+    assert seam.get(seam.one(figure=8), "ratio") == pytest.approx(1101.0 / 1050.0)
+    (res / "column_check.csv").unlink()
+    with pytest.raises(SystemExit, match="missing column_check.csv"):
+        record_material.record(res, out, "x")

@@ -9,6 +9,10 @@ results files:
 
     α = <!-- results:alpha.admissible -->0.414<!-- /results -->     a value: inline, in a sentence
 
+Long runs that CI cannot regenerate (the full material-speed ladder) are recorded in the
+repository, docs/data/ with a provenance.json (`make material-full`, tools/record_material.py),
+and read from there (`Results.recorded`) whatever --results says.
+
 `BLOCKS` and `VALUES` below list the names (`python -m tools.docs_numbers --list`). Every
 number is read from a results file by its column or key name; a file, column or key that is
 missing is an error naming it (and the columns on offer), never a blank.

@@ -12,7 +12,7 @@ import pytest
 import xarray as xr
 
 from helpers import default_sigint
-from test_infra_resume import BATCHES, TARGET, _cmd, _planned_jobs, _study_folder
+from test_infra_resume import BATCHES, TARGET, _cmd, _planned_jobs, _study_folder, _wait_for_a_batch
 
 pytestmark = pytest.mark.long          # two sweep runs: `make test-long`, not `make test`
 
@@ -24,13 +24,7 @@ def test_stop_interrupts_a_scripted_sweep_which_then_resumes(tmp_path):
         # as a user's script would start it: same session and process group as the caller
         p = subprocess.Popen(_cmd("--cores", "1", TARGET), cwd=run, stdout=log,
                              stderr=subprocess.STDOUT, preexec_fn=default_sigint)
-        deadline = time.monotonic() + 300
-        while "(Rule: sweep_batch)" not in log_path.read_text():
-            assert p.poll() is None, "the sweep ended before any batch finished"
-            assert time.monotonic() < deadline, "no batch finished in 300 s"
-            time.sleep(0.05)
-        time.sleep(1.0)                       # the next batch is now under way
-        assert p.poll() is None, "the sweep finished before it could be stopped"
+        _wait_for_a_batch(p, log_path)
         r = subprocess.run([sys.executable, "-m", "study", "stop", str(run)], capture_output=True,
                            text=True, timeout=200)
         assert r.returncode == 0, r.stderr

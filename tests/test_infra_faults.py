@@ -25,7 +25,7 @@ from pathlib import Path
 import pytest
 import xarray as xr
 
-from test_infra_resume import ROOT, TARGET, _cmd, _study_folder, same_dataset
+from test_infra_resume import ROOT, TARGET, _cmd, _planned_jobs, _study_folder, same_dataset
 
 B0 = "results/tiny_sweep/batches/b0.nc"
 B1 = "results/tiny_sweep/batches/b1.nc"
@@ -34,19 +34,6 @@ LOG_COLLECT = "results/logs/tiny_sweep/collect.log"
 LOCKED = "Directory cannot be locked"
 PAPER = "results/paper/paper.nc"
 SPEEDS = "results/speeds/admissible/fig08.nc"
-
-
-def _planned_jobs(folder: Path, target=TARGET) -> tuple[dict, set]:
-    """({rule: count}, {output file}) of what a dry run would (re)do for ``target``."""
-    rc, text = _run(folder, "--cores", "1", "-n", target, timeout=300)
-    assert rc == 0, text[-3000:]
-    if "Nothing to be done" in text:
-        return {}, set()
-    stats = text.split("Job stats:")[1].split("\n\n")[0]
-    counts = {m[1]: int(m[2]) for m in re.finditer(r"^(\w+)\s+(\d+)$", stats, re.M) if m[1] != "total"}
-    outputs = {folder / f.strip() for m in re.finditer(r"^\s+output: (.*)$", text, re.M)
-               for f in m[1].split(",")}
-    return counts, outputs
 
 
 def _run(folder, *args, env=None, timeout=900):

@@ -43,12 +43,12 @@ def _cmd(*args):
     return [str(SNAKEMAKE), "-s", str(ROOT / "Snakefile"), "--configfile=tiny.yaml", *args]
 
 
-def _planned_jobs(folder: Path) -> tuple[dict, set]:
-    """({rule: count}, {output file}) of what a dry run would (re)do for TARGET."""
-    r = subprocess.run(_cmd("--cores", "1", "-n", TARGET), cwd=folder, capture_output=True,
-                       text=True, timeout=120)
-    assert r.returncode == 0, r.stderr[-3000:]
+def _planned_jobs(folder: Path, target=TARGET, timeout=300) -> tuple[dict, set]:
+    """({rule: count}, {output file}) of what a dry run would (re)do for ``target``."""
+    r = subprocess.run(_cmd("--cores", "1", "-n", target), cwd=folder, capture_output=True,
+                       text=True, timeout=timeout)
     text = r.stdout + r.stderr
+    assert r.returncode == 0, text[-3000:]
     if "Nothing to be done" in text:
         return {}, set()
     stats = text.split("Job stats:")[1].split("\n\n")[0]
@@ -56,6 +56,18 @@ def _planned_jobs(folder: Path) -> tuple[dict, set]:
     outputs = {folder / f.strip() for m in re.finditer(r"^\s+output: (.*)$", text, re.M)
                for f in m[1].split(",")}
     return counts, outputs
+
+
+def _wait_for_a_batch(p, log_path: Path, timeout=300) -> None:
+    """Wait until the run ``p`` (logging to ``log_path``) has finished one batch of points and
+    the next job is under way, so that stopping it now leaves some batches done, others not."""
+    deadline = time.monotonic() + timeout
+    while "(Rule: sweep_batch)" not in log_path.read_text():
+        assert p.poll() is None, "the run ended before any batch finished"
+        assert time.monotonic() < deadline, f"no batch finished in {timeout} s"
+        time.sleep(0.05)
+    time.sleep(1.0)                       # the next job is now under way
+    assert p.poll() is None, "the run finished before it could be stopped"
 
 
 def test_interrupted_sweep_resumes_with_the_same_numbers(tmp_path):
@@ -72,13 +84,7 @@ def test_interrupted_sweep_resumes_with_the_same_numbers(tmp_path):
         p = subprocess.Popen(_cmd("--cores", "1", TARGET), cwd=run, stdout=log,
                              stderr=subprocess.STDOUT, start_new_session=True,
                              preexec_fn=default_sigint)
-        deadline = time.monotonic() + 300
-        while "(Rule: sweep_batch)" not in (run / "interrupted.log").read_text():
-            assert p.poll() is None, "the run ended before any batch finished"
-            assert time.monotonic() < deadline, "no batch finished in 300 s"
-            time.sleep(0.05)
-        time.sleep(1.0)                       # the next job is now under way
-        assert p.poll() is None, "the run finished before it could be interrupted"
+        _wait_for_a_batch(p, run / "interrupted.log")
         os.killpg(p.pid, signal.SIGINT)       # what Ctrl-C does: the whole process group
         assert p.wait(timeout=120) != 0
     results = run / "results"

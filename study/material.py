@@ -368,14 +368,14 @@ SPEED_LEGEND = {
     "first_seed": ("1", "first seed of this size (seeds are disjoint from the paper's 0-19)"),
     "c_P_m_s": ("m s-1", "material P speed sqrt(C22 / rho_wave), seed mean (floppy cells count as 0)"),
     "c_P_low_m_s / c_P_high_m_s": ("m s-1", "its 95 % Student-t interval"),
-    "c_S_m_s, c_S_low/high": ("m s-1", "S speed sqrt(C33 / rho_wave), seed mean and 95 % interval"),
+    "c_S_m_s, c_S_low_m_s, c_S_high_m_s": ("m s-1", "S speed sqrt(C33 / rho_wave), seed mean and 95 % interval"),
     "c_P_x_m_s": ("m s-1", "P speed across the deposit axis sqrt(C11 / rho_wave), seed mean"),
     "C11_Pa, C22_Pa, C33_Pa, C12_Pa": ("Pa", "relaxed periodic Voigt stiffness (per unit depth, plane strain), seed means"),
     "rho_wave_kg_m3": ("kg m-3", "mass of the wrapping backbone per cell area, seed mean"),
     "wrapping_probability": ("1", "share of the cells whose bonded backbone wraps in x and y"),
     "c_P_change_per_doubling": ("1", "relative change of the c_P mean from the previous (half) size"),
     "c_P_half_width_rel": ("1", "half-width of the c_P interval over the mean"),
-    "seam_excess_mean/low/high": ("1", "seam's share of the cell's eyy compliance (C22 low by about it), mean and 95 % interval"),
+    "seam_excess_mean, seam_excess_low, seam_excess_high": ("1", "seam's share of the cell's eyy compliance (C22 low by about it), mean and 95 % interval"),
     "converged": ("1", "1 if this size and every doubling above it meet the rule (change < tolerance, intervals within +-tolerance)"),
     "l_rve_m": ("m", "the smallest converged size (NaN: not converged on this ladder)"),
     "status": ("", "converged at l_RVE, or not converged at the largest size"),
@@ -407,9 +407,17 @@ def markdown_table(rows, columns, legend, title, note="", fmt=None) -> str:
     return "\n".join(out) + "\n"
 
 
-def write_csv(rows, columns, path):
+def write_csv(rows, columns, path, title=None, legend=None, notes=()):
+    """The rows as CSV, values as Python prints them (full precision), after ``#`` comment
+    lines with the title, the legend {column: (unit, meaning)} and notes (study.tables.read_rows
+    reads it back; pandas ``comment="#"``)."""
     import csv
+
+    from .tables import _comment_lines
+    leg = {k: f"{d} ({u or 'text'})" for k, (u, d) in (legend or {}).items()}
     with open(path, "w", newline="") as fh:
+        for line in _comment_lines(title, leg, notes):
+            fh.write("# " + " ".join(str(line).split()) + "\n")
         w = csv.DictWriter(fh, fieldnames=list(columns))
         w.writeheader()
         for r in rows:

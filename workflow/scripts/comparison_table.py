@@ -5,7 +5,8 @@ start(snakemake)      # log, named errors (no traceback), memory limit
 import json
 
 from study.compare import COLUMNS
+from study.legends import describe
 from study.tables import write_rows
 
 rows = [json.load(open(p)) for p in snakemake.input.rows]
-write_rows(rows, snakemake.output.csv, snakemake.output.md, list(COLUMNS))
+write_rows(rows, snakemake.output.csv, snakemake.output.md, list(COLUMNS), **describe("comparison", COLUMNS))

@@ -9,6 +9,7 @@ os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 import json
 
 from study import cycle_convention as cc
+from study.legends import describe
 from study.tables import markdown, percent, write_rows
 
 p = snakemake.params
@@ -17,9 +18,10 @@ seeds = [int(s) for s in p.seeds]
 rows = cc.study(cal, seeds, p.folder, dict(zip(seeds, snakemake.input.assemblies)),
                 log=lambda m: print(m, flush=True))
 summ = cc.summary(rows)
-write_rows(rows, snakemake.output.csv, None)
+write_rows(rows, snakemake.output.csv, None, **describe("cycle_convention", rows[0]))
 tmp = snakemake.output.md + ".tmp"
 with open(tmp, "w") as fh:
     fh.write("# Cycle convention\n\n" + cc.verdict(summ) + "\n\n"
-             + markdown(summ, fmt={"fig8_vs_paper_26us": percent}) + "\nPer seed: cycle_convention.csv.\n")
+             + markdown(summ, fmt={"fig8_vs_paper_26us": percent},
+                        legend=describe("cycle_convention_summary", summ[0])["legend"]) + "\nPer seed: cycle_convention.csv.\n")
 os.replace(tmp, snakemake.output.md)

@@ -12,6 +12,7 @@ from dem.config import load_raw, resolve
 from study.calibration import route_parameters
 from study import dispersion, emt
 from study.figures import effective_medium
+from study.legends import describe
 from study.tables import write_rows
 
 p = snakemake.params
@@ -28,8 +29,8 @@ summ = emt.summary(rows, E)
 fit_rows = emt.fits(rows, E, "z_mech") + emt.fits(rows, E, "z")
 effect = emt.bond_count_effect(rows, intact=max(p.intact))
 o = snakemake.output
-write_rows(summ, o.csv)
-write_rows(fit_rows, o.fit)
+write_rows(summ, o.csv, **describe("effective_medium", summ[0]))
+write_rows(fit_rows, o.fit, **describe("effective_medium_fit", fit_rows[0]))
 text = emt.markdown(summ, fit_rows, effect, {"seeds": sorted(cells), "figure": int(p.figure), "modulus": E,
                                               "poisson": nu, "alpha": alpha, "density": rho, "route": p.route})
 tmp = o.md + ".tmp"

@@ -9,6 +9,7 @@ from matplotlib.figure import Figure
 
 from continuum.verify import convergence_study, observed_order
 from dem import plots
+from study.legends import describe
 from study.tables import write_rows
 
 h, err = convergence_study()
@@ -16,7 +17,8 @@ order = observed_order(h, err)
 write_rows([{"h_m": float(a), "phase_speed_error": float(b),
                    "observed_order": float(o) if k else float("nan")}
                   for k, (a, b, o) in enumerate(zip(h, err, np.r_[np.nan, order]))],
-                 snakemake.output.csv, str(Path(snakemake.output.csv).with_suffix(".md")))
+                 snakemake.output.csv, str(Path(snakemake.output.csv).with_suffix(".md")),
+                 **describe("fem_convergence"))
 fig = Figure(figsize=(3.5, 2.6), layout="constrained")
 ax = fig.add_subplot()
 ax.loglog(np.asarray(h) * 1e3, np.abs(err), "o-", label="P1, lumped mass, central differences")

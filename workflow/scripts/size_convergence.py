@@ -8,6 +8,7 @@ import time
 
 from common.io import write_netcdf
 from study import size
+from study.legends import describe
 from study.tables import write_rows
 
 out = snakemake.output
@@ -20,7 +21,9 @@ ds.attrs["extrapolation_markdown"] = size.extrapolation_markdown(fits)
 size.plot_speed_vs_length(ds, out.speed)
 size.plot_seed_spread(ds, out.spread)
 write_netcdf(ds, out.nc, overwrite=True)
-write_rows(size.summary_rows(ds), out.csv, None, size.CSV_COLUMNS)
+write_rows(size.summary_rows(ds), out.csv, None, size.CSV_COLUMNS, **describe("size_convergence", size.CSV_COLUMNS),
+           notes=[f"alpha = {ds.attrs['alpha']:.4f}, disc density rho = {ds.attrs['density']:.0f} kg/m3 "
+                  f"({ds.attrs['alpha_density_source']})"])
 with open(out.md + ".tmp", "w") as fh:
     fh.write(f"# Size convergence\n\nalpha = {ds.attrs['alpha']:.4f}, rho = {ds.attrs['density']:.0f} kg/m3 "
              f"({ds.attrs['alpha_density_source']}). Seed means with 95 % t-intervals: see "

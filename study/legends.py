@@ -104,7 +104,7 @@ TABLES = {
          **{f"arrival_dt_r{k}_us": f"FEM minus DEM first-arrival time in band {k} (us)" for k in range(1, 7)}}),
     "fem_convergence": (
         "FEM dispersion error against the element size, with the observed order",
-        {"h_m": "element size h (m)", "phase_speed_error": "relative phase-speed error (1)",
+        {"h_m": "element size h (m)", "phase_speed_error": "relative phase-speed error c_measured / c - 1 of the FEM column (1)",
          "observed_order": "observed order of convergence between this and the previous size"}),
 }
 

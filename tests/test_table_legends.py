@@ -107,3 +107,31 @@ def test_material_tables_carry_the_header_and_keep_full_precision(columns, legen
     assert len(comments) == 1 + len(legend) + 1
     back = read_rows(path)
     assert back == [{c: str(row[c]) for c in columns}]          # values as written before: full precision
+
+
+def test_predictions_reads_the_cycle_table_back_through_its_header(tmp_path):
+    """workflow/scripts/predictions.py reads cycle_convention.csv with read_rows: the '#' title
+    must not become the header, and the summary of the rows read back is the summary written."""
+    rows = _cycle_rows()
+    path = tmp_path / "cycle_convention.csv"
+    write_rows(rows, path, None, **describe("cycle_convention", rows[0]))
+    back = [{k: (v if k == "reading" else float(v) if v else float("nan")) for k, v in r.items()}
+            for r in read_rows(path)]                            # as predictions.py does
+    got, want = cycle_convention.summary(back), cycle_convention.summary(rows)
+    assert [g["reading"] for g in got] == ["2L/c", "4L/c"]
+    for g, w in zip(got, want):
+        for k, v in w.items():
+            assert g[k] == (v if isinstance(v, (str, bool)) else pytest.approx(v, rel=1e-5, nan_ok=True)), k
+
+
+@pytest.mark.parametrize("name", sorted(TABLES))
+def test_docs_numbers_reads_every_table_by_column_past_its_header(name, tmp_path):
+    """tools/docs_numbers.py reads every results CSV through Results.table: columns by name,
+    the '#' title and legend skipped."""
+    from tools import docs_numbers as dn
+    rows = _rows(name)
+    columns = list(COLUMNS.get(name, rows[0]))
+    write_rows(rows, tmp_path / "t.csv", None, columns, **describe(name, columns))
+    t = dn.Results(tmp_path, tmp_path).table("t.csv")
+    assert t.columns == columns and len(t.rows) == len(rows)
+    t.need(*columns)

@@ -27,6 +27,9 @@ pipeline), never the other way:
   ``sensitivity``  the unstated choices of the paper
   ``dispersion``   Bloch dispersion of the paper's microstructures
   ``emt``          effective-medium context: moduli and P speed against coordination
+  ``material``     the material speed of a microstructure: periodic cells on a size ladder
+  ``column_check`` the static column check: body-force compliance speed of a clamped column
+  ``legends``      titles and column legends of the paper study's tables
   ``size/``        size convergence: when does the column behave as a continuum? (columns,
                    cells, dataset, markdown, mechanisms, figures)
 ``pipeline/``   the orchestration the workflow (Snakefile, workflow/) calls

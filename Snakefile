@@ -51,6 +51,7 @@ include: "workflow/rules/paper.smk"
 include: "workflow/rules/dispersion.smk"
 include: "workflow/rules/effective_medium.smk"
 include: "workflow/rules/size.smk"
+include: "workflow/rules/report.smk"          # last: the report's pages follow what the others make
 
 
 rule all:
@@ -62,5 +63,6 @@ rule all:
         effective_medium_outputs(),
         list(_SMALL.values()) if SIZE else [],
         f"{RES}/report.md",
+        report_outputs(),
         f"{RES}/config_used.yaml",
     default_target: True

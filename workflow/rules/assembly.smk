@@ -20,9 +20,11 @@ rule assembly_figures:
         fig3=f"{PAPER_CFG}/fig11.yaml",
     output:
         png2=report(f"{RES}/paper/figures/fig02_assembly.png", category=PAPER_CATEGORY,
-                    subcategory="Figures", caption="../report/paper_assembly.rst"),
+                    subcategory="Figures", caption="../report/paper_assembly.rst",
+                    labels={"result": "Fig. 2 assembly"}),
         png3=report(f"{RES}/paper/figures/fig03_assembly.png", category=PAPER_CATEGORY,
-                    subcategory="Figures", caption="../report/paper_assembly.rst"),
+                    subcategory="Figures", caption="../report/paper_assembly.rst",
+                    labels={"result": "Fig. 3 assembly"}),
         topology=f"{RES}/paper/topology.json",
         vtu2=f"{RES}/paper/vtu/fig02_assembly.vtu",
         vtu3=f"{RES}/paper/vtu/fig03_assembly.vtu",

@@ -64,7 +64,8 @@ PAPER_CATEGORY = "Paper study"
 rule config_used:
     """The study config as the workflow saw it (after --config overrides), for the report."""
     output:
-        report(f"{RES}/config_used.yaml", category="Configuration", caption="../report/config_used.rst"),
+        report(f"{RES}/config_used.yaml", category="Configuration", caption="../report/config_used.rst",
+               labels={"result": "config used"}),
     params:
         config=lambda w: {k: v for k, v in config.items()},
     localrule: True

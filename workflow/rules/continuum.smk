@@ -50,7 +50,7 @@ rule compare:
     output:
         json=f"{RES}/continuum/compare/fig{{fig}}.json",
         png=report(f"{RES}/continuum/figures/fig{{fig}}_dem_vs_fem.png", category="Continuum",
-                   caption="../report/continuum_overlay.rst"),
+                   caption="../report/continuum_overlay.rst", labels={"result": "Fig. {fig} DEM vs FEM"}),
     params:
         code=code("compare", "estimators", "plots"),
     log:
@@ -65,7 +65,7 @@ rule comparison_table:
         rows=expand(f"{RES}/continuum/compare/fig{{fig}}.json", fig=FIGS),
     output:
         csv=report(f"{RES}/continuum/comparison.csv", category="Continuum",
-                   caption="../report/continuum_comparison.rst"),
+                   caption="../report/continuum_comparison.rst", labels={"result": "DEM vs FEM (CSV)"}),
         md=f"{RES}/continuum/comparison.md",
     params:
         code=code("compare", "tables"),
@@ -80,7 +80,7 @@ rule fem_convergence:
     input:
     output:
         png=report(f"{RES}/continuum/convergence.png", category="Continuum",
-                   caption="../report/continuum_convergence.rst"),
+                   caption="../report/continuum_convergence.rst", labels={"result": "FEM convergence"}),
         csv=f"{RES}/continuum/convergence.csv",
     params:
         code=code("fem", "tables", "plots"),

@@ -51,7 +51,7 @@ rule calibrate:
         configs=expand(f"{PAPER_CFG}/fig{{fig}}.yaml", fig=["08", "11", "12"]),
     output:
         report(f"{RES}/paper/calibration.json", category=PAPER_CATEGORY, subcategory="Calibration",
-               caption="../report/paper_calibration.rst"),
+               caption="../report/paper_calibration.rst", labels={"result": "calibration (JSON)"}),
     params:
         code=code("dem", "cases", "calibration"),
         seeds=CAL_SEEDS,
@@ -95,7 +95,7 @@ rule predictions:
         cycle=[f"{RES}/paper/cycle_convention.csv"] if CYCLE else [],
     output:
         csv=report(f"{RES}/paper/predictions.csv", category=PAPER_CATEGORY, subcategory="Tables",
-                   caption="../report/paper_predictions.rst"),
+                   caption="../report/paper_predictions.rst", labels={"result": "predictions (CSV)"}),
         md=f"{RES}/paper/predictions.md",
     params:
         code=code("calibration", "tables"),
@@ -119,7 +119,7 @@ rule cycle_convention:
         assemblies=expand(f"{RES}/assemblies/seed{{seed}}.csv", seed=SEEDS),
     output:
         csv=report(f"{RES}/paper/cycle_convention.csv", category=PAPER_CATEGORY, subcategory="Calibration",
-                   caption="../report/paper_cycle_convention.rst"),
+                   caption="../report/paper_cycle_convention.rst", labels={"result": "cycle convention (CSV)"}),
         md=f"{RES}/paper/cycle_convention.md",
     params:
         code=code("dem", "cases", "calibration"),
@@ -159,7 +159,7 @@ rule table:
         modes=modes(),
     output:
         csv=report(f"{RES}/paper/wave_speeds.csv", category=PAPER_CATEGORY, subcategory="Tables",
-                   caption="../report/paper_wave_speeds.rst"),
+                   caption="../report/paper_wave_speeds.rst", labels={"result": "wave speeds (CSV)"}),
         md=f"{RES}/paper/wave_speeds.md",
     params:
         code=code("tables", "calibration"),
@@ -182,7 +182,8 @@ rule history_figure:
         f"{RES}/runs/{HEAD}/fig{{fig}}/seed{SNAP_SEED}.nc",
     output:
         report(f"{RES}/paper/figures/fig{{fig}}_histories.png", category=PAPER_CATEGORY,
-               subcategory="Figures", caption="../report/paper_histories.rst"),
+               subcategory="Figures", caption="../report/paper_histories.rst",
+               labels={"result": "Fig. {fig} histories"}),
     params:
         code=code("plots"),
     log:
@@ -197,7 +198,8 @@ rule snapshot_figure:
         lambda w: f"{RES}/runs/{HEAD}/fig{'04' if w.num == '05' else '06'}/seed{SNAP_SEED}.nc",
     output:
         report(f"{RES}/paper/figures/fig{{num}}_snapshots.png", category=PAPER_CATEGORY,
-               subcategory="Figures", caption="../report/paper_snapshots.rst"),
+               subcategory="Figures", caption="../report/paper_snapshots.rst",
+               labels={"result": "Fig. {num} snapshots"}),
     wildcard_constraints:
         num="05|07",
     params:
@@ -214,7 +216,8 @@ rule energy_figure:
         f"{RES}/runs/{HEAD}/fig08/seed{SNAP_SEED}.nc",
     output:
         report(f"{RES}/paper/figures/fig09_energy.png", category=PAPER_CATEGORY,
-               subcategory="Figures", caption="../report/paper_energy.rst"),
+               subcategory="Figures", caption="../report/paper_energy.rst",
+               labels={"result": "Fig. 9 energy"}),
     params:
         code=code("plots"),
     log:
@@ -251,8 +254,8 @@ rule sensitivity:
     input:
         expand(f"{RES}/{{name}}/sweep.nc", name=sorted(SENSITIVITY)),
     output:
-        csv=report(f"{RES}/paper/sensitivity.csv", category=PAPER_CATEGORY, subcategory="Tables",
-                   caption="../report/paper_sensitivity.rst"),
+        csv=report(f"{RES}/paper/sensitivity.csv", category=PAPER_CATEGORY, subcategory="Sensitivity",
+                   caption="../report/paper_sensitivity.rst", labels={"result": "sensitivity (CSV)"}),
         md=f"{RES}/paper/sensitivity.md",
     params:
         code=code("sensitivity", "tables"),
@@ -269,8 +272,8 @@ rule alpha_scan:
     input:
         expand(f"{RES}/{{name}}/sweep.nc", name=sorted(ALPHA_SCAN)),
     output:
-        csv=report(f"{RES}/paper/alpha_scan.csv", category=PAPER_CATEGORY, subcategory="Calibration",
-                   caption="../report/paper_alpha_scan.rst"),
+        csv=report(f"{RES}/paper/alpha_scan.csv", category=PAPER_CATEGORY, subcategory="Alpha scan",
+                   caption="../report/paper_alpha_scan.rst", labels={"result": "alpha scan (CSV)"}),
         md=f"{RES}/paper/alpha_scan.md",
     params:
         code=code("sensitivity", "tables"),

@@ -94,13 +94,13 @@ rule size_convergence:
         cal=_size_cal(SIZE_SPECS["paper"]),
     output:
         csv=report(_SMALL["csv"], category=PAPER_CATEGORY, subcategory="Size convergence",
-                   caption="../report/size_table.rst"),
+                   caption="../report/size_table.rst", labels={"result": "size table (CSV)"}),
         md=_SMALL["md"],
         nc=_SMALL["nc"],
         speed=report(_SMALL["speed"], category=PAPER_CATEGORY, subcategory="Size convergence",
-                     caption="../report/size_speed.rst"),
+                     caption="../report/size_speed.rst", labels={"result": "speed vs length"}),
         spread=report(_SMALL["spread"], category=PAPER_CATEGORY, subcategory="Size convergence",
-                      caption="../report/size_spread.rst"),
+                      caption="../report/size_spread.rst", labels={"result": "seed spread"}),
     params:
         spec=SIZE_SPECS["paper"],
         code=_SIZE_CODE,
@@ -116,13 +116,14 @@ rule size_convergence_full:
         parts=size_parts("size_full"),
         cal=_size_cal(SIZE_SPECS["size_full"]),
     output:
-        csv=report(_FULL["csv"], category="Size convergence (full)", caption="../report/size_table.rst"),
+        csv=report(_FULL["csv"], category="Size convergence (full)", caption="../report/size_table.rst",
+                   labels={"result": "size table (CSV)"}),
         md=_FULL["md"],
         nc=_FULL["nc"],
         speed=report(_FULL["speed"], category="Size convergence (full)",
-                     caption="../report/size_speed.rst"),
+                     caption="../report/size_speed.rst", labels={"result": "speed vs length"}),
         spread=report(_FULL["spread"], category="Size convergence (full)",
-                      caption="../report/size_spread.rst"),
+                      caption="../report/size_spread.rst", labels={"result": "seed spread"}),
     params:
         spec=SIZE_SPECS["size_full"],
         code=_SIZE_CODE,
@@ -139,7 +140,7 @@ rule size_mechanisms:
     output:
         nc=f"{RES}/size_full/size_mechanisms.nc",
         md=report(f"{RES}/size_full/size_mechanisms.md", category="Size convergence (full)",
-                  caption="../report/size_mechanisms.rst"),
+                  caption="../report/size_mechanisms.rst", labels={"result": "size mechanisms (Markdown)"}),
     params:
         spec=SIZE_SPECS["size_full"],
         code=_SIZE_CODE,

@@ -49,8 +49,10 @@ rule sweep_points:
         sweep=lambda w: SWEEPS[w.sweep]["_file"],
     output:
         table=f"{RES}/{{sweep}}/points.csv",
-        config=report(f"{RES}/{{sweep}}/sweep_config.yaml", category=SWEEP_CATEGORY,
-                      subcategory="{sweep}", caption="../report/sweep_config.rst"),
+        config=report(f"{RES}/{{sweep}}/sweep_config.yaml", caption="../report/sweep_config.rst",
+                      category=lambda w: _sweep_config_place(w.sweep)[0],
+                      subcategory=lambda w: _sweep_config_place(w.sweep)[1],
+                      labels={"result": "sweep file {sweep}"}),
     params:
         rows=lambda w: SWEEPS[w.sweep]["rows"],
     log:
@@ -112,7 +114,8 @@ rule sweep_table:
         f"{RES}/{{sweep}}/sweep.nc",
     output:
         csv=report(f"{RES}/{{sweep}}/speed_vs_coordination.csv", category=SWEEP_CATEGORY,
-                   subcategory="{sweep}", caption="../report/sweep_table.rst"),
+                   subcategory="{sweep}", caption="../report/sweep_table.rst",
+                   labels={"result": "speed table (CSV)"}),
         md=f"{RES}/{{sweep}}/speed_vs_coordination.md",
     params:
         estimator=lambda w: SWEEPS[w.sweep]["estimator"],
@@ -130,7 +133,8 @@ rule sweep_figures:
         f"{RES}/{{sweep}}/sweep.nc",
     output:
         **{plot: report(f"{RES}/{{sweep}}/figures/{plot}.png", category=SWEEP_CATEGORY,
-                        subcategory="{sweep}", caption=f"../report/sweep_{plot}.rst")
+                        subcategory="{sweep}", caption=f"../report/sweep_{plot}.rst",
+                        labels={"result": plot.replace("_", " ")})
            for plot in SWEEP_FIGURES},
     params:
         estimator=lambda w: SWEEPS[w.sweep]["estimator"],

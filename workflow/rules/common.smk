@@ -58,7 +58,7 @@ CODE_HASH = {
     "figures": code("figures", "plots"),
 }
 
-PAPER_CATEGORY = "Paper study"
+PAPER_CATEGORY = "Paper"       # report categories: short names keep the report's sidebar narrow
 
 
 rule config_used:

@@ -79,7 +79,7 @@ rule dispersion_figure:
         f"{RES}/paper/dispersion.nc",
     output:
         report(f"{RES}/paper/figures/dispersion_fig{{fig}}.png", category=DISP_CATEGORY,
-               subcategory="Figures", caption="../report/dispersion_figure.rst",
+               caption="../report/dispersion_figure.rst",
                labels={"result": "Fig. {fig} dispersion"}),
     params:
         code=code("figures"),

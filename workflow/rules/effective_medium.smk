@@ -21,12 +21,12 @@ rule effective_medium:
         config=f"{PAPER_CFG}/fig{int(EMT['figure']):02d}.yaml",
     output:
         csv=report(f"{RES}/paper/effective_medium.csv", category=DISP_CATEGORY,
-                   subcategory="Effective medium", caption="../report/effective_medium_table.rst",
+                   caption="../report/effective_medium_table.rst",
                    labels={"result": "moduli table (CSV)"}),
         md=f"{RES}/paper/effective_medium.md",
         fit=f"{RES}/paper/effective_medium_fit.csv",
         png=report(f"{RES}/paper/effective_medium.png", category=DISP_CATEGORY,
-                   subcategory="Effective medium", caption="../report/effective_medium_figure.rst",
+                   caption="../report/effective_medium_figure.rst",
                    labels={"result": "moduli figure"}),
     params:
         code=code("dem", "emt", "dispersion", "figures"),

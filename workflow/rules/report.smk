@@ -67,10 +67,10 @@ def _html_tables():
     if ALPHA_SCAN_TABLE:
         t["paper/alpha_scan"] = _table("md", P, "Alpha scan", "alpha scan", "paper_alpha_scan")
     if effective_medium_outputs():
-        t["paper/effective_medium"] = _table("md", DISP_CATEGORY, "Effective medium", "moduli table",
+        t["paper/effective_medium"] = _table("md", DISP_CATEGORY, None, "moduli table",
                                              "effective_medium_table")
     if SIZE:
-        t["paper/size_convergence"] = _table("md", P, "Size convergence", "size table", "size_table")
+        t["paper/size_convergence"] = _table("md", P, "Size", "size table", "size_table")
     if CONTINUUM:
         t["continuum/comparison"] = _table("md", "Continuum", None, "DEM vs FEM table", "continuum_comparison")
     for name in SWEEPS:

@@ -93,13 +93,13 @@ rule size_convergence:
         parts=size_parts("paper"),
         cal=_size_cal(SIZE_SPECS["paper"]),
     output:
-        csv=report(_SMALL["csv"], category=PAPER_CATEGORY, subcategory="Size convergence",
+        csv=report(_SMALL["csv"], category=PAPER_CATEGORY, subcategory="Size",
                    caption="../report/size_table.rst", labels={"result": "size table (CSV)"}),
         md=_SMALL["md"],
         nc=_SMALL["nc"],
-        speed=report(_SMALL["speed"], category=PAPER_CATEGORY, subcategory="Size convergence",
+        speed=report(_SMALL["speed"], category=PAPER_CATEGORY, subcategory="Size",
                      caption="../report/size_speed.rst", labels={"result": "speed vs length"}),
-        spread=report(_SMALL["spread"], category=PAPER_CATEGORY, subcategory="Size convergence",
+        spread=report(_SMALL["spread"], category=PAPER_CATEGORY, subcategory="Size",
                       caption="../report/size_spread.rst", labels={"result": "seed spread"}),
     params:
         spec=SIZE_SPECS["paper"],
@@ -116,13 +116,13 @@ rule size_convergence_full:
         parts=size_parts("size_full"),
         cal=_size_cal(SIZE_SPECS["size_full"]),
     output:
-        csv=report(_FULL["csv"], category="Size convergence (full)", caption="../report/size_table.rst",
+        csv=report(_FULL["csv"], category="Size (full)", caption="../report/size_table.rst",
                    labels={"result": "size table (CSV)"}),
         md=_FULL["md"],
         nc=_FULL["nc"],
-        speed=report(_FULL["speed"], category="Size convergence (full)",
+        speed=report(_FULL["speed"], category="Size (full)",
                      caption="../report/size_speed.rst", labels={"result": "speed vs length"}),
-        spread=report(_FULL["spread"], category="Size convergence (full)",
+        spread=report(_FULL["spread"], category="Size (full)",
                       caption="../report/size_spread.rst", labels={"result": "seed spread"}),
     params:
         spec=SIZE_SPECS["size_full"],
@@ -139,7 +139,7 @@ rule size_mechanisms:
         cal=_size_cal(SIZE_SPECS["size_full"]),
     output:
         nc=f"{RES}/size_full/size_mechanisms.nc",
-        md=report(f"{RES}/size_full/size_mechanisms.md", category="Size convergence (full)",
+        md=report(f"{RES}/size_full/size_mechanisms.md", category="Size (full)",
                   caption="../report/size_mechanisms.rst", labels={"result": "size mechanisms (Markdown)"}),
     params:
         spec=SIZE_SPECS["size_full"],

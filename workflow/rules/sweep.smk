@@ -115,7 +115,7 @@ rule sweep_table:
     output:
         csv=report(f"{RES}/{{sweep}}/speed_vs_coordination.csv", category=SWEEP_CATEGORY,
                    subcategory="{sweep}", caption="../report/sweep_table.rst",
-                   labels={"result": "speed table (CSV)"}),
+                   labels={"result": "speed vs coordination (CSV)"}),
         md=f"{RES}/{{sweep}}/speed_vs_coordination.md",
     params:
         estimator=lambda w: SWEEPS[w.sweep]["estimator"],

@@ -153,8 +153,8 @@ def markdown_to_html(text: str) -> str:
 
 
 def csv_to_html(text: str) -> str:
-    """A CSV table as an HTML fragment: its leading ``#`` lines (title, legend) as paragraphs,
-    the first of them as the title when a blank ``#`` line follows it or it is the only one."""
+    """A CSV table as an HTML fragment: its leading ``#`` lines (title, legend), read as Markdown,
+    above the table."""
     lines = text.splitlines()
     notes = []
     while lines and lines[0].startswith("#"):
@@ -172,18 +172,17 @@ def csv_to_html(text: str) -> str:
 def to_html(path) -> str:
     """The HTML fragment of a table file (``.md`` or ``.csv``)."""
     path = Path(path)
-    text = path.read_text(encoding="utf-8")
-    if path.suffix.lower() == ".csv":
-        return csv_to_html(text)
-    if path.suffix.lower() in (".md", ".markdown"):
-        return markdown_to_html(text)
-    raise ValueError(f"{path}: a table must be .md or .csv, not {path.suffix!r}")
+    convert = {".csv": csv_to_html, ".md": markdown_to_html, ".markdown": markdown_to_html}.get(path.suffix.lower())
+    if convert is None:
+        raise ValueError(f"{path}: a table must be .md or .csv, not {path.suffix!r}")
+    return convert(path.read_text(encoding="utf-8"))
 
 
 def rst_to_html(rst: str) -> str:
     """A caption (reStructuredText, as in workflow/report/*.rst) as an HTML fragment."""
     from docutils.core import publish_parts
-    return publish_parts(rst, writer_name="html",
+    from docutils.writers.html5_polyglot import Writer
+    return publish_parts(rst, writer=Writer(),
                          settings_overrides={"report_level": 5, "halt_level": 5,
                                              "raw_enabled": False, "file_insertion_enabled": False})["body"]
 
@@ -210,7 +209,7 @@ def page(body: str, title: str = "", caption_html: str = "") -> str:
 def write(text: str, path) -> None:
     """Write atomically (temporary name, then rename)."""
     tmp = f"{path}.tmp"
-    with open(tmp, "w", encoding="ascii") as fh:
+    with open(tmp, "w", encoding="utf-8") as fh:
         fh.write(text)
     os.replace(tmp, path)
 

@@ -129,6 +129,26 @@ def test_report_embeds_every_table_as_a_page(tiny):
             assert len(set(labels)) == len(labels), f"{cat} / {sub}: two results share a label (one hides): {labels}"
 
 
+def test_report_md_holds_the_sweeps_and_a_computed_eq3(tiny):
+    """results/report.md includes each sweep of config["sweeps"] (its tables' cells and figure
+    links) and states Eq. 3 from the parameters, against the paper's value."""
+    from continuum.elastic import eq3_speed
+    from study.paper import NU_EQ3, RHO_EQ3, paper_table
+    folder, _, _ = tiny
+    text = (folder / "results" / "report.md").read_text()
+    assert "## Sweep tiny_sweep" in text
+    sweep = text[text.index("## Sweep tiny_sweep"):]
+    for md in sorted((folder / "results" / "tiny_sweep").glob("*.md")):
+        missing = [c for c in _cells(md) if c not in _normal(sweep.replace("|", " "))]
+        assert not missing, f"{md.name}: not in report.md: {missing[:5]}"
+    for png in sorted((folder / "results" / "tiny_sweep" / "figures").glob("*.png")):
+        assert f"]({png.relative_to(folder / 'results')})" in sweep, png.name
+        assert png.exists()
+    fig8 = paper_table()[8]
+    c = float(eq3_speed(fig8["modulus"], NU_EQ3, RHO_EQ3))
+    assert f"{c:.0f} m/s at 20 GPa (Fig. 8: {c / fig8['paper_m_s']:.2f} times the paper's 1460 m/s)" in text
+
+
 PROBE = """
 <script>
 window.addEventListener("load", () => setTimeout(async () => {

@@ -238,11 +238,15 @@ rule report:
         topology=f"{RES}/paper/topology.json",
         # the effective-medium and size tables (rules included after this file: a function input)
         extra=lambda wc: effective_medium_outputs() + ([_SMALL["md"]] if SIZE else []),
+        # the tables and figures of the sweeps in config["sweeps"] (report.smk)
+        sweeps=lambda wc: [f for files in report_sweeps().values() for f in files["tables"] + files["figures"]],
     output:
         f"{RES}/report.md",
     params:
         code=code("cases", "tables"),
+        summary=lambda wc: HTML_CODE,      # study/summary.py (report.smk)
         continuum=CONTINUUM,
+        sweeps=lambda wc: report_sweeps(),
     log:
         f"{RES}/logs/report.log",
     script:

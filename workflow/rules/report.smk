@@ -5,7 +5,7 @@
 import os
 import re
 
-HTML_CODE = {"html": layer_hash(BASEDIR, ["study/htmltable.py"], ())}
+HTML_CODE = {"html": layer_hash(BASEDIR, ["study/htmltable.py", "study/summary.py"], ())}
 HEADLINE = "Headline"
 
 
@@ -58,7 +58,8 @@ def _html_tables():
     """{path below RES without suffix: where the table's page goes in the report} for every table
     this config makes (the Markdown file, the readable one; CSV where there is none)."""
     P = PAPER_CATEGORY
-    t = {"paper/wave_speeds": _table("md", P, "Tables", "wave speeds", "paper_wave_speeds"),
+    t = {"paper/calibration": _table("md", P, "Calibration", "calibration table", "paper_calibration"),
+         "paper/wave_speeds": _table("md", P, "Tables", "wave speeds", "paper_wave_speeds"),
          "paper/predictions": _table("md", P, "Tables", "predictions", "paper_predictions")}
     if CYCLE:
         t["paper/cycle_convention"] = _table("md", P, "Calibration", "cycle convention", "paper_cycle_convention")
@@ -114,9 +115,29 @@ def _headline_parts():
 HEADLINE_PARTS = _headline_parts()
 
 
+def report_sweeps():
+    """{sweep: {tables: [.md], figures: [.png]}} of the sweeps in config["sweeps"] (results/report.md)."""
+    return {n: {"tables": _sweep_products(n, ".md"), "figures": _sweep_products(n, ".png")} for n in USER_SWEEPS}
+
+
 def report_outputs():
     """The HTML pages of the report (rule all)."""
     return [f"{RES}/{k}.html" for k in HTML_TABLES] + [f"{RES}/report_home.html"]
+
+
+rule calibration_table:
+    """calibration.json as a Markdown table (the admissibility bound, alpha and rho of every route)."""
+    input:
+        f"{RES}/paper/calibration.json",
+    output:
+        f"{RES}/paper/calibration.md",
+    params:
+        code=HTML_CODE,
+    localrule: True
+    log:
+        f"{RES}/logs/calibration_table.log",
+    script:
+        "../scripts/calibration_table.py"
 
 
 rule html_table:

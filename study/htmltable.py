@@ -103,8 +103,9 @@ def table(header: list[str], rows: list[list[str]], markup=inline) -> str:
             f"<tbody>\n{body}\n</tbody></table></div>")
 
 
-def markdown_to_html(text: str) -> str:
-    """Markdown (headings, paragraphs, bullet lists, pipe tables) as an HTML fragment."""
+def markdown_to_html(text: str, shift: int = 0) -> str:
+    """Markdown (headings, paragraphs, bullet lists, pipe tables) as an HTML fragment; headings
+    ``shift`` levels down (a table's title under a page's own)."""
     lines = text.splitlines()
     out, para, items = [], [], []
 
@@ -133,7 +134,7 @@ def markdown_to_html(text: str) -> str:
         m = re.match(r"^(#{1,6})\s+(.*?)\s*#*\s*$", s)
         if m:
             flush()
-            level = len(m.group(1))
+            level = min(len(m.group(1)) + shift, 6)
             out.append(f"<h{level}>{inline(m.group(2))}</h{level}>")
         elif re.match(r"^[-*]\s+", s):
             if para:
@@ -152,7 +153,7 @@ def markdown_to_html(text: str) -> str:
     return "\n".join(out)
 
 
-def csv_to_html(text: str) -> str:
+def csv_to_html(text: str, shift: int = 0) -> str:
     """A CSV table as an HTML fragment: its leading ``#`` lines (title, legend), read as Markdown,
     above the table."""
     lines = text.splitlines()
@@ -163,19 +164,19 @@ def csv_to_html(text: str) -> str:
     data = [r for r in data if r]
     out = []
     if notes:
-        out.append(markdown_to_html("\n".join(notes)))
+        out.append(markdown_to_html("\n".join(notes), shift))
     if data:
         out.append(table(data[0], data[1:], markup=esc))
     return "\n".join(out)
 
 
-def to_html(path) -> str:
-    """The HTML fragment of a table file (``.md`` or ``.csv``)."""
+def to_html(path, shift: int = 0) -> str:
+    """The HTML fragment of a table file (``.md`` or ``.csv``), headings ``shift`` levels down."""
     path = Path(path)
     convert = {".csv": csv_to_html, ".md": markdown_to_html, ".markdown": markdown_to_html}.get(path.suffix.lower())
     if convert is None:
         raise ValueError(f"{path}: a table must be .md or .csv, not {path.suffix!r}")
-    return convert(path.read_text(encoding="utf-8"))
+    return convert(path.read_text(encoding="utf-8"), shift)
 
 
 def rst_to_html(rst: str) -> str:
@@ -246,7 +247,7 @@ def home(parts) -> str:
         if p.get("table"):
             if p.get("table_caption"):
                 out.append(f'<div class="caption">{rst_to_html(p["table_caption"])}</div>')
-            out.append(to_html(p["table"]))
+            out.append(to_html(p["table"], shift=2))
         if p.get("figure"):
             out.append(figure(p["figure"], Path(p["figure"]).stem))
             if p.get("figure_caption"):

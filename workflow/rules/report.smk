@@ -35,17 +35,18 @@ def _sweep_products(name, suffix):
     return [f for f in sweep_outputs() if f.startswith(f"{RES}/{name}/") and f.endswith(suffix)]
 
 
-def _sweep_caption(stem):
-    """The caption file of a sweep table or figure: sweep_<stem>.rst; the speed table's is sweep_table.rst."""
-    for name in (f"sweep_{stem}", "sweep_table" if stem == "speed_vs_coordination" else None):
-        if name and os.path.exists(os.path.join(BASEDIR, "workflow", "report", f"{name}.rst")):
-            return name
-    return None
+def _sweep_caption(path):
+    """The caption file of a sweep's table (sweep_<stem>_table.rst; the speed table's is sweep_table.rst)
+    or figure (sweep_<stem>.rst), None if there is none."""
+    stem, ext = os.path.splitext(os.path.basename(path))
+    names = ([f"sweep_{stem}_table"] + (["sweep_table"] if stem == "speed_vs_coordination" else [])
+             if ext == ".md" else [f"sweep_{stem}"])
+    return next((n for n in names if os.path.exists(os.path.join(BASEDIR, "workflow", "report", f"{n}.rst"))), None)
 
 
 def _caption_of(path):
     """The caption text of a sweep's table or figure file ('' if it has none)."""
-    name = _sweep_caption(os.path.splitext(os.path.basename(path))[0]) if path else None
+    name = _sweep_caption(path) if path else None
     return _caption(name) if name else ""
 
 
@@ -78,7 +79,7 @@ def _html_tables():
         for md in _sweep_products(name, ".md"):
             stem = os.path.basename(md)[:-3]
             t[md[len(RES) + 1:-3]] = _table("md", SWEEP_CATEGORY, name, stem.replace("_", " ") + " table",
-                                          _sweep_caption(stem))
+                                          _sweep_caption(md))
     return t
 
 

@@ -106,6 +106,26 @@ def allowed_paths() -> list:
     return sorted(p for p in out if p not in FORBIDDEN and p != "seed")
 
 
+def _unknown_path(path: str) -> str:
+    """Why ``path`` is no sweep path: the closest allowed paths (common.config.did_you_mean),
+    then the allowed paths of its section (not all ~60 of them)."""
+    from common.config import did_you_mean
+    allowed = allowed_paths()
+    if path in FORBIDDEN:
+        why = "a setting that changes what a point is, not a parameter of it (it cannot be swept)"
+    else:
+        why = "not a run parameter of the DEM schema"
+    hint = did_you_mean(path, allowed) if path not in FORBIDDEN else ""
+    head = path.split(".")[0]
+    near = [p for p in allowed if p.split(".")[0] == head]
+    if near:
+        listing = f"the paths under {head} are {', '.join(near)}"
+    else:
+        listing = (f"the sections are {', '.join(sorted({p.split('.')[0] for p in allowed}))}; "
+                   "every path: python -m dem schema --markdown, or docs/dem.md")
+    return f"{why}; " + (f"{hint} " if hint else "") + listing
+
+
 def _error(where, field, value, allowed):
     return SweepError(f"sweep {where}: {field} = {value!r}: {allowed}")
 
@@ -191,6 +211,31 @@ def alpha_rho(sweep: dict, calibration: dict | None = None) -> tuple:
     return float(c["alpha"]), float(c["density"])
 
 
+class AlphaRhoMismatch(UserWarning):
+    """A swept ``bonds.alpha`` meets a disc density calibrated (or fixed) for another alpha."""
+
+
+def alpha_rho_warning(sweep: dict, alpha: float, rho: float) -> str:
+    """The :class:`AlphaRhoMismatch` message of a sweep ('' if none): ``bonds.alpha`` is swept,
+    ``material.density`` is not, and some swept alpha differs from the ``alpha`` the density
+    ``rho`` belongs to (the calibration route's, or the fixed pair's)."""
+    import math
+    names = parameters(sweep)
+    if "bonds.alpha" not in names or "material.density" in names:
+        return ""
+    values = sorted({float(p["bonds.alpha"]) for p in points(sweep)})
+    other = [a for a in values if not math.isclose(a, float(alpha), rel_tol=1e-9)]
+    if not other:
+        return ""
+    ar = sweep["alpha_rho"]
+    how = (f"calibrated by route {ar['route']} (calibration.json)" if ar["source"] == "calibration"
+           else "fixed by the sweep's alpha_rho")
+    return (f"bonds.alpha is swept ({', '.join(f'{a:g}' for a in values)}) while the disc density stays "
+            f"{float(rho):g} kg/m3, {how} for alpha = {float(alpha):g}: at alpha = "
+            f"{', '.join(f'{a:g}' for a in other)} the density is not recalibrated, so a speed there "
+            "holds a density chosen for another alpha (sweep material.density too, or calibrate per alpha)")
+
+
 def point_config(sweep: dict, row: dict, alpha: float | None, rho: float | None) -> dict:
     """The raw (unresolved) run config of one job: base <- alpha/rho <- swept values <- seed."""
     from dem.config import load_raw
@@ -217,8 +262,7 @@ def load(path) -> dict:
         if n == "seed":
             raise _error(where, "grid/points path", n, "the seeds are given by `seeds:`, not as a path")
         if n in FORBIDDEN or not known_path(n):
-            raise _error(where, "grid/points path", n,
-                         f"not a run parameter of the DEM schema; allowed: {', '.join(allowed_paths())}")
+            raise _error(where, "grid/points path", n, _unknown_path(n))
     rows = table(sweep)
     fixed = sweep["alpha_rho"]["source"] == "fixed"
     alpha, rho = alpha_rho(sweep) if fixed else (None, None)

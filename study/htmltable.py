@@ -41,7 +41,7 @@ STYLE = """
 .bw img.figure { display: block; max-width: 100%; max-height: 80vh; width: auto; height: auto; margin: 0.4em 0 1em; }
 """
 
-_NUMBER = re.compile(r"^[-+\u2212]?(\d[\d,]*\.?\d*|\.\d+)([eE][-+]?\d+)?\s*%?(\s*\(\d+\))?$"
+_NUMBER = re.compile(r"^[-+\u2212]?(\d[\d,]*\.?\d*|\.\d+)([eE][-+]?\d+)?\s*%?(\s*\(n?\s*\d+\))?$"
                      r"|^[-+]?\d[\d.]*\s*\[[^\]]*\]$|^[-+\d.]+\.\.[-+\d.]+$")
 
 
@@ -91,7 +91,7 @@ def table(header: list[str], rows: list[list[str]], markup=inline) -> str:
         col = [r[j] for r in rows if r[j].strip()]
         if col and all(_NUMBER.match(c.strip()) for c in col):
             kind.append("num")
-        elif col and max(len(c) for c in col) > 40:
+        elif col and max(len(c) for c in col) > 24:      # long cells may wrap
             kind.append("text")
         else:
             kind.append("")
@@ -233,6 +233,10 @@ HOME_LAYOUT = """
 #bondwave-home .scroll { max-height: 70vh; overflow: auto; }
 #bondwave-home table.data { margin: 0; }
 #bondwave-home img.figure { margin: 0.4em 0 0.6em; border: 0; }
+#bondwave-home code::before, #bondwave-home code::after { content: none; }
+#bondwave-home code { font-weight: normal; color: inherit; }
+#bondwave-home details { margin: 0.2em 0 1em; }
+#bondwave-home summary { cursor: pointer; color: #334155; }
 """
 
 
@@ -244,14 +248,22 @@ def home(parts) -> str:
     out = [f'<div id="bondwave-home" class="bw"><style>{STYLE}{HOME_LAYOUT}</style>']
     for p in parts:
         out.append(f"<section><h2>{esc(p['title'])}</h2>")
+        more = ""
         if p.get("table"):
-            if p.get("table_caption"):
-                out.append(f'<div class="caption">{rst_to_html(p["table_caption"])}</div>')
-            out.append(to_html(p["table"], shift=2))
+            # the table (and its title) first; what follows it (legend, notes) and the caption
+            # folded away, so that the figure comes next
+            body = to_html(p["table"], shift=2)
+            end = body.rfind("</table></div>") + len("</table></div>")
+            caption = f'<div class="caption">{rst_to_html(p["table_caption"])}</div>' if p.get("table_caption") else ""
+            out.append(body[:end] if end > len("</table></div>") else body)
+            rest = (body[end:] if end > len("</table></div>") else "").strip() + caption
+            if rest:
+                more = f"<details><summary>The table's legend and caption</summary>{rest}</details>"
         if p.get("figure"):
             out.append(figure(p["figure"], Path(p["figure"]).stem))
             if p.get("figure_caption"):
                 out.append(f'<div class="caption">{rst_to_html(p["figure_caption"])}</div>')
+        out.append(more)
         out.append("</section>")
     out.append("</div>")
     return "\n".join(out).encode("ascii", "xmlcharrefreplace").decode("ascii") + "\n"

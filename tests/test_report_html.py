@@ -77,7 +77,10 @@ def test_the_headline_page_embeds_its_figure_and_table(tmp_path):
     assert page.startswith('<div id="bondwave-home"') and page.count("<section>") == 2
     assert "data:image/png;base64,iVBORw0KGgpub3QgcmVhbGx5" in page
     assert _cells(page)[:4] == ["E (GPa)", "z_mech", "c (m/s), 95 % interval", "note"]
-    assert page.index("Table caption.") < page.index("<table") < page.index("<img") < page.index("Figure caption.")
+    # the table, then the figure; the table's legend and caption folded away below
+    assert page.index("<table") < page.index("<img") < page.index("Figure caption.") < page.index("<details>") \
+        < page.index("Table caption.")
+    assert "<h4>Second table</h4>" in page[:page.index("<img")]        # every table shown, titles shifted
 
 
 def test_eq3_sentence_is_computed_from_the_paper_table():

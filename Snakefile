@@ -56,6 +56,7 @@ include: "workflow/rules/dispersion.smk"
 include: "workflow/rules/effective_medium.smk"
 include: "workflow/rules/size.smk"
 include: "workflow/rules/material.smk"
+include: "workflow/rules/report.smk"          # last: the report's pages follow what the others make
 
 
 rule all:
@@ -68,5 +69,6 @@ rule all:
         material_outputs(),
         list(_SMALL.values()) if SIZE else [],
         f"{RES}/report.md",
+        report_outputs(),
         f"{RES}/config_used.yaml",
     default_target: True

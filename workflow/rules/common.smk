@@ -58,13 +58,14 @@ CODE_HASH = {
     "figures": code("figures", "plots"),
 }
 
-PAPER_CATEGORY = "Paper study"
+PAPER_CATEGORY = "Paper"       # report categories: short names keep the report's sidebar narrow
 
 
 rule config_used:
     """The study config as the workflow saw it (after --config overrides), for the report."""
     output:
-        report(f"{RES}/config_used.yaml", category="Configuration", caption="../report/config_used.rst"),
+        report(f"{RES}/config_used.yaml", category="Configuration", caption="../report/config_used.rst",
+               labels={"result": "config used"}),
     params:
         config=lambda w: {k: v for k, v in config.items()},
     localrule: True

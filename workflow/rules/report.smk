@@ -73,6 +73,9 @@ def _html_tables():
                                              "effective_medium_table")
     if SIZE:
         t["paper/size_convergence"] = _table("md", P, "Size", "size table", "size_table")
+    if material_outputs():
+        t["paper/material_speed"] = _table("md", P, "Material", "material speed", "paper_material_speed")
+        t["paper/column_check"] = _table("md", P, "Material", "column check", "paper_column_check")
     if CONTINUUM:
         t["continuum/comparison"] = _table("md", "Continuum", None, "DEM vs FEM table", "continuum_comparison")
     for name in SWEEPS:
@@ -105,6 +108,11 @@ def _headline_parts():
         if table or fig:
             parts.append({"title": f"Sweep {name}", "table": table, "table_caption": _caption_of(table),
                           "figure": fig, "figure_caption": _caption_of(fig)})
+    if material_outputs():
+        parts.append({"title": "Paper study: the material speed of each microstructure",
+                      "table": f"{RES}/paper/material_speed.md",
+                      "table_caption": _caption("paper_material_speed"), "figure": None,
+                      "figure_caption": ""})
     fig = "08" if "08" in FIGS else FIGS[0]
     parts.append({"title": "Paper study: the checks that could have failed",
                   "table": f"{RES}/paper/predictions.md", "table_caption": _caption("paper_predictions"),

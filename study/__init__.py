@@ -16,6 +16,7 @@ pipeline), never the other way:
   ``compare``      DEM against FEM against Eq. 3
   ``tables``       tables in CSV and Markdown, numbers formatted for people, mean intervals
   ``stats``        seed statistics: sequential seeds, their coverage, the 1/L extrapolation
+  ``htmltable``    tables as small self-contained HTML pages, for the report
 ``paper/``      the paper study: Trent's (1989) facts and the questions asked of his samples
   ``facts``        Trent's table of facts, figure configs, the Eq. 3 constants
   ``cases``        a case config (alpha, rho, seed) and one DEM run with its modal resonance
@@ -30,6 +31,7 @@ pipeline), never the other way:
   ``material``     the material speed of a microstructure: periodic cells on a size ladder
   ``column_check`` the static column check: body-force compliance speed of a clamped column
   ``legends``      titles and column legends of the paper study's tables
+  ``summary``      Markdown summaries of the paper study's JSON results, for the report
   ``size/``        size convergence: when does the column behave as a continuum? (columns,
                    cells, dataset, markdown, mechanisms, figures)
 ``pipeline/``   the orchestration the workflow (Snakefile, workflow/) calls

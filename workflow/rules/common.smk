@@ -36,8 +36,10 @@ _LAYERS = {
     "link": (["study/tools/link.py", "study/tools/runschema.py"], ()),
     "compare": (["study/tools/compare.py"], ()),
     "collect": (["study/pipeline/collect.py", "study/pipeline/sweeps.py", "workflow/schemas/sweep.schema.yaml"], ()),
-    "tables": (["study/tools/tables.py", "study/paper/speed_table.py", "study/pipeline/sweep_table.py"], ()),
-    "figures": (["study/pipeline/figures.py", "study/tools/tables.py", "study/pipeline/sweep_table.py"], ()),
+    "tables": (["study/tools/tables.py", "study/paper/speed_table.py", "study/pipeline/sweep_table.py",
+                "study/paper/legends.py"], ()),
+    "figures": (["study/pipeline/figures.py", "study/tools/tables.py", "study/pipeline/sweep_table.py",
+                 "study/paper/legends.py"], ()),
     "sensitivity": (["study/paper/sensitivity.py"], ()),
     "sweep_point": (["study/pipeline/point.py", "study/tools/validity.py", "study/tools/moduli.py",
                      "study/pipeline/sweeps.py"], ()),
@@ -59,13 +61,14 @@ CODE_HASH = {
     "figures": code("figures", "plots"),
 }
 
-PAPER_CATEGORY = "Paper study"
+PAPER_CATEGORY = "Paper"       # report categories: short names keep the report's sidebar narrow
 
 
 rule config_used:
     """The study config as the workflow saw it (after --config overrides), for the report."""
     output:
-        report(f"{RES}/config_used.yaml", category="Configuration", caption="../report/config_used.rst"),
+        report(f"{RES}/config_used.yaml", category="Configuration", caption="../report/config_used.rst",
+               labels={"result": "config used"}),
     params:
         config=lambda w: {k: v for k, v in config.items()},
     localrule: True

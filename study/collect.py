@@ -27,7 +27,8 @@ def collect(files: dict, cals, figs, seeds) -> "xr.Dataset":
     ds["bond_modulus"] = ("figure", E, {"units": "Pa", "long_name": "bond material Young's modulus"})
     ds["eq3_speed"] = ("figure", [eq3_speed(e, NU_EQ3, RHO_EQ3) for e in E],
                        {"units": "m s-1",
-                        "long_name": "Eq. 3 speed of the bond material (nu 0.18, rho 2400 kg/m3)"})
+                        "long_name": "the paper's own comparison: Eq. 3 speed of the bond material "
+                                     "(nu 0.18, rho 2400 kg/m3, not the DEM's density)"})
     versions = sorted({v.strip() for d in parts.values()
                        for v in d.attrs.get("code_version", "unknown").split(",")})
     ds.attrs = {"code_version": ", ".join(versions),

@@ -29,6 +29,22 @@ def _scalar(v, units, long_name):
     return ((), v, {"units": units, "long_name": long_name})
 
 
+def p_wave_modulus(E, nu):
+    """M_Eq3 = E (1 - nu) / ((1 + nu)(1 - 2 nu)), Pa: the P-wave modulus behind Eq. 3
+    (c_Eq3 = sqrt(M_Eq3 / rho))."""
+    return float(E) * (1.0 - nu) / ((1.0 + nu) * (1.0 - 2.0 * nu))
+
+
+def admissibility(pos, width, bonds, radius, alpha) -> dict:
+    """alpha_max of a built bond network (dem.cement), the share of adjacent bond pairs whose
+    cement overlaps at ``alpha`` (NaN: no disc has two bonds), and ``admissible`` = alpha <= alpha_max (a bool)."""
+    from dem import cement
+    amax = cement.network_alpha_max(pos, width, bonds.i, bonds.j, radius)
+    share = cement.network_overlap_fraction(pos, width, bonds.i, bonds.j, radius, alpha)
+    return {"alpha_max": float(amax), "overlap_share": float(share),
+            "admissible": bool(alpha <= amax)}
+
+
 def run_point(raw: dict, min_rigid_fraction=0.9, fem=None, headline="modal", log=None, dynamics=True,
               modal_speed=True, moduli=True):
     """Everything measured at one point; ``raw`` is the point's (unresolved) run config,
@@ -68,6 +84,17 @@ def run_point(raw: dict, min_rigid_fraction=0.9, fem=None, headline="modal", log
     cmp = {"c_fem": nan, "c_fem_uncertainty": nan, "c_eq3_fitted": nan, "misfit": nan,
            "misfit_first_transit": nan, "c_dem_acoustic": nan}
     E_bond = float(cfg["bonds"]["modulus"])
+    nu_bond = float(cfg["bonds"].get("poisson", NU_EQ3))
+    # Eq. 3 at one density: the DEM column's long-wavelength speed is sqrt(C22 / rho_bulk), with
+    # rho_bulk = particle mass / sample area (dem.homogenise.effective_moduli's rho_eff, the disc
+    # density x the area fraction of the packing), so Eq. 3 is evaluated at that same rho
+    rho_bulk = float(model.mass.sum() / homogenise.cell_area(state.pos, model.radius, model.width))
+    eq3_bulk = float(eq3_speed(E_bond, nu_bond, rho_bulk))
+    M_eq3 = p_wave_modulus(E_bond, nu_bond)
+    adm = admissibility(state.pos, model.width, model.bonds, model.radius, float(cfg["bonds"]["alpha"]))
+    if not adm["admissible"]:
+        log(f"WARNING {cfg['name']}: inadmissible: alpha {float(cfg['bonds']['alpha']):.3g} > alpha_max "
+            f"{adm['alpha_max']:.3g} of the network ({100 * adm['overlap_share']:.1f} % of adjacent bond pairs share cement)")
     dissipated = nan
     runner_up = nan
     if not rec["valid"]:
@@ -138,7 +165,21 @@ def run_point(raw: dict, min_rigid_fraction=0.9, fem=None, headline="modal", log
          "dem_speed_acoustic": _scalar(cmp["c_dem_acoustic"], "m s-1",
                                        "headline DEM speed rescaled to the acoustic length (as the FEM)"),
          "eq3_speed_bond": _scalar(eq3_speed(E_bond, NU_EQ3, RHO_EQ3), "m s-1",
-                                   "Eq. 3 speed of the bond material (nu 0.18, rho 2400 kg/m3)"),
+                                   "the paper's own comparison: Eq. 3 speed of the bond material at "
+                                   "nu 0.18, rho 2400 kg/m3 (not at the DEM's density)"),
+        "eq3_speed_bulk": _scalar(eq3_bulk, "m s-1",
+                                  "Eq. 3 speed of the bond material (E = bonds.modulus, nu = bonds.poisson) "
+                                  "at the DEM column's bulk density bulk_density, the density of the DEM speed"),
+        "bulk_density": _scalar(rho_bulk, "kg m-3",
+                                "bulk density of the column: particle mass per sample area (disc density x area fraction)"),
+        "C22_over_M_eq3": _scalar(mod["C22"] / M_eq3, "1",
+                                  "density-free C22 / M_Eq3, M_Eq3 = E (1 - nu) / ((1 + nu)(1 - 2 nu)) of the bond material"),
+        "alpha_max": _scalar(adm["alpha_max"], "1",
+                             "largest bond half-width at which no two bonds of a disc share cement (dem.cement)"),
+        "cement_overlap_share": _scalar(adm["overlap_share"], "1",
+                                        "share of angularly adjacent bond pairs whose cement overlaps at the point's alpha"),
+        "admissible": _scalar(adm["admissible"], "1",
+                              "True if the point's alpha <= alpha_max of its bond network (no shared cement)"),
          "eq3_speed_fitted": _scalar(cmp["c_eq3_fitted"], "m s-1",
                                      "Eq. 3 speed with the fitted E, nu and rho_eff"),
          "misfit": _scalar(cmp["misfit"], "1", "DEM-FEM normalised RMS misfit of the region histories"),

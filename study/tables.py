@@ -106,7 +106,7 @@ def markdown(rows, columns=None, fmt=None, title=None, legend=None, notes=()) ->
 TABLE_COLUMNS = ("figure", "route", "estimator", "role", "paper_m_s", "mean_m_s", "ci_low_m_s",
                  "ci_high_m_s", "std_m_s", "n_seeds", "rel_error", "alpha", "alpha_ci_low", "alpha_ci_high",
                  "density_kg_m3", "density_ci_low", "density_ci_high", "bond_count", "coordination",
-                 "detached", "eq3_bond_m_s", "eq3_over_mean")
+                 "detached", "eq3_bond_m_s", "eq3_over_paper")
 TABLE_FORMATS = {"rel_error": percent}
 ROLES = ("calibration", "validation")
 
@@ -145,7 +145,7 @@ def mode_rows(cal: dict, speeds: dict, n_boot=2000, seed=0) -> list:
                         "density_ci_high": r_hi if "density" in fitted else math.nan,
                         "bond_count": float(ds["bond_count"].values[pick].mean()),
                         "coordination": float(ds["coordination"].values[pick].mean()),
-                        "eq3_bond_m_s": eq3, "eq3_over_mean": eq3 / m if m else math.nan})
+                        "eq3_bond_m_s": eq3, "eq3_over_paper": eq3 / paper if paper else math.nan})
     return rows
 
 
@@ -190,7 +190,7 @@ def dynamics_rows(ds, cal: dict, scale_draws, roles: dict, n_boot=2000, seed=0) 
                         "bond_count": float(sub["bond_count"].values[pick].mean()),
                         "coordination": float(sub["coordination"].values[pick].mean()),
                         "detached": float(sub["detached"].values[pick].mean()),
-                        "eq3_bond_m_s": eq3, "eq3_over_mean": eq3 / m if m else math.nan})
+                        "eq3_bond_m_s": eq3, "eq3_over_paper": eq3 / paper if paper else math.nan})
     return rows
 
 
@@ -210,8 +210,10 @@ TABLE_LEGEND = {
     "density_kg_m3": "disc density rho of the route (kg/m3); _ci_low/_ci_high: its bootstrap interval where fitted",
     "bond_count": "bonds, mean over the role's seeds", "coordination": "z = 2 B / N, mean over the role's seeds",
     "detached": "discs without a bond, mean (signal estimators)",
-    "eq3_bond_m_s": "Eq. 3 speed of the bond material (nu 0.18, rho 2400 kg/m3)",
-    "eq3_over_mean": "eq3_bond_m_s / mean_m_s"}
+    "eq3_bond_m_s": ("the paper's own comparison: Eq. 3 speed of the bond material at nu 0.18 and "
+                     "rho 2400 kg/m3 (the bond material's density, not the DEM's)"),
+    "eq3_over_paper": ("the paper's own comparison: eq3_bond_m_s / paper_m_s (e.g. 3008 m/s against "
+                       "Fig. 8's reported speed); not compared with mean_m_s, whose density differs")}
 
 
 def write_table(rows, csv_path, md_path):
@@ -325,7 +327,10 @@ def sweep_rows(ds, estimator=None) -> list:
         m, lo, hi, n = _stat(c)
         norm = c / np.sqrt(ok["bond_modulus"].to_numpy() / ok["disc_density"].to_numpy())
         n_m, n_lo, n_hi, _ = _stat(norm)
-        q_m, q_lo, q_hi, _ = _stat(c / ok["eq3_speed_bond"].to_numpy())
+        q_m, q_lo, q_hi, _ = _stat(c / _eq3_one_density(ok))
+        d_m, d_lo, d_hi, _ = _stat(ok["C22_over_M_eq3"].to_numpy()) if "C22_over_M_eq3" in ok else (math.nan,) * 3 + (0,)
+        adm = g["admissible"].to_numpy(float) if "admissible" in g else np.full(len(g), np.nan)
+        share = g["cement_overlap_share"].to_numpy(float) if "cement_overlap_share" in g else adm
         row = {p: (float(v) if isinstance(v, (int, float, np.number, bool, np.bool_)) else str(v))
                for p, v in zip(params, key)}
         row.update({
@@ -339,6 +344,10 @@ def sweep_rows(ds, estimator=None) -> list:
             "c_mean_m_s": m, "c_ci_low_m_s": lo, "c_ci_high_m_s": hi,
             "c_over_sqrt_E_rho": n_m, "c_over_sqrt_E_rho_ci_low": n_lo, "c_over_sqrt_E_rho_ci_high": n_hi,
             "c_over_c_eq3": q_m, "c_over_c_eq3_ci_low": q_lo, "c_over_c_eq3_ci_high": q_hi,
+            "C22_over_M_eq3": d_m, "C22_over_M_eq3_ci_low": d_lo, "C22_over_M_eq3_ci_high": d_hi,
+            # a point is admissible only if every seed's network is (alpha <= its alpha_max)
+            "admissible": (bool(np.all(adm[np.isfinite(adm)] > 0)) if np.isfinite(adm).any() else math.nan),
+            "cement_overlap_share_max": float(np.nanmax(share)) if np.isfinite(share).any() else math.nan,
             "c_fem_m_s": _stat(ok["fem_speed"])[0],
             "misfit_median": float(np.nanmedian(ok["misfit"])) if np.isfinite(ok["misfit"]).any() else math.nan,
             "why_invalid": "; ".join(sorted({str(r) for r in _reasons(ds, g)}))})
@@ -354,6 +363,15 @@ def sweep_rows(ds, estimator=None) -> list:
     rows.sort(key=lambda r: tuple(r[p] for p in others) + (
         r["mechanical_coordination"] if math.isfinite(r["mechanical_coordination"]) else -1.0,))
     return rows
+
+
+def _eq3_one_density(ok):
+    """Eq. 3 at the density of the DEM speed, per seed: ``eq3_speed_bulk`` (study.point: the
+    bulk density of the column, nu = bonds.poisson); files without it: NaN (their only Eq. 3
+    column, ``eq3_speed_bond``, is the paper's own comparison at 2400 kg/m3, a different density)."""
+    if "eq3_speed_bulk" in ok:
+        return ok["eq3_speed_bulk"].to_numpy(float)
+    return np.full(len(ok), np.nan)
 
 
 def _reasons(ds, g):
@@ -421,6 +439,13 @@ def sweep_markdown(rows, params, radius=1e-3) -> list:
         o["c / sqrt(E/rho)"] = interval_cell(r["c_over_sqrt_E_rho"], r["c_over_sqrt_E_rho_ci_low"],
                                              r["c_over_sqrt_E_rho_ci_high"], r["c_n"])
         o["c / c_Eq3"] = interval_cell(r["c_over_c_eq3"], r["c_over_c_eq3_ci_low"], r["c_over_c_eq3_ci_high"], r["c_n"])
+        if "C22_over_M_eq3" in r:
+            o["C22 / M_Eq3"] = interval_cell(r["C22_over_M_eq3"], r["C22_over_M_eq3_ci_low"],
+                                             r["C22_over_M_eq3_ci_high"], r["c_n"])
+        if "admissible" in r:
+            a = r["admissible"]
+            o["admissible"] = ("" if not isinstance(a, bool) else "yes" if a else
+                               f"NO: alpha > alpha_max ({human(100 * r['cement_overlap_share_max'])} % pairs overlap)")
         o["c_FEM (m/s)"] = "" if not math.isfinite(r["c_fem_m_s"]) else f"{r['c_fem_m_s']:.{_decimals(r['c_fem_m_s'])}f}"
         o["DEM-FEM misfit"] = _fixed(r["misfit_median"], 2)
         o["why no speed"] = r["why_invalid"]
@@ -433,6 +458,14 @@ _ZM = ("mechanical coordination: bonds per disc on the load-bearing backbone (th
        "cluster without dead ends), mean over the valid seeds")
 _RHO = ("rho is the disc density material.density of the point (the calibrated or fixed value, "
         "column rho / disc_density), not the bond material's 2400 kg/m3 nor rho_eff")
+
+_EQ3_ONE_RHO = ("c / c_Eq3 at one density: Eq. 3 of the bond material (E = bonds.modulus, nu = bonds.poisson) "
+                "at the column's bulk density (particle mass / sample area = disc density x area fraction, "
+                "the density of the DEM speed sqrt(C22 / rho)), so both sides use the same rho")
+_C22_M_EQ3 = ("density-free C22 / M_Eq3: the column's quasi-static modulus C22 over "
+              "M_Eq3 = E (1 - nu) / ((1 + nu)(1 - 2 nu)) of the bond material")
+_ADM = ("whether alpha <= alpha_max (dem.cement) of every seed's bond network; NO: cement of "
+        "neighbouring bonds overlaps (share of adjacent bond pairs, largest over the seeds)")
 
 
 def sweep_title(ds, estimator=None) -> str:
@@ -471,7 +504,9 @@ def sweep_legend(ds, estimator=None, markdown=False) -> dict:
             "c (m/s)": f"DEM wave speed, estimator {est}, paper's length convention",
             "c modal band mean (m/s)": "the modal band mean beside the headline",
             "c / sqrt(E/rho)": f"c over sqrt(E / rho), E the bond modulus; {_RHO}",
-            "c / c_Eq3": "c over Eq. 3 of the bond material (nu 0.18, rho 2400 kg/m3)",
+            "c / c_Eq3": _EQ3_ONE_RHO,
+            "C22 / M_Eq3": _C22_M_EQ3,
+            "admissible": _ADM,
             "c_FEM (m/s)": "resonance speed of the homogenised FEM twin (acoustic length), geometric mean",
             "DEM-FEM misfit": "median over the valid seeds of the normalised RMS misfit of the region histories",
             "why no speed": "first clause of the invalidity reason of the point's invalid seeds"})
@@ -489,7 +524,10 @@ def sweep_legend(ds, estimator=None, markdown=False) -> dict:
         "c_ci_low_m_s": "low end of its 95 % log-t interval (empty below 3 seeds)",
         "c_ci_high_m_s": "high end of its 95 % log-t interval",
         "c_over_sqrt_E_rho": f"c / sqrt(E / rho) and interval (_ci_low, _ci_high); {_RHO}",
-        "c_over_c_eq3": "c / Eq. 3 speed of the bond material (nu 0.18, rho 2400 kg m-3) and interval",
+        "c_over_c_eq3": _EQ3_ONE_RHO + "; geometric mean and interval (_ci_low, _ci_high)",
+        "C22_over_M_eq3": _C22_M_EQ3 + "; geometric mean and interval over the valid seeds",
+        "admissible": _ADM, "cement_overlap_share_max": "largest share over the seeds of adjacent bond pairs "
+                                                         "whose cement overlaps at the point's alpha (1)",
         "c_fem_m_s": "FEM twin resonance speed, geometric mean (m s-1)",
         "misfit_median": "DEM-FEM normalised RMS misfit, median over the valid seeds (1)",
         "why_invalid": "invalidity reasons of the invalid seeds",

@@ -142,3 +142,36 @@ def test_admissible_survives_netcdf(tmp_path):
     back = xr.open_dataset(tmp_path / "p.nc")
     assert back["admissible"].dtype == bool and not bool(back["admissible"])
     assert back["admissible"].attrs["long_name"] and back["cement_overlap_share"].attrs["units"] == "1"
+
+
+def test_admissibility_reaches_sweep_nc_and_the_table(tmp_path):
+    """A tiny sweep over alpha (0.6, 0.9), both above the tiny networks' alpha_max: collected,
+    written, read back as sweep.nc, every point is flagged and the table says so."""
+    from study import sweeps
+    from study.collect import collect_sweep
+    from study.point import run_point
+    from study.tables import sweep_rows
+    s = sweeps.load(TINY / "poisson_alpha.yaml")
+    alpha, rho = sweeps.alpha_rho(s)
+    jobs = []
+    for r in s["rows"]:
+        raw = sweeps.point_config(s, r, alpha, rho)
+        d = run_point(raw, dynamics=False, modal_speed=False, moduli=False, log=lambda m: None)
+        jobs.append(d.expand_dims(job=1).assign_coords(point=("job", [r["point"]], {"units": "1", "long_name": "job id"})))
+    from common.io import read_parts, write_netcdf
+    write_netcdf(xr.concat(jobs, dim="job"), tmp_path / "batch.nc")       # as workflow/scripts do
+    ds = collect_sweep(s, read_parts([tmp_path / "batch.nc"]))
+    write_netcdf(ds, tmp_path / "sweep.nc")
+    back = xr.open_dataset(tmp_path / "sweep.nc")
+    assert back["admissible"].dtype == bool and not back["admissible"].values.any()
+    assert (back["cement_overlap_share"] > 0).all()
+    assert (back["alpha_max"] < 0.6).all()
+    for v in ("admissible", "cement_overlap_share", "alpha_max"):
+        assert back[v].attrs["units"] and back[v].attrs["long_name"], v
+    rows = sweep_rows(ds)
+    assert len(rows) == 4 and all(r["admissible"] is False for r in rows)
+    # a point not computed: admissibility unknown (NaN), not "admissible"
+    part = read_parts([tmp_path / "batch.nc"])[0].isel(job=slice(1, None))
+    gap = collect_sweep(s, [part], allow_missing=True)
+    rows = sweep_rows(gap)
+    assert sum(r["admissible"] is False for r in rows) == 4      # seed 1 of the first point still flags it

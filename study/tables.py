@@ -480,6 +480,13 @@ def sweep_notes(ds) -> list:
              "(too few to estimate a spread). (n k): k seeds behind the cell.",
              "Empty cells: no valid seed (the network is not rigid; see why no speed), or the estimator "
              "found no speed on any valid seed."]
+    if "admissible" in ds:
+        a = np.asarray(ds["admissible"].values, float).ravel()
+        a = a[np.isfinite(a)]
+        bad = int((a == 0).sum())
+        if bad:
+            notes.append(f"WARNING inadmissible: on {bad} of {a.size} runs alpha exceeds alpha_max of the bond "
+                         "network (neighbouring bonds share cement); those points are marked in the admissible column.")
     w = ds.attrs.get("alpha_rho_warning", "")
     if w:
         notes.append(f"WARNING AlphaRhoMismatch: {w}")

@@ -121,6 +121,10 @@ def test_the_table_marks_an_inadmissible_point(tmp_path):
     md = (tmp_path / "t.md").read_text()
     assert "NO: alpha > alpha_max (1.7 % pairs overlap)" in md and "- `admissible`:" in md
     assert "bulk density" in md and "same rho" in md
+    assert "WARNING inadmissible: on 1 of 3 runs" in md
+    assert "WARNING inadmissible: on 1 of 3 runs" in (tmp_path / "t.csv").read_text()
+    write_sweep_table(_synthetic(1.0), tmp_path / "ok.csv", tmp_path / "ok.md")
+    assert "inadmissible" not in (tmp_path / "ok.md").read_text()
 
 
 def test_alpha_above_alpha_max_flags_the_point_inadmissible():

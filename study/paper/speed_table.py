@@ -11,7 +11,7 @@ from study.tools.tables import percent, write_rows
 TABLE_COLUMNS = ("figure", "route", "estimator", "role", "paper_m_s", "mean_m_s", "ci_low_m_s",
                  "ci_high_m_s", "std_m_s", "n_seeds", "rel_error", "alpha", "alpha_ci_low", "alpha_ci_high",
                  "density_kg_m3", "density_ci_low", "density_ci_high", "bond_count", "coordination",
-                 "detached", "eq3_bond_m_s", "eq3_over_mean")
+                 "detached", "eq3_bond_m_s", "eq3_over_paper")
 TABLE_FORMATS = {"rel_error": percent}
 ROLES = ("calibration", "validation")
 
@@ -50,7 +50,7 @@ def mode_rows(cal: dict, speeds: dict, n_boot=2000, seed=0) -> list:
                         "density_ci_high": r_hi if "density" in fitted else math.nan,
                         "bond_count": float(ds["bond_count"].values[pick].mean()),
                         "coordination": float(ds["coordination"].values[pick].mean()),
-                        "eq3_bond_m_s": eq3, "eq3_over_mean": eq3 / m if m else math.nan})
+                        "eq3_bond_m_s": eq3, "eq3_over_paper": eq3 / paper if paper else math.nan})
     return rows
 
 
@@ -95,7 +95,7 @@ def dynamics_rows(ds, cal: dict, scale_draws, roles: dict, n_boot=2000, seed=0) 
                         "bond_count": float(sub["bond_count"].values[pick].mean()),
                         "coordination": float(sub["coordination"].values[pick].mean()),
                         "detached": float(sub["detached"].values[pick].mean()),
-                        "eq3_bond_m_s": eq3, "eq3_over_mean": eq3 / m if m else math.nan})
+                        "eq3_bond_m_s": eq3, "eq3_over_paper": eq3 / paper if paper else math.nan})
     return rows
 
 
@@ -115,8 +115,10 @@ TABLE_LEGEND = {
     "density_kg_m3": "disc density rho of the route (kg/m3); _ci_low/_ci_high: its bootstrap interval where fitted",
     "bond_count": "bonds, mean over the role's seeds", "coordination": "z = 2 B / N, mean over the role's seeds",
     "detached": "discs without a bond, mean (signal estimators)",
-    "eq3_bond_m_s": "Eq. 3 speed of the bond material (nu 0.18, rho 2400 kg/m3)",
-    "eq3_over_mean": "eq3_bond_m_s / mean_m_s"}
+    "eq3_bond_m_s": ("the paper's own comparison: Eq. 3 speed of the bond material at nu 0.18 and "
+                     "rho 2400 kg/m3 (the bond material's density, not the DEM's)"),
+    "eq3_over_paper": ("the paper's own comparison: eq3_bond_m_s / paper_m_s (e.g. 3008 m/s against "
+                       "Fig. 8's reported speed); not compared with mean_m_s, whose density differs")}
 
 
 def write_table(rows, csv_path, md_path):

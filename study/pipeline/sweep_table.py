@@ -76,7 +76,10 @@ def sweep_rows(ds, estimator=None) -> list:
         m, lo, hi, n = _stat(c)
         norm = c / np.sqrt(ok["bond_modulus"].to_numpy() / ok["disc_density"].to_numpy())
         n_m, n_lo, n_hi, _ = _stat(norm)
-        q_m, q_lo, q_hi, _ = _stat(c / ok["eq3_speed_bond"].to_numpy())
+        q_m, q_lo, q_hi, _ = _stat(c / _eq3_one_density(ok))
+        d_m, d_lo, d_hi, _ = _stat(ok["C22_over_M_eq3"].to_numpy()) if "C22_over_M_eq3" in ok else (math.nan,) * 3 + (0,)
+        adm = g["admissible"].to_numpy(float) if "admissible" in g else np.full(len(g), np.nan)
+        share = g["cement_overlap_share"].to_numpy(float) if "cement_overlap_share" in g else adm
         row = {p: (float(v) if isinstance(v, (int, float, np.number, bool, np.bool_)) else str(v))
                for p, v in zip(params, key)}
         row.update({
@@ -90,6 +93,10 @@ def sweep_rows(ds, estimator=None) -> list:
             "c_mean_m_s": m, "c_ci_low_m_s": lo, "c_ci_high_m_s": hi,
             "c_over_sqrt_E_rho": n_m, "c_over_sqrt_E_rho_ci_low": n_lo, "c_over_sqrt_E_rho_ci_high": n_hi,
             "c_over_c_eq3": q_m, "c_over_c_eq3_ci_low": q_lo, "c_over_c_eq3_ci_high": q_hi,
+            "C22_over_M_eq3": d_m, "C22_over_M_eq3_ci_low": d_lo, "C22_over_M_eq3_ci_high": d_hi,
+            # a point is admissible only if every seed's network is (alpha <= its alpha_max)
+            "admissible": (bool(np.all(adm[np.isfinite(adm)] > 0)) if np.isfinite(adm).any() else math.nan),
+            "cement_overlap_share_max": float(np.nanmax(share)) if np.isfinite(share).any() else math.nan,
             "c_fem_m_s": _stat(ok["fem_speed"])[0],
             "misfit_median": float(np.nanmedian(ok["misfit"])) if np.isfinite(ok["misfit"]).any() else math.nan,
             "why_invalid": "; ".join(sorted({str(r) for r in _reasons(ds, g)}))})
@@ -105,6 +112,15 @@ def sweep_rows(ds, estimator=None) -> list:
     rows.sort(key=lambda r: tuple(r[p] for p in others) + (
         r["mechanical_coordination"] if math.isfinite(r["mechanical_coordination"]) else -1.0,))
     return rows
+
+
+def _eq3_one_density(ok):
+    """Eq. 3 at the density of the DEM speed, per seed: ``eq3_speed_bulk`` (study.pipeline.point: the
+    bulk density of the column, nu = bonds.poisson); files without it: NaN (their only Eq. 3
+    column, ``eq3_speed_bond``, is the paper's own comparison at 2400 kg/m3, a different density)."""
+    if "eq3_speed_bulk" in ok:
+        return ok["eq3_speed_bulk"].to_numpy(float)
+    return np.full(len(ok), np.nan)
 
 
 def _reasons(ds, g):
@@ -151,6 +167,13 @@ def sweep_markdown(rows, params, radius=1e-3) -> list:
         o["c / sqrt(E/rho)"] = interval_cell(r["c_over_sqrt_E_rho"], r["c_over_sqrt_E_rho_ci_low"],
                                              r["c_over_sqrt_E_rho_ci_high"], r["c_n"])
         o["c / c_Eq3"] = interval_cell(r["c_over_c_eq3"], r["c_over_c_eq3_ci_low"], r["c_over_c_eq3_ci_high"], r["c_n"])
+        if "C22_over_M_eq3" in r:
+            o["C22 / M_Eq3"] = interval_cell(r["C22_over_M_eq3"], r["C22_over_M_eq3_ci_low"],
+                                             r["C22_over_M_eq3_ci_high"], r["c_n"])
+        if "admissible" in r:
+            a = r["admissible"]
+            o["admissible"] = ("" if not isinstance(a, bool) else "yes" if a else
+                               f"NO: alpha > alpha_max ({human(100 * r['cement_overlap_share_max'])} % pairs overlap)")
         o["c_FEM (m/s)"] = "" if not math.isfinite(r["c_fem_m_s"]) else f"{r['c_fem_m_s']:.{_decimals(r['c_fem_m_s'])}f}"
         o["DEM-FEM misfit"] = _fixed(r["misfit_median"], 2)
         o["why no speed"] = r["why_invalid"]
@@ -163,6 +186,14 @@ _ZM = ("mechanical coordination: bonds per disc on the load-bearing backbone (th
        "cluster without dead ends), mean over the valid seeds")
 _RHO = ("rho is the disc density material.density of the point (the calibrated or fixed value, "
         "column rho / disc_density), not the bond material's 2400 kg/m3 nor rho_eff")
+
+_EQ3_ONE_RHO = ("c / c_Eq3 at one density: Eq. 3 of the bond material (E = bonds.modulus, nu = bonds.poisson) "
+                "at the column's bulk density (particle mass / sample area = disc density x area fraction, "
+                "the density of the DEM speed sqrt(C22 / rho)), so both sides use the same rho")
+_C22_M_EQ3 = ("density-free C22 / M_Eq3: the column's quasi-static modulus C22 over "
+              "M_Eq3 = E (1 - nu) / ((1 + nu)(1 - 2 nu)) of the bond material")
+_ADM = ("whether alpha <= alpha_max (dem.cement) of every seed's bond network; NO: cement of "
+        "neighbouring bonds overlaps (share of adjacent bond pairs, largest over the seeds)")
 
 
 def sweep_title(ds, estimator=None) -> str:
@@ -177,6 +208,13 @@ def sweep_notes(ds) -> list:
              "(too few to estimate a spread). (n k): k seeds behind the cell.",
              "Empty cells: no valid seed (the network is not rigid; see why no speed), or the estimator "
              "found no speed on any valid seed."]
+    if "admissible" in ds:
+        a = np.asarray(ds["admissible"].values, float).ravel()
+        a = a[np.isfinite(a)]
+        bad = int((a == 0).sum())
+        if bad:
+            notes.append(f"WARNING inadmissible: on {bad} of {a.size} runs alpha exceeds alpha_max of the bond "
+                         "network (neighbouring bonds share cement); those points are marked in the admissible column.")
     w = ds.attrs.get("alpha_rho_warning", "")
     if w:
         notes.append(f"WARNING AlphaRhoMismatch: {w}")
@@ -201,7 +239,9 @@ def sweep_legend(ds, estimator=None, markdown=False) -> dict:
             "c (m/s)": f"DEM wave speed, estimator {est}, paper's length convention",
             "c modal band mean (m/s)": "the modal band mean beside the headline",
             "c / sqrt(E/rho)": f"c over sqrt(E / rho), E the bond modulus; {_RHO}",
-            "c / c_Eq3": "c over Eq. 3 of the bond material (nu 0.18, rho 2400 kg/m3)",
+            "c / c_Eq3": _EQ3_ONE_RHO,
+            "C22 / M_Eq3": _C22_M_EQ3,
+            "admissible": _ADM,
             "c_FEM (m/s)": "resonance speed of the homogenised FEM twin (acoustic length), geometric mean",
             "DEM-FEM misfit": "median over the valid seeds of the normalised RMS misfit of the region histories",
             "why no speed": "first clause of the invalidity reason of the point's invalid seeds"})
@@ -219,7 +259,10 @@ def sweep_legend(ds, estimator=None, markdown=False) -> dict:
         "c_ci_low_m_s": "low end of its 95 % log-t interval (empty below 3 seeds)",
         "c_ci_high_m_s": "high end of its 95 % log-t interval",
         "c_over_sqrt_E_rho": f"c / sqrt(E / rho) and interval (_ci_low, _ci_high); {_RHO}",
-        "c_over_c_eq3": "c / Eq. 3 speed of the bond material (nu 0.18, rho 2400 kg m-3) and interval",
+        "c_over_c_eq3": _EQ3_ONE_RHO + "; geometric mean and interval (_ci_low, _ci_high)",
+        "C22_over_M_eq3": _C22_M_EQ3 + "; geometric mean and interval over the valid seeds",
+        "admissible": _ADM, "cement_overlap_share_max": "largest share over the seeds of adjacent bond pairs "
+                                                         "whose cement overlaps at the point's alpha (1)",
         "c_fem_m_s": "FEM twin resonance speed, geometric mean (m s-1)",
         "misfit_median": "DEM-FEM normalised RMS misfit, median over the valid seeds (1)",
         "why_invalid": "invalidity reasons of the invalid seeds",

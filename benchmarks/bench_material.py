@@ -26,8 +26,8 @@ FIGURE = 8
 
 def measure(size: float, tiles, solvers, seed: int = 1000, amg_max: int = 20_000) -> tuple[list[dict], str]:
     from dem import bloch, homogenise
-    from study import material as mt                   # the study's cell and bonds, as the workflow cuts them
-    from study.dispersion import cell_case
+    from study.paper import material as mt                   # the study's cell and bonds, as the workflow cuts them
+    from study.paper.dispersion import cell_case
     bonds = mt.figure_bonds([FIGURE], ALPHA)[FIGURE]
     t0 = time.perf_counter()
     cell, _ = mt.square_cell(size, seed)

@@ -1,4 +1,4 @@
-"""Static column check (study.column_check) against closed forms that do not use the project's
+"""Static column check (study.paper.column_check) against closed forms that do not use the project's
 element matrices: the fixed-free chain and the triangular-lattice column (a chain of rows)."""
 import math
 
@@ -7,7 +7,7 @@ import pytest
 import scipy.sparse as sp
 
 from dem import assembly, system
-from study import column_check as cc
+from study.paper import column_check as cc
 
 R, GAP = 1e-3, 1e-4
 A = 2 * R + GAP                  # lattice spacing
@@ -114,7 +114,7 @@ def test_column_records_of_a_paper_size_column_are_reproducible():
     """A 32 mm x 1 W deposit under the paper's bonds: same seed, same speed; Fig. 8 (20 GPa) is
     Fig. 10 (10 GPa, same R/4 network) x sqrt(2) exactly; at equal E the R/2 network (Fig. 11,
     more bonds) is stiffer; the length is the column's own acoustic length."""
-    from study import material as mt
+    from study.paper import material as mt
     bonds = mt.figure_bonds([8, 10, 11], 0.414)
     a = cc.column_records(bonds, 18600.0, 0.032, 1, [1000], log=lambda *_: None)
     b = cc.column_records(bonds, 18600.0, 0.032, 1, [1000], log=lambda *_: None)

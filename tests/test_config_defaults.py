@@ -124,7 +124,7 @@ def test_fem_defaults_come_from_its_schema(name, module, attr, path):
 def test_every_object_with_defaulted_fields_has_a_default_itself():
     """Snakemake's validate (jsonschema) fills a nested default only when its parent exists, so
     in the study schema each object holding a defaulted field is defaulted too (``default: {}``).
-    (The sweep schema is filled by study.sweeps, which makes the missing objects itself.)"""
+    (The sweep schema is filled by study.pipeline.sweeps, which makes the missing objects itself.)"""
     def walk(node, path):
         for key, sub in (node.get("properties") or {}).items():
             if sub.get("type") == "object":

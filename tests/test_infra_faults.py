@@ -280,7 +280,7 @@ def test_the_reader_names_a_truncated_file_and_a_missing_variable(tmp_path):
     with pytest.raises(InputFileError, match="does not exist"):
         read_netcdf(tmp_path / "nothing.nc")
     # the paper's collection reads through it too
-    from study.collect import collect
+    from study.pipeline.collect import collect
     with pytest.raises(InputFileError, match=str(cut)):
         collect({("admissible", 8): cut}, ["admissible"], [8], [0])
 

@@ -133,7 +133,7 @@ def test_report_md_holds_the_sweeps_and_a_computed_eq3(tiny):
     """results/report.md includes each sweep of config["sweeps"] (its tables' cells and figure
     links) and states Eq. 3 from the parameters, against the paper's value."""
     from continuum.elastic import eq3_speed
-    from study.paper import NU_EQ3, RHO_EQ3, paper_table
+    from study.paper.facts import NU_EQ3, RHO_EQ3, paper_table
     folder, _, _ = tiny
     text = (folder / "results" / "report.md").read_text()
     assert "## Sweep tiny_sweep" in text

@@ -1,4 +1,4 @@
-"""The material speed (study.material, dem.homogenise.relaxed_periodic_moduli): the exact
+"""The material speed (study.paper.material, dem.homogenise.relaxed_periodic_moduli): the exact
 lattice moduli with every solver, tiling invariance, floppy cells, the seam measure against a
 seam of known softness, the ladder rule and the config checks."""
 import math
@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 from dem import bloch, homogenise, system
-from study import material as mt
+from study.paper import material as mt
 
 R, GAP = 1e-3, 1e-4
 E, NU = 1.0e10, 0.18
@@ -164,7 +164,7 @@ def _part(size, cps):
 
 
 def test_speed_rows_mark_convergence_and_the_check_compares_at_l_rve():
-    from study import column_check as cc
+    from study.paper import column_check as cc
     parts = [_part(0.047, [1300, 1310, 1290]), _part(0.094, [1200, 1201, 1199]),
              _part(0.188, [1195, 1196, 1194])]
     rows = mt.speed_rows(parts, 0.02)

@@ -1,13 +1,13 @@
-"""The report's table pages (study.htmltable) and the summaries computed from the results
-(study.summary): any Markdown or CSV table becomes an HTML table whose cells are the file's; the
+"""The report's table pages (study.tools.htmltable) and the summaries computed from the results
+(study.paper.summary): any Markdown or CSV table becomes an HTML table whose cells are the file's; the
 Eq. 3 sentence of results/report.md is computed from the paper's table, not typed in."""
 import math
 import re
 
 import pytest
 
-from study import htmltable as ht
-from study.summary import assembly_markdown, calibration_markdown, eq3_sentence
+from study.tools import htmltable as ht
+from study.paper.summary import assembly_markdown, calibration_markdown, eq3_sentence
 
 MD = """# Speed against `z` <and> damage
 
@@ -84,7 +84,7 @@ def test_the_headline_page_embeds_its_figure_and_table(tmp_path):
 
 
 def test_eq3_sentence_is_computed_from_the_paper_table():
-    from study.paper import paper_table
+    from study.paper.facts import paper_table
     s = eq3_sentence()
     table = paper_table()
     c20 = math.sqrt(20e9 * 0.82 / (1.18 * 0.64 * 2400.0))

@@ -19,7 +19,7 @@ def _raw(**bonds):
 
 
 def _point(**bonds):
-    from study.point import run_point
+    from study.pipeline.point import run_point
     return run_point(_raw(**bonds), dynamics=False, fem={"enabled": False}, log=lambda m: None)
 
 
@@ -49,7 +49,7 @@ def test_speed_scales_exactly_as_sqrt_E(pair):
 
 def test_eq3_is_evaluated_at_the_bulk_density_of_the_point(pair):
     from continuum.elastic import eq3_speed
-    from study.point import p_wave_modulus
+    from study.pipeline.point import p_wave_modulus
     a = pair[0]
     rho = float(a["bulk_density"])
     assert rho == pytest.approx(float(a["rho_eff"]), rel=1e-12)     # the rho of sqrt(C22 / rho_eff)
@@ -95,7 +95,7 @@ def _synthetic(speed_over_eq3, admissible=(True, True, True), share=(0.0, 0.0, 0
 
 
 def test_dem_speed_equal_to_eq3_at_its_own_density_gives_ratio_one():
-    from study.tables import sweep_rows
+    from study.pipeline.sweep_table import sweep_rows
     row, = sweep_rows(_synthetic(1.0))
     assert row["c_over_c_eq3"] == 1.0                       # exactly: same rho on both sides
     assert row["C22_over_M_eq3"] == pytest.approx(0.25, rel=1e-14)
@@ -105,13 +105,13 @@ def test_dem_speed_equal_to_eq3_at_its_own_density_gives_ratio_one():
 
 def test_a_file_without_the_one_density_eq3_gets_no_ratio():
     """eq3_speed_bond (2400 kg/m3) is never used to divide a DEM speed at another density."""
-    from study.tables import sweep_rows
+    from study.pipeline.sweep_table import sweep_rows
     row, = sweep_rows(_synthetic(1.0).drop_vars("eq3_speed_bulk"))
     assert math.isnan(row["c_over_c_eq3"])
 
 
 def test_the_table_marks_an_inadmissible_point(tmp_path):
-    from study.tables import sweep_rows, write_sweep_table
+    from study.pipeline.sweep_table import sweep_rows, write_sweep_table
     row, = sweep_rows(_synthetic(1.0))
     assert row["admissible"] is True
     ds = _synthetic(1.0, admissible=(True, False, True), share=(0.0, 0.017, 0.0))
@@ -151,10 +151,10 @@ def test_admissible_survives_netcdf(tmp_path):
 def test_admissibility_reaches_sweep_nc_and_the_table(tmp_path):
     """A tiny sweep over alpha (0.6, 0.9), both above the tiny networks' alpha_max: collected,
     written, read back as sweep.nc, every point is flagged and the table says so."""
-    from study import sweeps
-    from study.collect import collect_sweep
-    from study.point import run_point
-    from study.tables import sweep_rows
+    from study.pipeline import sweeps
+    from study.pipeline.collect import collect_sweep
+    from study.pipeline.point import run_point
+    from study.pipeline.sweep_table import sweep_rows
     s = sweeps.load(TINY / "poisson_alpha.yaml")
     alpha, rho = sweeps.alpha_rho(s)
     jobs = []

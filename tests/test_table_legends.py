@@ -8,10 +8,12 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from study import column_check as cc
-from study import compare, cycle_convention, emt, material, predictions, size
-from study.legends import TABLES, describe
-from study.tables import read_rows, write_rows
+from study.paper import column_check as cc
+from study.tools import compare
+from study.paper import cycle_convention, emt, material, predictions
+from study.paper.size import dataset as size_dataset
+from study.paper.legends import TABLES, describe
+from study.tools.tables import read_rows, write_rows
 
 
 def _cycle_rows():
@@ -59,7 +61,7 @@ def _rows(name):
     raise KeyError(name)
 
 
-COLUMNS = {"size_convergence": size.CSV_COLUMNS, "comparison": compare.COLUMNS}
+COLUMNS = {"size_convergence": size_dataset.CSV_COLUMNS, "comparison": compare.COLUMNS}
 
 
 @pytest.mark.parametrize("name", sorted(TABLES))

@@ -579,17 +579,7 @@ COVERAGE_CV = (0.02, 0.05, 0.06, 0.08, 0.10, 0.12, 0.15, 0.19)
 def b_stopping_coverage(R: Results) -> str:
     """What the size study's stopping rule does to its 95 % intervals (a seeded simulation,
     `stopping_coverage`; no results file): coverage against the spread of one seed."""
-    import importlib
-    fn = None
-    for mod in ("study.size", "study.statistics", "study.tools.statistics", "study.general.statistics"):
-        try:
-            fn = getattr(importlib.import_module(mod), "stopping_coverage", None)
-        except ImportError:
-            continue
-        if fn:
-            break
-    if fn is None:
-        raise ResultsError("stopping_coverage: not found in study.size (moved? update tools/docs_numbers.py)")
+    from study.tools.stats import stopping_coverage as fn
     rows = []
     for cv in COVERAGE_CV:
         c = fn(cv, reps=100_000)

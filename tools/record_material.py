@@ -5,7 +5,7 @@ of results/material_full/ into docs/data/material_full/ with a provenance file:
 
     material_speed.csv   the ladder (copied as written)
     column_check.csv     the static column check (copied as written)
-    seam_check.csv       the seam check's rows (study.material.seam_rows of material/seam_check.json)
+    seam_check.csv       the seam check's rows (study.paper.material.seam_rows of material/seam_check.json)
     provenance.json      command, config, α/ρ and where they came from, code version, commit, date
 
     python -m tools.record_material [--results results/material_full] [--out docs/data/material_full]
@@ -56,7 +56,7 @@ def _run_attrs(results: Path) -> dict:
 
 
 def seam_table(part_path: Path, out: Path) -> None:
-    from study.material import seam_rows         # the one study import: the rows as the workflow makes them
+    from study.paper.material import seam_rows         # the one study import: the rows as the workflow makes them
     rows = seam_rows(json.loads(part_path.read_text()))
     with open(out, "w", newline="") as fh:
         w = csv.DictWriter(fh, list(rows[0]))

@@ -1,21 +1,21 @@
-# The material speed of the paper's microstructures (study.material, study.column_check,
+# The material speed of the paper's microstructures (study.paper.material, study.paper.column_check,
 # docs/material_speed.md): square doubly periodic cells on a size ladder (relaxed moduli,
 # sqrt(C22 / rho_wave)) and the static column check (clamped base, free top, body-force
 # compliance). `make run` builds the small ladder of the schema's defaults (results/paper/);
 # `snakemake material_full` the full one (config/material_full.yaml -> results/material_full/).
 # Each cell size and each (length, width) column set is its own job.
 MATERIAL = config.get("material", {})
-_MAT_FILES = ["study/size.py", "study/dispersion.py", "study/paper.py", "study/calibration.py",
-              "study/tables.py", "config/paper/*.yaml"]
+_MAT_FILES = ["study/paper/size/*.py", "study/paper/dispersion.py", "study/paper/facts.py", "study/paper/calibration.py",
+              "study/tools/tables.py", "config/paper/*.yaml"]
 # per rule: the cells do not rerun when only the column check's code changes, and vice versa
-_MAT_CODE = {"material": layer_hash(BASEDIR, ["study/material.py"] + _MAT_FILES, ()), **code("dem")}
-_COL_CODE = {"column": layer_hash(BASEDIR, ["study/column_check.py"] + _MAT_FILES, ()),
+_MAT_CODE = {"material": layer_hash(BASEDIR, ["study/paper/material.py"] + _MAT_FILES, ()), **code("dem")}
+_COL_CODE = {"column": layer_hash(BASEDIR, ["study/paper/column_check.py"] + _MAT_FILES, ()),
              "material": _MAT_CODE["material"], **code("dem")}
 
 
 def _material_spec(path=None):
     """The material block (checked): this config's, or the one in the file ``path`` over it."""
-    from study.material import check_spec
+    from study.paper.material import check_spec
     spec = {k: v for k, v in MATERIAL.items() if k not in ("full", "enabled")}
     if path is not None:
         import yaml
@@ -39,7 +39,7 @@ def _mat_params(study, keys):
 
 def _cell_params(study, mm):
     """One ladder size's settings: its side, its seeds and what the cells depend on."""
-    from study.material import size_seeds
+    from study.paper.material import size_seeds
     spec = MATERIAL_SPECS[study]
     k = next(i for i, S in enumerate(spec["sizes"]) if _mm(S) == mm)
     return {**_mat_params(study, ("figures", "solver", "calibration", "alpha", "density")),

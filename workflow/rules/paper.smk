@@ -1,7 +1,7 @@
 # The paper study: calibration on the calibration seeds, mode-based speeds of every route on
 # both seed sets, DEM runs of the headline route, tables with bootstrap intervals, the checks
 # that could have failed (predictions), the cycle convention, figures and the report.
-from study.calibration import HEADLINE_ROUTE, check_seed_split
+from study.paper.calibration import HEADLINE_ROUTE, check_seed_split
 
 CAL_SEEDS, VAL_SEEDS = check_seed_split(config["calibration_seeds"], config["validation_seeds"], SEEDS)
 ALL_SEEDS = CAL_SEEDS + VAL_SEEDS
@@ -59,7 +59,7 @@ rule calibrate:
         estimator=config["estimator"],
         bounds=config["calibration"]["alpha_bounds"],
         folder=PAPER_CFG,
-    threads: 2                   # seeds in parallel (study.calibration.parallel); the result does not depend on it
+    threads: 2                   # seeds in parallel (study.paper.calibration.parallel); the result does not depend on it
     resources:
         mem_mb=1500,        # two seeds at once; the whole `make run` peaks at 370 MB RSS (BENCHMARKS.md)
     log:
@@ -100,7 +100,7 @@ rule predictions:
                    caption="../report/paper_predictions.rst", labels={"result": "predictions (CSV)"}),
         md=f"{RES}/paper/predictions.md",
     params:
-        code=code("calibration", "tables"),
+        code=code("calibration", "cases", "tables"),
         figs=MODE_FIGS,
         run_figs=[f for f in ("04", "06", "08") if f in FIGS],
         seeds=SEEDS,
@@ -124,7 +124,7 @@ rule cycle_convention:
                    caption="../report/paper_cycle_convention.rst", labels={"result": "cycle convention (CSV)"}),
         md=f"{RES}/paper/cycle_convention.md",
     params:
-        code=code("dem", "cases", "calibration"),
+        code=code("dem", "cases", "calibration", "tables"),
         seeds=SEEDS,
         folder=PAPER_CFG,
     log:
@@ -164,7 +164,7 @@ rule table:
                    caption="../report/paper_wave_speeds.rst", labels={"result": "wave speeds (CSV)"}),
         md=f"{RES}/paper/wave_speeds.md",
     params:
-        code=code("tables", "calibration"),
+        code=code("tables", "calibration", "cases"),
         cals=CALS,
         figs=MODE_FIGS,
         cal_seeds=CAL_SEEDS,
@@ -246,7 +246,7 @@ rule report:
         f"{RES}/report.md",
     params:
         code=code("cases", "tables"),
-        summary=lambda wc: HTML_CODE,      # study/summary.py (report.smk)
+        summary=lambda wc: HTML_CODE,      # study/paper/summary.py (report.smk)
         continuum=CONTINUUM,
         sweeps=lambda wc: report_sweeps(),
     log:

@@ -1,11 +1,11 @@
 # What the HTML report (snakemake --report) shows: every table as an HTML page with its caption
-# (study.htmltable, one generic rule), and the headline page the report opens on
+# (study.tools.htmltable, one generic rule), and the headline page the report opens on
 # (workflow/report/workflow.rst includes it). Included after every other rule file: the list of
 # tables depends on what they make.
 import os
 import re
 
-HTML_CODE = {"html": layer_hash(BASEDIR, ["study/htmltable.py", "study/summary.py"], ())}
+HTML_CODE = {"html": layer_hash(BASEDIR, ["study/tools/htmltable.py", "study/paper/summary.py"], ())}
 HEADLINE = "Headline"
 
 

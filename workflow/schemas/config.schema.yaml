@@ -43,7 +43,7 @@ properties:
     type: object
     additionalProperties: false
     default: {}
-    description: the fit of alpha and rho (study.calibration, docs/calibration.md)
+    description: the fit of alpha and rho (study.paper.calibration, docs/calibration.md)
     properties:
       alpha_bounds:
         type: array
@@ -145,7 +145,7 @@ properties:
     type: object
     additionalProperties: false
     default: {}
-    description: size-convergence study (study.size, docs/size_convergence.md); the defaults are the small version of make run
+    description: size-convergence study (study.paper.size, docs/size_convergence.md); the defaults are the small version of make run
     properties:
       figures: {type: array, items: {enum: [4, 6, 8, 10, 11, 12]}, minItems: 1, uniqueItems: true, default: [8, 11]}
       lengths: {type: array, items: {type: number, exclusiveMinimum: 0.004}, minItems: 1, uniqueItems: true,
@@ -202,7 +202,7 @@ properties:
     type: object
     additionalProperties: false
     default: {}
-    description: the material speed of the paper's microstructures (study.material, study.column_check, docs/material_speed.md); the defaults are the small ladder of make run
+    description: the material speed of the paper's microstructures (study.paper.material, study.paper.column_check, docs/material_speed.md); the defaults are the small ladder of make run
     properties:
       enabled: {type: boolean, default: true, description: build the material speed and the column check in the default target}
       figures: {type: array, items: {enum: [8, 10, 11, 12]}, minItems: 1, uniqueItems: true, default: [8, 10, 11, 12]}
@@ -244,7 +244,7 @@ properties:
         type: object
         additionalProperties: false
         default: {}
-        description: a cell twice as tall cut from the same deposit (study.material.seam_pair_records)
+        description: a cell twice as tall cut from the same deposit (study.paper.material.seam_pair_records)
         properties:
           size: {type: number, exclusiveMinimum: 0.008, default: 0.047, description: cell width S in m (cells S x S and S x 2S)}
           seeds: {type: integer, minimum: 2, default: 3, description: deposits; seeds first_seed + 900 + 0, 1, ...}

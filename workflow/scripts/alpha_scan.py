@@ -4,9 +4,9 @@ from common.job import start
 start(snakemake)      # log, named errors (no traceback), memory limit
 
 from common.io import read_netcdf
-from study.sensitivity import alpha_scan
-from study.legends import describe
-from study.tables import write_rows
+from study.paper.sensitivity import alpha_scan
+from study.paper.legends import describe
+from study.tools.tables import write_rows
 
 data = {n: read_netcdf(p) for n, p in zip(snakemake.params.names, snakemake.input)}
 table = alpha_scan(data["alpha_scan_fig08"], data["alpha_scan_fig11"], data["alpha_scan_fig12"])

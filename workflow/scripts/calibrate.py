@@ -8,7 +8,7 @@ os.environ.setdefault("OMP_NUM_THREADS", "1")         # one core per job: the sc
 os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 import json
 
-from study import calibration, paper
+from study.paper import calibration, facts as paper
 
 p = snakemake.params
 seeds = [int(s) for s in p.seeds]

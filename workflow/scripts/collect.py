@@ -4,7 +4,7 @@ from common.job import start
 start(snakemake)      # log, named errors (no traceback), memory limit
 import itertools
 
-from study.collect import collect
+from study.pipeline.collect import collect
 from common.io import write_netcdf
 
 p = snakemake.params

@@ -8,7 +8,7 @@ from pathlib import Path
 
 from dem import plots
 from common.io import read_netcdf
-from study.compare import compare, plot_overlay
+from study.tools.compare import compare, plot_overlay
 
 fig = int(snakemake.wildcards.fig)
 runs = [read_netcdf(p) for p in snakemake.input.runs]

@@ -1,4 +1,4 @@
-"""Snakemake: the cycle-convention decision (study.cycle_convention) as CSV and Markdown."""
+"""Snakemake: the cycle-convention decision (study.paper.cycle_convention) as CSV and Markdown."""
 from common.job import start
 
 start(snakemake)      # log, named errors (no traceback), memory limit
@@ -8,9 +8,9 @@ os.environ.setdefault("OMP_NUM_THREADS", "1")         # one core per job: the sc
 os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 import json
 
-from study import cycle_convention as cc
-from study.legends import describe
-from study.tables import markdown, percent, write_rows
+from study.paper import cycle_convention as cc
+from study.paper.legends import describe
+from study.tools.tables import markdown, percent, write_rows
 
 p = snakemake.params
 cal = json.load(open(snakemake.input.cal))

@@ -10,7 +10,7 @@ import json
 
 from dem.config import load_raw
 from common.io import write_netcdf
-from study.cases import case_config, run_case
+from study.paper.cases import case_config, run_case
 
 w = snakemake.wildcards
 cal = json.load(open(snakemake.input.cal))[w.cal]

@@ -4,7 +4,7 @@ from common.job import start
 start(snakemake)      # log, named errors (no traceback), memory limit
 
 from common.io import read_netcdf, write_netcdf
-from study.dispersion import combine
+from study.paper.dispersion import combine
 
 ds = combine([read_netcdf(f) for f in snakemake.input])
 write_netcdf(ds, snakemake.output[0], overwrite=True)

@@ -10,8 +10,8 @@ from common.config import set_dotted
 from common.io import read_netcdf, write_netcdf
 from dem.assembly import random_assembly
 from dem.config import load_raw, resolve
-from study.calibration import route_parameters
-from study import dispersion
+from study.paper.calibration import route_parameters
+from study.paper import dispersion
 
 p = snakemake.params
 alpha, rho = route_parameters(snakemake.input.cal, p.route, "dispersion.calibration")

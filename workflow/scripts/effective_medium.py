@@ -1,5 +1,5 @@
 """Snakemake: moduli and P speed against coordination on the periodic cells, the affine bound,
-the threshold-law fit (study/emt.py) -> effective_medium.csv/.md, fit CSV and figure."""
+the threshold-law fit (study/paper/emt.py) -> effective_medium.csv/.md, fit CSV and figure."""
 from common.job import start
 
 start(snakemake)      # log, named errors (no traceback), memory limit
@@ -9,11 +9,11 @@ from pathlib import Path
 from common.io import read_netcdf
 from dem import plots
 from dem.config import load_raw, resolve
-from study.calibration import route_parameters
-from study import dispersion, emt
-from study.figures import effective_medium
-from study.legends import describe
-from study.tables import write_rows
+from study.paper.calibration import route_parameters
+from study.paper import dispersion, emt
+from study.pipeline.figures import effective_medium
+from study.paper.legends import describe
+from study.tools.tables import write_rows
 
 p = snakemake.params
 alpha, rho = route_parameters(snakemake.input.cal, p.route, "effective_medium.calibration")

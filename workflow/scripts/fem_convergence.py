@@ -9,8 +9,8 @@ from matplotlib.figure import Figure
 
 from continuum.verify import convergence_study, observed_order
 from dem import plots
-from study.legends import describe
-from study.tables import write_rows
+from study.paper.legends import describe
+from study.tools.tables import write_rows
 
 h, err = convergence_study()
 order = observed_order(h, err)

@@ -5,7 +5,7 @@ start(snakemake)      # log, named errors (no traceback), memory limit
 
 from continuum.run import run
 from common.io import read_netcdf
-from study.link import fem_config
+from study.tools.link import fem_config
 
 runs = [read_netcdf(p) for p in snakemake.input.runs]
 cfg = fem_config(runs, read_netcdf(snakemake.input.moduli), snakemake.params.mesh_h)

@@ -1,10 +1,10 @@
-"""Snakemake: the periodic cells of one ladder size (study.material) -> JSON records."""
+"""Snakemake: the periodic cells of one ladder size (study.paper.material) -> JSON records."""
 import json
 import sys
 import time
 
 from common.io import write_bytes_atomic
-from study import material as mt
+from study.paper import material as mt
 
 sys.stdout = sys.stderr = open(snakemake.log[0], "w", buffering=1)
 spec = dict(snakemake.params.spec)

@@ -1,10 +1,10 @@
-"""Snakemake: the seam check (study.material.seam_pair_records) -> JSON records."""
+"""Snakemake: the seam check (study.paper.material.seam_pair_records) -> JSON records."""
 import json
 import sys
 import time
 
 from common.io import write_bytes_atomic
-from study import material as mt
+from study.paper import material as mt
 
 sys.stdout = sys.stderr = open(snakemake.log[0], "w", buffering=1)
 spec = dict(snakemake.params.spec)

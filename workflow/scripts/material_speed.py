@@ -4,8 +4,8 @@ import os
 import sys
 
 from common.io import write_netcdf
-from study import column_check as cc
-from study import material as mt
+from study.paper import column_check as cc
+from study.paper import material as mt
 
 sys.stdout = sys.stderr = open(snakemake.log[0], "w", buffering=1)
 out = snakemake.output

@@ -11,8 +11,8 @@ import json
 from common import provenance
 from common.io import write_netcdf
 from dem.config import load_raw
-from study.calibration import HEADLINE_ROUTE
-from study.validation import available_estimators, mode_speeds
+from study.paper.calibration import HEADLINE_ROUTE
+from study.paper.validation import available_estimators, mode_speeds
 
 p, w = snakemake.params, snakemake.wildcards
 cal = json.load(open(snakemake.input.cal))

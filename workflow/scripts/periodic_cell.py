@@ -6,7 +6,7 @@ start(snakemake)      # log, named errors (no traceback), memory limit
 
 from common.io import write_netcdf
 from dem.config import load_raw
-from study.dispersion import cell_dataset, make_cell
+from study.paper.dispersion import cell_dataset, make_cell
 
 raw = dict(load_raw(snakemake.input.base)["assembly"].get("random") or {})
 seed = int(snakemake.wildcards.seed)

@@ -9,11 +9,11 @@ os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 import json
 
 from common.io import read_netcdf
-from study import predictions as pr
-from study.calibration import HEADLINE_ROUTE
-from study.cycle_convention import summary
-from study.legends import describe
-from study.tables import markdown, read_rows, write_rows
+from study.paper import predictions as pr
+from study.paper.calibration import HEADLINE_ROUTE
+from study.paper.cycle_convention import summary
+from study.paper.legends import describe
+from study.tools.tables import markdown, read_rows, write_rows
 
 p = snakemake.params
 cal = json.load(open(snakemake.input.cal))

@@ -4,8 +4,8 @@ import sys
 from pathlib import Path
 
 from common.io import read_netcdf
-from study.calibration import HEADLINE_ROUTE
-from study.summary import assembly_markdown, calibration_markdown, eq3_sentence
+from study.paper.calibration import HEADLINE_ROUTE
+from study.paper.summary import assembly_markdown, calibration_markdown, eq3_sentence
 
 sys.stdout = sys.stderr = open(snakemake.log[0], "w")
 res = Path(snakemake.output[0]).parent

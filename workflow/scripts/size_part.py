@@ -5,7 +5,7 @@ start(snakemake)      # log, named errors (no traceback), memory limit
 import json
 
 from common.io import write_bytes_atomic
-from study import size
+from study.pipeline import size
 
 w = snakemake.wildcards
 spec = dict(snakemake.params.spec)

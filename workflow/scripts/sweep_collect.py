@@ -7,14 +7,14 @@ import warnings
 from pathlib import Path
 
 from common.io import read_parts, write_netcdf
-from study import sweeps
-from study.collect import collect_sweep
+from study.pipeline import sweeps
+from study.pipeline.collect import collect_sweep
 
 sweep = sweeps.load(snakemake.input.sweep)
 # every batch must be a whole netCDF with the variables the others have: a damaged one is named
 parts = read_parts(snakemake.input.batches, needs=("point", "wave_speed", "valid"))
 ds = collect_sweep(sweep, parts, config_text=Path(snakemake.input.sweep).read_text())
-ds.attrs["headline_estimator"] = sweep["estimator"]      # study.tables.headline: the tables' default
+ds.attrs["headline_estimator"] = sweep["estimator"]      # study.pipeline.sweep_table.headline: the tables' default
 # the (alpha, rho) pair the points start from, and whether a swept alpha left rho behind
 cal_files = list(getattr(snakemake.input, "cal", []))
 cal = json.load(open(cal_files[0])) if cal_files else None

@@ -10,9 +10,9 @@ os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 import json
 
 from common.io import read_netcdf
-from study.calibration import HEADLINE_ROUTE
-from study.tables import dynamics_rows, mode_rows, write_table
-from study.validation import bootstrap
+from study.paper.calibration import HEADLINE_ROUTE
+from study.paper.speed_table import dynamics_rows, mode_rows, write_table
+from study.paper.validation import bootstrap
 
 p = snakemake.params
 cal = json.load(open(snakemake.input.cal))

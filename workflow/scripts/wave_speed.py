@@ -6,7 +6,7 @@ start(snakemake)      # log, named errors (no traceback), memory limit
 import xarray as xr
 
 from common.io import read_netcdf, write_netcdf
-from study.measure import speed_dataset
+from study.tools.measure import speed_dataset
 
 per_seed = [speed_dataset(read_netcdf(p)) for p in snakemake.input.runs]
 seed = xr.DataArray([int(s) for s in snakemake.params.seeds], dims="seed",

@@ -4,7 +4,7 @@
 # compliance). `make run` builds the small ladder of the schema's defaults (results/paper/);
 # `snakemake material_full` the full one (config/material_full.yaml -> results/material_full/).
 # Each cell size and each (length, width) column set is its own job.
-MATERIAL = config.get("material", {})
+MATERIAL = config["material"]          # filled from the schema (workflow/schemas/config.schema.yaml)
 _MAT_FILES = ["study/paper/size/*.py", "study/paper/dispersion.py", "study/paper/facts.py", "study/paper/calibration.py",
               "study/tools/tables.py", "config/paper/*.yaml"]
 # per rule: the cells do not rerun when only the column check's code changes, and vice versa
@@ -28,7 +28,7 @@ def _material_spec(path=None):
 
 
 MATERIAL_SPECS = {"paper": _material_spec(),
-                  "material_full": _material_spec(MATERIAL.get("full", "config/material_full.yaml"))}
+                  "material_full": _material_spec(MATERIAL["full"])}
 
 
 def _mat_params(study, keys):
@@ -67,7 +67,7 @@ def material_column_parts(study):
 
 def material_outputs(study="paper"):
     """The tables of a material study (none for the default target when material.enabled is false)."""
-    if study == "paper" and not MATERIAL.get("enabled", True):
+    if study == "paper" and not MATERIAL["enabled"]:
         return []
     return [f"{RES}/{study}/{name}.{ext}" for name in ("material_speed", "column_check")
             for ext in ("csv", "md")] + [f"{RES}/{study}/material_speed.nc"]

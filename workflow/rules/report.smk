@@ -21,7 +21,7 @@ def _table(source, category, subcategory, label, caption):
 
 def _user_sweeps():
     """The sweeps of config["sweeps"] (not the paper study's own), in the config's order."""
-    paper = {os.path.normpath(str(f)) for f in config.get("paper_sweeps", [])}
+    paper = {os.path.normpath(str(f)) for f in config["paper_sweeps"]}
     return [n for n, s in SWEEPS.items() if os.path.normpath(s["_file"]) not in paper]
 
 

@@ -457,6 +457,16 @@ def _fundamental_ratio(R, figure, direction="y", branch="P"):
     return np.asarray(at / ds.speed_k0.sel(figure=figure, direction=direction, branch=branch), float)
 
 
+def round_off_bound(err: float) -> str:
+    """A small error (an oracle's, set by solver tolerance and round-off) as the decade that bounds
+    it, '< 1e-04': its leading digit moves with the machine's rounding, the decade does not."""
+    if not np.isfinite(err):
+        return "NaN"
+    if err == 0:
+        return "0"
+    return f"< {10.0 ** math.ceil(math.log10(err)):.0e}"
+
+
 def b_dispersion(R: Results) -> str:
     """Per figure: the k → 0 oracle, the P phase speed at the column's fundamental over its
     k → 0 value (range over seeds), and the seed scatter (std/mean) of the k → 0 P speed."""
@@ -469,7 +479,7 @@ def b_dispersion(R: Results) -> str:
         k0 = ds.speed_k0.sel(figure=f, branch="P")
         scat = [float(k0.sel(direction=d).std("seed", ddof=1) / k0.sel(direction=d).mean("seed"))
                 for d in ("y", "x")]
-        rows.append([f"Fig. {f}", f"{err:.0e}", span(_fundamental_ratio(R, f), fmt=lambda v: fixed(v, 2)),
+        rows.append([f"Fig. {f}", round_off_bound(err), span(_fundamental_ratio(R, f), fmt=lambda v: fixed(v, 2)),
                      f"{100 * scat[0]:.0f} %", f"{100 * scat[1]:.0f} %", f"{ds.sizes.get('seed', 0)}"])
     return md_table(["figure", "oracle: max abs(k→0 / Christoffel − 1)", "P phase speed at 4L / k→0 (along y)",
                      "k→0 P scatter along y (std/mean)", "across (x)", "seeds"], rows)
@@ -764,7 +774,7 @@ VALUES.update({
     "emt.effect.affine": lambda R: f"× {_emt_effect(R, 'affine'):.2f}",
     "emt.effect.speed_relaxed": lambda R: f"× {math.sqrt(_emt_effect(R, 'relaxed')):.2f}",
     "emt.effect.speed_affine": lambda R: f"× {math.sqrt(_emt_effect(R, 'affine')):.2f}",
-    "dispersion.oracle": lambda R: f"{float(np.nanmax(np.abs(R.var(DISP, 'oracle_rel_error').values))):.0e}",
+    "dispersion.oracle": lambda R: round_off_bound(float(np.nanmax(np.abs(R.var(DISP, 'oracle_rel_error').values)))),
     "dispersion.fundamental.R4": lambda R: _disp_fundamental(R, _disp_figures(R, 4)),
     "dispersion.fundamental.R2": lambda R: _disp_fundamental(R, _disp_figures(R, 2)),
     "dispersion.scatter.R4": lambda R: _disp_scatter(R, _disp_figures(R, 4)),

@@ -51,7 +51,7 @@ def _inputs(args, cfg) -> list:
 
 
 def read_calibration(path, route: str | None = None) -> dict:
-    """The (alpha, rho) of one route of a calibration.json (``study.calibration.calibrate``:
+    """The (alpha, rho) of one route of a calibration.json (``study.paper.calibration.calibrate``:
     routes ``admissible`` (the headline, the default), ``one_parameter``, ``two_parameter``),
     as ``{"route", "alpha", "density", "file", "sha256", "estimator"}``; a ConfigError naming
     the file, the route or the field otherwise."""

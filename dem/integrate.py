@@ -319,6 +319,12 @@ def run_steps(n_steps, step0, dt, width, parallel, P, B, mat, law, cl, drv, damp
     return OK, dropped, step0 + n_steps - 1
 
 
+def strain_energy(e):
+    """U: the strain energy of the bonds' three modes and of the contacts."""
+    e = np.asarray(e)
+    return e[..., U_TENSION] + e[..., U_ROLLING] + e[..., U_SHEARING] + e[..., U_CONTACT]
+
+
 def total_energy(e):
     """KE + U - (work put in) + (energy dissipated): constant for a correct run."""
     e = np.asarray(e)

@@ -42,6 +42,10 @@ def series(dt, out_steps, hist_v, energies, snap_steps, snaps):
     for k, name in enumerate(_int.ENERGY_NAMES):
         data[f"energy_{name}"] = _var("time", energies[:, k], "J m-1",
                                       name.replace("_", " ") + " per unit depth")
+    # the total strain energy, the FEM's energy_strain, so DEM and FEM runs share the name
+    data["energy_strain"] = _var("time", _int.strain_energy(energies), "J m-1",
+                                 "strain energy of bonds (tension, rolling, shearing) and contacts "
+                                 "per unit depth")
     data["energy_total"] = _var("time", _int.total_energy(energies), "J m-1",
                                 "energy balance KE + U - work in + dissipated (constant if correct)")
     coords = {

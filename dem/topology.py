@@ -4,7 +4,7 @@ cluster spanning the driven layer to the free surface and its load-bearing backb
 Trent (1989) notes for his Fig. 2 assembly (397 bonds) one unattached particle and a
 cluster of three detached from the rest; :func:`report` gives the same description
 for any bond list. Rigidity itself (the rank of the stiffness) is judged by
-``study.validity``, which uses these graph tools.
+``study.tools.validity``, which uses these graph tools.
 """
 from __future__ import annotations
 

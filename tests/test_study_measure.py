@@ -38,6 +38,11 @@ def test_both_runs_follow_the_shared_schema(twins):
         assert dem[name].dims == fem[name].dims
         assert dem[name].attrs["units"] == fem[name].attrs["units"], name
     assert list(dem["region"].values) == list(fem["region"].values) == list(range(1, 7))
+    # the DEM's total strain energy is its bonds' three modes plus the contacts, as the FEM's
+    # is the whole 1/2 u.K u; the wave loads both
+    parts = sum(dem[f"energy_strain_{m}"] for m in ("tension", "rolling", "shearing", "contact"))
+    np.testing.assert_array_equal(dem["energy_strain"].values, parts.values)
+    assert float(dem["energy_strain"].max()) > 0 and float(fem["energy_strain"].max()) > 0
 
 
 def test_schema_check_names_the_missing_variable(twins):

@@ -12,6 +12,7 @@ variable               dims            units   meaning
 ``region_height``      region          m       mean initial height of the band's mass
 ``region_count``       region          1       particles (DEM) or mesh nodes (FEM) in the band
 ``energy_kinetic_translational`` time  J m-1   translational kinetic energy
+``energy_strain``      time            J m-1   strain energy (DEM: bonds and contacts)
 ``energy_work_boundary`` time          J m-1   work done by the driven boundary
 ``energy_total``       time            J m-1   energy balance (constant up to round-off)
 =====================  ==============  ======  ============================================
@@ -25,7 +26,7 @@ RUN_VARIABLES = {
     "vy": ("time", "region"), "vx": ("time", "region"),
     "region_y_lo": ("region",), "region_y_hi": ("region",), "region_height": ("region",),
     "region_count": ("region",), "energy_kinetic_translational": ("time",),
-    "energy_work_boundary": ("time",), "energy_total": ("time",),
+    "energy_strain": ("time",), "energy_work_boundary": ("time",), "energy_total": ("time",),
 }
 
 

@@ -64,6 +64,23 @@ def route_parameters(path, route: str, field: str) -> tuple:
     return float(cal[route]["alpha"]), float(cal[route]["density"])
 
 
+def fixed_or_route(spec: dict, calibration, field: str, error=ValueError) -> tuple:
+    """(alpha, rho, source) of a study block: its ``alpha`` and ``density`` if both are set (source
+    "config"), else the calibration route ``spec["calibration"]`` of the calibration.json at
+    ``calibration`` (source: the route). ``error`` (a ValueError) names ``field`` otherwise."""
+    a, r = spec.get("alpha"), spec.get("density")
+    if (a is None) != (r is None):
+        raise error(f"config fields {field}.alpha = {a!r} and {field}.density = {r!r}: set both (fixed "
+                    f"values) or neither (the calibration route {field}.calibration)")
+    if a is not None:
+        return float(a), float(r), "config"
+    if calibration is None:
+        raise error(f"config field {field}.calibration = {spec.get('calibration')!r}: a calibration.json "
+                    "is needed when alpha and density are not set")
+    a, r = route_parameters(calibration, spec["calibration"], f"{field}.calibration")
+    return a, r, str(spec["calibration"])
+
+
 def speed_function(estimator: str):
     """The mode-based speed estimator ``f(model, state) -> dict(speed, ...)`` named ``estimator``."""
     from study.tools import modal

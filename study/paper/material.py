@@ -295,18 +295,8 @@ def figure_bonds(figures, alpha, paper_configs=None) -> dict:
 def alpha_rho(spec: dict, calibration=None, field="material"):
     """(alpha, rho, source): the block's fixed ``alpha`` and ``density`` if both are set, else the
     calibration route ``spec['calibration']`` of the calibration.json at ``calibration``."""
-    a, r = spec.get("alpha"), spec.get("density")
-    if (a is None) != (r is None):
-        raise MaterialConfigError(f"config fields {field}.alpha = {a!r} and {field}.density = {r!r}: "
-                                  "set both or neither")
-    if a is not None:
-        return float(a), float(r), "config"
-    if calibration is None:
-        raise MaterialConfigError(f"config field {field}.calibration = {spec.get('calibration')!r}: "
-                                  "a calibration.json is needed when alpha and density are not set")
-    from .calibration import route_parameters
-    a, r = route_parameters(calibration, spec["calibration"], f"{field}.calibration")
-    return a, r, str(spec["calibration"])
+    from .calibration import fixed_or_route
+    return fixed_or_route(spec, calibration, field, MaterialConfigError)
 
 
 # --- tables --------------------------------------------------------------------------------

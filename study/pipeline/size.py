@@ -103,18 +103,8 @@ def alpha_rho(spec, calibration=None):
     """(alpha, rho, source) of the study: ``alpha`` and ``density`` of the block if both are set
     (source "config"), else the calibration route ``spec["calibration"]`` of the calibration.json
     at ``calibration`` (source: the route)."""
-    a, r = spec.get("alpha"), spec.get("density")
-    if (a is None) != (r is None):
-        raise ValueError(f"size_convergence: alpha = {a!r} and density = {r!r}: set both (fixed values) "
-                         "or neither (the calibration route size_convergence.calibration)")
-    if a is not None:
-        return float(a), float(r), "config"
-    if calibration is None:
-        raise ValueError("size_convergence: alpha and density are not set, so a calibration.json is "
-                         f"needed for route {spec.get('calibration')!r}")
-    from study.paper.calibration import route_parameters
-    a, r = route_parameters(calibration, spec["calibration"], "size_convergence.calibration")
-    return a, r, str(spec["calibration"])
+    from study.paper.calibration import fixed_or_route
+    return fixed_or_route(spec, calibration, "size_convergence")
 
 
 def run_study(spec, paper_configs=None, log=_log_default, calibration=None):

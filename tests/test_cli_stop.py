@@ -12,7 +12,7 @@ import pytest
 import xarray as xr
 
 from helpers import default_sigint
-from test_infra_resume import BATCHES, TARGET, _cmd, _planned_jobs, _study_folder, _wait_for_a_batch
+from test_infra_resume import BATCHES, TARGET, _cmd, _planned_jobs, _study_folder, _wait_for_a_batch, _assert_nothing_partial
 
 pytestmark = pytest.mark.long          # two sweep runs: `make test-long`, not `make test`
 
@@ -30,10 +30,7 @@ def test_stop_interrupts_a_scripted_sweep_which_then_resumes(tmp_path):
         assert r.returncode == 0, r.stderr
         assert f"pid {p.pid}" in r.stdout and "rerun" in r.stdout
         assert p.wait(timeout=60) != 0        # stopped, not finished
-    results = run / "results"
-    assert not (run / TARGET).exists()
-    leftovers = [f for f in results.rglob("*") if f.is_file() and "tmp" in f.name]
-    assert not leftovers, f"partial files left behind: {leftovers}"
+    _assert_nothing_partial(run)
     # every batch file that is there and not planned again is complete: it opens and holds points
     planned, outputs = _planned_jobs(run)
     done = sorted(set(run.glob(BATCHES)) - outputs)

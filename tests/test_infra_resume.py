@@ -58,6 +58,13 @@ def _planned_jobs(folder: Path, target=TARGET, timeout=300) -> tuple[dict, set]:
     return counts, outputs
 
 
+def _assert_nothing_partial(run: Path) -> None:
+    """A stopped sweep left no collected sweep.nc and no temporary (partial) file under results/."""
+    assert not (run / TARGET).exists()
+    leftovers = [f for f in (run / "results").rglob("*") if f.is_file() and "tmp" in f.name]
+    assert not leftovers, f"partial files left behind: {leftovers}"
+
+
 def _wait_for_a_batch(p, log_path: Path, timeout=300) -> None:
     """Wait until the run ``p`` (logging to ``log_path``) has finished one batch of points and
     the next job is under way, so that stopping it now leaves some batches done, others not."""
@@ -87,10 +94,7 @@ def test_interrupted_sweep_resumes_with_the_same_numbers(tmp_path):
         _wait_for_a_batch(p, run / "interrupted.log")
         os.killpg(p.pid, signal.SIGINT)       # what Ctrl-C does: the whole process group
         assert p.wait(timeout=120) != 0
-    results = run / "results"
-    assert not (run / TARGET).exists()
-    leftovers = [f for f in results.rglob("*") if f.is_file() and "tmp" in f.name]
-    assert not leftovers, f"partial files left behind: {leftovers}"
+    _assert_nothing_partial(run)
 
     # a batch file that exists but whose job was cut off is redone (Snakemake's metadata marks
     # it incomplete; the default profile has rerun-incomplete); a finished one is kept
